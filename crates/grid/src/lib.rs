@@ -1,0 +1,2 @@
+//! encroute-grid.
+#![deny(missing_docs)]

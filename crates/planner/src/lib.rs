@@ -1,0 +1,2 @@
+//! encroute-planner.
+#![deny(missing_docs)]
