@@ -165,7 +165,7 @@ pub struct SpatialPointer {
 }
 
 /// A pointer from a feature record to another feature record (FFPT).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FeaturePointer {
     /// Producing agency of the target.
     pub agen: u16,
