@@ -6,6 +6,7 @@
 
 pub mod catalogue;
 pub mod codes;
+pub mod geometry;
 pub mod model;
 pub mod records;
 
