@@ -1,0 +1,492 @@
+//! The navigability grid: which cells a vessel may enter, why the others are blocked, and the
+//! paper's safety weight of each free cell.
+//!
+//! Cells are stored row-major, `index = row * width + col`, with row 0 along the **north**
+//! edge and column 0 along the **west** edge (image order). Each cell is one packed `u32`:
+//! bit 31 = blocked, bits 27–30 = number of blocked 8-neighbours (0–8), bits 0–26 = index of
+//! the reason it is blocked (0 = none). The weights are derived from the neighbour count on
+//! demand, never stored.
+
+use encroute_s57::{LonLat, ObjectClass};
+use rayon::prelude::*;
+
+use crate::error::GridError;
+use crate::projection::{metres_per_degree, LocalProjection};
+
+const BLOCKED_BIT: u32 = 1 << 31;
+const COUNT_SHIFT: u32 = 27;
+const COUNT_MASK: u32 = 0xF << COUNT_SHIFT;
+const REASON_MASK: u32 = (1 << COUNT_SHIFT) - 1;
+
+/// The largest number of distinct block reasons a grid can hold.
+pub const MAX_REASONS: usize = REASON_MASK as usize;
+
+/// A cell of the grid: row (0 = north) and column (0 = west).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Cell {
+    /// Row, counted from the north edge.
+    pub row: u32,
+    /// Column, counted from the west edge.
+    pub col: u32,
+}
+
+impl Cell {
+    /// A cell from its row and column.
+    pub const fn new(row: u32, col: u32) -> Self {
+        Self { row, col }
+    }
+}
+
+/// How grid cells map to the earth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Frame {
+    /// Cells of `dlon` × `dlat` degrees (the paper's mode); (`west`, `north`) is the north-west
+    /// corner of cell (0, 0).
+    Degrees {
+        /// Longitude of the west edge, degrees.
+        west: f64,
+        /// Latitude of the north edge, degrees.
+        north: f64,
+        /// Cell width in degrees of longitude.
+        dlon: f64,
+        /// Cell height in degrees of latitude.
+        dlat: f64,
+    },
+    /// Square cells of `size` metres in a local transverse Mercator projection; (`x0`, `y0`)
+    /// is the north-west corner of cell (0, 0) in projected metres.
+    Metric {
+        /// The projection.
+        projection: LocalProjection,
+        /// Easting of the west edge, metres.
+        x0: f64,
+        /// Northing of the north edge, metres.
+        y0: f64,
+        /// Cell side, metres.
+        size: f64,
+    },
+}
+
+impl Frame {
+    /// Continuous grid coordinates (column, row) of a position; cell (r, c) spans
+    /// `[c, c+1) × [r, r+1)`.
+    pub fn to_grid(&self, p: LonLat) -> (f64, f64) {
+        match *self {
+            Frame::Degrees {
+                west,
+                north,
+                dlon,
+                dlat,
+            } => ((p.lon - west) / dlon, (north - p.lat) / dlat),
+            Frame::Metric {
+                projection,
+                x0,
+                y0,
+                size,
+            } => {
+                let (x, y) = projection.forward(p.lon, p.lat);
+                ((x - x0) / size, (y0 - y) / size)
+            }
+        }
+    }
+
+    /// The position at continuous grid coordinates (column, row).
+    pub fn to_lonlat(&self, col: f64, row: f64) -> LonLat {
+        match *self {
+            Frame::Degrees {
+                west,
+                north,
+                dlon,
+                dlat,
+            } => LonLat::new(west + col * dlon, north - row * dlat),
+            Frame::Metric {
+                projection,
+                x0,
+                y0,
+                size,
+            } => {
+                let (lon, lat) = projection.inverse(x0 + col * size, y0 - row * size);
+                LonLat::new(lon, lat)
+            }
+        }
+    }
+}
+
+/// Why a cell is blocked: the chart feature that blocks it and a short explanation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockReason {
+    /// Object class of the danger, e.g. LNDARE.
+    pub class: ObjectClass,
+    /// Record id (FRID RCID) of the danger in its cell.
+    pub rcid: u32,
+    /// Name of the chart cell the danger comes from (empty for grids built from arrays).
+    pub cell_name: String,
+    /// What makes it dangerous, in a few words a mariner reads at a glance, e.g.
+    /// `"land"` or `"depth 1.8 m, less than the safety depth 3.0 m"`.
+    pub why: String,
+}
+
+impl std::fmt::Display for BlockReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({}, RCID {}", self.why, self.class, self.rcid)?;
+        if !self.cell_name.is_empty() {
+            write!(f, " in {}", self.cell_name)?;
+        }
+        f.write_str(")")
+    }
+}
+
+/// The paper's safety weight for a free cell with `n` blocked neighbours (eq. 1):
+/// `w = 1` for `n = 0`, `w = 1 + ½·2^(n−1)` for `n ≥ 1` (so 1.5, 2, 3, 5, 9, 17, 33, 65).
+#[inline]
+pub fn safety_weight(n: u8) -> f32 {
+    if n == 0 {
+        1.0
+    } else {
+        1.0 + 0.5 * (1u32 << (n.min(8) - 1)) as f32
+    }
+}
+
+/// A navigability grid for one vessel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavGrid {
+    width: u32,
+    height: u32,
+    cells: Vec<u32>,
+    reasons: Vec<BlockReason>,
+    frame: Frame,
+    cell_w_m: f64,
+    cell_h_m: f64,
+}
+
+impl NavGrid {
+    /// Builds a grid from a blocked mask and, per cell, the index of its reason into `reasons`
+    /// plus one (0 = no reason recorded). Neighbour counts are computed here (in parallel);
+    /// cells outside the grid count as blocked.
+    ///
+    /// # Errors
+    /// [`GridError::Shape`] when the arrays do not have `width × height` cells, or a reason
+    /// index points past `reasons`; [`GridError::TooLarge`] when there are more than
+    /// [`MAX_REASONS`] reasons or the dimensions overflow.
+    pub fn from_parts(
+        frame: Frame,
+        width: u32,
+        height: u32,
+        blocked: &[bool],
+        reason_of: Option<&[u32]>,
+        reasons: Vec<BlockReason>,
+    ) -> Result<Self, GridError> {
+        let n = (width as usize)
+            .checked_mul(height as usize)
+            .ok_or(GridError::TooLarge {
+                what: format!("a grid of {width} × {height} cells"),
+            })?;
+        if blocked.len() != n {
+            return Err(GridError::Shape {
+                message: format!(
+                    "the blocked mask has {} cells but the grid is {width} × {height} = {n}",
+                    blocked.len()
+                ),
+            });
+        }
+        if let Some(r) = reason_of {
+            if r.len() != n {
+                return Err(GridError::Shape {
+                    message: format!(
+                        "the reason array has {} cells but the grid has {n}",
+                        r.len()
+                    ),
+                });
+            }
+            if let Some(bad) = r.iter().find(|&&i| i as usize > reasons.len()) {
+                return Err(GridError::Shape {
+                    message: format!(
+                        "a cell names reason {bad} but only {} reasons were given",
+                        reasons.len()
+                    ),
+                });
+            }
+        }
+        if reasons.len() > MAX_REASONS {
+            return Err(GridError::TooLarge {
+                what: format!("{} distinct block reasons", reasons.len()),
+            });
+        }
+        let mut cells: Vec<u32> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut v = reason_of.map_or(0, |r| r[i] & REASON_MASK);
+                if blocked[i] {
+                    v |= BLOCKED_BIT;
+                }
+                v
+            })
+            .collect();
+        let (cell_w_m, cell_h_m) = cell_metres(&frame, width, height);
+        count_neighbours(&mut cells, width as usize, height as usize);
+        Ok(Self {
+            width,
+            height,
+            cells,
+            reasons,
+            frame,
+            cell_w_m,
+            cell_h_m,
+        })
+    }
+
+    /// A grid from a blocked mask only (no reasons), e.g. a robot's own occupancy map.
+    ///
+    /// # Errors
+    /// As [`from_parts`](Self::from_parts).
+    pub fn from_mask(
+        frame: Frame,
+        width: u32,
+        height: u32,
+        blocked: &[bool],
+    ) -> Result<Self, GridError> {
+        Self::from_parts(frame, width, height, blocked, None, Vec::new())
+    }
+
+    /// Number of columns.
+    #[inline]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Number of rows.
+    #[inline]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Number of cells.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// True for a grid without cells.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.cells.is_empty()
+    }
+
+    /// The flat index of a cell (`row * width + col`), or `None` outside the grid.
+    #[inline]
+    pub fn index(&self, cell: Cell) -> Option<usize> {
+        (cell.row < self.height && cell.col < self.width)
+            .then(|| cell.row as usize * self.width as usize + cell.col as usize)
+    }
+
+    /// The cell at a flat index (the index must be below [`len`](Self::len)).
+    #[inline]
+    pub fn cell(&self, index: usize) -> Cell {
+        let w = self.width as usize;
+        Cell::new((index / w) as u32, (index % w) as u32)
+    }
+
+    /// True when the cell at `index` is non-navigable. Indices past the grid are blocked.
+    #[inline]
+    pub fn is_blocked(&self, index: usize) -> bool {
+        self.cells.get(index).is_none_or(|&c| c & BLOCKED_BIT != 0)
+    }
+
+    /// Number of blocked cells among the 8 neighbours of `index` (outside counts as blocked).
+    #[inline]
+    pub fn blocked_neighbours(&self, index: usize) -> u8 {
+        self.cells
+            .get(index)
+            .map_or(8, |&c| ((c & COUNT_MASK) >> COUNT_SHIFT) as u8)
+    }
+
+    /// The paper's safety weight of the cell at `index` ([`safety_weight`] of its neighbour
+    /// count), or infinity for a blocked cell.
+    #[inline]
+    pub fn weight(&self, index: usize) -> f32 {
+        if self.is_blocked(index) {
+            f32::INFINITY
+        } else {
+            safety_weight(self.blocked_neighbours(index))
+        }
+    }
+
+    /// Why the cell at `index` is blocked, when known.
+    pub fn reason(&self, index: usize) -> Option<&BlockReason> {
+        let r = (*self.cells.get(index)? & REASON_MASK) as usize;
+        r.checked_sub(1).and_then(|i| self.reasons.get(i))
+    }
+
+    /// All distinct block reasons.
+    pub fn reasons(&self) -> &[BlockReason] {
+        &self.reasons
+    }
+
+    /// The frame that maps cells to the earth.
+    pub fn frame(&self) -> &Frame {
+        &self.frame
+    }
+
+    /// Cell width (west–east) and height (south–north) in metres. Exact for metric grids; for
+    /// degree grids, measured on the ellipsoid at the grid's central latitude.
+    #[inline]
+    pub fn cell_size_m(&self) -> (f64, f64) {
+        (self.cell_w_m, self.cell_h_m)
+    }
+
+    /// The cell containing a position, or `None` outside the grid.
+    pub fn cell_of(&self, p: LonLat) -> Option<Cell> {
+        let (c, r) = self.frame.to_grid(p);
+        if !(c.is_finite() && r.is_finite()) || c < 0.0 || r < 0.0 {
+            return None;
+        }
+        let (c, r) = (c.floor(), r.floor());
+        (c < f64::from(self.width) && r < f64::from(self.height))
+            .then(|| Cell::new(r as u32, c as u32))
+    }
+
+    /// The position of a cell's centre.
+    pub fn center_of(&self, cell: Cell) -> LonLat {
+        self.frame
+            .to_lonlat(f64::from(cell.col) + 0.5, f64::from(cell.row) + 0.5)
+    }
+
+    /// Number of blocked cells.
+    pub fn blocked_count(&self) -> usize {
+        self.cells
+            .par_iter()
+            .filter(|&&c| c & BLOCKED_BIT != 0)
+            .count()
+    }
+
+    /// The blocked mask, row-major (1 = blocked).
+    pub fn blocked_mask(&self) -> Vec<u8> {
+        self.cells
+            .par_iter()
+            .map(|&c| u8::from(c & BLOCKED_BIT != 0))
+            .collect()
+    }
+
+    /// The safety weights, row-major (infinity for blocked cells).
+    pub fn weights(&self) -> Vec<f32> {
+        (0..self.cells.len())
+            .into_par_iter()
+            .map(|i| self.weight(i))
+            .collect()
+    }
+}
+
+fn cell_metres(frame: &Frame, width: u32, height: u32) -> (f64, f64) {
+    match *frame {
+        Frame::Degrees {
+            north, dlon, dlat, ..
+        } => {
+            let mid = north - dlat * f64::from(height) / 2.0;
+            let (mx, my) = metres_per_degree(mid);
+            let _ = width;
+            (dlon * mx, dlat * my)
+        }
+        Frame::Metric { size, .. } => (size, size),
+    }
+}
+
+/// Fills bits 27–30 of every cell with its number of blocked 8-neighbours.
+fn count_neighbours(cells: &mut [u32], w: usize, h: usize) {
+    if w == 0 || h == 0 {
+        return;
+    }
+    let blocked: Vec<bool> = cells.par_iter().map(|&c| c & BLOCKED_BIT != 0).collect();
+    let at = |r: isize, c: isize| -> bool {
+        r < 0 || c < 0 || r >= h as isize || c >= w as isize || blocked[r as usize * w + c as usize]
+    };
+    cells.par_chunks_mut(w).enumerate().for_each(|(r, row)| {
+        let r = r as isize;
+        for (c, v) in row.iter_mut().enumerate() {
+            let c = c as isize;
+            let mut n = 0u32;
+            for dr in -1..=1 {
+                for dc in -1..=1 {
+                    if (dr != 0 || dc != 0) && at(r + dr, c + dc) {
+                        n += 1;
+                    }
+                }
+            }
+            *v = (*v & !COUNT_MASK) | (n << COUNT_SHIFT);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame() -> Frame {
+        Frame::Degrees {
+            west: -76.5,
+            north: 39.0,
+            dlon: 0.005,
+            dlat: 0.005,
+        }
+    }
+
+    #[test]
+    fn weights_follow_the_paper_including_the_border() {
+        // 4 × 3 grid, one blocked cell at (1, 1).
+        let mut mask = vec![false; 12];
+        mask[5] = true;
+        let g = NavGrid::from_mask(frame(), 4, 3, &mask).unwrap();
+        // Corner (0,0): outside neighbours = 5, plus (1,1) blocked = 6.
+        assert_eq!(g.blocked_neighbours(0), 6);
+        assert_eq!(g.weight(0), 1.0 + 0.5 * 32.0);
+        // (1,2): no border, only (1,1) → n = 1 → 1.5.
+        assert_eq!(g.blocked_neighbours(6), 1);
+        assert_eq!(g.weight(6), 1.5);
+        // (1,3): east border (3 outside) + (1,1)? no, (1,1) is two columns away → 3.
+        assert_eq!(g.blocked_neighbours(7), 3);
+        assert_eq!(g.weight(7), 3.0);
+        assert!(g.weight(5).is_infinite());
+        assert_eq!(safety_weight(0), 1.0);
+        assert_eq!(safety_weight(8), 65.0);
+    }
+
+    #[test]
+    fn cell_and_center_are_inverse() {
+        let g = NavGrid::from_mask(frame(), 100, 80, &vec![false; 8000]).unwrap();
+        for cell in [Cell::new(0, 0), Cell::new(79, 99), Cell::new(40, 17)] {
+            assert_eq!(g.cell_of(g.center_of(cell)), Some(cell));
+        }
+        assert_eq!(g.cell_of(LonLat::new(-76.6, 38.9)), None);
+        assert_eq!(g.cell_of(LonLat::new(f64::NAN, 38.9)), None);
+        let (w, h) = g.cell_size_m();
+        assert!(
+            (h - 555.0).abs() < 2.0
+                && (w - 0.005 * 111_320.0 * 38.8f64.to_radians().cos()).abs() < 3.0
+        );
+    }
+
+    #[test]
+    fn metric_frame_round_trips() {
+        let p = LocalProjection::new(-76.3, 38.7);
+        let f = Frame::Metric {
+            projection: p,
+            x0: -20_000.0,
+            y0: 30_000.0,
+            size: 50.0,
+        };
+        let g = NavGrid::from_mask(f, 800, 1200, &vec![false; 800 * 1200]).unwrap();
+        let c = Cell::new(600, 400);
+        let ll = g.center_of(c);
+        assert!((ll.lon - -76.3).abs() < 0.01 && (ll.lat - 38.7).abs() < 0.01);
+        assert_eq!(g.cell_of(ll), Some(c));
+    }
+
+    #[test]
+    fn shape_errors_are_reported() {
+        assert!(matches!(
+            NavGrid::from_mask(frame(), 4, 3, &[false; 11]),
+            Err(GridError::Shape { .. })
+        ));
+        assert!(
+            NavGrid::from_parts(frame(), 2, 1, &[true, false], Some(&[2, 0]), Vec::new()).is_err()
+        );
+    }
+}
