@@ -26,8 +26,10 @@ consts!(ObjectClass {
     BUAARE = 13, "Built-up area.";
     CBLOHD = 21, "Cable, overhead.";
     CANALS = 23, "Canal.";
+    CAUSWY = 26, "Causeway.";
     CTNARE = 27, "Caution area.";
     COALNE = 30, "Coastline.";
+    DAMCON = 38, "Dam.";
     DWRTCL = 40, "Deep water route centreline.";
     DWRTPT = 41, "Deep water route part.";
     DEPARE = 42, "Depth area.";
@@ -36,6 +38,7 @@ consts!(ObjectClass {
     DRGARE = 46, "Dredged area.";
     DYKCON = 49, "Dyke.";
     FAIRWY = 51, "Fairway.";
+    FSHFAC = 55, "Fishing facility.";
     FLODOC = 57, "Floating dock.";
     GATCON = 61, "Gate.";
     HULKES = 65, "Hulk.";
@@ -50,6 +53,7 @@ consts!(ObjectClass {
     PIPOHD = 93, "Pipeline, overhead.";
     PONTON = 95, "Pontoon.";
     PRCARE = 96, "Precautionary area.";
+    PYLONS = 98, "Pylon/bridge support.";
     RESARE = 112, "Restricted area.";
     RIVERS = 114, "River.";
     SBDARE = 121, "Seabed area.";
@@ -65,6 +69,7 @@ consts!(ObjectClass {
 
 consts!(AttributeCode {
     CATCOV = 18, "Category of coverage.";
+    CATMOR = 40, "Category of mooring/warping facility.";
     CATOBS = 42, "Category of obstruction.";
     CATSLC = 60, "Category of shoreline construction.";
     CATWRK = 71, "Category of wreck.";
