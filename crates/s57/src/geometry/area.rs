@@ -1,0 +1,407 @@
+//! Area features (PRIM 3): rings chained from edges by node identity, then classified into
+//! exteriors and holes by nesting.
+//!
+//! # Ring building
+//!
+//! Every edge is walked in the orientation its pointer gives (ORNT 2 reverses it). A ring
+//! starts at the first unused edge in FSPT order and continues from the node where the last
+//! edge ended (the node record's identity, not its coordinates): with the next edge in FSPT
+//! order if it begins there, else with any unused edge that begins there, else, as a last
+//! resort reported as a warning, with an unused edge that *ends* there, walked against its
+//! ORNT. The ring closes when it is back at its first node. Each step uses up one edge, so a
+//! feature of `n` edges takes `O(n)` steps (hash maps keyed by node, drained lazily). A ring
+//! that cannot be closed is reported as an error naming its edges and the node where it broke,
+//! and is left out; the rings that close are kept.
+//!
+//! Masked edges (MASK 1) are part of the boundary like any other: masking affects drawing only.
+//!
+//! # Classification
+//!
+//! S-57 lists the exterior ring first with USAG 1 (or 3, exterior truncated by the data limit)
+//! and the holes with USAG 2, but producers are not always careful, so the decision is made
+//! geometrically: rings are nested by exact point-in-ring tests on the stored integer
+//! coordinates; a ring inside an even number of rings is an exterior, inside an odd number a
+//! hole of the smallest ring that contains it. Several exteriors make several polygons. Where
+//! the geometry contradicts USAG (a USAG 2 ring inside no exterior, kept as an exterior; a
+//! USAG 1/3 ring inside an exterior, used as a hole) a warning is reported. Orientation then
+//! follows RFC 7946: exteriors counter-clockwise, holes clockwise, every ring closed.
+
+use std::collections::HashMap;
+
+use super::edge::{self, Edge};
+use super::ring::{ring_inside, signed_area2, IBox, Pt};
+use super::{GeometryIssue, Scale};
+use crate::model::{Geometry, LonLat, Polygon, Severity};
+use crate::records::{CellRecords, FeatureRecord, VectorKey, RCNM_EDGE, RCNM_FACE};
+
+/// USAG of an interior ring.
+const USAG_INTERIOR: u8 = 2;
+/// USAG of an exterior ring and of an exterior ring truncated by the data limit.
+const USAG_EXTERIOR: [u8; 2] = [1, 3];
+
+/// A closed ring in stored integer coordinates.
+struct Ring {
+    pts: Vec<Pt>,
+    area2: i128,
+    bbox: IBox,
+    /// USAG of the ring's first edge.
+    usag: u8,
+    /// RCID of the ring's first edge, to name the ring in issues.
+    first_edge: u32,
+}
+
+/// Assembles an area feature; see the module documentation.
+pub(crate) fn assemble(
+    cell: &CellRecords,
+    feature: &FeatureRecord,
+    scale: Scale,
+    issues: &mut Vec<GeometryIssue>,
+) -> Geometry {
+    let edges = collect_edges(cell, feature, issues);
+    let rings = build_rings(&edges, issues);
+    let polygons = classify(rings, scale, issues);
+    if polygons.is_empty() {
+        Geometry::None
+    } else {
+        Geometry::Area(polygons)
+    }
+}
+
+/// The feature's edges in FSPT order, faces expanded to their edges; edges that lack a node
+/// cannot be chained and are left out (already reported by [`edge::resolve`]).
+fn collect_edges<'a>(
+    cell: &'a CellRecords,
+    feature: &FeatureRecord,
+    issues: &mut Vec<GeometryIssue>,
+) -> Vec<Edge<'a>> {
+    let mut edges = Vec::with_capacity(feature.fspt.len());
+    let mut push = |e: Option<Edge<'a>>| {
+        if let Some(e) = e.filter(|e| e.begin.is_some() && e.end.is_some()) {
+            edges.push(e);
+        }
+    };
+    for sp in &feature.fspt {
+        match sp.target.0 {
+            RCNM_EDGE => push(edge::resolve(
+                cell,
+                sp.target.1,
+                sp.ornt,
+                sp.usag,
+                "FSPT",
+                issues,
+            )),
+            RCNM_FACE => match cell.vectors.get(&sp.target) {
+                Some(face) => {
+                    for vp in face.pointers.iter().filter(|p| p.target.0 == RCNM_EDGE) {
+                        push(edge::resolve(
+                            cell,
+                            vp.target.1,
+                            vp.ornt,
+                            vp.usag,
+                            "VRPT",
+                            issues,
+                        ));
+                    }
+                }
+                None => issues.push(GeometryIssue {
+                    severity: Severity::Error,
+                    field: "FSPT",
+                    message: format!(
+                        "face RCID {} is referenced but not in the cell; face skipped",
+                        sp.target.1
+                    ),
+                }),
+            },
+            other => issues.push(GeometryIssue {
+                severity: Severity::Warning,
+                field: "FSPT",
+                message: format!(
+                    "area feature points to RCNM {other} RCID {}, which is neither an edge nor a \
+                     face; pointer skipped",
+                    sp.target.1
+                ),
+            }),
+        }
+    }
+    edges
+}
+
+/// The first unused edge in `map[node]`; used entries are dropped from the back as met, so
+/// every entry is looked at a bounded number of times over the whole feature.
+fn next_unused(
+    map: &mut HashMap<VectorKey, Vec<usize>>,
+    node: Option<VectorKey>,
+    used: &[bool],
+) -> Option<usize> {
+    let list = map.get_mut(&node?)?;
+    while let Some(&j) = list.last() {
+        if used.get(j).copied().unwrap_or(true) {
+            list.pop();
+        } else {
+            return Some(j);
+        }
+    }
+    None
+}
+
+/// Chains the edges into closed rings by node identity.
+fn build_rings(edges: &[Edge<'_>], issues: &mut Vec<GeometryIssue>) -> Vec<Ring> {
+    let n = edges.len();
+    let mut by_begin: HashMap<VectorKey, Vec<usize>> = HashMap::with_capacity(n);
+    let mut by_end: HashMap<VectorKey, Vec<usize>> = HashMap::with_capacity(n);
+    // Pushed in reverse, so the back of each list (taken first) is the earliest in FSPT order.
+    for (i, e) in edges.iter().enumerate().rev() {
+        if let (Some(b), Some(en)) = (e.begin, e.end) {
+            by_begin.entry(b).or_default().push(i);
+            by_end.entry(en).or_default().push(i);
+        }
+    }
+    let mut used = vec![false; n];
+    let mut rings = Vec::new();
+    // The ring being built: the edges walked, each as (index, walked against its ORNT).
+    let mut walk: Vec<(usize, bool)> = Vec::new();
+    for (start, first) in edges.iter().enumerate() {
+        if used.get(start).copied().unwrap_or(true) {
+            continue;
+        }
+        mark(&mut used, start);
+        walk.clear();
+        walk.push((start, false));
+        let start_node = first.begin;
+        let mut cur = first.end;
+        let mut last = start;
+        // Each step marks one more edge used, so this ends within n steps.
+        while cur != start_node {
+            let in_order = edges
+                .get(last + 1)
+                .filter(|e| e.begin == cur && !used.get(last + 1).copied().unwrap_or(true))
+                .map(|_| (last + 1, false));
+            let pick = in_order
+                .or_else(|| next_unused(&mut by_begin, cur, &used).map(|j| (j, false)))
+                .or_else(|| next_unused(&mut by_end, cur, &used).map(|j| (j, true)));
+            let Some((j, flip)) = pick else { break };
+            let Some(next) = edges.get(j) else { break };
+            mark(&mut used, j);
+            walk.push((j, flip));
+            cur = if flip { next.begin } else { next.end };
+            last = j;
+        }
+        if cur != start_node {
+            // Open chain: take in what continues it backwards too, so the report names the
+            // whole open chain once (and so a chain that closes that way is still a ring).
+            let mut head = start_node;
+            let mut back: Vec<(usize, bool)> = Vec::new();
+            while head != cur {
+                let pick = next_unused(&mut by_end, head, &used)
+                    .map(|j| (j, false))
+                    .or_else(|| next_unused(&mut by_begin, head, &used).map(|j| (j, true)));
+                let Some((j, flip)) = pick else { break };
+                let Some(prev) = edges.get(j) else { break };
+                mark(&mut used, j);
+                back.push((j, flip));
+                head = if flip { prev.end } else { prev.begin };
+            }
+            back.reverse();
+            back.extend_from_slice(&walk);
+            std::mem::swap(&mut walk, &mut back);
+            if head != cur {
+                let ids: Vec<u32> = walk
+                    .iter()
+                    .filter_map(|&(j, _)| edges.get(j))
+                    .map(|e| e.rcid)
+                    .collect();
+                issues.push(GeometryIssue {
+                    severity: Severity::Error,
+                    field: "FSPT",
+                    message: format!(
+                        "ring of edges RCID {} does not close: it runs from node {} to node {} \
+                         and no unused edge continues it; ring left out",
+                        join_ids(&ids),
+                        node_name(head),
+                        node_name(cur),
+                    ),
+                });
+                continue;
+            }
+        }
+        for &(j, flip) in &walk {
+            if flip {
+                if let Some(e) = edges.get(j) {
+                    issues.push(GeometryIssue {
+                        severity: Severity::Warning,
+                        field: "FSPT",
+                        message: format!(
+                            "edge RCID {} is walked against its orientation (ORNT) to close a ring",
+                            e.rcid
+                        ),
+                    });
+                }
+            }
+        }
+        if let Some(ring) = finish_ring(edges, &walk, issues) {
+            rings.push(ring);
+        }
+    }
+    rings
+}
+
+fn mark(used: &mut [bool], i: usize) {
+    if let Some(u) = used.get_mut(i) {
+        *u = true;
+    }
+}
+
+/// The positions of a closed walk, closed exactly; `None` (reported) when under 4 positions.
+fn finish_ring(
+    edges: &[Edge<'_>],
+    walk: &[(usize, bool)],
+    issues: &mut Vec<GeometryIssue>,
+) -> Option<Ring> {
+    let oriented = || {
+        walk.iter()
+            .filter_map(|&(j, flip)| edges.get(j).map(|&e| if flip { e.flipped() } else { e }))
+    };
+    let first = oriented().next()?;
+    let mut pts = Vec::with_capacity(oriented().map(|e| e.len_hint()).sum());
+    for (i, e) in oriented().enumerate() {
+        e.push_points(&mut pts, i > 0);
+    }
+    if let (Some(&a), Some(&b)) = (pts.first(), pts.last()) {
+        if a != b {
+            pts.push(a);
+        }
+    }
+    let Some(bbox) = IBox::of(&pts).filter(|_| pts.len() >= 4) else {
+        let ids: Vec<u32> = oriented().map(|e| e.rcid).collect();
+        issues.push(GeometryIssue {
+            severity: Severity::Warning,
+            field: "FSPT",
+            message: format!(
+                "ring of edges RCID {} has fewer than 4 positions; ring left out",
+                join_ids(&ids)
+            ),
+        });
+        return None;
+    };
+    Some(Ring {
+        area2: signed_area2(&pts),
+        pts,
+        bbox,
+        usag: first.usag,
+        first_edge: first.rcid,
+    })
+}
+
+/// Nests the rings and builds the polygons, oriented per RFC 7946.
+fn classify(rings: Vec<Ring>, scale: Scale, issues: &mut Vec<GeometryIssue>) -> Vec<Polygon> {
+    let r = rings.len();
+    let mut order: Vec<usize> = (0..r).collect();
+    order.sort_by(|&a, &b| {
+        let (aa, ab) = (area_of(&rings, a), area_of(&rings, b));
+        ab.cmp(&aa)
+    });
+    let mut parent: Vec<Option<usize>> = vec![None; r];
+    let mut depth: Vec<usize> = vec![0; r];
+    let mut placed: Vec<usize> = Vec::with_capacity(r);
+    for &k in &order {
+        let Some(ring) = rings.get(k) else { continue };
+        // Placed rings are at least as large; the last one that contains `ring` is the
+        // smallest, i.e. its immediate parent.
+        let par = placed.iter().rev().copied().find(|&c| {
+            rings.get(c).is_some_and(|outer| {
+                outer.bbox.contains(&ring.bbox) && ring_inside(&ring.pts, &outer.pts)
+            })
+        });
+        if let Some(p) = par {
+            let d = depth.get(p).copied().unwrap_or(0) + 1;
+            if let (Some(slot), Some(dslot)) = (parent.get_mut(k), depth.get_mut(k)) {
+                *slot = Some(p);
+                *dslot = d;
+            }
+        }
+        placed.push(k);
+    }
+
+    let mut polygons: Vec<Polygon> = Vec::new();
+    let mut polygon_of: Vec<Option<usize>> = vec![None; r];
+    // Exteriors first, in discovery order, so every hole finds its polygon.
+    for (k, ring) in rings.iter().enumerate() {
+        let d = depth.get(k).copied().unwrap_or(0);
+        if d % 2 != 0 {
+            continue;
+        }
+        if ring.usag == USAG_INTERIOR {
+            issues.push(GeometryIssue {
+                severity: Severity::Warning,
+                field: "FSPT",
+                message: format!(
+                    "interior ring (USAG 2) starting at edge RCID {} is inside no exterior \
+                     ring; kept as an exterior ring",
+                    ring.first_edge
+                ),
+            });
+        }
+        if let Some(slot) = polygon_of.get_mut(k) {
+            *slot = Some(polygons.len());
+        }
+        polygons.push(Polygon {
+            exterior: to_lonlat(&ring.pts, ring.area2 < 0, scale),
+            holes: Vec::new(),
+        });
+    }
+    for (k, ring) in rings.iter().enumerate() {
+        let d = depth.get(k).copied().unwrap_or(0);
+        if d % 2 == 0 {
+            continue;
+        }
+        if USAG_EXTERIOR.contains(&ring.usag) {
+            issues.push(GeometryIssue {
+                severity: Severity::Warning,
+                field: "FSPT",
+                message: format!(
+                    "exterior ring (USAG {}) starting at edge RCID {} lies inside another \
+                     exterior ring; used as a hole",
+                    ring.usag, ring.first_edge
+                ),
+            });
+        }
+        let poly = parent
+            .get(k)
+            .copied()
+            .flatten()
+            .and_then(|p| polygon_of.get(p).copied().flatten());
+        if let Some(poly) = poly.and_then(|i| polygons.get_mut(i)) {
+            poly.holes.push(to_lonlat(&ring.pts, ring.area2 > 0, scale));
+        }
+    }
+    polygons
+}
+
+fn area_of(rings: &[Ring], k: usize) -> u128 {
+    rings.get(k).map_or(0, |r| r.area2.unsigned_abs())
+}
+
+/// The ring in degrees, reversed when `reverse`.
+fn to_lonlat(pts: &[Pt], reverse: bool, scale: Scale) -> Vec<LonLat> {
+    if reverse {
+        pts.iter().rev().map(|&p| scale.lonlat(p)).collect()
+    } else {
+        pts.iter().map(|&p| scale.lonlat(p)).collect()
+    }
+}
+
+fn join_ids(ids: &[u32]) -> String {
+    let shown: Vec<String> = ids.iter().take(20).map(u32::to_string).collect();
+    let mut s = shown.join(", ");
+    if ids.len() > shown.len() {
+        s.push_str(&format!(" … ({} edges)", ids.len()));
+    }
+    s
+}
+
+fn node_name(node: Option<VectorKey>) -> String {
+    match node {
+        Some((rcnm, rcid)) => format!("RCNM {rcnm} RCID {rcid}"),
+        None => "(none)".to_owned(),
+    }
+}
