@@ -6,11 +6,14 @@
 
 pub mod catalogue;
 pub mod codes;
+pub mod error;
 pub mod geometry;
+pub mod iso8211;
 pub mod model;
 pub mod records;
 
 pub use codes::{AttributeCode, ObjectClass};
+pub use error::{Error, FieldTag, FormatErrorKind};
 pub use model::{
     AttrValue, Attribute, CellInfo, Chart, Feature, FeatureRef, Geometry, LonLat, Polygon,
     Primitive, Problem, Severity, Sounding,
