@@ -105,7 +105,10 @@ def value(v):
 
 
 def ring_area(coords) -> float:
+    # Shoelace relative to the first vertex: with raw lon/lat (products near 10^4 for areas
+    # near 10^-8) the cancellation would cost five digits.
     c = np.asarray(coords)[:, :2]
+    c = c - c[0]
     x, y = c[:, 0], c[:, 1]
     return abs(float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))) / 2.0
 
