@@ -1,0 +1,181 @@
+//! Writing output files so that none is ever left half-written.
+//!
+//! Each file is written to a temporary file in the directory it will live in, flushed and
+//! synced, and only then renamed over its final name (a rename within one file system is
+//! atomic). A group of files ([`AtomicFiles`]) is renamed only after every member was written,
+//! so a failure while writing any of them leaves none behind.
+//!
+//! ```
+//! use std::io::Write;
+//! let dir = tempfile::tempdir().unwrap();
+//! let path = dir.path().join("route.geojson");
+//! encroute::output::write_atomic(&path, |w| w.write_all(b"{}")).unwrap();
+//! assert_eq!(std::fs::read(&path).unwrap(), b"{}");
+//! ```
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use tempfile::NamedTempFile;
+
+/// An output file that could not be written: which, and why.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {}: {source}", path.display())]
+pub struct OutputError {
+    /// The file that was to be written.
+    pub path: PathBuf,
+    /// What went wrong.
+    #[source]
+    pub source: io::Error,
+}
+
+impl OutputError {
+    fn new(path: &Path, source: io::Error) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+/// Files written to temporary names, renamed to their final names together by
+/// [`commit`](Self::commit). Dropping the group without committing deletes the temporary files.
+#[derive(Debug, Default)]
+pub struct AtomicFiles {
+    pending: Vec<(NamedTempFile, PathBuf)>,
+}
+
+impl AtomicFiles {
+    /// An empty group.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Writes one file of the group through a buffered writer given to `write`.
+    ///
+    /// # Errors
+    /// [`OutputError`] naming `path` when the temporary file cannot be created (for example
+    /// the directory does not exist), `write` fails, or flushing fails.
+    pub fn write<F>(&mut self, path: &Path, write: F) -> Result<(), OutputError>
+    where
+        F: FnOnce(&mut BufWriter<&File>) -> io::Result<()>,
+    {
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let file_name = path.file_name().ok_or_else(|| {
+            OutputError::new(
+                path,
+                io::Error::new(io::ErrorKind::InvalidInput, "the path does not name a file"),
+            )
+        })?;
+        let mut prefix = std::ffi::OsString::from(".");
+        prefix.push(file_name);
+        prefix.push(".");
+        let tmp = tempfile::Builder::new()
+            .prefix(&prefix)
+            .suffix(".tmp")
+            .tempfile_in(dir)
+            .map_err(|e| OutputError::new(path, e))?;
+        {
+            let mut w = BufWriter::with_capacity(1 << 16, tmp.as_file());
+            write(&mut w).map_err(|e| OutputError::new(path, e))?;
+            w.flush().map_err(|e| OutputError::new(path, e))?;
+        }
+        tmp.as_file()
+            .sync_all()
+            .map_err(|e| OutputError::new(path, e))?;
+        self.pending.push((tmp, path.to_path_buf()));
+        Ok(())
+    }
+
+    /// Renames every file of the group to its final name, in the order written.
+    ///
+    /// # Errors
+    /// [`OutputError`] for the first rename that fails; the temporary files not yet renamed
+    /// are deleted.
+    pub fn commit(self) -> Result<Vec<PathBuf>, OutputError> {
+        let mut done = Vec::with_capacity(self.pending.len());
+        for (tmp, path) in self.pending {
+            tmp.persist(&path)
+                .map_err(|e| OutputError::new(&path, e.error))?;
+            done.push(path);
+        }
+        Ok(done)
+    }
+}
+
+/// Writes one file atomically (see the [module docs](self)).
+///
+/// # Errors
+/// As [`AtomicFiles::write`] and [`AtomicFiles::commit`].
+pub fn write_atomic<F>(path: &Path, write: F) -> Result<(), OutputError>
+where
+    F: FnOnce(&mut BufWriter<&File>) -> io::Result<()>,
+{
+    let mut files = AtomicFiles::new();
+    files.write(path, write)?;
+    files.commit().map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_failed_group_leaves_nothing_behind() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut files = AtomicFiles::new();
+        files
+            .write(&dir.path().join("a.npy"), |w| w.write_all(b"aaa"))
+            .unwrap();
+        let err = files
+            .write(&dir.path().join("b.npy"), |w| {
+                w.write_all(b"partial")?;
+                Err(io::Error::other("disk full"))
+            })
+            .unwrap_err();
+        assert!(err.to_string().contains("b.npy"));
+        assert!(err.to_string().contains("disk full"));
+        drop(files);
+        assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
+    }
+
+    #[test]
+    fn a_group_is_renamed_together() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut files = AtomicFiles::new();
+        files
+            .write(&dir.path().join("a"), |w| w.write_all(b"1"))
+            .unwrap();
+        files
+            .write(&dir.path().join("b"), |w| w.write_all(b"2"))
+            .unwrap();
+        assert_eq!(names(dir.path()).len(), 2);
+        assert!(!dir.path().join("a").exists());
+        let done = files.commit().unwrap();
+        assert_eq!(done.len(), 2);
+        assert_eq!(names(dir.path()), ["a", "b"]);
+        assert_eq!(std::fs::read(dir.path().join("b")).unwrap(), b"2");
+    }
+
+    #[test]
+    fn a_missing_directory_is_named() {
+        let err =
+            write_atomic(Path::new("/nonexistent-dir-encroute/x.png"), |_| Ok(())).unwrap_err();
+        assert!(err
+            .to_string()
+            .starts_with("cannot write /nonexistent-dir-encroute/x.png"));
+    }
+}
