@@ -1,0 +1,553 @@
+//! ISO 8211 records → S-57 records: DSID/DSSI, DSPM, vector records (VRID, ATTV, VRPC, VRPT,
+//! SGCC, SG2D, SG3D) and feature records (FRID, FOID, ATTF, NATF, FFPC, FFPT, FSPC, FSPT).
+//!
+//! A base file and an update file decode alike into a [`DecodedFile`]: records in file order
+//! with their update instruction (RUIN) and update controls, which `update.rs` applies.
+
+use std::path::Path;
+
+use crate::error::{Error, FieldTag, FormatErrorKind, Result};
+use crate::iso8211::{Field, Reader, Record, Value};
+use crate::model::{Problem, Severity};
+use crate::records::{
+    DatasetId, DatasetParams, FeaturePointer, FeatureRecord, SpatialPointer, VectorKey,
+    VectorPointer, VectorRecord,
+};
+use crate::text::{self, LexicalLevel};
+
+/// An update control field (VRPC, SGCC, FFPC, FSPC): instruction, 1-based index, count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Control {
+    /// Update instruction: 1 insert, 2 delete, 3 modify.
+    pub ui: u8,
+    /// 1-based index of the first element concerned (insert: before it).
+    pub ix: usize,
+    /// Number of elements concerned.
+    pub n: usize,
+}
+
+/// A vector record as found in a file, with its update instruction and controls.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DecodedVector {
+    pub record: VectorRecord,
+    /// Record update instruction (RUIN): 1 insert, 2 delete, 3 modify.
+    pub ruin: u8,
+    pub vrpc: Option<Control>,
+    pub sgcc: Option<Control>,
+    pub has_attv: bool,
+    pub has_vrpt: bool,
+    pub has_sg2d: bool,
+    pub has_sg3d: bool,
+}
+
+/// A feature record as found in a file, with its update instruction and controls.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DecodedFeature {
+    pub record: FeatureRecord,
+    /// Record update instruction (RUIN): 1 insert, 2 delete, 3 modify.
+    pub ruin: u8,
+    pub ffpc: Option<Control>,
+    pub fspc: Option<Control>,
+    pub has_attf: bool,
+    pub has_natf: bool,
+}
+
+/// Every record of one file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct DecodedFile {
+    pub dsid: DatasetId,
+    pub dspm: Option<DatasetParams>,
+    pub vectors: Vec<DecodedVector>,
+    pub features: Vec<DecodedFeature>,
+}
+
+fn missing(field: &Field<'_, '_>, what: &'static str) -> Error {
+    Error::format(field.offset(), FormatErrorKind::MissingField(what))
+        .with_field(FieldTag::new(field.tag()))
+}
+
+/// Reads subfield `label` of `field` (first occurrence) as an unsigned number; 0 when the
+/// DDR does not describe it, an error when it is present but not a number.
+fn uint(field: &Field<'_, '_>, label: &'static str) -> Result<u64> {
+    match field.get(label)? {
+        None => Ok(0),
+        Some(Value::Text(t) | Value::Number(t)) if t.iter().all(|&b| b == b' ') => Ok(0),
+        Some(v) => v.as_u64().ok_or_else(|| {
+            Error::format(field.offset(), FormatErrorKind::BadValue(label))
+                .with_field(FieldTag::new(field.tag()))
+        }),
+    }
+}
+
+fn uint_at(group_value: Option<Value<'_>>, default: u64) -> u64 {
+    group_value.and_then(|v| v.as_u64()).unwrap_or(default)
+}
+
+fn u8_of(v: u64) -> u8 {
+    u8::try_from(v).unwrap_or(u8::MAX)
+}
+
+fn u16_of(v: u64) -> u16 {
+    u16::try_from(v).unwrap_or(u16::MAX)
+}
+
+fn u32_of(v: u64) -> u32 {
+    u32::try_from(v).unwrap_or(u32::MAX)
+}
+
+/// ASCII text of subfield `label` (level 0, lenient).
+fn string(field: &Field<'_, '_>, label: &'static str) -> Result<String> {
+    Ok(field
+        .get(label)?
+        .map(|v| text::decode(v.as_bytes(), LexicalLevel::Ascii))
+        .unwrap_or_default())
+}
+
+/// A `B(40)` record name: RCNM and RCID.
+fn name(v: Option<Value<'_>>, field: &Field<'_, '_>) -> Result<VectorKey> {
+    match v.map(|v| v.as_bytes()) {
+        Some(&[rcnm, a, b, c, d]) => Ok((rcnm, u32::from_le_bytes([a, b, c, d]))),
+        _ => Err(Error::format(
+            field.offset(),
+            FormatErrorKind::BadValue("NAME is not 5 bytes"),
+        )
+        .with_field(FieldTag::new(field.tag()))),
+    }
+}
+
+fn control(
+    field: &Field<'_, '_>,
+    ui: &'static str,
+    ix: &'static str,
+    n: &'static str,
+) -> Result<Control> {
+    Ok(Control {
+        ui: u8_of(uint(field, ui)?),
+        ix: usize::try_from(uint(field, ix)?).unwrap_or(usize::MAX),
+        n: usize::try_from(uint(field, n)?).unwrap_or(usize::MAX),
+    })
+}
+
+fn attributes(
+    field: &Field<'_, '_>,
+    level: LexicalLevel,
+    out: &mut Vec<(u16, String)>,
+) -> Result<()> {
+    let field = field.with_wide_text(level.is_wide());
+    let (Some(attl), Some(atvl)) = (field.desc().index_of("ATTL"), field.desc().index_of("ATVL"))
+    else {
+        return Err(missing(&field, "ATTL/ATVL subfields"));
+    };
+    for g in field.groups() {
+        let g = g?;
+        let code = u16_of(uint_at(g.value(attl)?, 0));
+        let value = g
+            .value(atvl)?
+            .map(|v| text::decode(v.as_bytes(), level))
+            .unwrap_or_default();
+        out.push((code, value));
+    }
+    Ok(())
+}
+
+/// Reads coordinates of `dims` signed 32-bit integers per group (SG2D: 2, SG3D: 3).
+fn coords<const N: usize>(field: &Field<'_, '_>, out: &mut Vec<[i32; N]>) -> Result<()> {
+    let desc = field.desc();
+    let fast = desc.repeat_start() == Some(0)
+        && desc.group_width() == Some(4 * N)
+        && desc.subfields().len() == N
+        && desc
+            .subfields()
+            .iter()
+            .all(|s| s.format() == crate::iso8211::Format::Binary { kind: 2, width: 4 });
+    if fast {
+        let data = field.data();
+        let chunks = data.chunks_exact(4 * N);
+        if !chunks.remainder().is_empty() {
+            return Err(Error::format(
+                field.offset() + data.len() - chunks.remainder().len(),
+                FormatErrorKind::UnexpectedEof {
+                    needed: 4 * N,
+                    available: chunks.remainder().len(),
+                },
+            )
+            .with_field(FieldTag::new(field.tag())));
+        }
+        out.reserve(data.len() / (4 * N));
+        for c in chunks {
+            let mut v = [0i32; N];
+            for (k, slot) in v.iter_mut().enumerate() {
+                let b = c.get(4 * k..4 * k + 4).unwrap_or(&[0; 4]);
+                *slot = i32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+            }
+            out.push(v);
+        }
+        return Ok(());
+    }
+    // Any other layout the DDR may describe: by label.
+    const LABELS: [&str; 3] = ["YCOO", "XCOO", "VE3D"];
+    let mut idx = [0usize; N];
+    for (k, slot) in idx.iter_mut().enumerate() {
+        *slot = desc
+            .index_of(LABELS[k])
+            .ok_or_else(|| missing(field, "YCOO/XCOO/VE3D"))?;
+    }
+    for g in field.groups() {
+        let g = g?;
+        let mut v = [0i32; N];
+        for (k, slot) in v.iter_mut().enumerate() {
+            let n = g.value(idx[k])?.and_then(|v| v.as_i64()).unwrap_or(0);
+            *slot = i32::try_from(n).map_err(|_| {
+                Error::format(
+                    field.offset() + g.position(),
+                    FormatErrorKind::BadValue("coordinate out of range"),
+                )
+                .with_field(FieldTag::new(field.tag()))
+            })?;
+        }
+        out.push(v);
+    }
+    Ok(())
+}
+
+fn vector_pointers(field: &Field<'_, '_>, out: &mut Vec<VectorPointer>) -> Result<()> {
+    let d = field.desc();
+    let i = |l| d.index_of(l);
+    let (name_i, ornt, usag, topi, mask) = (i("NAME"), i("ORNT"), i("USAG"), i("TOPI"), i("MASK"));
+    let name_i = name_i.ok_or_else(|| missing(field, "NAME subfield"))?;
+    for g in field.groups() {
+        let g = g?;
+        let get = |ix: Option<usize>| -> Result<u8> {
+            Ok(match ix {
+                Some(ix) => u8_of(uint_at(g.value(ix)?, 255)),
+                None => 255,
+            })
+        };
+        out.push(VectorPointer {
+            target: name(g.value(name_i)?, field)?,
+            ornt: get(ornt)?,
+            usag: get(usag)?,
+            topi: get(topi)?,
+            mask: get(mask)?,
+        });
+    }
+    Ok(())
+}
+
+fn spatial_pointers(field: &Field<'_, '_>, out: &mut Vec<SpatialPointer>) -> Result<()> {
+    let d = field.desc();
+    let i = |l| d.index_of(l);
+    let (name_i, ornt, usag, mask) = (i("NAME"), i("ORNT"), i("USAG"), i("MASK"));
+    let name_i = name_i.ok_or_else(|| missing(field, "NAME subfield"))?;
+    for g in field.groups() {
+        let g = g?;
+        let get = |ix: Option<usize>| -> Result<u8> {
+            Ok(match ix {
+                Some(ix) => u8_of(uint_at(g.value(ix)?, 255)),
+                None => 255,
+            })
+        };
+        out.push(SpatialPointer {
+            target: name(g.value(name_i)?, field)?,
+            ornt: get(ornt)?,
+            usag: get(usag)?,
+            mask: get(mask)?,
+        });
+    }
+    Ok(())
+}
+
+fn feature_pointers(field: &Field<'_, '_>, out: &mut Vec<FeaturePointer>) -> Result<()> {
+    let d = field.desc();
+    let lnam = d
+        .index_of("LNAM")
+        .ok_or_else(|| missing(field, "LNAM subfield"))?;
+    let (rind, comt) = (d.index_of("RIND"), d.index_of("COMT"));
+    for g in field.groups() {
+        let g = g?;
+        let Some(&[a0, a1, f0, f1, f2, f3, s0, s1]) = g.value(lnam)?.map(|v| v.as_bytes()) else {
+            return Err(Error::format(
+                field.offset() + g.position(),
+                FormatErrorKind::BadValue("LNAM is not 8 bytes"),
+            )
+            .with_field(FieldTag::new(field.tag())));
+        };
+        let rind = match rind {
+            Some(i) => u8_of(uint_at(g.value(i)?, 255)),
+            None => 255,
+        };
+        let comt = match comt {
+            Some(i) => g
+                .value(i)?
+                .map(|v| text::decode(v.as_bytes(), LexicalLevel::Ascii))
+                .unwrap_or_default(),
+            None => String::new(),
+        };
+        out.push(FeaturePointer {
+            agen: u16::from_le_bytes([a0, a1]),
+            fidn: u32::from_le_bytes([f0, f1, f2, f3]),
+            fids: u16::from_le_bytes([s0, s1]),
+            rind,
+            comt,
+        });
+    }
+    Ok(())
+}
+
+enum Kind {
+    None,
+    Dataset,
+    Params(DatasetParams),
+    Vector(DecodedVector),
+    Feature(DecodedFeature),
+}
+
+struct Levels {
+    attf: LexicalLevel,
+    natf: LexicalLevel,
+}
+
+fn record(rec: &Record<'_, '_>, file: &mut DecodedFile, levels: &mut Levels) -> Result<Kind> {
+    let mut kind = Kind::None;
+    for field in rec.fields() {
+        if let Err(e) = one_field(&field, &mut kind, file, levels) {
+            return Err(match rcid_of(&kind) {
+                Some(r) => e.with_rcid(r),
+                None => e,
+            });
+        }
+    }
+    Ok(kind)
+}
+
+fn one_field(
+    field: &Field<'_, '_>,
+    kind: &mut Kind,
+    file: &mut DecodedFile,
+    levels: &mut Levels,
+) -> Result<()> {
+    let field = *field;
+    {
+        let tag = field.tag();
+        match (tag, &mut *kind) {
+            (b"0001", _) => {}
+            (b"DSID", _) => {
+                let d = &mut file.dsid;
+                d.rcid = u32_of(uint(&field, "RCID")?);
+                d.expp = u8_of(uint(&field, "EXPP")?);
+                d.intu = u8_of(uint(&field, "INTU")?);
+                d.dsnm = string(&field, "DSNM")?;
+                d.edtn = string(&field, "EDTN")?;
+                d.updn = string(&field, "UPDN")?;
+                d.uadt = string(&field, "UADT")?;
+                d.isdt = string(&field, "ISDT")?;
+                d.sted = string(&field, "STED")?;
+                d.prsp = u8_of(uint(&field, "PRSP")?);
+                d.agen = u16_of(uint(&field, "AGEN")?);
+                d.comt = string(&field, "COMT")?;
+                *kind = Kind::Dataset;
+            }
+            (b"DSSI", _) => {
+                let d = &mut file.dsid;
+                d.dstr = u8_of(uint(&field, "DSTR")?);
+                d.aall = u8_of(uint(&field, "AALL")?);
+                d.nall = u8_of(uint(&field, "NALL")?);
+                d.nomr = u32_of(uint(&field, "NOMR")?);
+                d.nocr = u32_of(uint(&field, "NOCR")?);
+                d.nogr = u32_of(uint(&field, "NOGR")?);
+                d.nolr = u32_of(uint(&field, "NOLR")?);
+                d.noin = u32_of(uint(&field, "NOIN")?);
+                d.nocn = u32_of(uint(&field, "NOCN")?);
+                d.noed = u32_of(uint(&field, "NOED")?);
+                d.nofa = u32_of(uint(&field, "NOFA")?);
+                levels.attf = LexicalLevel::from_code(d.aall);
+                levels.natf = LexicalLevel::from_code(d.nall);
+                *kind = Kind::Dataset;
+            }
+            (b"DSPM", _) => {
+                let def = DatasetParams::default();
+                let or = |v: u64, d: u32| if v == 0 { d } else { u32_of(v) };
+                *kind = Kind::Params(DatasetParams {
+                    hdat: u8_of(uint(&field, "HDAT")?),
+                    vdat: u8_of(uint(&field, "VDAT")?),
+                    sdat: u8_of(uint(&field, "SDAT")?),
+                    cscl: u32_of(uint(&field, "CSCL")?),
+                    duni: u8_of(uint(&field, "DUNI")?),
+                    huni: u8_of(uint(&field, "HUNI")?),
+                    puni: u8_of(uint(&field, "PUNI")?),
+                    coun: u8_of(uint(&field, "COUN")?),
+                    comf: or(uint(&field, "COMF")?, def.comf),
+                    somf: or(uint(&field, "SOMF")?, def.somf),
+                });
+            }
+            (b"VRID", _) => {
+                *kind = Kind::Vector(DecodedVector {
+                    record: VectorRecord {
+                        rcnm: u8_of(uint(&field, "RCNM")?),
+                        rcid: u32_of(uint(&field, "RCID")?),
+                        rver: u16_of(uint(&field, "RVER")?),
+                        ..VectorRecord::default()
+                    },
+                    ruin: u8_of(uint(&field, "RUIN")?),
+                    vrpc: None,
+                    sgcc: None,
+                    has_attv: false,
+                    has_vrpt: false,
+                    has_sg2d: false,
+                    has_sg3d: false,
+                });
+            }
+            (b"FRID", _) => {
+                *kind = Kind::Feature(DecodedFeature {
+                    record: FeatureRecord {
+                        rcid: u32_of(uint(&field, "RCID")?),
+                        prim: u8_of(uint(&field, "PRIM")?),
+                        grup: u8_of(uint(&field, "GRUP")?),
+                        objl: u16_of(uint(&field, "OBJL")?),
+                        rver: u16_of(uint(&field, "RVER")?),
+                        ..FeatureRecord::default()
+                    },
+                    ruin: u8_of(uint(&field, "RUIN")?),
+                    ffpc: None,
+                    fspc: None,
+                    has_attf: false,
+                    has_natf: false,
+                });
+            }
+            (b"ATTV", Kind::Vector(v)) => {
+                v.has_attv = true;
+                attributes(&field, LexicalLevel::Latin1, &mut v.record.attributes)?;
+            }
+            (b"VRPC", Kind::Vector(v)) => v.vrpc = Some(control(&field, "VPUI", "VPIX", "NVPT")?),
+            (b"VRPT", Kind::Vector(v)) => {
+                v.has_vrpt = true;
+                vector_pointers(&field, &mut v.record.pointers)?;
+            }
+            (b"SGCC", Kind::Vector(v)) => v.sgcc = Some(control(&field, "CCUI", "CCIX", "CCNC")?),
+            (b"SG2D", Kind::Vector(v)) => {
+                v.has_sg2d = true;
+                coords::<2>(&field, &mut v.record.coords)?;
+            }
+            (b"SG3D", Kind::Vector(v)) => {
+                v.has_sg3d = true;
+                coords::<3>(&field, &mut v.record.coords3d)?;
+            }
+            (b"FOID", Kind::Feature(f)) => {
+                f.record.agen = u16_of(uint(&field, "AGEN")?);
+                f.record.fidn = u32_of(uint(&field, "FIDN")?);
+                f.record.fids = u16_of(uint(&field, "FIDS")?);
+            }
+            (b"ATTF", Kind::Feature(f)) => {
+                f.has_attf = true;
+                attributes(&field, levels.attf, &mut f.record.attf)?;
+            }
+            (b"NATF", Kind::Feature(f)) => {
+                f.has_natf = true;
+                attributes(&field, levels.natf, &mut f.record.natf)?;
+            }
+            (b"FFPC", Kind::Feature(f)) => f.ffpc = Some(control(&field, "FFUI", "FFIX", "NFPT")?),
+            (b"FFPT", Kind::Feature(f)) => feature_pointers(&field, &mut f.record.ffpt)?,
+            (b"FSPC", Kind::Feature(f)) => f.fspc = Some(control(&field, "FSUI", "FSIX", "NSPT")?),
+            (b"FSPT", Kind::Feature(f)) => spatial_pointers(&field, &mut f.record.fspt)?,
+            _ => {
+                return Err(Error::format(
+                    field.offset(),
+                    FormatErrorKind::BadValue("a field S-57 does not allow in this record"),
+                )
+                .with_field(FieldTag::new(tag)));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn rcid_of(kind: &Kind) -> Option<u32> {
+    match kind {
+        Kind::Vector(v) => Some(v.record.rcid),
+        Kind::Feature(f) => Some(f.record.rcid),
+        _ => None,
+    }
+}
+
+/// Decodes every record of one S-57 file (base or update). A record whose fields cannot be
+/// decoded is skipped and reported in `problems`; a file whose record structure is broken (or
+/// whose first record is not DSID) is an error.
+///
+/// # Errors
+/// [`Error::Format`] for a malformed DDR, leader or directory, or a missing/bad DSID.
+pub(crate) fn decode_file(
+    path: &Path,
+    bytes: &[u8],
+    problems: &mut Vec<Problem>,
+) -> Result<DecodedFile> {
+    let reader = Reader::new(bytes).map_err(|e| e.with_file(path))?;
+    // About 70 bytes per record in real cells: reserve by size, capped by what is there.
+    let estimate = bytes.len() / 160;
+    let mut file = DecodedFile {
+        vectors: Vec::with_capacity(estimate),
+        features: Vec::with_capacity(estimate / 2),
+        ..DecodedFile::default()
+    };
+    let mut levels = Levels {
+        attf: LexicalLevel::Latin1,
+        natf: LexicalLevel::Latin1,
+    };
+    let mut seen_dsid = false;
+    for rec in reader.records() {
+        let rec = rec.map_err(|e| e.with_file(path))?;
+        let first = !seen_dsid;
+        let kind = match record(&rec, &mut file, &mut levels) {
+            Ok(k) => k,
+            Err(e) => {
+                let e = e.with_record(rec.index()).with_file(path);
+                if first {
+                    return Err(e);
+                }
+                let (field, rcid) = match &e {
+                    Error::Format { field, rcid, .. } => (*field, *rcid),
+                    _ => (None, None),
+                };
+                problems.push(Problem {
+                    severity: Severity::Error,
+                    file: path.to_path_buf(),
+                    record: rcid.map_or_else(
+                        || format!("record {}", rec.index()),
+                        |r| format!("record {} (RCID {r})", rec.index()),
+                    ),
+                    field: field.map(|f| f.to_string()).unwrap_or_default(),
+                    message: format!("the record is skipped: {e}"),
+                });
+                continue;
+            }
+        };
+        match kind {
+            Kind::Dataset => seen_dsid = true,
+            _ if first => {
+                return Err(Error::format(
+                    rec.offset(),
+                    FormatErrorKind::MissingField("DSID in the first data record"),
+                )
+                .with_record(rec.index())
+                .with_file(path));
+            }
+            Kind::Params(p) => file.dspm = Some(p),
+            Kind::Vector(v) => file.vectors.push(v),
+            Kind::Feature(f) => file.features.push(f),
+            Kind::None => problems.push(Problem {
+                severity: Severity::Warning,
+                file: path.to_path_buf(),
+                record: format!("record {}", rec.index()),
+                field: String::new(),
+                message: "the record holds no S-57 record identifier field and is ignored".into(),
+            }),
+        }
+    }
+    if !seen_dsid {
+        return Err(Error::format(
+            bytes.len(),
+            FormatErrorKind::MissingField("DSID (the file has no data record)"),
+        )
+        .with_file(path));
+    }
+    Ok(file)
+}

@@ -1,0 +1,600 @@
+//! The public way in: open a base cell (`.000`) with its updates, or decode cells from bytes,
+//! into an owned [`Chart`] with typed attributes and assembled geometry.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use crate::catalogue::{self, AttrType};
+use crate::codes::{AttributeCode, ObjectClass};
+use crate::decode::{decode_file, DecodedFile};
+use crate::error::{Error, Result};
+use crate::model::{
+    AttrValue, Attribute, CellInfo, Chart, Feature, FeatureRef, Geometry, Primitive, Problem,
+    Severity,
+};
+use crate::records::CellRecords;
+use crate::update::Updater;
+
+/// How to open a cell. Build it with [`OpenOptions::new`] and the setters, or as a struct
+/// literal ending in `..Default::default()`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OpenOptions {
+    /// Apply the update files found beside the base cell (default `true`).
+    pub apply_updates: bool,
+    /// Largest file accepted, in bytes (default 256 MiB; the largest ENC cells are ~5 MB).
+    pub max_file_size: u64,
+}
+
+impl Default for OpenOptions {
+    fn default() -> Self {
+        OpenOptions {
+            apply_updates: true,
+            max_file_size: 256 << 20,
+        }
+    }
+}
+
+impl OpenOptions {
+    /// The default options: updates applied, files up to 256 MiB.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets whether updates are applied.
+    #[must_use]
+    pub fn apply_updates(mut self, apply: bool) -> Self {
+        self.apply_updates = apply;
+        self
+    }
+
+    /// Sets the largest file accepted, in bytes.
+    #[must_use]
+    pub fn max_file_size(mut self, bytes: u64) -> Self {
+        self.max_file_size = bytes;
+        self
+    }
+}
+
+/// Opens a base cell (`.000`) and applies the updates found beside it (`.001`, `.002`, …, in
+/// order).
+///
+/// # Errors
+/// [`Error::Io`] when a file cannot be read, [`Error::InvalidInput`] for an update file given
+/// as base, [`Error::LimitExceeded`] for a file over the size limit, [`Error::Format`] when the
+/// base file is not valid ISO 8211 / S-57. Problems in updates are reported on the chart.
+pub fn open(path: impl AsRef<Path>) -> Result<Chart> {
+    open_with(path, &OpenOptions::default())
+}
+
+/// [`open`] with options.
+///
+/// # Errors
+/// As [`open`].
+pub fn open_with(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Chart> {
+    let path = path.as_ref();
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext.len() == 3 && ext.bytes().all(|b| b.is_ascii_digit()) && ext != "000" {
+        return Err(Error::InvalidInput {
+            path: path.to_path_buf(),
+            reason: "this is an update file; open the base cell (.000) instead".into(),
+        });
+    }
+    let updates = if options.apply_updates {
+        find_updates(path)?
+    } else {
+        Vec::new()
+    };
+    open_files(path, &updates, options)
+}
+
+/// The update files beside a base cell: same stem, a three-digit extension from `001`, sorted
+/// by number. Gaps are kept (they are reported when the chain is applied).
+///
+/// # Errors
+/// [`Error::Io`] when the directory cannot be listed.
+pub fn find_updates(base: &Path) -> Result<Vec<PathBuf>> {
+    let dir = match base.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let stem = base.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+    let io = |source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(io)? {
+        let p = entry.map_err(io)?.path();
+        let (Some(s), Some(e)) = (
+            p.file_stem().and_then(|s| s.to_str()),
+            p.extension().and_then(|e| e.to_str()),
+        ) else {
+            continue;
+        };
+        if s.eq_ignore_ascii_case(stem) && e.len() == 3 {
+            if let Ok(n) = e.parse::<u32>() {
+                if n > 0 {
+                    found.push((n, p));
+                }
+            }
+        }
+    }
+    found.sort();
+    Ok(found.into_iter().map(|(_, p)| p).collect())
+}
+
+fn read(path: &Path, options: &OpenOptions) -> Result<Vec<u8>> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let len = std::fs::metadata(path).map_err(io)?.len();
+    if len > options.max_file_size {
+        return Err(Error::LimitExceeded {
+            file: path.to_path_buf(),
+            what: "file size in bytes",
+            limit: options.max_file_size,
+            actual: len,
+        });
+    }
+    std::fs::read(path).map_err(io)
+}
+
+/// Opens a base cell and exactly the update files given, applied in the order given.
+///
+/// # Errors
+/// As [`open`].
+pub fn open_files(base: &Path, updates: &[PathBuf], options: &OpenOptions) -> Result<Chart> {
+    let mut chart = Chart::default();
+    open_files_into(&mut chart, base, updates, options)?;
+    Ok(chart)
+}
+
+/// [`open_files`] adding the cell to an existing chart (for exchange sets of several cells).
+/// Returns the index of the new cell in [`Chart::cells`].
+///
+/// # Errors
+/// As [`open`]; on error the chart is left unchanged.
+pub fn open_files_into(
+    chart: &mut Chart,
+    base: &Path,
+    updates: &[PathBuf],
+    options: &OpenOptions,
+) -> Result<usize> {
+    let base_bytes = read(base, options)?;
+    let mut update_bytes = Vec::with_capacity(updates.len());
+    for u in updates {
+        update_bytes.push((u.as_path(), read(u, options)?));
+    }
+    let refs: Vec<(&Path, &[u8])> = update_bytes
+        .iter()
+        .map(|(p, b)| (*p, b.as_slice()))
+        .collect();
+    decode_cell_into(chart, base, &base_bytes, &refs)
+}
+
+/// Decodes a cell from bytes: `base` is the `.000` file (its name is used in problems and
+/// errors), `updates` the update files in order, each with its name.
+///
+/// ```
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa/US5AK5QG/US5AK5QG.000");
+/// let bytes = std::fs::read(path)?;
+/// let chart = encroute_s57::decode_cell(std::path::Path::new("US5AK5QG.000"), &bytes, &[])?;
+/// assert_eq!(chart.cells[0].name, "US5AK5QG");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`Error::Format`] when the base file is not valid ISO 8211 / S-57.
+pub fn decode_cell(base_name: &Path, base: &[u8], updates: &[(&Path, &[u8])]) -> Result<Chart> {
+    let mut chart = Chart::default();
+    decode_cell_into(&mut chart, base_name, base, updates)?;
+    Ok(chart)
+}
+
+/// The records of one cell with its updates applied, before geometry assembly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DecodedCell {
+    /// The records.
+    pub records: CellRecords,
+    /// The update files applied, in order.
+    pub updates: Vec<PathBuf>,
+    /// Issue date (DSID ISDT) of the last update applied, empty when none.
+    pub update_date: String,
+}
+
+/// The decoded records of a cell with its updates applied, before geometry assembly; what
+/// was wrong is pushed to `problems`.
+///
+/// # Errors
+/// As [`decode_cell`].
+pub fn decode_records(
+    base_name: &Path,
+    base: &[u8],
+    updates: &[(&Path, &[u8])],
+    problems: &mut Vec<Problem>,
+) -> Result<DecodedCell> {
+    let decoded = decode_file(base_name, base, problems)?;
+    let mut cell = base_records(base_name, decoded, problems);
+    let mut updater = Updater::new(&cell);
+    let mut applied = Vec::new();
+    for (i, (name, bytes)) in updates.iter().enumerate() {
+        let expected = updater.updn + 1;
+        if let Some(n) = update_number(name) {
+            if n > expected {
+                problems.push(Problem {
+                    severity: Severity::Error,
+                    file: name.to_path_buf(),
+                    record: String::new(),
+                    field: String::new(),
+                    message: format!(
+                        "update {expected} is missing from the chain: this and the {} later update file(s) are not applied",
+                        updates.len() - i - 1
+                    ),
+                });
+                break;
+            }
+        }
+        let upd = match decode_file(name, bytes, problems) {
+            Ok(u) => u,
+            Err(e) => {
+                problems.push(Problem {
+                    severity: Severity::Error,
+                    file: name.to_path_buf(),
+                    record: String::new(),
+                    field: String::new(),
+                    message: format!("the update file cannot be decoded, so it and later ones are not applied: {e}"),
+                });
+                break;
+            }
+        };
+        if updater.apply(&mut cell, name, upd, problems) {
+            applied.push(name.to_path_buf());
+        }
+    }
+    let update_date = updater.update_date.clone();
+    updater.finish(&mut cell);
+    Ok(DecodedCell {
+        records: cell,
+        updates: applied,
+        update_date,
+    })
+}
+
+fn update_number(name: &Path) -> Option<u32> {
+    let e = name.extension()?.to_str()?;
+    (e.len() == 3).then(|| e.parse().ok()).flatten()
+}
+
+/// Moves a decoded base file into [`CellRecords`], reporting what does not fit a base cell.
+fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) -> CellRecords {
+    let mut warn = |severity, record: String, field: &str, message: String| {
+        problems.push(Problem {
+            severity,
+            file: file.to_path_buf(),
+            record,
+            field: field.to_owned(),
+            message,
+        });
+    };
+    let dsid = decoded.dsid;
+    let dspm = match decoded.dspm {
+        Some(p) => p,
+        None => {
+            warn(
+                Severity::Error,
+                "DSPM".into(),
+                "",
+                "the base cell has no DSPM record; S-57 defaults (COMF 10000000, SOMF 10) are used"
+                    .into(),
+            );
+            crate::records::DatasetParams::default()
+        }
+    };
+    if dspm.hdat != 2 {
+        warn(
+            Severity::Warning,
+            "DSPM".into(),
+            "HDAT",
+            format!(
+                "horizontal datum is {}, not WGS-84 (2); coordinates are used as they are",
+                dspm.hdat
+            ),
+        );
+    }
+    if dspm.coun != 1 {
+        warn(
+            Severity::Warning,
+            "DSPM".into(),
+            "COUN",
+            format!(
+                "coordinate units are {}, not latitude/longitude (1)",
+                dspm.coun
+            ),
+        );
+    }
+    let mut vectors = HashMap::with_capacity(decoded.vectors.len());
+    let (mut noin, mut nocn, mut noed, mut nofa) = (0u32, 0u32, 0u32, 0u32);
+    for v in decoded.vectors {
+        let r = v.record;
+        match r.rcnm {
+            110 => noin += 1,
+            120 => nocn += 1,
+            130 => noed += 1,
+            140 => nofa += 1,
+            _ => {}
+        }
+        if v.ruin != 1 {
+            warn(
+                Severity::Warning,
+                format!("vector record RCID {}", r.rcid),
+                "VRID",
+                format!("RUIN is {} in a base cell (expected 1, insert)", v.ruin),
+            );
+        }
+        if vectors.insert((r.rcnm, r.rcid), r).is_some() {
+            warn(
+                Severity::Error,
+                "vector record".into(),
+                "VRID",
+                "two vector records have the same name; the later one is kept".into(),
+            );
+        }
+    }
+    let mut features = Vec::with_capacity(decoded.features.len());
+    for f in decoded.features {
+        if f.ruin != 1 {
+            warn(
+                Severity::Warning,
+                format!("feature RCID {}", f.record.rcid),
+                "FRID",
+                format!("RUIN is {} in a base cell (expected 1, insert)", f.ruin),
+            );
+        }
+        features.push(f.record);
+    }
+    let counts = [
+        ("NOIN", dsid.noin, noin),
+        ("NOCN", dsid.nocn, nocn),
+        ("NOED", dsid.noed, noed),
+        ("NOFA", dsid.nofa, nofa),
+    ];
+    for (name, said, found) in counts {
+        if said != found {
+            warn(
+                Severity::Warning,
+                "DSSI".into(),
+                name,
+                format!("{name} says {said} records, the file holds {found}"),
+            );
+        }
+    }
+    let said_features = dsid.nomr + dsid.nocr + dsid.nogr + dsid.nolr;
+    if said_features as usize != features.len() {
+        warn(
+            Severity::Warning,
+            "DSSI".into(),
+            "NOGR",
+            format!(
+                "NOMR+NOCR+NOGR+NOLR say {said_features} feature records, the file holds {}",
+                features.len()
+            ),
+        );
+    }
+    CellRecords {
+        dsid,
+        dspm,
+        vectors,
+        features,
+    }
+}
+
+/// Catalogue types by attribute code (the catalogue's own lookup is a linear search).
+fn attr_types() -> &'static HashMap<u16, AttrType> {
+    static TYPES: OnceLock<HashMap<u16, AttrType>> = OnceLock::new();
+    TYPES.get_or_init(|| {
+        catalogue::attributes()
+            .iter()
+            .map(|a| (a.code, a.kind))
+            .collect()
+    })
+}
+
+/// Types an attribute value by the catalogue; `Err` when it does not parse as its type.
+fn typed(code: u16, raw: &str) -> Result<AttrValue, AttrType> {
+    let v = raw.trim();
+    if v.is_empty() {
+        return Ok(AttrValue::Unknown);
+    }
+    let kind = attr_types().get(&code).copied().unwrap_or(AttrType::Text);
+    let parsed = match kind {
+        AttrType::Enum => v.parse().ok().map(AttrValue::Enum),
+        AttrType::List => v
+            .split(',')
+            .map(|s| s.trim().parse().ok())
+            .collect::<Option<Vec<u32>>>()
+            .map(AttrValue::List),
+        AttrType::Integer => v.parse().ok().map(AttrValue::Integer),
+        AttrType::Float => v
+            .parse::<f64>()
+            .ok()
+            .filter(|f| f.is_finite())
+            .map(AttrValue::Float),
+        AttrType::Coded | AttrType::Text => Some(AttrValue::Text(raw.to_owned())),
+    };
+    parsed.ok_or(kind)
+}
+
+fn type_name(kind: AttrType) -> &'static str {
+    match kind {
+        AttrType::Enum => "an enumeration value",
+        AttrType::List => "a list of enumeration values",
+        AttrType::Integer => "an integer",
+        AttrType::Float => "a number",
+        AttrType::Coded | AttrType::Text => "text",
+    }
+}
+
+/// Decodes a cell from bytes into an existing chart; returns the index of the new cell.
+///
+/// # Errors
+/// As [`decode_cell`]; on error the chart is left unchanged.
+pub fn decode_cell_into(
+    chart: &mut Chart,
+    base_name: &Path,
+    base: &[u8],
+    updates: &[(&Path, &[u8])],
+) -> Result<usize> {
+    let mut problems = Vec::new();
+    let DecodedCell {
+        records: cell,
+        updates: applied,
+        update_date,
+    } = decode_records(base_name, base, updates, &mut problems)?;
+    let index = chart.cells.len();
+    let file = base_name.to_path_buf();
+    let mut features = Vec::with_capacity(cell.features.len());
+    let mut issues = Vec::new();
+    let mut coverage = Vec::new();
+    for fr in &cell.features {
+        let record = || format!("feature RCID {}", fr.rcid);
+        let mut attributes = Vec::with_capacity(fr.attf.len() + fr.natf.len());
+        for (national, list) in [(false, &fr.attf), (true, &fr.natf)] {
+            for (code, raw) in list {
+                let value = match typed(*code, raw) {
+                    Ok(v) => v,
+                    Err(kind) => {
+                        problems.push(Problem {
+                            severity: Severity::Warning,
+                            file: file.clone(),
+                            record: record(),
+                            field: if national { "NATF" } else { "ATTF" }.to_owned(),
+                            message: format!(
+                                "attribute {} value {raw:?} is not {}; it is kept as text",
+                                AttributeCode(*code),
+                                type_name(kind)
+                            ),
+                        });
+                        AttrValue::Text(raw.clone())
+                    }
+                };
+                attributes.push(Attribute {
+                    code: AttributeCode(*code),
+                    value,
+                    raw: raw.clone(),
+                    national,
+                });
+            }
+        }
+        issues.clear();
+        let geometry = crate::geometry::assemble(&cell, fr, &mut issues);
+        for issue in issues.drain(..) {
+            problems.push(Problem {
+                severity: issue.severity,
+                file: file.clone(),
+                record: record(),
+                field: issue.field.to_owned(),
+                message: issue.message,
+            });
+        }
+        if fr.objl == ObjectClass::M_COVR.0 {
+            let catcov = attributes.iter().find(|a| a.code == AttributeCode::CATCOV);
+            if catcov.is_some_and(|a| a.value == AttrValue::Enum(1)) {
+                if let Geometry::Area(polys) = &geometry {
+                    coverage.extend(polys.iter().cloned());
+                }
+            }
+        }
+        features.push(Feature {
+            cell: index,
+            rcid: fr.rcid,
+            prim: Primitive::from_code(fr.prim),
+            grup: fr.grup,
+            objl: ObjectClass(fr.objl),
+            rver: fr.rver,
+            agen: fr.agen,
+            fidn: fr.fidn,
+            fids: fr.fids,
+            attributes,
+            related: fr
+                .ffpt
+                .iter()
+                .map(|p| FeatureRef {
+                    agen: p.agen,
+                    fidn: p.fidn,
+                    fids: p.fids,
+                    rind: p.rind,
+                })
+                .collect(),
+            geometry,
+        });
+    }
+    let name = {
+        let dsnm = cell.dsid.dsnm.trim();
+        let stem = Path::new(dsnm)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("");
+        if stem.is_empty() {
+            base_name
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("")
+                .to_owned()
+        } else {
+            stem.to_owned()
+        }
+    };
+    let info = CellInfo {
+        name,
+        path: file,
+        updates: applied,
+        edition: cell.dsid.edtn.trim().parse().unwrap_or(0),
+        update: cell.dsid.updn.trim().parse().unwrap_or(0),
+        issue_date: cell.dsid.isdt.trim().to_owned(),
+        update_date,
+        intended_usage: cell.dsid.intu,
+        scale: cell.dspm.cscl,
+        comf: cell.dspm.comf,
+        somf: cell.dspm.somf,
+        bbox: bbox(&cell),
+        coverage,
+    };
+    chart.cells.push(info);
+    chart.features.extend(features);
+    chart.problems.extend(problems);
+    Ok(index)
+}
+
+/// The bounding box of every coordinate of the cell's vector records, in degrees.
+fn bbox(cell: &CellRecords) -> Option<[f64; 4]> {
+    if cell.dspm.comf == 0 {
+        return None;
+    }
+    let mut b: Option<[i32; 4]> = None;
+    let mut add = |y: i32, x: i32| {
+        let r = b.get_or_insert([x, y, x, y]);
+        r[0] = r[0].min(x);
+        r[1] = r[1].min(y);
+        r[2] = r[2].max(x);
+        r[3] = r[3].max(y);
+    };
+    for v in cell.vectors.values() {
+        for c in &v.coords {
+            add(c[0], c[1]);
+        }
+        for c in &v.coords3d {
+            add(c[0], c[1]);
+        }
+    }
+    let f = f64::from(cell.dspm.comf);
+    b.map(|[w, s, e, n]| {
+        [
+            f64::from(w) / f,
+            f64::from(s) / f,
+            f64::from(e) / f,
+            f64::from(n) / f,
+        ]
+    })
+}
