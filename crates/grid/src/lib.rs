@@ -1,10 +1,67 @@
 //! encroute-grid: the navigability grid of one vessel on S-57 charts.
+//!
+//! [`build`] turns a decoded [`Chart`](encroute_s57::Chart) and a [`VesselProfile`] into a
+//! [`NavGrid`]: a cell is blocked exactly when its closed square touches a danger for that
+//! vessel (the table in [`dangers`]), touches water outside the charts' coverage, or lies within
+//! the vessel's hazard clearance of such a cell; every other cell carries the paper's safety
+//! weight (eq. 1 of Wang et al.), from the number of blocked cells among its 8 neighbours.
+//!
+//! ```
+//! use encroute_grid::{build, GridSpec, VesselProfile};
+//! use encroute_s57::{CellInfo, Chart, Feature, Geometry, LonLat, ObjectClass, Polygon, Primitive};
+//!
+//! fn square(w: f64, s: f64, e: f64, n: f64) -> Polygon {
+//!     let ring = [(w, s), (e, s), (e, n), (w, n), (w, s)];
+//!     Polygon { exterior: ring.iter().map(|&(x, y)| LonLat::new(x, y)).collect(), holes: vec![] }
+//! }
+//! // One chart cell of 0.1° × 0.1° with an island in the middle.
+//! let cell = CellInfo {
+//!     name: "XX5DEMO1".into(), path: "XX5DEMO1.000".into(), updates: vec![], edition: 1,
+//!     update: 0, issue_date: String::new(), update_date: String::new(), intended_usage: 5,
+//!     scale: 20_000, comf: 10_000_000, somf: 10, bbox: Some([-76.4, 38.6, -76.3, 38.7]),
+//!     coverage: vec![square(-76.4, 38.6, -76.3, 38.7)],
+//! };
+//! let island = Feature {
+//!     cell: 0, rcid: 7, prim: Primitive::Area, grup: 1, objl: ObjectClass::LNDARE, rver: 1,
+//!     agen: 550, fidn: 7, fids: 1, attributes: vec![], related: vec![],
+//!     geometry: Geometry::Area(vec![square(-76.36, 38.64, -76.34, 38.66)]),
+//! };
+//! let chart = Chart { cells: vec![cell], features: vec![island], problems: vec![] };
+//!
+//! let vessel = VesselProfile::new(2.0).with_ukc(0.5).with_clearance(100.0);
+//! let grid = build(&chart, &vessel, &GridSpec::metres(50.0))?;
+//! assert!(grid.width() > 150 && grid.height() > 200);
+//! let island_cell = grid.cell_of(LonLat::new(-76.35, 38.65)).unwrap();
+//! let i = grid.index(island_cell).unwrap();
+//! assert!(grid.is_blocked(i));
+//! assert_eq!(grid.reason(i).unwrap().why, "land");
+//! // 2 km west of the island: open water, weight 1.
+//! let open = grid.index(grid.cell_of(LonLat::new(-76.38, 38.65)).unwrap()).unwrap();
+//! assert_eq!(grid.weight(open), 1.0);
+//! println!("{} × {} cells, {:.1} % blocked", grid.width(), grid.height(),
+//!          100.0 * grid.blocked_count() as f64 / grid.len() as f64);
+//! # Ok::<(), encroute_grid::GridError>(())
+//! ```
+//!
+//! Exports: [`NavGrid::blocked_mask`], [`NavGrid::weights`], [`NavGrid::neighbour_counts`] and
+//! [`NavGrid::geo_transform`] give what a PNG or NumPy writer needs.
 #![deny(missing_docs)]
 
+mod build;
+mod clearance;
+mod coverage;
+pub mod dangers;
 pub mod error;
 pub mod navgrid;
 pub mod projection;
+mod raster;
+pub mod region;
+pub mod vessel;
 
+pub use build::build;
+pub use dangers::{dangers, Danger, DangerRule, DangerShape, DANGER_TABLE};
 pub use error::GridError;
 pub use navgrid::{safety_weight, BlockReason, Cell, Frame, NavGrid};
 pub use projection::LocalProjection;
+pub use region::{CellSize, GridSpec, Region};
+pub use vessel::{RestrictedAreas, VesselProfile};

@@ -234,6 +234,46 @@ impl NavGrid {
         })
     }
 
+    /// A grid from one value per cell, row-major: 0 = free, k = blocked for reason `k − 1`.
+    /// Reuses the vector's memory (the packing is done in place).
+    pub(crate) fn from_reason_cells(
+        frame: Frame,
+        width: u32,
+        height: u32,
+        mut cells: Vec<u32>,
+        reasons: Vec<BlockReason>,
+    ) -> Result<Self, GridError> {
+        if cells.len() != width as usize * height as usize {
+            return Err(GridError::Shape {
+                message: format!(
+                    "{} cells given for a grid of {width} × {height}",
+                    cells.len()
+                ),
+            });
+        }
+        if reasons.len() > MAX_REASONS {
+            return Err(GridError::TooLarge {
+                what: format!("{} distinct block reasons", reasons.len()),
+            });
+        }
+        cells.par_iter_mut().for_each(|v| {
+            if *v != 0 {
+                *v = (*v & REASON_MASK) | BLOCKED_BIT;
+            }
+        });
+        let (cell_w_m, cell_h_m) = cell_metres(&frame, width, height);
+        count_neighbours(&mut cells, width as usize, height as usize);
+        Ok(Self {
+            width,
+            height,
+            cells,
+            reasons,
+            frame,
+            cell_w_m,
+            cell_h_m,
+        })
+    }
+
     /// A grid from a blocked mask only (no reasons), e.g. a robot's own occupancy map.
     ///
     /// # Errors
@@ -364,6 +404,47 @@ impl NavGrid {
             .par_iter()
             .map(|&c| u8::from(c & BLOCKED_BIT != 0))
             .collect()
+    }
+
+    /// The number of blocked 8-neighbours of every cell (0–8, outside counts as blocked),
+    /// row-major.
+    pub fn neighbour_counts(&self) -> Vec<u8> {
+        self.cells
+            .par_iter()
+            .map(|&c| ((c & COUNT_MASK) >> COUNT_SHIFT) as u8)
+            .collect()
+    }
+
+    /// The GDAL-style affine geo-transform `[x_west, dx, 0, y_north, 0, −dy]` of the grid:
+    /// the point at column `c`, row `r` (continuous) is
+    /// `(t[0] + c·t[1] + r·t[2], t[3] + c·t[4] + r·t[5])`. The coordinates are degrees of
+    /// longitude/latitude for a degree grid, and projected metres in the frame's projection
+    /// ([`crs_proj4`](Self::crs_proj4)) for a metric grid.
+    pub fn geo_transform(&self) -> [f64; 6] {
+        match self.frame {
+            Frame::Degrees {
+                west,
+                north,
+                dlon,
+                dlat,
+            } => [west, dlon, 0.0, north, 0.0, -dlat],
+            Frame::Metric { x0, y0, size, .. } => [x0, size, 0.0, y0, 0.0, -size],
+        }
+    }
+
+    /// The coordinate reference system of [`geo_transform`](Self::geo_transform) as a PROJ
+    /// string: WGS-84 longitude/latitude, or the local transverse Mercator projection (scale 1
+    /// on the central meridian, origin at the projection's centre).
+    pub fn crs_proj4(&self) -> String {
+        match self.frame {
+            Frame::Degrees { .. } => "+proj=longlat +datum=WGS84 +no_defs".to_string(),
+            Frame::Metric { projection, .. } => {
+                let (lon0, lat0) = projection.origin();
+                format!(
+                    "+proj=tmerc +lat_0={lat0} +lon_0={lon0} +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs"
+                )
+            }
+        }
     }
 
     /// The safety weights, row-major (infinity for blocked cells).

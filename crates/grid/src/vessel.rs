@@ -1,0 +1,120 @@
+//! The vessel a grid is built for: how deep it goes, how tall it is, how far it keeps from
+//! dangers and which restricted areas it respects.
+
+/// Which restricted areas (RESARE) block the vessel, by their RESTRN values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RestrictedAreas {
+    /// Restricted areas never block.
+    Ignore,
+    /// Areas where entry is prohibited (RESTRN 7) or that are to be avoided (RESTRN 14) block.
+    #[default]
+    ProhibitedOrAvoided,
+    /// As [`ProhibitedOrAvoided`](Self::ProhibitedOrAvoided), and areas where entry is
+    /// restricted (RESTRN 8) block too.
+    AlsoEntryRestricted,
+}
+
+/// The vessel: draft, clearances and the rules it sails by. All lengths are metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VesselProfile {
+    /// Maximum draft, metres (≥ 0).
+    pub draft: f64,
+    /// Under-keel clearance kept on top of the draft, metres (≥ 0).
+    pub ukc: f64,
+    /// How far to stay from any danger, metres (≥ 0): the blocked set is dilated by this
+    /// radius (exact Euclidean distance between closed cell squares).
+    pub clearance: f64,
+    /// Whether a depth the chart does not give (DEPARE without DRVAL1, a wreck without VALSOU)
+    /// counts as dangerous. Default `true`.
+    pub unknown_depth_dangerous: bool,
+    /// Height of the vessel's highest point above the waterline, metres; bridges and overhead
+    /// cables or pipelines with a smaller (or unknown) vertical clearance block. `None`: ignore
+    /// overhead obstructions.
+    pub air_draft: Option<f64>,
+    /// Which restricted areas block.
+    pub restricted: RestrictedAreas,
+}
+
+impl Default for VesselProfile {
+    /// A small USV: draft 1 m, no under-keel clearance, no hazard clearance, unknown depth
+    /// dangerous, no air draft, prohibited and to-be-avoided areas block.
+    fn default() -> Self {
+        Self::new(1.0)
+    }
+}
+
+impl VesselProfile {
+    /// A vessel of the given draft (metres) with the defaults of [`Default`].
+    pub fn new(draft: f64) -> Self {
+        Self {
+            draft,
+            ukc: 0.0,
+            clearance: 0.0,
+            unknown_depth_dangerous: true,
+            air_draft: None,
+            restricted: RestrictedAreas::default(),
+        }
+    }
+
+    /// The same vessel with an under-keel clearance (metres).
+    pub fn with_ukc(mut self, ukc: f64) -> Self {
+        self.ukc = ukc;
+        self
+    }
+
+    /// The same vessel with a hazard clearance (metres).
+    pub fn with_clearance(mut self, clearance: f64) -> Self {
+        self.clearance = clearance;
+        self
+    }
+
+    /// The same vessel with an air draft (metres).
+    pub fn with_air_draft(mut self, air_draft: f64) -> Self {
+        self.air_draft = Some(air_draft);
+        self
+    }
+
+    /// The safety depth: draft + under-keel clearance, metres. Water shallower than this is
+    /// dangerous.
+    pub fn safety_depth(&self) -> f64 {
+        self.draft + self.ukc
+    }
+
+    /// Checks that every length is finite and not negative.
+    pub(crate) fn validate(&self) -> Result<(), String> {
+        let lengths = [
+            ("draft", Some(self.draft)),
+            ("under-keel clearance", Some(self.ukc)),
+            ("hazard clearance", Some(self.clearance)),
+            ("air draft", self.air_draft),
+        ];
+        for (name, v) in lengths {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(format!(
+                        "the {name} must be a finite number of metres ≥ 0, not {v}"
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn safety_depth_adds_ukc_and_bad_lengths_are_refused() {
+        let v = VesselProfile::new(2.5).with_ukc(0.5).with_clearance(20.0);
+        assert_eq!(v.safety_depth(), 3.0);
+        assert!(v.validate().is_ok());
+        assert!(VesselProfile::new(-1.0).validate().is_err());
+        assert!(VesselProfile::new(1.0)
+            .with_air_draft(f64::NAN)
+            .validate()
+            .is_err());
+        assert!(VesselProfile::default().unknown_depth_dangerous);
+    }
+}
