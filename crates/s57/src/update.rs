@@ -417,8 +417,399 @@ fn edit_attributes(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+    use crate::iso8211::write::{FieldData, FileBuilder};
+    use crate::records::RCNM_ISOLATED_NODE;
+
+    /// The DDR of an S-57 update file (a superset of a base file's).
+    pub(crate) fn s57_file() -> FileBuilder {
+        let mut f = FileBuilder::new();
+        let d =
+            |f: &mut FileBuilder, tag, c, labels, formats| f.describe(tag, c, tag, labels, formats);
+        d(&mut f, "0001", "0100;&   ", "", "(b12)");
+        d(
+            &mut f,
+            "DSID",
+            "1600;&   ",
+            "RCNM!RCID!EXPP!INTU!DSNM!EDTN!UPDN!UADT!ISDT!STED!PRSP!PSDN!PRED!PROF!AGEN!COMT",
+            "(b11,b14,2b11,3A,2A(8),R(4),b11,2A,b11,b12,A)",
+        );
+        d(
+            &mut f,
+            "DSSI",
+            "1600;&   ",
+            "DSTR!AALL!NALL!NOMR!NOCR!NOGR!NOLR!NOIN!NOCN!NOED!NOFA",
+            "(3b11,8b14)",
+        );
+        d(
+            &mut f,
+            "DSPM",
+            "1600;&   ",
+            "RCNM!RCID!HDAT!VDAT!SDAT!CSCL!DUNI!HUNI!PUNI!COUN!COMF!SOMF!COMT",
+            "(b11,b14,3b11,b14,4b11,2b14,A)",
+        );
+        d(
+            &mut f,
+            "VRID",
+            "1600;&   ",
+            "RCNM!RCID!RVER!RUIN",
+            "(b11,b14,b12,b11)",
+        );
+        d(&mut f, "SGCC", "1600;&   ", "CCUI!CCIX!CCNC", "(b11,2b12)");
+        d(&mut f, "SG2D", "2500;&   ", "*YCOO!XCOO", "(2b24)");
+        d(
+            &mut f,
+            "FRID",
+            "1600;&   ",
+            "RCNM!RCID!PRIM!GRUP!OBJL!RVER!RUIN",
+            "(b11,b14,2b11,2b12,b11)",
+        );
+        d(
+            &mut f,
+            "FOID",
+            "1600;&   ",
+            "AGEN!FIDN!FIDS",
+            "(b12,b14,b12)",
+        );
+        d(&mut f, "ATTF", "2600;&-A ", "*ATTL!ATVL", "(b12,A)");
+        d(&mut f, "NATF", "2600;&-A ", "*ATTL!ATVL", "(b12,A)");
+        d(&mut f, "FSPC", "1600;&   ", "FSUI!FSIX!NSPT", "(b11,2b12)");
+        d(
+            &mut f,
+            "FSPT",
+            "2600;&   ",
+            "*NAME!ORNT!USAG!MASK",
+            "(B(40),3b11)",
+        );
+        f
+    }
+
+    /// Adds DSID and DSSI (NALL 2: national attributes in UCS-2), and DSPM for a base.
+    pub(crate) fn header(f: &mut FileBuilder, updn: u32, edtn: &str, isdt: &str) {
+        let dsid = FieldData::new()
+            .b11(10)
+            .b14(1)
+            .b11(if updn == 0 { 1 } else { 2 })
+            .b11(5)
+            .text(&format!("TEST.{updn:03}"))
+            .text(edtn)
+            .text(&updn.to_string())
+            .fixed(isdt)
+            .fixed(isdt)
+            .fixed("03.1")
+            .b11(1)
+            .text("2.0")
+            .text("")
+            .b11(2)
+            .b12(550)
+            .text("")
+            .end();
+        let dssi = FieldData::new()
+            .b11(2)
+            .b11(1)
+            .b11(2)
+            .b14(0)
+            .b14(0)
+            .b14(2)
+            .b14(0)
+            .b14(2)
+            .b14(0)
+            .b14(0)
+            .b14(0)
+            .end();
+        f.record(&[
+            ("0001", FieldData::new().b12(1).end()),
+            ("DSID", dsid),
+            ("DSSI", dssi),
+        ]);
+        if updn == 0 {
+            let dspm = FieldData::new()
+                .b11(20)
+                .b14(1)
+                .b11(2)
+                .b11(17)
+                .b11(23)
+                .b14(12000)
+                .b11(1)
+                .b11(1)
+                .b11(1)
+                .b11(1)
+                .b14(10_000_000)
+                .b14(10)
+                .text("")
+                .end();
+            f.record(&[("0001", FieldData::new().b12(2).end()), ("DSPM", dspm)]);
+        }
+    }
+
+    fn node(f: &mut FileBuilder, rcid: u32, rver: u16, ruin: u8, lonlat: Option<(f64, f64)>) {
+        let mut fields = vec![
+            ("0001", FieldData::new().b12(3).end()),
+            (
+                "VRID",
+                FieldData::new()
+                    .b11(RCNM_ISOLATED_NODE)
+                    .b14(rcid)
+                    .b12(rver)
+                    .b11(ruin)
+                    .end(),
+            ),
+        ];
+        if let Some((lon, lat)) = lonlat {
+            fields.push((
+                "SG2D",
+                FieldData::new()
+                    .b24((lat * 1e7) as i32)
+                    .b24((lon * 1e7) as i32)
+                    .end(),
+            ));
+        }
+        f.record(&fields);
+    }
+
+    /// A point feature (OBJL 159, wreck) on node `node`, with attributes.
+    fn wreck(
+        f: &mut FileBuilder,
+        rcid: u32,
+        rver: u16,
+        ruin: u8,
+        node: Option<u32>,
+        attf: &[(u16, &str)],
+        natf: &[(u16, &str)],
+    ) {
+        let mut fields = vec![
+            ("0001", FieldData::new().b12(4).end()),
+            (
+                "FRID",
+                FieldData::new()
+                    .b11(100)
+                    .b14(rcid)
+                    .b11(1)
+                    .b11(2)
+                    .b12(159)
+                    .b12(rver)
+                    .b11(ruin)
+                    .end(),
+            ),
+            (
+                "FOID",
+                FieldData::new().b12(550).b14(1000 + rcid).b12(1).end(),
+            ),
+        ];
+        if !attf.is_empty() {
+            let mut a = FieldData::new();
+            for (c, v) in attf {
+                a = a.b12(*c).text(v);
+            }
+            fields.push(("ATTF", a.end()));
+        }
+        if !natf.is_empty() {
+            let mut a = FieldData::new();
+            for (c, v) in natf {
+                a = a.b12(*c).text_ucs2(v);
+            }
+            fields.push(("NATF", a.bytes(&[0x1E, 0]).into_bytes()));
+        }
+        if let Some(n) = node {
+            fields.push((
+                "FSPT",
+                FieldData::new()
+                    .name(RCNM_ISOLATED_NODE, n)
+                    .b11(255)
+                    .b11(255)
+                    .b11(255)
+                    .end(),
+            ));
+        }
+        f.record(&fields);
+    }
+
+    fn base() -> Vec<u8> {
+        let mut f = s57_file();
+        header(&mut f, 0, "2", "20250101");
+        node(&mut f, 1, 1, 1, Some((-76.5, 38.5)));
+        node(&mut f, 2, 1, 1, Some((-76.4, 38.6)));
+        wreck(
+            &mut f,
+            10,
+            1,
+            1,
+            Some(1),
+            &[(179, "4.5"), (71, "2"), (116, "Old")],
+            &[(301, "Épave Ἀ")],
+        );
+        wreck(&mut f, 11, 1, 1, Some(2), &[(179, "x")], &[]);
+        f.build()
+    }
+
+    fn chart(updates: &[(&str, Vec<u8>)]) -> crate::Chart {
+        let refs: Vec<(&std::path::Path, &[u8])> = updates
+            .iter()
+            .map(|(n, b)| (std::path::Path::new(*n), b.as_slice()))
+            .collect();
+        crate::decode_cell(std::path::Path::new("TEST.000"), &base(), &refs).unwrap()
+    }
+
+    fn errors(c: &crate::Chart) -> Vec<String> {
+        c.problems
+            .iter()
+            .filter(|p| p.severity == Severity::Error)
+            .map(|p| p.to_string())
+            .collect()
+    }
+
+    #[test]
+    fn builder_cell_decodes_with_typed_and_wide_attributes() {
+        let c = chart(&[]);
+        assert_eq!(c.features.len(), 2);
+        let f = &c.features[0];
+        assert_eq!(f.attr_f64(crate::AttributeCode::VALSOU), Some(4.5));
+        assert_eq!(
+            f.attribute(crate::AttributeCode::CATWRK).unwrap().value,
+            crate::AttrValue::Enum(2)
+        );
+        let n = f.attribute(crate::AttributeCode::NOBJNM).unwrap();
+        assert!(n.national);
+        assert_eq!(n.raw, "Épave Ἀ");
+        assert_eq!(
+            f.geometry,
+            crate::Geometry::Point(crate::LonLat::new(-76.5, 38.5))
+        );
+        // VALSOU "x" is kept as text with a warning naming the feature and field.
+        let g = &c.features[1];
+        assert_eq!(
+            g.attribute(crate::AttributeCode::VALSOU).unwrap().value,
+            crate::AttrValue::Text("x".into())
+        );
+        let w: Vec<_> = c.problems.iter().map(|p| p.to_string()).collect();
+        assert_eq!(w, vec!["TEST.000, feature RCID 11, field ATTF: attribute VALSOU value \"x\" is not a number; it is kept as text"]);
+        assert_eq!(c.cells[0].bbox, Some([-76.5, 38.5, -76.4, 38.6]));
+    }
+
+    #[test]
+    fn good_update_inserts_deletes_and_modifies() {
+        let mut u = s57_file();
+        header(&mut u, 1, "2", "20250201");
+        node(&mut u, 3, 1, 1, Some((-76.3, 38.7)));
+        wreck(&mut u, 12, 1, 1, Some(3), &[(179, "9")], &[]);
+        wreck(&mut u, 11, 2, 2, None, &[], &[]);
+        wreck(
+            &mut u,
+            10,
+            2,
+            3,
+            None,
+            &[(179, "3.25"), (116, DELETE_MARKER), (187, "3")],
+            &[],
+        );
+        let c = chart(&[("TEST.001", u.build())]);
+        assert!(errors(&c).is_empty(), "{:?}", errors(&c));
+        assert_eq!(
+            c.features.iter().map(|f| f.rcid).collect::<Vec<_>>(),
+            vec![10, 12]
+        );
+        let f = &c.features[0];
+        assert_eq!(f.rver, 2);
+        let codes: Vec<_> = f
+            .attributes
+            .iter()
+            .map(|a| (a.code.0, a.raw.as_str()))
+            .collect();
+        assert_eq!(
+            codes,
+            vec![(179, "3.25"), (71, "2"), (187, "3"), (301, "Épave Ἀ")]
+        );
+        assert_eq!(
+            c.features[1].geometry,
+            crate::Geometry::Point(crate::LonLat::new(-76.3, 38.7))
+        );
+        assert_eq!(
+            (c.cells[0].update, c.cells[0].update_date.as_str()),
+            (1, "20250201")
+        );
+    }
+
+    #[test]
+    fn broken_updates_are_reported_not_merged() {
+        let mut u = s57_file();
+        header(&mut u, 1, "2", "20250201");
+        wreck(&mut u, 10, 1, 1, Some(1), &[], &[]); // insert of an existing feature
+        wreck(&mut u, 99, 2, 2, None, &[], &[]); // delete of a missing feature
+        wreck(&mut u, 11, 5, 3, None, &[(179, "1")], &[]); // wrong RVER
+        node(&mut u, 1, 2, 3, Some((0.0, 0.0))); // SG2D without SGCC
+        wreck(&mut u, 10, 2, 3, None, &[(116, "Kept")], &[]); // a good one still applies
+        let c = chart(&[("TEST.001", u.build())]);
+        let e = errors(&c);
+        assert_eq!(e.len(), 4, "{e:#?}");
+        assert!(
+            e[0].starts_with("TEST.001, vector isolated node RCID 1, field SGCC:"),
+            "{}",
+            e[0]
+        );
+        assert!(
+            e[1].starts_with(
+                "TEST.001, feature RCID 10, field FRID: inserts a feature that already exists"
+            ),
+            "{}",
+            e[1]
+        );
+        assert!(
+            e[2].starts_with(
+                "TEST.001, feature RCID 99, field FRID: deletes a feature that does not exist"
+            ),
+            "{}",
+            e[2]
+        );
+        assert!(
+            e[3].starts_with("TEST.001, feature RCID 11, field RVER: record version is 5"),
+            "{}",
+            e[3]
+        );
+        assert_eq!(
+            c.features[0]
+                .attribute(crate::AttributeCode::OBJNAM)
+                .unwrap()
+                .raw,
+            "Kept"
+        );
+        assert_eq!(c.features[1].attr_f64(crate::AttributeCode::VALSOU), None);
+        assert_eq!(c.features[1].rver, 1);
+    }
+
+    #[test]
+    fn chain_gaps_and_mismatches_stop_the_file() {
+        let upd = |updn, edtn| {
+            let mut u = s57_file();
+            header(&mut u, updn, edtn, "20250301");
+            wreck(&mut u, 10, 2, 3, None, &[(116, "Changed")], &[]);
+            u.build()
+        };
+        // Wrong edition: the file is not applied.
+        let c = chart(&[("TEST.001", upd(1, "3"))]);
+        assert_eq!(errors(&c).len(), 1);
+        assert!(errors(&c)[0].contains("field EDTN"), "{:?}", errors(&c));
+        assert_eq!(c.cells[0].update, 0);
+        // UPDN 2 in .001: not the next of the chain.
+        let c = chart(&[("TEST.001", upd(2, "2"))]);
+        assert!(errors(&c)[0].contains("field UPDN"), "{:?}", errors(&c));
+        assert!(c.cells[0].updates.is_empty());
+        // .002 missing: .003 is not applied.
+        let c = chart(&[("TEST.001", upd(1, "2")), ("TEST.003", upd(3, "2"))]);
+        assert_eq!(c.cells[0].update, 1);
+        assert!(
+            errors(&c)[0].contains("update 2 is missing"),
+            "{:?}",
+            errors(&c)
+        );
+        // A garbage update file is reported with its decoding error.
+        let c = chart(&[("TEST.001", b"not ISO 8211".to_vec())]);
+        assert!(
+            errors(&c)[0].starts_with("TEST.001: the update file cannot be decoded"),
+            "{:?}",
+            errors(&c)
+        );
+    }
 
     fn ctl(ui: u8, ix: usize, n: usize) -> Control {
         Control { ui, ix, n }
