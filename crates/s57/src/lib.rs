@@ -1,7 +1,29 @@
-//! encroute-s57: a decoder for S-57 electronic navigational charts.
+//! encroute-s57: a decoder for S-57 electronic navigational charts (ENC).
 //!
-//! (The decoder is being written: this crate currently holds the owned chart model and the
-//! object catalogue that the rest of the workspace builds on.)
+//! Open a base cell; the update files beside it (`.001`, `.002`, …) are applied in order, and
+//! every feature comes out with typed attributes and WGS-84 geometry:
+//!
+//! ```
+//! use encroute_s57::{AttributeCode, ObjectClass, Severity};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa/US5AK5QG/US5AK5QG.000");
+//! let chart = encroute_s57::open(path)?;
+//! assert_eq!(chart.cells[0].name, "US5AK5QG");
+//! assert_eq!(chart.cells[0].scale, 12_000);
+//! let shallowest = chart
+//!     .features_of(ObjectClass::DEPARE)
+//!     .filter_map(|f| f.attr_f64(AttributeCode::DRVAL1))
+//!     .fold(f64::INFINITY, f64::min);
+//! assert!(shallowest < 0.0); // drying areas
+//! assert!(chart.problems.iter().all(|p| p.severity < Severity::Error));
+//! # Ok::<(), encroute_s57::Error>(())
+//! ```
+//!
+//! Layers, each usable alone: [`iso8211`] reads ISO 8211 records zero-copy; the S-57 layer
+//! turns them into [`records::CellRecords`] and applies updates (problems become
+//! [`Problem`]s naming file, record and field, never silent merges); [`geometry`] assembles
+//! the topology; [`open`] and [`decode_cell`] return the owned [`Chart`]. Bytes that are not
+//! valid ISO 8211 give an [`Error`], never a panic.
 #![deny(missing_docs)]
 
 pub mod catalogue;
