@@ -1,0 +1,365 @@
+//! The single entry point: from a grid and two positions to a route with its metrics.
+
+use std::fmt;
+use std::str::FromStr;
+use std::time::Instant;
+
+use encroute_grid::{Cell, NavGrid};
+use encroute_s57::LonLat;
+
+use crate::error::{Compass, Endpoint, NearestFree, PlanError};
+use crate::metrics::{self, Metrics};
+use crate::search::{GridPath, SearchSpace, MAX_CELLS};
+use crate::{astar, dijkstra, improved_astar, smooth, theta_star};
+
+/// A search algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Algorithm {
+    /// Dijkstra's algorithm (`"dijkstra"`).
+    Dijkstra,
+    /// A* with the Euclidean heuristic (`"astar"`).
+    AStar,
+    /// The paper's improved A*: safety weights and pilot quantity (`"improved-astar"`).
+    ImprovedAStar,
+    /// Theta*, any-angle, with integrated segment costs (`"theta-star"`).
+    ThetaStar,
+}
+
+impl Algorithm {
+    /// All algorithms, in the order of the paper's Table 1 (then the any-angle search).
+    pub const ALL: [Algorithm; 4] = [
+        Algorithm::Dijkstra,
+        Algorithm::AStar,
+        Algorithm::ImprovedAStar,
+        Algorithm::ThetaStar,
+    ];
+
+    /// The name used on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Dijkstra => "dijkstra",
+            Algorithm::AStar => "astar",
+            Algorithm::ImprovedAStar => "improved-astar",
+            Algorithm::ThetaStar => "theta-star",
+        }
+    }
+
+    /// Whether the algorithm uses safety weights and smoothing by default: as in the paper's
+    /// Table 1, on for the improved A* (and Theta*), off for Dijkstra and A*.
+    pub fn default_weights(self) -> bool {
+        matches!(self, Algorithm::ImprovedAStar | Algorithm::ThetaStar)
+    }
+}
+
+impl fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Algorithm {
+    type Err = PlanError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Algorithm::ALL
+            .into_iter()
+            .find(|a| a.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| PlanError::InvalidOption {
+                message: format!(
+                    "unknown algorithm {s:?}; expected one of dijkstra, astar, improved-astar, \
+                     theta-star"
+                ),
+            })
+    }
+}
+
+/// How to plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanOptions {
+    /// The search algorithm.
+    pub algorithm: Algorithm,
+    /// Price moves with the paper's safety weights (eq. 1) instead of plain distance.
+    pub weights: bool,
+    /// Smooth the path into fewer waypoints ([`smooth::smooth`](crate::smooth::smooth)).
+    pub smooth: bool,
+    /// Move an endpoint that lies in a non-navigable cell to the nearest navigable cell when
+    /// it is at most this many metres away (the route's [`Route::snaps`] says so). `None`
+    /// never moves an endpoint: a blocked endpoint is an error.
+    pub snap: Option<f64>,
+}
+
+impl PlanOptions {
+    /// The paper's settings for `algorithm`: weights and smoothing on for the improved A* and
+    /// Theta*, off for Dijkstra and A*; no snapping.
+    pub fn new(algorithm: Algorithm) -> Self {
+        Self {
+            algorithm,
+            weights: algorithm.default_weights(),
+            smooth: algorithm.default_weights(),
+            snap: None,
+        }
+    }
+}
+
+impl Default for PlanOptions {
+    /// The improved A* with weights and smoothing.
+    fn default() -> Self {
+        Self::new(Algorithm::ImprovedAStar)
+    }
+}
+
+/// An endpoint moved to the nearest navigable cell on request.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snap {
+    /// Which endpoint.
+    pub which: Endpoint,
+    /// The requested position.
+    pub from: LonLat,
+    /// The centre of the navigable cell used instead.
+    pub to: LonLat,
+    /// How far it was moved, metres.
+    pub distance_m: f64,
+    /// In which direction it was moved.
+    pub direction: Compass,
+}
+
+/// A planned route.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Route {
+    /// The options it was planned with.
+    pub options: PlanOptions,
+    /// The search's path: every cell for grid searches (each step to an 8-neighbour), the
+    /// turning points for Theta*.
+    pub path: Vec<Cell>,
+    /// The cells of the final waypoints (after smoothing, if on).
+    pub waypoint_cells: Vec<Cell>,
+    /// The final waypoints: centres of [`waypoint_cells`](Self::waypoint_cells). The route
+    /// begins and ends at the centres of the endpoint cells, within half a cell of the
+    /// requested (or snapped) positions.
+    pub waypoints: Vec<LonLat>,
+    /// The search objective of [`path`](Self::path): metres, weighted when the search was.
+    pub cost: f64,
+    /// Endpoints moved because of [`PlanOptions::snap`].
+    pub snaps: Vec<Snap>,
+    /// Metrics of the final waypoints.
+    pub metrics: Metrics,
+}
+
+/// A planner bound to one grid, reusing its search buffers across routes.
+#[derive(Debug)]
+pub struct Planner<'g> {
+    grid: &'g NavGrid,
+    space: SearchSpace,
+}
+
+impl<'g> Planner<'g> {
+    /// A planner for `grid`. The buffers (12 bytes per cell) are allocated on first use.
+    pub fn new(grid: &'g NavGrid) -> Self {
+        Self {
+            grid,
+            space: SearchSpace::new(),
+        }
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &'g NavGrid {
+        self.grid
+    }
+
+    /// The search buffers (e.g. for [`SearchSpace::memory_bytes`]).
+    pub fn space(&self) -> &SearchSpace {
+        &self.space
+    }
+
+    /// Runs one search between flat cell indices, without endpoint checks or smoothing.
+    pub fn search(
+        &mut self,
+        algorithm: Algorithm,
+        start: usize,
+        goal: usize,
+        weights: bool,
+    ) -> Option<GridPath> {
+        let (g, s) = (self.grid, &mut self.space);
+        match algorithm {
+            Algorithm::Dijkstra => dijkstra::dijkstra(g, s, start, goal, weights),
+            Algorithm::AStar => astar::astar(g, s, start, goal, weights),
+            Algorithm::ImprovedAStar => improved_astar::improved_astar(g, s, start, goal, weights),
+            Algorithm::ThetaStar => theta_star::theta_star(g, s, start, goal, weights),
+        }
+    }
+
+    /// Plans a route from `start` to `goal`.
+    ///
+    /// # Errors
+    /// [`PlanError::OutsideGrid`] when an endpoint is not on the grid;
+    /// [`PlanError::Blocked`] when an endpoint lies in a non-navigable cell (saying why and
+    /// where the nearest navigable water is) and `options.snap` does not allow moving it that
+    /// far; [`PlanError::NoPath`] when the endpoints are in separate waters;
+    /// [`PlanError::InvalidOption`] for a negative or non-finite snap distance;
+    /// [`PlanError::TooLarge`] for grids of more than 2³¹ − 1 cells.
+    pub fn plan(
+        &mut self,
+        start: LonLat,
+        goal: LonLat,
+        options: &PlanOptions,
+    ) -> Result<Route, PlanError> {
+        let grid = self.grid;
+        if grid.len() > MAX_CELLS {
+            return Err(PlanError::TooLarge {
+                cells: grid.len(),
+                max: MAX_CELLS,
+            });
+        }
+        if let Some(s) = options.snap {
+            if !(s.is_finite() && s >= 0.0) {
+                return Err(PlanError::InvalidOption {
+                    message: format!(
+                        "the snap distance must be a non-negative number of metres, not {s}"
+                    ),
+                });
+            }
+        }
+        let mut snaps = Vec::new();
+        let s = resolve(grid, Endpoint::Start, start, options.snap, &mut snaps)?;
+        let g = resolve(grid, Endpoint::Goal, goal, options.snap, &mut snaps)?;
+        let t0 = Instant::now();
+        let found = self.search(options.algorithm, s, g, options.weights);
+        let search_time = t0.elapsed();
+        let found = found.ok_or(PlanError::NoPath {
+            start: grid.center_of(grid.cell(s)),
+            goal: grid.center_of(grid.cell(g)),
+        })?;
+        let waypoints = if options.smooth {
+            smooth::smooth(grid, &found.cells)
+        } else {
+            found.cells.clone()
+        };
+        let metrics = metrics::measure(grid, &waypoints, found.expanded, search_time, found.cost);
+        Ok(Route {
+            options: *options,
+            path: metrics::as_cells(grid, &found.cells),
+            waypoint_cells: metrics::as_cells(grid, &waypoints),
+            waypoints: metrics::centres(grid, &waypoints),
+            cost: found.cost,
+            snaps,
+            metrics,
+        })
+    }
+}
+
+/// Plans a route on `grid` from `start` to `goal` (see [`Planner::plan`]; use a [`Planner`]
+/// to plan several routes on one grid without reallocating).
+///
+/// # Errors
+/// As [`Planner::plan`].
+pub fn plan(
+    grid: &NavGrid,
+    start: LonLat,
+    goal: LonLat,
+    options: &PlanOptions,
+) -> Result<Route, PlanError> {
+    Planner::new(grid).plan(start, goal, options)
+}
+
+/// The flat index of an endpoint's cell, snapped if blocked and allowed.
+fn resolve(
+    grid: &NavGrid,
+    which: Endpoint,
+    at: LonLat,
+    snap: Option<f64>,
+    snaps: &mut Vec<Snap>,
+) -> Result<usize, PlanError> {
+    let index = grid
+        .cell_of(at)
+        .and_then(|c| grid.index(c))
+        .ok_or(PlanError::OutsideGrid { which, at })?;
+    if !grid.is_blocked(index) {
+        return Ok(index);
+    }
+    let nearest = nearest_free(grid, at);
+    if let (Some(limit), Some((k, n))) = (snap, nearest) {
+        if n.distance_m <= limit {
+            snaps.push(Snap {
+                which,
+                from: at,
+                to: n.at,
+                distance_m: n.distance_m,
+                direction: n.direction,
+            });
+            return Ok(k);
+        }
+    }
+    Err(PlanError::Blocked {
+        which,
+        at,
+        reason: grid.reason(index).cloned(),
+        nearest: nearest.map(|(_, n)| n),
+        snap,
+    })
+}
+
+/// The free cell whose centre is nearest to `at` (metric distance in the grid's frame), by
+/// growing Chebyshev rings around `at`'s cell until no closer centre can exist.
+pub fn nearest_free(grid: &NavGrid, at: LonLat) -> Option<(usize, NearestFree)> {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    if w == 0 || h == 0 {
+        return None;
+    }
+    let (dx, dy) = grid.cell_size_m();
+    let (col, row) = grid.frame().to_grid(at);
+    if !(col.is_finite() && row.is_finite()) {
+        return None;
+    }
+    let (c0, r0) = (
+        (col.floor() as i64).clamp(0, w - 1),
+        (row.floor() as i64).clamp(0, h - 1),
+    );
+    let step = dx.min(dy);
+    let mut best: Option<(f64, usize, i64, i64)> = None;
+    let consider = |r: i64, c: i64, best: &mut Option<(f64, usize, i64, i64)>| {
+        if r < 0 || c < 0 || r >= h || c >= w {
+            return;
+        }
+        let k = (r * w + c) as usize;
+        if grid.is_blocked(k) {
+            return;
+        }
+        let (ex, ey) = ((c as f64 + 0.5 - col) * dx, (r as f64 + 0.5 - row) * dy);
+        let d = ex.hypot(ey);
+        if best.is_none_or(|b| (d, k) < (b.0, b.1)) {
+            *best = Some((d, k, r, c));
+        }
+    };
+    let max_ring = w.max(h);
+    for k in 0..=max_ring {
+        if let Some(b) = best {
+            // Every centre in ring k is at least (k − ½) cells away in some axis.
+            if b.0 <= (k as f64 - 0.5) * step {
+                break;
+            }
+        }
+        if k == 0 {
+            consider(r0, c0, &mut best);
+            continue;
+        }
+        for c in (c0 - k)..=(c0 + k) {
+            consider(r0 - k, c, &mut best);
+            consider(r0 + k, c, &mut best);
+        }
+        for r in (r0 - k + 1)..=(r0 + k - 1) {
+            consider(r, c0 - k, &mut best);
+            consider(r, c0 + k, &mut best);
+        }
+    }
+    best.map(|(d, k, r, c)| {
+        let (east, south) = ((c as f64 + 0.5 - col) * dx, (r as f64 + 0.5 - row) * dy);
+        (
+            k,
+            NearestFree {
+                at: grid.center_of(Cell::new(r as u32, c as u32)),
+                distance_m: d,
+                direction: Compass::from_east_north(east, -south),
+            },
+        )
+    })
+}

@@ -1,0 +1,356 @@
+//! The shared search machinery: the 8-connected move set, the cost of a move (paper eq. 1),
+//! reusable flat search buffers and the best-first loop that Dijkstra, A* and the improved A*
+//! all run with different heuristics.
+//!
+//! # Memory
+//! Per cell the search keeps an `f64` g-cost (8 bytes) and a `u32` parent whose top bit is
+//! the closed flag (4 bytes): **12 bytes per cell**. On top of that come the open list
+//! (16 bytes per queued entry) and the list of touched cells (4 bytes per touched cell), both
+//! proportional to the cells the search reaches, not to the grid.
+//! [`SearchSpace::memory_bytes`] reports the current total.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use encroute_grid::{safety_weight, NavGrid};
+
+/// Top bit of a parent entry: the cell is closed (expanded).
+pub(crate) const CLOSED: u32 = 1 << 31;
+/// Parent value of a cell without parent (the start, or not reached).
+pub(crate) const NO_PARENT: u32 = CLOSED - 1;
+/// The largest number of cells a search can handle (indices must fit in 31 bits).
+pub const MAX_CELLS: usize = NO_PARENT as usize;
+
+/// A path found by a search on the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPath {
+    /// Flat cell indices from start to goal. For grid searches every cell of the path (each
+    /// step to an 8-neighbour); for any-angle searches the turning points.
+    pub cells: Vec<u32>,
+    /// The search objective of the path: metres, weighted by the safety weights when the
+    /// search ran with weights.
+    pub cost: f64,
+    /// Number of cells expanded (closed) by the search, the paper's "nodes traversed".
+    pub expanded: usize,
+}
+
+/// An open-list entry: ordered so that `BinaryHeap` (a max-heap) pops the smallest `f`, then
+/// the smallest `h` (the deepest node), then the smallest index. The order is total, so every
+/// search is deterministic.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Entry {
+    pub(crate) f: f64,
+    pub(crate) h: f32,
+    pub(crate) index: u32,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .f
+            .total_cmp(&self.f)
+            .then_with(|| other.h.total_cmp(&self.h))
+            .then_with(|| other.index.cmp(&self.index))
+    }
+}
+
+/// Reusable search buffers for one grid size: g-costs, parents with closed flags, the open
+/// list and the touched-cell list. Reusing one `SearchSpace` across searches avoids
+/// allocating and clearing per search: only the cells the previous search touched are reset.
+#[derive(Debug, Default)]
+pub struct SearchSpace {
+    pub(crate) g: Vec<f64>,
+    pub(crate) parent: Vec<u32>,
+    pub(crate) heap: BinaryHeap<Entry>,
+    pub(crate) touched: Vec<u32>,
+}
+
+impl SearchSpace {
+    /// Empty buffers; they grow to the grid on first use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Buffers sized for `grid`.
+    pub fn for_grid(grid: &NavGrid) -> Self {
+        let mut s = Self::new();
+        s.prepare(grid.len());
+        s
+    }
+
+    /// Bytes currently held by the buffers (capacity, not length).
+    pub fn memory_bytes(&self) -> usize {
+        self.g.capacity() * std::mem::size_of::<f64>()
+            + self.parent.capacity() * std::mem::size_of::<u32>()
+            + self.heap.capacity() * std::mem::size_of::<Entry>()
+            + self.touched.capacity() * std::mem::size_of::<u32>()
+    }
+
+    /// Resets what the previous search touched and sizes the buffers for `n` cells.
+    pub(crate) fn prepare(&mut self, n: usize) {
+        if self.g.len() != n {
+            self.g.clear();
+            self.g.resize(n, f64::INFINITY);
+            self.parent.clear();
+            self.parent.resize(n, NO_PARENT);
+        } else {
+            for &t in &self.touched {
+                let t = t as usize;
+                // cannot fail: touched cells were indices of this grid
+                self.g[t] = f64::INFINITY;
+                self.parent[t] = NO_PARENT;
+            }
+        }
+        self.touched.clear();
+        self.heap.clear();
+    }
+
+    /// Marks a cell as reached with cost `g` from `parent`.
+    #[inline]
+    pub(crate) fn reach(&mut self, j: usize, g: f64, parent: u32) {
+        if self.g[j] == f64::INFINITY {
+            self.touched.push(j as u32);
+        }
+        self.g[j] = g;
+        self.parent[j] = parent;
+    }
+
+    #[inline]
+    pub(crate) fn is_closed(&self, j: usize) -> bool {
+        self.parent[j] & CLOSED != 0
+    }
+
+    /// The path from the start to `goal` by following parents.
+    pub(crate) fn trace(&self, goal: usize) -> Vec<u32> {
+        let mut cells = vec![goal as u32];
+        let mut at = goal;
+        loop {
+            let p = self.parent[at] & !CLOSED;
+            if p == NO_PARENT {
+                break;
+            }
+            cells.push(p);
+            at = p as usize;
+        }
+        cells.reverse();
+        cells
+    }
+}
+
+/// Metric geometry of the 8 moves on a grid: index offsets and lengths in metres.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Moves {
+    pub(crate) width: usize,
+    pub(crate) height: usize,
+    /// Cell width (west–east) in metres.
+    pub(crate) dx: f64,
+    /// Cell height (south–north) in metres.
+    pub(crate) dy: f64,
+    /// Diagonal length in metres.
+    pub(crate) dd: f64,
+    /// The safety weight by number of blocked neighbours (paper eq. 1).
+    pub(crate) weight_of_count: [f64; 9],
+}
+
+impl Moves {
+    pub(crate) fn new(grid: &NavGrid) -> Self {
+        let (dx, dy) = grid.cell_size_m();
+        let mut weight_of_count = [1.0; 9];
+        for (n, w) in weight_of_count.iter_mut().enumerate() {
+            *w = f64::from(safety_weight(n as u8));
+        }
+        Self {
+            width: grid.width() as usize,
+            height: grid.height() as usize,
+            dx,
+            dy,
+            dd: dx.hypot(dy),
+            weight_of_count,
+        }
+    }
+
+    /// Safety weight of a free cell.
+    #[inline]
+    pub(crate) fn weight(&self, grid: &NavGrid, j: usize) -> f64 {
+        self.weight_of_count[usize::from(grid.blocked_neighbours(j).min(8))]
+    }
+
+    /// Metric position of a cell centre: metres east and south of the grid's north-west
+    /// corner.
+    #[inline]
+    pub(crate) fn pos(&self, i: usize) -> (f64, f64) {
+        let r = i / self.width;
+        let c = i % self.width;
+        ((c as f64 + 0.5) * self.dx, (r as f64 + 0.5) * self.dy)
+    }
+
+    /// Metric distance between two cell centres.
+    #[inline]
+    pub(crate) fn dist(&self, a: usize, b: usize) -> f64 {
+        let (ax, ay) = self.pos(a);
+        let (bx, by) = self.pos(b);
+        (ax - bx).hypot(ay - by)
+    }
+
+    /// Calls `f(j, length_m, diagonal)` for every 8-neighbour `j` of `i` that is free and
+    /// reachable without cutting the corner of a blocked cell (a diagonal move needs both
+    /// orthogonal neighbours free).
+    #[inline(always)]
+    pub(crate) fn for_each_move(
+        &self,
+        grid: &NavGrid,
+        i: usize,
+        mut f: impl FnMut(usize, f64, bool),
+    ) {
+        let w = self.width;
+        let r = i / w;
+        let c = i % w;
+        let n = r > 0 && !grid.is_blocked(i - w);
+        let s = r + 1 < self.height && !grid.is_blocked(i + w);
+        let west = c > 0 && !grid.is_blocked(i - 1);
+        let east = c + 1 < w && !grid.is_blocked(i + 1);
+        if n {
+            f(i - w, self.dy, false);
+        }
+        if s {
+            f(i + w, self.dy, false);
+        }
+        if west {
+            f(i - 1, self.dx, false);
+        }
+        if east {
+            f(i + 1, self.dx, false);
+        }
+        if n && west && !grid.is_blocked(i - w - 1) {
+            f(i - w - 1, self.dd, true);
+        }
+        if n && east && !grid.is_blocked(i - w + 1) {
+            f(i - w + 1, self.dd, true);
+        }
+        if s && west && !grid.is_blocked(i + w - 1) {
+            f(i + w - 1, self.dd, true);
+        }
+        if s && east && !grid.is_blocked(i + w + 1) {
+            f(i + w + 1, self.dd, true);
+        }
+    }
+}
+
+/// The best-first loop shared by Dijkstra (`h = 0`), A* and the improved A*: expands cells in
+/// order of `f = g + h`, never reopens a closed cell, stops when the goal is closed.
+///
+/// The move cost from `i` to `j` is the metric length of the move, times the safety weight of
+/// `j` when `weighted` (paper eq. 1). With a consistent heuristic (all heuristics of this
+/// crate are: each is 1-Lipschitz in metres and every move costs at least its length) the
+/// returned cost is optimal.
+pub(crate) fn best_first(
+    grid: &NavGrid,
+    space: &mut SearchSpace,
+    start: usize,
+    goal: usize,
+    weighted: bool,
+    h: impl Fn(usize) -> f64,
+) -> Option<GridPath> {
+    if grid.len() > MAX_CELLS || start >= grid.len() || goal >= grid.len() {
+        return None;
+    }
+    if grid.is_blocked(start) || grid.is_blocked(goal) {
+        return None;
+    }
+    let moves = Moves::new(grid);
+    space.prepare(grid.len());
+    space.reach(start, 0.0, NO_PARENT);
+    let h0 = h(start);
+    space.heap.push(Entry {
+        f: h0,
+        h: h0 as f32,
+        index: start as u32,
+    });
+    let mut expanded = 0usize;
+    while let Some(e) = space.heap.pop() {
+        let i = e.index as usize;
+        if space.is_closed(i) {
+            continue;
+        }
+        space.parent[i] |= CLOSED;
+        expanded += 1;
+        if i == goal {
+            return Some(GridPath {
+                cells: space.trace(goal),
+                cost: space.g[goal],
+                expanded,
+            });
+        }
+        let gi = space.g[i];
+        moves.for_each_move(grid, i, |j, len, _| {
+            if space.is_closed(j) {
+                return;
+            }
+            let cost = if weighted {
+                len * moves.weight(grid, j)
+            } else {
+                len
+            };
+            let ng = gi + cost;
+            if ng < space.g[j] {
+                space.reach(j, ng, i as u32);
+                let hj = h(j);
+                space.heap.push(Entry {
+                    f: ng + hj,
+                    h: hj as f32,
+                    index: j as u32,
+                });
+            }
+        });
+    }
+    None
+}
+
+/// The cost of a grid path under the grid-search cost model (paper eq. 1): the sum of move
+/// lengths in metres, each times the safety weight of the cell moved into when `weighted`.
+/// Returns infinity when the path enters a blocked cell or makes a move that is not between
+/// 8-neighbours.
+pub fn grid_path_cost(grid: &NavGrid, cells: &[u32], weighted: bool) -> f64 {
+    let moves = Moves::new(grid);
+    let w = moves.width as i64;
+    let mut total = 0.0;
+    for pair in cells.windows(2) {
+        let (a, b) = (pair[0] as usize, pair[1] as usize);
+        if grid.is_blocked(a) || grid.is_blocked(b) {
+            return f64::INFINITY;
+        }
+        let (ra, ca) = ((a / moves.width) as i64, (a % moves.width) as i64);
+        let (rb, cb) = ((b / moves.width) as i64, (b % moves.width) as i64);
+        let (dr, dc) = (rb - ra, cb - ca);
+        let len = match (dr.abs(), dc.abs()) {
+            (0, 1) => moves.dx,
+            (1, 0) => moves.dy,
+            (1, 1) => {
+                let side1 = (ra * w + cb) as usize;
+                let side2 = (rb * w + ca) as usize;
+                if grid.is_blocked(side1) || grid.is_blocked(side2) {
+                    return f64::INFINITY;
+                }
+                moves.dd
+            }
+            _ => return f64::INFINITY,
+        };
+        total += if weighted {
+            len * moves.weight(grid, b)
+        } else {
+            len
+        };
+    }
+    total
+}

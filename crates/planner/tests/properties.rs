@@ -1,0 +1,331 @@
+//! Property tests on random grids: every optimal planner returns the cost of an independent
+//! reference Dijkstra (written here, sharing no code with the crate), heuristics never
+//! expand more than Dijkstra, paths stay in free cells without cutting corners, smoothing
+//! never enters a blocked cell nor adds a potential hazard, and Theta* never costs more than
+//! the best grid path. Failing cases print the grid as ASCII art.
+
+use std::collections::BTreeSet;
+
+use encroute_grid::{Frame, NavGrid};
+use encroute_planner::{
+    astar, dijkstra, improved_astar, metrics, segment_cost, smooth, theta_star, SearchSpace,
+};
+use proptest::prelude::*;
+
+/// A random grid, with start and goal picked among its free cells.
+#[derive(Debug, Clone)]
+struct Case {
+    w: u32,
+    h: u32,
+    mask: Vec<bool>,
+    dlat: f64,
+    start: usize,
+    goal: usize,
+}
+
+impl Case {
+    fn grid(&self) -> NavGrid {
+        let frame = Frame::Degrees {
+            west: -76.5,
+            north: 39.0,
+            dlon: 0.005,
+            dlat: self.dlat,
+        };
+        NavGrid::from_mask(frame, self.w, self.h, &self.mask).expect("shape matches")
+    }
+}
+
+fn case() -> impl Strategy<Value = Option<Case>> {
+    (2u32..36, 2u32..36, 0.0f64..0.45, 0.002f64..0.008)
+        .prop_flat_map(|(w, h, p, dlat)| {
+            let n = (w * h) as usize;
+            (
+                Just((w, h, dlat)),
+                proptest::collection::vec(proptest::bool::weighted(p), n),
+                any::<u64>(),
+                any::<u64>(),
+            )
+        })
+        .prop_map(|((w, h, dlat), mask, a, b)| {
+            let free: Vec<usize> = (0..mask.len()).filter(|&i| !mask[i]).collect();
+            if free.is_empty() {
+                return None;
+            }
+            let start = free[(a % free.len() as u64) as usize];
+            let goal = free[(b % free.len() as u64) as usize];
+            Some(Case {
+                w,
+                h,
+                mask,
+                dlat,
+                start,
+                goal,
+            })
+        })
+}
+
+/// The grid as ASCII art: `#` blocked, `.` free, `*` on the path, `S` and `G` the endpoints.
+fn art(grid: &NavGrid, path: &[u32], start: usize, goal: usize) -> String {
+    let w = grid.width() as usize;
+    let mut s = String::new();
+    for i in 0..grid.len() {
+        let ch = if i == start {
+            'S'
+        } else if i == goal {
+            'G'
+        } else if path.contains(&(i as u32)) {
+            '*'
+        } else if grid.is_blocked(i) {
+            '#'
+        } else {
+            '.'
+        };
+        s.push(ch);
+        if i % w == w - 1 {
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// Edge cost models for the reference search.
+#[derive(Clone, Copy)]
+enum Model {
+    /// Plain length.
+    Length,
+    /// Length × weight of the cell entered (paper eq. 1).
+    Entered,
+    /// Half the length in each cell (the integrated model of Theta*).
+    Integrated,
+}
+
+/// The 8-connected moves of cell `i` that a vessel may make, as (neighbour, length m).
+fn moves(grid: &NavGrid, i: usize) -> Vec<(usize, f64)> {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let (dx, dy) = grid.cell_size_m();
+    let (r, c) = (i as i64 / w, i as i64 % w);
+    let free = |r: i64, c: i64| {
+        r >= 0 && c >= 0 && r < h && c < w && !grid.is_blocked((r * w + c) as usize)
+    };
+    let mut out = Vec::new();
+    for dr in -1..=1i64 {
+        for dc in -1..=1i64 {
+            if (dr, dc) == (0, 0) || !free(r + dr, c + dc) {
+                continue;
+            }
+            if dr != 0 && dc != 0 && !(free(r + dr, c) && free(r, c + dc)) {
+                continue;
+            }
+            let len = ((dr as f64 * dy).powi(2) + (dc as f64 * dx).powi(2)).sqrt();
+            out.push((((r + dr) * w + c + dc) as usize, len));
+        }
+    }
+    out
+}
+
+/// A reference Dijkstra on an ordered set: the optimal cost, or `None`.
+fn reference(grid: &NavGrid, start: usize, goal: usize, model: Model) -> Option<f64> {
+    let mut dist = vec![f64::INFINITY; grid.len()];
+    let mut open = BTreeSet::new();
+    dist[start] = 0.0;
+    open.insert((0u64, start));
+    while let Some((bits, i)) = open.pop_first() {
+        let d = f64::from_bits(bits);
+        if d > dist[i] {
+            continue;
+        }
+        if i == goal {
+            return Some(d);
+        }
+        for (j, len) in moves(grid, i) {
+            let wi = f64::from(grid.weight(i));
+            let wj = f64::from(grid.weight(j));
+            let c = match model {
+                Model::Length => len,
+                Model::Entered => len * wj,
+                Model::Integrated => 0.5 * len * (wi + wj),
+            };
+            if d + c < dist[j] {
+                dist[j] = d + c;
+                open.insert(((d + c).to_bits(), j));
+            }
+        }
+    }
+    None
+}
+
+/// Cells whose closed square the segment between the centres of `a` and `b` touches, by
+/// testing every cell of the bounding box exactly in doubled integer coordinates.
+fn touched(grid: &NavGrid, a: usize, b: usize) -> Vec<usize> {
+    let w = grid.width() as i64;
+    let (ar, ac) = (a as i64 / w, a as i64 % w);
+    let (br, bc) = (b as i64 / w, b as i64 % w);
+    let (x0, y0, x1, y1) = (2 * ac + 1, 2 * ar + 1, 2 * bc + 1, 2 * br + 1);
+    let side = |px: i64, py: i64| ((x1 - x0) * (py - y0) - (y1 - y0) * (px - x0)).signum();
+    let mut out = Vec::new();
+    for r in ar.min(br)..=ar.max(br) {
+        for c in ac.min(bc)..=ac.max(bc) {
+            let corners = [
+                (2 * c, 2 * r),
+                (2 * c + 2, 2 * r),
+                (2 * c, 2 * r + 2),
+                (2 * c + 2, 2 * r + 2),
+            ];
+            let sides: Vec<i64> = corners.iter().map(|&(x, y)| side(x, y)).collect();
+            let all_pos = sides.iter().all(|&s| s > 0);
+            let all_neg = sides.iter().all(|&s| s < 0);
+            if !(all_pos || all_neg) {
+                out.push((r * w + c) as usize);
+            }
+        }
+    }
+    out
+}
+
+/// Checks a grid path: right endpoints, free cells, 8-neighbour steps, no corner cutting.
+fn check_grid_path(grid: &NavGrid, path: &[u32], start: usize, goal: usize) -> Result<(), String> {
+    if path.first() != Some(&(start as u32)) || path.last() != Some(&(goal as u32)) {
+        return Err("path does not join start and goal".into());
+    }
+    for pair in path.windows(2) {
+        let (a, b) = (pair[0] as usize, pair[1] as usize);
+        if !moves(grid, a).iter().any(|&(j, _)| j == b) {
+            return Err(format!("illegal step {a} → {b}"));
+        }
+    }
+    if path.iter().any(|&i| grid.is_blocked(i as usize)) {
+        return Err("path enters a blocked cell".into());
+    }
+    Ok(())
+}
+
+/// Potential hazards computed here: blocked cells within one cell of the touched cells.
+fn hazards(grid: &NavGrid, path: &[u32]) -> BTreeSet<usize> {
+    let w = grid.width() as i64;
+    let h = grid.height() as i64;
+    let mut cells = BTreeSet::new();
+    if path.len() == 1 {
+        cells.insert(path[0] as usize);
+    }
+    for pair in path.windows(2) {
+        cells.extend(touched(grid, pair[0] as usize, pair[1] as usize));
+    }
+    let mut out = BTreeSet::new();
+    for k in cells {
+        let (r, c) = (k as i64 / w, k as i64 % w);
+        for dr in -1..=1 {
+            for dc in -1..=1 {
+                let (rr, cc) = (r + dr, c + dc);
+                if rr >= 0 && cc >= 0 && rr < h && cc < w && grid.is_blocked((rr * w + cc) as usize)
+                {
+                    out.insert((rr * w + cc) as usize);
+                }
+            }
+        }
+    }
+    out
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn optimal_planners_agree_with_the_reference(case in case()) {
+        let Some(case) = case else { return Ok(()); };
+        let grid = case.grid();
+        let (s, g) = (case.start, case.goal);
+        let mut space = SearchSpace::new();
+        for weighted in [false, true] {
+            let model = if weighted { Model::Entered } else { Model::Length };
+            let want = reference(&grid, s, g, model);
+            let d = dijkstra(&grid, &mut space, s, g, weighted);
+            let a = astar(&grid, &mut space, s, g, weighted);
+            let ia = improved_astar(&grid, &mut space, s, g, weighted);
+            let pic = art(&grid, &[], s, g);
+            match want {
+                None => {
+                    prop_assert!(d.is_none() && a.is_none() && ia.is_none(), "found a path where none exists\n{pic}");
+                }
+                Some(cost) => {
+                    let (d, a, ia) = (d.unwrap(), a.unwrap(), ia.unwrap());
+                    for (name, p) in [("dijkstra", &d), ("astar", &a), ("improved-astar", &ia)] {
+                        let pic = art(&grid, &p.cells, s, g);
+                        prop_assert!(close(p.cost, cost), "{name} weighted={weighted}: cost {} vs reference {cost}\n{pic}", p.cost);
+                        prop_assert!(check_grid_path(&grid, &p.cells, s, g).is_ok(), "{name}: {:?}\n{pic}", check_grid_path(&grid, &p.cells, s, g));
+                        prop_assert!(close(encroute_planner::grid_path_cost(&grid, &p.cells, weighted), p.cost), "{name}: reported cost is not the path's cost\n{pic}");
+                    }
+                    prop_assert!(a.expanded <= d.expanded, "astar expanded {} > dijkstra {}\n{pic}", a.expanded, d.expanded);
+                    prop_assert!(ia.expanded <= d.expanded, "improved-astar expanded {} > dijkstra {}\n{pic}", ia.expanded, d.expanded);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn smoothing_is_safe(case in case()) {
+        let Some(case) = case else { return Ok(()); };
+        let grid = case.grid();
+        let (s, g) = (case.start, case.goal);
+        let mut space = SearchSpace::new();
+        for weighted in [false, true] {
+            let Some(p) = improved_astar(&grid, &mut space, s, g, weighted) else { continue };
+            let sm = smooth(&grid, &p.cells);
+            let pic = art(&grid, &sm, s, g);
+            prop_assert_eq!(sm.first(), p.cells.first());
+            prop_assert_eq!(sm.last(), p.cells.last());
+            prop_assert!(sm.len() <= p.cells.len());
+            for pair in sm.windows(2) {
+                for k in touched(&grid, pair[0] as usize, pair[1] as usize) {
+                    prop_assert!(!grid.is_blocked(k), "smoothed leg {:?} touches blocked cell {k}\n{pic}", pair);
+                }
+            }
+            let before = hazards(&grid, &p.cells);
+            let after = hazards(&grid, &sm);
+            prop_assert!(after.is_subset(&before), "smoothing added hazards {:?}\n{pic}\nbefore:\n{}", after.difference(&before).collect::<Vec<_>>(), art(&grid, &p.cells, s, g));
+            prop_assert_eq!(metrics::potential_hazards(&grid, &sm), after.len());
+            prop_assert_eq!(metrics::potential_hazards(&grid, &p.cells), before.len());
+        }
+    }
+
+    #[test]
+    fn theta_star_never_costs_more_than_the_grid(case in case()) {
+        let Some(case) = case else { return Ok(()); };
+        let grid = case.grid();
+        let (s, g) = (case.start, case.goal);
+        let mut space = SearchSpace::new();
+        for weighted in [false, true] {
+            let model = if weighted { Model::Integrated } else { Model::Length };
+            let want = reference(&grid, s, g, model);
+            let t = theta_star(&grid, &mut space, s, g, weighted);
+            prop_assert_eq!(want.is_some(), t.is_some());
+            let (Some(want), Some(t)) = (want, t) else { continue };
+            let pic = art(&grid, &t.cells, s, g);
+            prop_assert!(t.cost <= want * (1.0 + 1e-9), "theta* {} > grid {want}\n{pic}", t.cost);
+            prop_assert_eq!(t.cells.first(), Some(&(s as u32)));
+            prop_assert_eq!(t.cells.last(), Some(&(g as u32)));
+            let mut sum = 0.0;
+            for pair in t.cells.windows(2) {
+                for k in touched(&grid, pair[0] as usize, pair[1] as usize) {
+                    prop_assert!(!grid.is_blocked(k), "theta* leg {:?} touches blocked {k}\n{pic}", pair);
+                }
+                sum += segment_cost(&grid, pair[0] as usize, pair[1] as usize, weighted).unwrap_or(f64::INFINITY);
+            }
+            prop_assert!(close(sum, t.cost), "theta* cost {} is not its segments' {sum}\n{pic}", t.cost);
+        }
+    }
+
+    #[test]
+    fn supercover_is_exact(case in case()) {
+        let Some(case) = case else { return Ok(()); };
+        let grid = case.grid();
+        let (s, g) = (case.start, case.goal);
+        let mine = metrics::touched_cells(&grid, &[s as u32, g as u32]);
+        let mut theirs: Vec<u32> = touched(&grid, s, g).into_iter().map(|k| k as u32).collect();
+        theirs.sort_unstable();
+        prop_assert_eq!(mine, theirs);
+    }
+}
