@@ -24,12 +24,19 @@
 //! [`Problem`]s naming file, record and field, never silent merges); [`geometry`] assembles
 //! the topology; [`open`] and [`decode_cell`] return the owned [`Chart`]. Bytes that are not
 //! valid ISO 8211 give an [`Error`], never a panic.
+//!
+//! Several cells, exchange sets and directories: [`open_any`] opens any mix of `.000` cells,
+//! `CATALOG.031` catalogues and directories (searched for catalogues, else for cells) into one
+//! [`Chart`], each [`Feature::cell`] indexing [`Chart::cells`]; [`ExchangeSet`] reads a
+//! catalogue on its own. Missing files, CRC mismatches and file names that would leave the
+//! exchange set's root are reported as problems naming the CATD record.
 #![deny(missing_docs)]
 
 pub mod catalogue;
 pub mod codes;
 mod decode;
 pub mod error;
+pub mod exchange;
 pub mod geometry;
 pub mod iso8211;
 pub mod model;
@@ -40,6 +47,7 @@ mod update;
 
 pub use codes::{AttributeCode, ObjectClass};
 pub use error::{Error, FieldTag, FormatErrorKind};
+pub use exchange::{open_any, CatalogEntry, CellFiles, ExchangeSet, Implementation};
 pub use model::{
     AttrValue, Attribute, CellInfo, Chart, Feature, FeatureRef, Geometry, LonLat, Polygon,
     Primitive, Problem, Severity, Sounding,

@@ -1,0 +1,1219 @@
+//! Exchange sets and opening several cells into one [`Chart`].
+//!
+//! An S-57 exchange set is a directory tree whose root (named `ENC_ROOT` for ENCs) holds the
+//! catalogue `CATALOG.031`: an ISO 8211 file with one catalogue directory record (CATD) per
+//! file of the set, giving the file's name relative to the root, its implementation (`BIN`
+//! cells and updates, `ASC`/`TXT` text), its coverage and, optionally, its CRC-32.
+//!
+//! [`ExchangeSet::read`] reads a catalogue and resolves its file names; [`open_any`] opens any
+//! mix of base cells, directories and catalogues into one [`Chart`], each cell with its
+//! updates in order. What is wrong with the set (a listed file that is missing, a CRC that does
+//! not match, a file name that would leave the root) becomes a [`Problem`] naming the file and
+//! the CATD record; whatever can be loaded still loads.
+//!
+//! File names from a catalogue never escape the exchange set's root: names holding `..`, a
+//! leading separator or a drive letter are rejected, and a name that resolves (through
+//! symbolic links) outside the root is rejected after canonicalisation.
+
+use std::collections::{BTreeMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, FieldTag, Result};
+use crate::iso8211::{Field, Reader, Value};
+use crate::model::{Chart, Problem, Severity};
+use crate::open::{decode_cell_into, find_updates, OpenOptions};
+
+/// The file name of an exchange set catalogue.
+pub const CATALOG_FILE_NAME: &str = "CATALOG.031";
+
+/// The name S-57 gives the root directory of an ENC exchange set.
+pub const ROOT_DIR_NAME: &str = "ENC_ROOT";
+
+/// Deepest directory nesting searched below a directory given to [`open_any`].
+const MAX_DEPTH: usize = 16;
+
+/// The implementation of a catalogued file (CATD IMPL).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Implementation {
+    /// `ASC`: an ASCII file in ISO 8211 form (the catalogue itself).
+    Ascii,
+    /// `BIN`: a binary ISO 8211 file (a base cell or an update).
+    Binary,
+    /// `TXT`: a text file (README, text referenced by TXTDSC/NTXTDS).
+    Text,
+    /// Anything else, as stored (e.g. `TIF`, `PNG` for pictures).
+    Other(String),
+}
+
+impl Implementation {
+    fn parse(s: &str) -> Self {
+        match s.trim() {
+            "ASC" => Self::Ascii,
+            "BIN" => Self::Binary,
+            "TXT" => Self::Text,
+            other => Self::Other(other.to_owned()),
+        }
+    }
+}
+
+/// One catalogue directory record (CATD) of a `CATALOG.031`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CatalogEntry {
+    /// Record identification number (RCID).
+    pub rcid: u32,
+    /// The file name as stored (FILE), relative to the root, with `\` separators.
+    pub file: String,
+    /// Long file name (LFIL), often empty.
+    pub long_file: String,
+    /// Volume (VOLM), e.g. `V01X01`.
+    pub volume: String,
+    /// Implementation (IMPL).
+    pub implementation: Implementation,
+    /// Coverage `[west, south, east, north]` in degrees (WLON, SLAT, ELON, NLAT), when all
+    /// four are given.
+    pub bounds: Option<[f64; 4]>,
+    /// The CRC-32 of the file (CRCS), when given as hexadecimal digits.
+    pub crc: Option<u32>,
+    /// Comment (COMT).
+    pub comment: String,
+    /// Where the file is: the root joined with FILE (matched case-insensitively where the
+    /// exact name is missing); `None` when the file is missing or its name was rejected.
+    pub path: Option<PathBuf>,
+}
+
+impl CatalogEntry {
+    /// The base name of FILE (after the last `\` or `/`).
+    pub fn file_name(&self) -> &str {
+        self.file.rsplit(['\\', '/']).next().unwrap_or(&self.file)
+    }
+
+    /// For a cell file (extension of three digits): its stem and number (0 for the base
+    /// cell, 1… for updates).
+    pub fn cell_file(&self) -> Option<(&str, u32)> {
+        cell_file_name(self.file_name())
+    }
+
+    fn record(&self) -> String {
+        format!("CATD RCID {}", self.rcid)
+    }
+}
+
+/// `(stem, number)` for a name ending in a three-digit extension (not the catalogue, whose
+/// extension `031` is digits too).
+fn cell_file_name(name: &str) -> Option<(&str, u32)> {
+    if name.eq_ignore_ascii_case(CATALOG_FILE_NAME) {
+        return None;
+    }
+    let (stem, ext) = name.rsplit_once('.')?;
+    if stem.is_empty() || ext.len() != 3 || !ext.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    ext.parse().ok().map(|n| (stem, n))
+}
+
+/// One cell of an exchange set: its base file and its updates, as indexes into
+/// [`ExchangeSet::entries`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CellFiles {
+    /// The cell name (the file stem, e.g. `AA500006`).
+    pub name: String,
+    /// The base cell's entry (`.000`); `None` when the catalogue lists updates only.
+    pub base: Option<usize>,
+    /// The update entries, by update number.
+    pub updates: Vec<usize>,
+}
+
+/// A catalogue read from disk, with its file names resolved inside the root.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExchangeSet {
+    /// The root: the directory holding the catalogue.
+    pub root: PathBuf,
+    /// The catalogue file.
+    pub catalog: PathBuf,
+    /// The catalogue directory records, in file order.
+    pub entries: Vec<CatalogEntry>,
+    /// The cells listed, by name.
+    pub cells: Vec<CellFiles>,
+    /// What was wrong with the catalogue or the files it lists (missing files, rejected names,
+    /// updates beside a cell that the catalogue omits). CRCs are checked when the set is
+    /// opened ([`ExchangeSet::open_into`]) or by [`ExchangeSet::verify`].
+    pub problems: Vec<Problem>,
+}
+
+impl ExchangeSet {
+    /// Reads a catalogue: `path` is a `CATALOG.031` file or the directory holding it.
+    ///
+    /// ```
+    /// let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/iho-s58/AA500006/ENC_ROOT");
+    /// let set = encroute_s57::ExchangeSet::read(root)?;
+    /// assert_eq!(set.cells.len(), 1);
+    /// assert_eq!(set.cells[0].updates.len(), 2); // AA500006.001 and .002
+    /// # Ok::<(), encroute_s57::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::Io`] when the catalogue cannot be read (or a directory holds none),
+    /// [`Error::LimitExceeded`] for a catalogue over the default size limit, [`Error::Format`]
+    /// when it is not valid ISO 8211.
+    pub fn read(path: impl AsRef<Path>) -> Result<Self> {
+        Self::read_with(path, &OpenOptions::default())
+    }
+
+    /// [`ExchangeSet::read`] with options (the file size limit).
+    ///
+    /// # Errors
+    /// As [`ExchangeSet::read`].
+    pub fn read_with(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Self> {
+        let path = path.as_ref();
+        let catalog = if path.is_dir() {
+            find_child(path, CATALOG_FILE_NAME).ok_or_else(|| Error::Io {
+                path: path.join(CATALOG_FILE_NAME),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    "the directory holds no CATALOG.031",
+                ),
+            })?
+        } else {
+            path.to_path_buf()
+        };
+        let root = match catalog.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let bytes = read_limited(&catalog, options)?;
+        let mut problems = Vec::new();
+        let mut entries = parse_catalog(&catalog, &bytes, &mut problems)?;
+        let root_name = root.canonicalize().ok();
+        let root_name = root_name
+            .as_deref()
+            .and_then(Path::file_name)
+            .and_then(|n| n.to_str());
+        if let Some(name) = root_name.filter(|n| !n.eq_ignore_ascii_case(ROOT_DIR_NAME)) {
+            problems.push(Problem {
+                severity: Severity::Warning,
+                file: catalog.clone(),
+                record: String::new(),
+                field: String::new(),
+                message: format!(
+                    "the exchange set root directory is named {name:?}; S-57 names it {ROOT_DIR_NAME}"
+                ),
+            });
+        }
+        let mut set_problem = |severity, entry: &CatalogEntry, field: &str, message: String| {
+            problems.push(Problem {
+                severity,
+                file: catalog.clone(),
+                record: entry.record(),
+                field: field.to_owned(),
+                message,
+            });
+        };
+        let canon_root = root.canonicalize().map_err(|source| Error::Io {
+            path: root.clone(),
+            source,
+        })?;
+        for entry in &mut entries {
+            if entry.file.eq_ignore_ascii_case(CATALOG_FILE_NAME) {
+                entry.path = Some(catalog.clone());
+                continue;
+            }
+            match resolve(&root, &canon_root, &entry.file) {
+                Ok(Some(p)) => entry.path = Some(p),
+                Ok(None) => {
+                    let (severity, what) = match entry.cell_file() {
+                        Some((_, 0)) => (Severity::Error, "base cell"),
+                        Some(_) => (Severity::Error, "update file"),
+                        None => (Severity::Warning, "file"),
+                    };
+                    set_problem(
+                        severity,
+                        entry,
+                        "FILE",
+                        format!(
+                            "the {what} {:?} listed in the catalogue is missing from the exchange set",
+                            entry.file
+                        ),
+                    );
+                }
+                Err(reason) => set_problem(
+                    Severity::Error,
+                    entry,
+                    "FILE",
+                    format!("the file name {:?} is rejected: {reason}", entry.file),
+                ),
+            }
+        }
+        let cells = group_cells(&entries);
+        for cell in &cells {
+            let Some(base) = cell.base.and_then(|b| entries.get(b)) else {
+                if let Some(first) = cell.updates.first().and_then(|&u| entries.get(u)) {
+                    set_problem(
+                        Severity::Error,
+                        first,
+                        "FILE",
+                        format!(
+                            "the catalogue lists update files of cell {} but not its base cell {}.000; the updates cannot be applied",
+                            cell.name, cell.name
+                        ),
+                    );
+                }
+                continue;
+            };
+            let Some(base_path) = &base.path else {
+                continue;
+            };
+            // Update files beside the base cell that the catalogue does not list.
+            let listed: HashSet<PathBuf> = cell
+                .updates
+                .iter()
+                .filter_map(|&u| entries.get(u)?.path.as_ref()?.canonicalize().ok())
+                .collect();
+            for found in find_updates(base_path).unwrap_or_default() {
+                let known = found
+                    .canonicalize()
+                    .map(|c| listed.contains(&c))
+                    .unwrap_or(true);
+                if !known {
+                    set_problem(
+                        Severity::Warning,
+                        base,
+                        "FILE",
+                        format!(
+                            "{} is beside the cell but not listed in the catalogue; it is not applied",
+                            found.display()
+                        ),
+                    );
+                }
+            }
+        }
+        Ok(ExchangeSet {
+            root,
+            catalog,
+            entries,
+            cells,
+            problems,
+        })
+    }
+
+    /// Checks the CRC-32 of every listed file that is present and has a CRC, reading each
+    /// file once. Returns one [`Severity::Error`] problem per mismatch (and per file that
+    /// cannot be read).
+    pub fn verify(&self, options: &OpenOptions) -> Vec<Problem> {
+        let mut problems = Vec::new();
+        for entry in &self.entries {
+            let (Some(path), Some(_)) = (&entry.path, entry.crc) else {
+                continue;
+            };
+            if path == &self.catalog {
+                continue;
+            }
+            match read_limited(path, options) {
+                Ok(bytes) => problems.extend(self.crc_problem(entry, path, &bytes)),
+                Err(e) => problems.push(Problem {
+                    severity: Severity::Error,
+                    file: path.clone(),
+                    record: entry.record(),
+                    field: "CRCS".into(),
+                    message: format!("the CRC cannot be checked: {e}"),
+                }),
+            }
+        }
+        problems
+    }
+
+    fn crc_problem(&self, entry: &CatalogEntry, path: &Path, bytes: &[u8]) -> Option<Problem> {
+        let expected = entry.crc?;
+        let actual = crc32fast::hash(bytes);
+        (actual != expected).then(|| Problem {
+            severity: Severity::Error,
+            file: path.to_path_buf(),
+            record: entry.record(),
+            field: "CRCS".into(),
+            message: format!(
+                "the file's CRC-32 is {actual:08X} but {} says {expected:08X}: the file is corrupt or was changed after the catalogue was made (it is loaded as it is)",
+                self.catalog.display()
+            ),
+        })
+    }
+
+    /// Opens the set's cells, each with its listed updates in order (no updates when
+    /// `options.apply_updates` is false), into one chart. The set's problems and the CRC
+    /// mismatches are added to the chart's problems.
+    ///
+    /// # Errors
+    /// As [`ExchangeSet::open_into`].
+    pub fn open(&self, options: &OpenOptions) -> Result<Chart> {
+        let mut chart = Chart::default();
+        let loaded = self.open_into(&mut chart, options)?;
+        if loaded == 0 {
+            return Err(nothing_loaded(&self.catalog, &chart.problems));
+        }
+        Ok(chart)
+    }
+
+    /// [`ExchangeSet::open`] into an existing chart; returns how many cells were added. A
+    /// cell that cannot be read or decoded becomes a [`Severity::Error`] problem and the
+    /// other cells still load.
+    ///
+    /// # Errors
+    /// None today: every failure is reported as a problem; the `Result` leaves room for
+    /// failures that stop the whole set.
+    pub fn open_into(&self, chart: &mut Chart, options: &OpenOptions) -> Result<usize> {
+        let mut opener = Opener::new(options);
+        opener.exchange_set(chart, self);
+        Ok(opener.loaded)
+    }
+}
+
+/// Text of a catalogue subfield: ASCII (lexical level 0) as stored, bytes beyond ASCII taken
+/// as ISO 8859-1 so nothing is lost.
+fn latin1(bytes: &[u8]) -> String {
+    bytes.iter().map(|&b| char::from(b)).collect()
+}
+
+/// Reads the CATD records of a catalogue. A record that cannot be read is reported and
+/// skipped; a broken record structure ends the catalogue (reported) with the entries so far.
+fn parse_catalog(
+    path: &Path,
+    bytes: &[u8],
+    problems: &mut Vec<Problem>,
+) -> Result<Vec<CatalogEntry>> {
+    let reader = Reader::new(bytes).map_err(|e| e.with_file(path))?;
+    if reader.field_desc(b"CATD").is_none() {
+        return Err(Error::format(
+            0,
+            crate::error::FormatErrorKind::MissingField(
+                "CATD in the data descriptive record (this is not an exchange set catalogue)",
+            ),
+        )
+        .with_record(0)
+        .with_file(path));
+    }
+    let mut entries = Vec::new();
+    let mut problem = |severity, record: String, field: &str, message: String| {
+        problems.push(Problem {
+            severity,
+            file: path.to_path_buf(),
+            record,
+            field: field.to_owned(),
+            message,
+        });
+    };
+    for rec in reader.records() {
+        let rec = match rec {
+            Ok(r) => r,
+            Err(e) => {
+                problem(
+                    Severity::Error,
+                    String::new(),
+                    "",
+                    format!(
+                        "the catalogue's record structure is broken, so later records are not read: {}",
+                        e.with_file(path)
+                    ),
+                );
+                break;
+            }
+        };
+        let index = rec.index();
+        let Some(catd) = rec.field(b"CATD") else {
+            problem(
+                Severity::Warning,
+                format!("record {index}"),
+                "",
+                "the record has no CATD field and is ignored".into(),
+            );
+            continue;
+        };
+        let (entry, issues) = catd_entry(&catd);
+        let record = entry
+            .as_ref()
+            .map_or_else(|| format!("record {index}"), CatalogEntry::record);
+        for (severity, field, message) in issues {
+            problem(severity, record.clone(), field, message);
+        }
+        entries.extend(entry);
+    }
+    Ok(entries)
+}
+
+type Issue = (Severity, &'static str, String);
+
+/// One CATD field as an entry (`None` when it names no file), with what was odd about it.
+fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
+    let mut issues = Vec::new();
+    let mut values: Vec<(&[u8], Value<'_>)> = Vec::with_capacity(12);
+    for sub in catd.subfields() {
+        match sub {
+            Ok((i, v)) => {
+                if let Some(d) = catd.desc().subfields().get(i) {
+                    values.push((d.label(), v));
+                }
+            }
+            Err(e) => {
+                issues.push((
+                    Severity::Warning,
+                    "CATD",
+                    format!("the field ends early; the subfields after the last one read are taken as empty: {e}"),
+                ));
+                break;
+            }
+        }
+    }
+    let get = |label: &str| {
+        values
+            .iter()
+            .find(|(l, _)| *l == label.as_bytes())
+            .map(|(_, v)| *v)
+    };
+    let text = |label: &str| get(label).map_or_else(String::new, |v| latin1(v.as_bytes()));
+    let file = text("FILE").trim().to_owned();
+    if file.is_empty() {
+        issues.push((
+            Severity::Warning,
+            "FILE",
+            "the catalogue record names no file and is ignored".into(),
+        ));
+        return (None, issues);
+    }
+    let rcnm = text("RCNM");
+    if rcnm.trim() != "CD" {
+        issues.push((
+            Severity::Warning,
+            "RCNM",
+            format!("RCNM is {rcnm:?}, not \"CD\""),
+        ));
+    }
+    let rcid = get("RCID").and_then(|v| v.as_u64()).unwrap_or_else(|| {
+        issues.push((
+            Severity::Warning,
+            "RCID",
+            "RCID is missing or not a number; 0 is used".into(),
+        ));
+        0
+    });
+    let coord = |a: &str, b: &str| {
+        get(a)
+            .or_else(|| get(b))
+            .and_then(|v| v.as_f64())
+            .filter(|f| f.is_finite())
+    };
+    let bounds = match (
+        coord("WLON", "WLAT"),
+        coord("SLAT", "SLAT"),
+        coord("ELON", "ELAT"),
+        coord("NLAT", "NLAT"),
+    ) {
+        (Some(w), Some(s), Some(e), Some(n)) => Some([w, s, e, n]),
+        _ => None,
+    };
+    let crcs = text("CRCS");
+    let crcs = crcs.trim();
+    let crc = if crcs.is_empty() {
+        None
+    } else if crcs.len() <= 8 && crcs.bytes().all(|b| b.is_ascii_hexdigit()) {
+        u32::from_str_radix(crcs, 16).ok()
+    } else {
+        issues.push((
+            Severity::Warning,
+            "CRCS",
+            format!("CRCS {crcs:?} is not a CRC-32 in hexadecimal digits; the file's CRC is not checked"),
+        ));
+        None
+    };
+    let entry = CatalogEntry {
+        rcid: u32::try_from(rcid).unwrap_or(u32::MAX),
+        file,
+        long_file: text("LFIL"),
+        volume: text("VOLM"),
+        implementation: Implementation::parse(&text("IMPL")),
+        bounds,
+        crc,
+        comment: text("COMT"),
+        path: None,
+    };
+    (Some(entry), issues)
+}
+
+/// Resolves a catalogue file name inside the root: `Ok(None)` when the file is missing,
+/// `Err(reason)` when the name is not acceptable (it would leave the root).
+fn resolve(
+    root: &Path,
+    canon_root: &Path,
+    name: &str,
+) -> std::result::Result<Option<PathBuf>, &'static str> {
+    if name.starts_with(['\\', '/']) {
+        return Err("it is an absolute path; catalogue names are relative to the root");
+    }
+    if name.contains(':') {
+        return Err("it holds a drive letter or device name (':')");
+    }
+    if name.contains('\0') {
+        return Err("it holds a NUL character");
+    }
+    let mut parts = Vec::new();
+    for part in name.split(['\\', '/']) {
+        match part {
+            "" | "." => {}
+            ".." => return Err("it climbs out of the root ('..')"),
+            p => parts.push(p),
+        }
+    }
+    if parts.is_empty() {
+        return Err("it names no file");
+    }
+    let mut path = root.to_path_buf();
+    for part in parts {
+        let exact = path.join(part);
+        if std::fs::symlink_metadata(&exact).is_ok() {
+            path = exact;
+            continue;
+        }
+        match find_child(&path, part) {
+            Some(p) => path = p,
+            None => return Ok(None),
+        }
+    }
+    let Ok(canon) = path.canonicalize() else {
+        // A dangling symbolic link: nothing to read.
+        return Ok(None);
+    };
+    if !canon.starts_with(canon_root) {
+        return Err("it resolves outside the root (through a symbolic link)");
+    }
+    Ok(canon.is_file().then_some(path))
+}
+
+/// The entry of `dir` named `name`, the exact name first, then matched case-insensitively
+/// (catalogues are written on systems that ignore case); the first match in sorted order.
+fn find_child(dir: &Path, name: &str) -> Option<PathBuf> {
+    let exact = dir.join(name);
+    if std::fs::symlink_metadata(&exact).is_ok() {
+        return Some(exact);
+    }
+    let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .filter(|e| {
+            e.file_name()
+                .to_str()
+                .is_some_and(|n| n.eq_ignore_ascii_case(name))
+        })
+        .map(|e| e.path())
+        .collect();
+    found.sort();
+    found.into_iter().next()
+}
+
+/// Groups the cell files of a catalogue by cell name (case-insensitive), updates by number.
+fn group_cells(entries: &[CatalogEntry]) -> Vec<CellFiles> {
+    /// Name as first written, base entry, update entries by number.
+    type Grouped = (String, Option<usize>, BTreeMap<u32, usize>);
+    let mut cells: BTreeMap<String, Grouped> = BTreeMap::new();
+    for (i, e) in entries.iter().enumerate() {
+        let Some((stem, n)) = e.cell_file() else {
+            continue;
+        };
+        let cell = cells
+            .entry(stem.to_ascii_uppercase())
+            .or_insert_with(|| (stem.to_owned(), None, BTreeMap::new()));
+        if n == 0 {
+            cell.1.get_or_insert(i);
+        } else {
+            cell.2.entry(n).or_insert(i);
+        }
+    }
+    cells
+        .into_values()
+        .map(|(name, base, updates)| CellFiles {
+            name,
+            base,
+            updates: updates.into_values().collect(),
+        })
+        .collect()
+}
+
+/// Reads a file, refusing one over the size limit before reading it.
+fn read_limited(path: &Path, options: &OpenOptions) -> Result<Vec<u8>> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let len = std::fs::metadata(path).map_err(io)?.len();
+    if len > options.max_file_size {
+        return Err(Error::LimitExceeded {
+            file: path.to_path_buf(),
+            what: "file size in bytes",
+            limit: options.max_file_size,
+            actual: len,
+        });
+    }
+    std::fs::read(path).map_err(io)
+}
+
+/// The error when nothing could be loaded: it quotes the first problems met.
+fn nothing_loaded(path: &Path, problems: &[Problem]) -> Error {
+    let mut reason = String::from("no cell could be loaded");
+    let serious: Vec<&Problem> = problems
+        .iter()
+        .filter(|p| p.severity == Severity::Error)
+        .collect();
+    for (i, p) in serious.iter().take(3).enumerate() {
+        reason.push_str(if i == 0 { ": " } else { "; " });
+        reason.push_str(&p.to_string());
+    }
+    if serious.len() > 3 {
+        reason.push_str(&format!(" (and {} more)", serious.len() - 3));
+    }
+    Error::InvalidInput {
+        path: path.to_path_buf(),
+        reason,
+    }
+}
+
+/// A problem from an error that stopped a file from loading, keeping its record and field.
+fn error_problem(path: &Path, e: &Error, what: &str) -> Problem {
+    let (record, field) = match e {
+        Error::Format {
+            record,
+            rcid,
+            field,
+            ..
+        } => (
+            match (record, rcid) {
+                (Some(i), Some(r)) => format!("record {i} (RCID {r})"),
+                (Some(i), None) => format!("record {i}"),
+                (None, Some(r)) => format!("record RCID {r}"),
+                (None, None) => String::new(),
+            },
+            field.map(|f: FieldTag| f.to_string()).unwrap_or_default(),
+        ),
+        _ => (String::new(), String::new()),
+    };
+    Problem {
+        severity: Severity::Error,
+        file: path.to_path_buf(),
+        record,
+        field,
+        message: format!("{what}: {e}"),
+    }
+}
+
+fn is_catalog(path: &Path) -> bool {
+    path.file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.eq_ignore_ascii_case(CATALOG_FILE_NAME))
+}
+
+fn is_base_cell(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e == "000")
+}
+
+/// Loads cells into a chart once each (by canonical path), turning failures into problems.
+struct Opener<'o> {
+    options: &'o OpenOptions,
+    /// Canonical paths of the base cells loaded or tried.
+    seen: HashSet<PathBuf>,
+    /// Cells added.
+    loaded: usize,
+    /// The first error that stopped a cell from loading.
+    first_error: Option<Error>,
+}
+
+impl<'o> Opener<'o> {
+    fn new(options: &'o OpenOptions) -> Self {
+        Opener {
+            options,
+            seen: HashSet::new(),
+            loaded: 0,
+            first_error: None,
+        }
+    }
+
+    /// True the first time a base cell is met.
+    fn first_time(&mut self, base: &Path) -> bool {
+        let key = base.canonicalize().unwrap_or_else(|_| base.to_path_buf());
+        self.seen.insert(key)
+    }
+
+    /// Reads and decodes one cell with the given updates (each with its CATD entry, for
+    /// the CRC check); a failure is pushed to the chart's problems and kept.
+    fn cell(
+        &mut self,
+        chart: &mut Chart,
+        base: (&Path, Option<&CatalogEntry>),
+        updates: &[(&Path, Option<&CatalogEntry>)],
+        set: Option<&ExchangeSet>,
+    ) -> Result<usize> {
+        let check = |chart: &mut Chart, path: &Path, entry: Option<&CatalogEntry>, bytes: &[u8]| {
+            if let (Some(set), Some(entry)) = (set, entry) {
+                chart.problems.extend(set.crc_problem(entry, path, bytes));
+            }
+        };
+        let base_bytes = read_limited(base.0, self.options)?;
+        check(chart, base.0, base.1, &base_bytes);
+        let mut update_bytes = Vec::with_capacity(updates.len());
+        for &(path, entry) in updates {
+            match read_limited(path, self.options) {
+                Ok(bytes) => {
+                    check(chart, path, entry, &bytes);
+                    update_bytes.push((path, bytes));
+                }
+                Err(e) => {
+                    // The decoder reports the gap this leaves in the chain.
+                    chart
+                        .problems
+                        .push(error_problem(path, &e, "the update file cannot be read"));
+                }
+            }
+        }
+        let refs: Vec<(&Path, &[u8])> = update_bytes
+            .iter()
+            .map(|(p, b)| (*p, b.as_slice()))
+            .collect();
+        let index = decode_cell_into(chart, base.0, &base_bytes, &refs)?;
+        self.loaded += 1;
+        Ok(index)
+    }
+
+    /// [`Opener::cell`] for a cell met while searching: a failure becomes a problem.
+    fn found_cell(
+        &mut self,
+        chart: &mut Chart,
+        base: (&Path, Option<&CatalogEntry>),
+        updates: &[(&Path, Option<&CatalogEntry>)],
+        set: Option<&ExchangeSet>,
+    ) {
+        if !self.first_time(base.0) {
+            return;
+        }
+        if let Err(e) = self.cell(chart, base, updates, set) {
+            chart
+                .problems
+                .push(error_problem(base.0, &e, "the cell cannot be loaded"));
+            self.first_error.get_or_insert(e);
+        }
+    }
+
+    /// A base cell found by name (no catalogue), with the updates beside it.
+    fn cell_by_name(&mut self, chart: &mut Chart, base: &Path) {
+        let updates = if self.options.apply_updates {
+            match find_updates(base) {
+                Ok(u) => u,
+                Err(e) => {
+                    chart.problems.push(error_problem(
+                        base,
+                        &e,
+                        "the updates beside the cell cannot be listed",
+                    ));
+                    Vec::new()
+                }
+            }
+        } else {
+            Vec::new()
+        };
+        let updates: Vec<(&Path, Option<&CatalogEntry>)> =
+            updates.iter().map(|u| (u.as_path(), None)).collect();
+        self.found_cell(chart, (base, None), &updates, None);
+    }
+
+    /// Every cell of an exchange set, with its problems.
+    fn exchange_set(&mut self, chart: &mut Chart, set: &ExchangeSet) {
+        chart.problems.extend(set.problems.iter().cloned());
+        for cell in &set.cells {
+            let Some(base_entry) = cell.base.and_then(|b| set.entries.get(b)) else {
+                continue;
+            };
+            let Some(base) = &base_entry.path else {
+                if !cell.updates.is_empty() {
+                    chart.problems.push(Problem {
+                        severity: Severity::Error,
+                        file: set.catalog.clone(),
+                        record: base_entry.record(),
+                        field: "FILE".into(),
+                        message: format!(
+                            "cell {} is not loaded: its base cell is missing, so its {} update file(s) cannot be applied",
+                            cell.name,
+                            cell.updates.len()
+                        ),
+                    });
+                }
+                continue;
+            };
+            let updates: Vec<(&Path, Option<&CatalogEntry>)> = if self.options.apply_updates {
+                cell.updates
+                    .iter()
+                    .filter_map(|&u| {
+                        let e = set.entries.get(u)?;
+                        Some((e.path.as_deref()?, Some(e)))
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            self.found_cell(chart, (base, Some(base_entry)), &updates, Some(set));
+        }
+        // Text and picture files are not loaded, but their CRCs are checked too.
+        for entry in &set.entries {
+            if entry.cell_file().is_some() || entry.crc.is_none() {
+                continue;
+            }
+            let Some(path) = entry.path.as_deref().filter(|p| *p != set.catalog) else {
+                continue;
+            };
+            match read_limited(path, self.options) {
+                Ok(bytes) => chart.problems.extend(set.crc_problem(entry, path, &bytes)),
+                Err(e) => {
+                    chart
+                        .problems
+                        .push(error_problem(path, &e, "the file's CRC cannot be checked"))
+                }
+            }
+        }
+    }
+
+    /// A directory: every catalogue below it, then the base cells no catalogue lists.
+    fn directory(&mut self, chart: &mut Chart, dir: &Path) {
+        let mut catalogs = Vec::new();
+        let mut cells = Vec::new();
+        walk(dir, 0, &mut catalogs, &mut cells);
+        let mut listed: HashSet<PathBuf> = HashSet::new();
+        for catalog in &catalogs {
+            match ExchangeSet::read_with(catalog, self.options) {
+                Ok(set) => {
+                    listed.extend(
+                        set.entries
+                            .iter()
+                            .filter_map(|e| e.path.as_ref()?.canonicalize().ok()),
+                    );
+                    self.exchange_set(chart, &set);
+                }
+                Err(e) => chart.problems.push(error_problem(
+                    catalog,
+                    &e,
+                    "the catalogue cannot be read; the cells beside it are opened by name",
+                )),
+            }
+        }
+        if catalogs.is_empty() {
+            chart.problems.push(Problem {
+                severity: Severity::Warning,
+                file: dir.to_path_buf(),
+                record: String::new(),
+                field: String::new(),
+                message: format!(
+                    "no {CATALOG_FILE_NAME} below this directory: its {} base cell(s) are opened by name, with the updates beside them and no CRC check",
+                    cells.len()
+                ),
+            });
+        }
+        for cell in &cells {
+            let known = cell
+                .canonicalize()
+                .map(|c| listed.contains(&c))
+                .unwrap_or(false);
+            if known {
+                continue;
+            }
+            if !catalogs.is_empty() {
+                chart.problems.push(Problem {
+                    severity: Severity::Warning,
+                    file: cell.clone(),
+                    record: String::new(),
+                    field: String::new(),
+                    message: format!(
+                        "the cell is not listed in any {CATALOG_FILE_NAME} found; it is opened by name with the updates beside it"
+                    ),
+                });
+            }
+            self.cell_by_name(chart, cell);
+        }
+    }
+}
+
+/// Collects catalogues and base cells below `dir`, sorted, without following symbolic links
+/// to directories.
+fn walk(dir: &Path, depth: usize, catalogs: &mut Vec<PathBuf>, cells: &mut Vec<PathBuf>) {
+    let Ok(read) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<(PathBuf, std::fs::FileType)> = read
+        .filter_map(|e| e.ok())
+        .filter_map(|e| Some((e.path(), e.file_type().ok()?)))
+        .collect();
+    entries.sort_by(|a, b| a.0.cmp(&b.0));
+    for (path, kind) in entries {
+        if kind.is_dir() {
+            if depth < MAX_DEPTH {
+                walk(&path, depth + 1, catalogs, cells);
+            }
+        } else if is_catalog(&path) {
+            catalogs.push(path);
+        } else if is_base_cell(&path) && path.is_file() {
+            cells.push(path);
+        }
+    }
+}
+
+/// Opens any mix of base cells (`.000`), exchange set catalogues (`CATALOG.031`) and
+/// directories into one [`Chart`]; [`crate::Feature::cell`] indexes [`Chart::cells`], in the
+/// order the cells were opened.
+///
+/// - A `.000` is opened with the updates beside it (`.001`, `.002`, …, as [`find_updates`]).
+/// - A `CATALOG.031` is opened as an exchange set ([`ExchangeSet`]): its cells with the
+///   updates it lists, CRCs checked.
+/// - A directory is searched (recursively, symbolic links to directories not followed) for
+///   catalogues; base cells that no catalogue lists, or every base cell when there is no
+///   catalogue, are opened by name.
+///
+/// A cell met twice is loaded once. Problems of the exchange sets (missing files, CRC
+/// mismatches, rejected names) and of decoding are on [`Chart::problems`].
+///
+/// ```
+/// let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa");
+/// let chart = encroute_s57::open_any(
+///     &[format!("{noaa}/US5AK5SI/US5AK5SI.000"), format!("{noaa}/US5AK5SJ/US5AK5SJ.000")],
+///     &encroute_s57::OpenOptions::default(),
+/// )?;
+/// assert_eq!(chart.cells.len(), 2);
+/// assert!(chart.features.iter().any(|f| f.cell == 1));
+/// # Ok::<(), encroute_s57::Error>(())
+/// ```
+///
+/// # Errors
+/// For a path given: [`Error::Io`] when it does not exist or cannot be read,
+/// [`Error::InvalidInput`] for an update file (open its base cell), and the errors of
+/// [`crate::open`] for a base cell; for a catalogue, those of [`ExchangeSet::read`]. When
+/// nothing could be loaded at all: the error that stopped the first cell found, or
+/// [`Error::InvalidInput`] quoting the problems met.
+pub fn open_any<P: AsRef<Path>>(paths: &[P], options: &OpenOptions) -> Result<Chart> {
+    let mut chart = Chart::default();
+    let mut opener = Opener::new(options);
+    for path in paths {
+        let path = path.as_ref();
+        let meta = std::fs::metadata(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        if meta.is_dir() {
+            opener.directory(&mut chart, path);
+        } else if is_catalog(path) {
+            let set = ExchangeSet::read_with(path, options)?;
+            opener.exchange_set(&mut chart, &set);
+        } else {
+            if cell_file_name(
+                path.file_name()
+                    .and_then(|n| n.to_str())
+                    .unwrap_or_default(),
+            )
+            .is_some_and(|(_, n)| n != 0)
+            {
+                return Err(Error::InvalidInput {
+                    path: path.to_path_buf(),
+                    reason: "this is an update file; open the base cell (.000) instead".into(),
+                });
+            }
+            if !opener.first_time(path) {
+                continue;
+            }
+            let updates = if options.apply_updates {
+                find_updates(path)?
+            } else {
+                Vec::new()
+            };
+            let updates: Vec<(&Path, Option<&CatalogEntry>)> =
+                updates.iter().map(|u| (u.as_path(), None)).collect();
+            opener.cell(&mut chart, (path, None), &updates, None)?;
+        }
+    }
+    if opener.loaded == 0 {
+        let first = paths.first().map(|p| p.as_ref().to_path_buf());
+        return Err(match opener.first_error.take() {
+            Some(e) => e,
+            None => nothing_loaded(&first.unwrap_or_default(), &chart.problems),
+        });
+    }
+    Ok(chart)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::iso8211::write::{FieldData, FileBuilder};
+
+    /// A fresh, empty directory for one test.
+    fn scratch(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("encroute-exchange-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// A catalogue with one CATD record per `(file, impl, crcs)`.
+    fn catalogue(files: &[(&str, &str, &str)]) -> Vec<u8> {
+        let mut b = FileBuilder::new();
+        b.describe(
+            "0001",
+            "0100;&   ",
+            "ISO/IEC 8211 Record Identifier",
+            "",
+            "(I(5))",
+        );
+        b.describe(
+            "CATD",
+            "1600;&   ",
+            "Catalogue Directory Field",
+            "RCNM!RCID!FILE!LFIL!VOLM!IMPL!SLAT!WLON!NLAT!ELON!CRCS!COMT",
+            "(A(2),I(10),3A,A(3),4R,2A)",
+        );
+        for (i, (file, imp, crcs)) in files.iter().enumerate() {
+            let id = i + 1;
+            b.record(&[
+                ("0001", FieldData::new().fixed(&format!("{id:05}")).end()),
+                (
+                    "CATD",
+                    FieldData::new()
+                        .fixed("CD")
+                        .fixed(&format!("{id:010}"))
+                        .text(file)
+                        .text("")
+                        .text("V01X01")
+                        .fixed(imp)
+                        .text("60.5")
+                        .text("-32.5")
+                        .text("61")
+                        .text("-32")
+                        .text(crcs)
+                        .text("")
+                        .end(),
+                ),
+            ]);
+        }
+        b.build()
+    }
+
+    #[test]
+    fn catd_records_are_read_with_their_subfields() {
+        let bytes = catalogue(&[
+            ("CATALOG.031", "ASC", ""),
+            ("CELLS\\AA000001.000", "BIN", "0000abcd"),
+            ("README.TXT", "TXT", "not-a-crc"),
+        ]);
+        let mut problems = Vec::new();
+        let entries = parse_catalog(Path::new("CATALOG.031"), &bytes, &mut problems).unwrap();
+        assert_eq!(entries.len(), 3);
+        let cell = &entries[1];
+        assert_eq!(cell.rcid, 2);
+        assert_eq!(cell.file, "CELLS\\AA000001.000");
+        assert_eq!(cell.file_name(), "AA000001.000");
+        assert_eq!(cell.cell_file(), Some(("AA000001", 0)));
+        assert_eq!(cell.volume, "V01X01");
+        assert_eq!(cell.implementation, Implementation::Binary);
+        assert_eq!(cell.bounds, Some([-32.5, 60.5, -32.0, 61.0]));
+        assert_eq!(cell.crc, Some(0xABCD));
+        assert_eq!(entries[0].cell_file(), None, "CATALOG.031 is not a cell");
+        assert_eq!(entries[2].crc, None);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert_eq!(
+            (problems[0].record.as_str(), problems[0].field.as_str()),
+            ("CATD RCID 3", "CRCS")
+        );
+    }
+
+    #[test]
+    fn a_file_that_is_not_a_catalogue_is_an_error() {
+        let mut b = FileBuilder::new();
+        b.describe("0001", "0100;&   ", "Record identifier", "", "(b12)");
+        b.record(&[("0001", FieldData::new().b12(1).end())]);
+        let err = parse_catalog(Path::new("X.031"), &b.build(), &mut Vec::new()).unwrap_err();
+        assert!(err.to_string().contains("CATD"), "{err}");
+    }
+
+    #[test]
+    fn names_never_leave_the_root() {
+        let dir = scratch("escape");
+        let root = dir.join("ENC_ROOT");
+        std::fs::create_dir_all(root.join("Sub")).unwrap();
+        std::fs::write(dir.join("SECRET.000"), b"x").unwrap();
+        std::fs::write(root.join("Sub").join("Cell.000"), b"x").unwrap();
+        let canon = root.canonicalize().unwrap();
+        for bad in [
+            "..\\SECRET.000",
+            "SUB\\..\\..\\SECRET.000",
+            "\\SECRET.000",
+            "/etc/passwd",
+            "C:\\SECRET.000",
+            "C:SECRET.000",
+        ] {
+            assert!(resolve(&root, &canon, bad).is_err(), "{bad} accepted");
+        }
+        // Case differs from the disk: found case-insensitively, component by component.
+        let found = resolve(&root, &canon, "SUB\\CELL.000").unwrap().unwrap();
+        assert_eq!(found, root.join("Sub").join("Cell.000"));
+        assert_eq!(resolve(&root, &canon, "SUB\\NONE.000").unwrap(), None);
+        assert_eq!(resolve(&root, &canon, "Sub").unwrap(), None, "a directory");
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(dir.join("SECRET.000"), root.join("LINK.000")).unwrap();
+            assert!(resolve(&root, &canon, "LINK.000").is_err());
+            std::os::unix::fs::symlink(&dir, root.join("UP")).unwrap();
+            assert!(resolve(&root, &canon, "UP\\SECRET.000").is_err());
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn exchange_set_reports_missing_files_crc_mismatch_and_escapes() {
+        let dir = scratch("set");
+        let root = dir.join("ENC_ROOT");
+        std::fs::create_dir_all(&root).unwrap();
+        std::fs::write(root.join("README.TXT"), b"hello").unwrap();
+        let good = format!("{:08X}", crc32fast::hash(b"hello"));
+        std::fs::write(root.join("NOTES.TXT"), b"changed").unwrap();
+        let bytes = catalogue(&[
+            ("CATALOG.031", "ASC", ""),
+            ("AA000001.001", "BIN", ""),
+            ("readme.txt", "TXT", &good),
+            ("NOTES.TXT", "TXT", "12345678"),
+            ("..\\OUTSIDE.TXT", "TXT", ""),
+        ]);
+        std::fs::write(root.join("CATALOG.031"), bytes).unwrap();
+        let set = ExchangeSet::read(&root).unwrap();
+        assert_eq!(set.entries.len(), 5);
+        assert_eq!(set.entries[2].path, Some(root.join("README.TXT")));
+        let by_record = |problems: &[Problem], rcid: u32| -> Vec<(Severity, String)> {
+            let record = format!("CATD RCID {rcid}");
+            problems
+                .iter()
+                .filter(|p| p.record == record)
+                .map(|p| (p.severity, p.field.clone()))
+                .collect()
+        };
+        // The update is missing, and it has no base cell either.
+        assert_eq!(
+            by_record(&set.problems, 2),
+            [
+                (Severity::Error, "FILE".to_owned()),
+                (Severity::Error, "FILE".to_owned())
+            ]
+        );
+        assert_eq!(
+            by_record(&set.problems, 5),
+            [(Severity::Error, "FILE".to_owned())]
+        );
+        assert!(by_record(&set.problems, 3).is_empty());
+        let crc = set.verify(&OpenOptions::default());
+        assert_eq!(crc.len(), 1, "{crc:?}");
+        assert_eq!(crc[0].file, root.join("NOTES.TXT"));
+        assert_eq!(crc[0].severity, Severity::Error);
+        assert!(crc[0].message.contains("12345678"), "{}", crc[0].message);
+        // Nothing to load: an error quoting the problems.
+        let err = set.open(&OpenOptions::default()).unwrap_err();
+        assert!(matches!(err, Error::InvalidInput { .. }), "{err}");
+        assert!(err.to_string().contains("no cell could be loaded"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
