@@ -116,10 +116,10 @@ pub fn touched_cells(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     out
 }
 
-/// The potential hazards of a route given as a polyline of cells: distinct blocked cells
+/// The potential hazards of a route given as a polyline of cells: the distinct blocked cells
 /// within one cell (8-neighbourhood) of any cell its legs touch, plus any blocked cell they
-/// touch themselves.
-pub fn potential_hazards(grid: &NavGrid, path: &[u32]) -> usize {
+/// touch themselves; sorted flat indices.
+pub fn hazard_cells(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     let width = grid.width() as usize;
     let mut hazards = Vec::new();
     for k in touched_cells(grid, path) {
@@ -130,11 +130,21 @@ pub fn potential_hazards(grid: &NavGrid, path: &[u32]) -> usize {
     }
     hazards.sort_unstable();
     hazards.dedup();
-    hazards.len()
+    hazards
+}
+
+/// The number of [`hazard_cells`] of a route.
+pub fn potential_hazards(grid: &NavGrid, path: &[u32]) -> usize {
+    hazard_cells(grid, path).len()
 }
 
 /// Distance from segment `a`–`b` to the axis-aligned box `lo`–`hi` (0 when they meet).
-fn segment_box_distance(a: (f64, f64), b: (f64, f64), lo: (f64, f64), hi: (f64, f64)) -> f64 {
+pub(crate) fn segment_box_distance(
+    a: (f64, f64),
+    b: (f64, f64),
+    lo: (f64, f64),
+    hi: (f64, f64),
+) -> f64 {
     // Liang–Barsky: does the segment meet the box?
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);

@@ -11,16 +11,21 @@
 //! 2. is at least as safe as the path it replaces: its safety weight is no larger than the
 //!    largest weight of the cells the replaced legs touch, and
 //! 3. brings no new danger near: every blocked 8-neighbour of it is already a potential
-//!    hazard of the replaced legs.
+//!    hazard of the replaced legs, and
+//! 4. keeps its distance: the shortcut comes no closer to a blocked cell's square than the
+//!    replaced legs do (distances compared up to one cell size, beyond which a leg is in
+//!    open water for this purpose).
 //!
 //! Rule 3 makes the potential hazards of the smoothed route a subset of those of the input,
-//! so smoothing never raises that count; rules 1–2 keep it off blocked cells and away from
+//! so smoothing never raises that count; rule 4 keeps the minimum clearance of the input
+//! (when it is below one cell); rules 1–2 keep the route off blocked cells and away from
 //! cells more crowded by dangers than those the search chose.
 
 use std::collections::HashMap;
 
 use encroute_grid::NavGrid;
 
+use crate::metrics::segment_box_distance;
 use crate::search::Moves;
 use crate::supercover::walk;
 
@@ -56,10 +61,25 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     let legs = path.len() - 1;
     // Per leg: the largest weight it touches; per nearby danger: the legs it is near.
     let mut leg_weight = vec![1.0f64; legs];
+    let step = moves.dx.min(moves.dy);
+    // Distance from the segment a–b to the nearest blocked cell within one cell of the cells
+    // it touches, capped at one cell size (a farther blocked cell is at least that far).
+    let clearance = |a: u32, b: u32, cell: usize, best: &mut f64| {
+        let (pa, pb) = (moves.pos(a as usize), moves.pos(b as usize));
+        blocked_around(grid, width, cell, |n| {
+            let (r, c) = ((n / width) as f64, (n % width) as f64);
+            let lo = (c * moves.dx, r * moves.dy);
+            let hi = (lo.0 + moves.dx, lo.1 + moves.dy);
+            *best = best.min(segment_box_distance(pa, pb, lo, hi));
+        });
+    };
+    let mut leg_clear = vec![step; legs];
     let mut near: HashMap<u32, Vec<u32>> = HashMap::new();
     for (k, pair) in path.windows(2).enumerate() {
         let mut wmax = 1.0f64;
+        let mut clear = step;
         walk(width, rc(pair[0]), rc(pair[1]), 1.0, |cell, _| {
+            clearance(pair[0], pair[1], cell, &mut clear);
             wmax = wmax.max(if grid.is_blocked(cell) {
                 f64::INFINITY
             } else {
@@ -74,8 +94,9 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
             true
         });
         leg_weight[k] = wmax;
+        leg_clear[k] = clear;
     }
-    let shortcut_ok = |i: usize, j: usize, wlimit: f64| -> bool {
+    let shortcut_ok = |i: usize, j: usize, wlimit: f64, clear_needed: f64| -> bool {
         let len = moves.dist(path[i] as usize, path[j] as usize);
         walk(width, rc(path[i]), rc(path[j]), len, |cell, _| {
             if grid.is_blocked(cell) || moves.weight(grid, cell) > wlimit {
@@ -89,6 +110,11 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
                 });
                 fine &= known;
             });
+            if fine {
+                let mut clear = step;
+                clearance(path[i], path[j], cell, &mut clear);
+                fine = clear >= clear_needed;
+            }
             fine
         })
     };
@@ -97,11 +123,14 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     while i < legs {
         let mut j = i + 1;
         let mut wmax = leg_weight[i];
+        let mut cmin = leg_clear[i];
         while j < legs {
             let w2 = wmax.max(leg_weight[j]);
-            if shortcut_ok(i, j + 1, w2) {
+            let c2 = cmin.min(leg_clear[j]);
+            if shortcut_ok(i, j + 1, w2, c2) {
                 j += 1;
                 wmax = w2;
+                cmin = c2;
             } else {
                 break;
             }

@@ -287,6 +287,10 @@ proptest! {
             let after = hazards(&grid, &sm);
             prop_assert!(after.is_subset(&before), "smoothing added hazards {:?}\n{pic}\nbefore:\n{}", after.difference(&before).collect::<Vec<_>>(), art(&grid, &p.cells, s, g));
             prop_assert_eq!(metrics::potential_hazards(&grid, &sm), after.len());
+            let (dx, dy) = grid.cell_size_m();
+            let step = dx.min(dy);
+            let (c0, c1) = (metrics::min_clearance_m(&grid, &p.cells), metrics::min_clearance_m(&grid, &sm));
+            prop_assert!(c1 >= c0.min(step) - 1e-9, "smoothing cut the clearance from {c0} to {c1}\n{pic}");
             prop_assert_eq!(metrics::potential_hazards(&grid, &p.cells), before.len());
         }
     }
