@@ -341,12 +341,17 @@ impl ExchangeSet {
     /// mismatches are added to the chart's problems.
     ///
     /// # Errors
-    /// As [`ExchangeSet::open_into`].
+    /// When no cell can be loaded: the error that stopped the first cell, or
+    /// [`Error::InvalidInput`] quoting the problems met (e.g. every base cell is missing).
     pub fn open(&self, options: &OpenOptions) -> Result<Chart> {
         let mut chart = Chart::default();
-        let loaded = self.open_into(&mut chart, options)?;
-        if loaded == 0 {
-            return Err(nothing_loaded(&self.catalog, &chart.problems));
+        let mut opener = Opener::new(options);
+        opener.exchange_set(&mut chart, self);
+        if opener.loaded == 0 {
+            return Err(match opener.first_error.take() {
+                Some(e) => e,
+                None => nothing_loaded(&self.catalog, &chart.problems),
+            });
         }
         Ok(chart)
     }
@@ -354,14 +359,10 @@ impl ExchangeSet {
     /// [`ExchangeSet::open`] into an existing chart; returns how many cells were added. A
     /// cell that cannot be read or decoded becomes a [`Severity::Error`] problem and the
     /// other cells still load.
-    ///
-    /// # Errors
-    /// None today: every failure is reported as a problem; the `Result` leaves room for
-    /// failures that stop the whole set.
-    pub fn open_into(&self, chart: &mut Chart, options: &OpenOptions) -> Result<usize> {
+    pub fn open_into(&self, chart: &mut Chart, options: &OpenOptions) -> usize {
         let mut opener = Opener::new(options);
         opener.exchange_set(chart, self);
-        Ok(opener.loaded)
+        opener.loaded
     }
 }
 

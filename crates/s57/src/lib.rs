@@ -25,11 +25,25 @@
 //! the topology; [`open`] and [`decode_cell`] return the owned [`Chart`]. Bytes that are not
 //! valid ISO 8211 give an [`Error`], never a panic.
 //!
-//! Several cells, exchange sets and directories: [`open_any`] opens any mix of `.000` cells,
-//! `CATALOG.031` catalogues and directories (searched for catalogues, else for cells) into one
-//! [`Chart`], each [`Feature::cell`] indexing [`Chart::cells`]; [`ExchangeSet`] reads a
-//! catalogue on its own. Missing files, CRC mismatches and file names that would leave the
-//! exchange set's root are reported as problems naming the CATD record.
+//! Several cells, exchange sets and directories: [`open`] takes one base cell; the general
+//! way in is [`open_any`], which opens any mix of `.000` cells, `CATALOG.031` catalogues and
+//! directories (searched for catalogues, else for cells) into one [`Chart`], each
+//! [`Feature::cell`] indexing [`Chart::cells`]:
+//!
+//! ```
+//! let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data");
+//! let options = encroute_s57::OpenOptions::default();
+//! // An exchange set: its catalogue lists AA500006.000 with the updates .001 and .002.
+//! let chart = encroute_s57::open_any(&[format!("{data}/iho-s58/AA500006/ENC_ROOT")], &options)?;
+//! assert_eq!(chart.cells[0].update, 2);
+//! // A directory without a catalogue: every cell in it, each with the updates beside it.
+//! let chart = encroute_s57::open_any(&[format!("{data}/noaa")], &options)?;
+//! assert_eq!(chart.cells.len(), 4);
+//! # Ok::<(), encroute_s57::Error>(())
+//! ```
+//!
+//! [`ExchangeSet`] reads a catalogue on its own. Missing files, CRC mismatches and file names
+//! that would leave the exchange set's root are reported as problems naming the CATD record.
 #![deny(missing_docs)]
 
 pub mod catalogue;

@@ -1298,3 +1298,26 @@ fn a_missing_path_is_an_io_error() {
     let err = open_any(&[iho().join("NO_SUCH_DATASET")], &OpenOptions::default()).unwrap_err();
     assert!(matches!(err, Error::Io { .. }), "{err}");
 }
+
+/// AA500017 test case 3 opened at its ENC_ROOT: the catalogue's base cell is missing and
+/// nothing else is there, so opening fails, quoting the CATD record; test case 4 opened at
+/// its ENC_ROOT has no catalogue there: the cell loads by name with its update.
+#[test]
+fn an_exchange_set_with_nothing_to_load_is_an_error() {
+    let root = iho().join("AA500017/test-case-3/AA500017/ENC_ROOT");
+    let err = open_any(&[&root], &OpenOptions::default()).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, Error::InvalidInput { .. }), "{text}");
+    assert!(
+        text.contains("CATD RCID 2") && text.contains("AA500017.000"),
+        "{text}"
+    );
+    let set = ExchangeSet::read(&root).unwrap();
+    assert!(set.open(&OpenOptions::default()).is_err());
+
+    let root = iho().join("AA500017/test-case-4/AA500017/ENC_ROOT");
+    let chart = open_any(&[&root], &OpenOptions::default()).unwrap();
+    assert_eq!((chart.cells.len(), chart.cells[0].update), (1, 1));
+    assert_eq!(rows(&chart.problems).len(), 1, "{:?}", chart.problems);
+    assert!(chart.problems[0].message.contains("no CATALOG.031"));
+}
