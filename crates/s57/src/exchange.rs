@@ -1217,4 +1217,35 @@ mod tests {
         assert!(err.to_string().contains("no cell could be loaded"), "{err}");
         let _ = std::fs::remove_dir_all(&dir);
     }
+
+    #[test]
+    fn mutated_catalogues_never_panic() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/data/iho-s58/AA500006/ENC_ROOT/CATALOG.031"
+        );
+        let bytes = std::fs::read(path).unwrap();
+        let name = Path::new("CATALOG.031");
+        let full = parse_catalog(name, &bytes, &mut Vec::new()).unwrap();
+        assert_eq!(full.len(), 7);
+        for cut in 0..bytes.len() {
+            let mut problems = Vec::new();
+            if let Ok(entries) = parse_catalog(name, &bytes[..cut], &mut problems) {
+                assert!(entries.len() <= full.len());
+            }
+        }
+        // Byte flips with a fixed xorshift seed.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        for _ in 0..4000 {
+            let mut m = bytes.clone();
+            for _ in 0..3 {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let at = (state % m.len() as u64) as usize;
+                m[at] ^= (state >> 32) as u8 | 1;
+            }
+            let _ = parse_catalog(name, &m, &mut Vec::new());
+        }
+    }
 }
