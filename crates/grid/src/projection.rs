@@ -80,12 +80,27 @@ impl LocalProjection {
         let t = (s.atanh() - self.e_term * (self.e_term * s).atanh()).sinh();
         let xi_p = t.atan2(lam.cos());
         let eta_p = (lam.sin() / (1.0 + t * t).sqrt()).atanh();
-        let mut xi = xi_p;
-        let mut eta = eta_p;
-        for (j, a) in self.alpha.iter().enumerate() {
-            let k = 2.0 * (j as f64 + 1.0);
-            xi += a * (k * xi_p).sin() * (k * eta_p).cosh();
-            eta += a * (k * xi_p).cos() * (k * eta_p).sinh();
+        // ξ + iη = ζ' + Σ αₖ sin(2k ζ') with ζ' = ξ' + iη': the complex sines of the multiple
+        // angles by the Chebyshev recurrence sin((k+1)θ) = 2 cos θ sin(kθ) − sin((k−1)θ),
+        // so one sin/cos and one exp serve all four terms (the projection is the hot loop of
+        // rasterisation: every vertex of every danger goes through it).
+        let (s2, c2) = (2.0 * xi_p).sin_cos();
+        let e2 = (2.0 * eta_p).exp();
+        let (sh2, ch2) = ((e2 - 1.0 / e2) / 2.0, (e2 + 1.0 / e2) / 2.0);
+        // cos 2ζ' and sin 2ζ' as (re, im).
+        let cos2 = (c2 * ch2, -s2 * sh2);
+        let sin1 = (s2 * ch2, c2 * sh2);
+        let (mut prev, mut cur) = ((0.0, 0.0), sin1);
+        let (mut xi, mut eta) = (xi_p, eta_p);
+        for a in &self.alpha {
+            xi += a * cur.0;
+            eta += a * cur.1;
+            let next = (
+                2.0 * (cos2.0 * cur.0 - cos2.1 * cur.1) - prev.0,
+                2.0 * (cos2.0 * cur.1 + cos2.1 * cur.0) - prev.1,
+            );
+            prev = cur;
+            cur = next;
         }
         (self.a_rect * eta, self.a_rect * xi)
     }
