@@ -22,8 +22,8 @@ pub fn astar(
     }
     let moves = Moves::new(grid);
     let (gx, gy) = moves.pos(goal);
-    best_first(grid, space, start, goal, weighted, move |i| {
-        let (x, y) = moves.pos(i);
-        (x - gx).hypot(y - gy)
+    best_first(grid, space, start, goal, weighted, move |r, c| {
+        let (x, y) = moves.pos_rc(r, c);
+        ((x - gx) * (x - gx) + (y - gy) * (y - gy)).sqrt()
     })
 }

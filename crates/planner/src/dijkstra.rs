@@ -21,5 +21,5 @@ pub fn dijkstra(
     goal: usize,
     weighted: bool,
 ) -> Option<GridPath> {
-    best_first(grid, space, start, goal, weighted, |_| 0.0)
+    best_first(grid, space, start, goal, weighted, |_, _| 0.0)
 }

@@ -62,10 +62,10 @@ pub fn improved_astar(
     let s = moves.pos(start);
     let (sx, sy) = (s.0 - g.0, s.1 - g.1);
     let ls = sx.hypot(sy);
-    best_first(grid, space, start, goal, weighted, move |i| {
-        let (x, y) = moves.pos(i);
+    best_first(grid, space, start, goal, weighted, move |r, c| {
+        let (x, y) = moves.pos_rc(r, c);
         let (cx, cy) = (x - g.0, y - g.1);
-        let d = cx.hypot(cy);
+        let d = (cx * cx + cy * cy).sqrt();
         let denom = d * ls;
         let sin = if denom > 0.0 {
             ((cx * sy - sx * cy).abs() / denom).min(1.0)

@@ -1,16 +1,13 @@
 //! The shared search machinery: the 8-connected move set, the cost of a move (paper eq. 1),
 //! reusable flat search buffers and the best-first loop that Dijkstra, A* and the improved A*
-//! all run with different heuristics.
+//! all run with different heuristics (functions of a cell's row and column).
 //!
 //! # Memory
 //! Per cell the search keeps an `f64` g-cost (8 bytes) and a `u32` parent whose top bit is
 //! the closed flag (4 bytes): **12 bytes per cell**. On top of that come the open list
-//! (16 bytes per queued entry) and the list of touched cells (4 bytes per touched cell), both
+//! (a 4-ary heap, 16 bytes per queued entry) and the list of touched cells (4 bytes per touched cell), both
 //! proportional to the cells the search reaches, not to the grid.
 //! [`SearchSpace::memory_bytes`] reports the current total.
-
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 use encroute_grid::{safety_weight, NavGrid};
 
@@ -34,34 +31,108 @@ pub struct GridPath {
     pub expanded: usize,
 }
 
-/// An open-list entry: ordered so that `BinaryHeap` (a max-heap) pops the smallest `f`, then
-/// the smallest `h` (the deepest node), then the smallest index. The order is total, so every
-/// search is deterministic.
-#[derive(Debug, Clone, Copy)]
+/// An open-list entry: the open list pops the smallest `f`, then the smallest `h` (the
+/// deepest node), then the smallest index. Costs are non-negative, so
+/// their IEEE bit patterns order like the numbers and the comparison is on integers; the order
+/// is total, so every search is deterministic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Entry {
-    pub(crate) f: f64,
-    pub(crate) h: f32,
-    pub(crate) index: u32,
+    /// `f.to_bits()`.
+    f: u64,
+    /// `(h as f32).to_bits() << 32 | index`.
+    tie: u64,
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
+impl Entry {
+    #[inline]
+    pub(crate) fn new(f: f64, h: f64, index: usize) -> Self {
+        Self {
+            f: f.to_bits(),
+            tie: (u64::from((h as f32).to_bits()) << 32) | index as u64,
+        }
+    }
+
+    #[inline]
+    pub(crate) fn index(&self) -> usize {
+        (self.tie & 0xFFFF_FFFF) as usize
     }
 }
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
+
+impl Entry {
+    /// The order key: smaller pops first.
+    #[inline]
+    fn key(&self) -> (u64, u64) {
+        (self.f, self.tie)
     }
 }
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .f
-            .total_cmp(&self.f)
-            .then_with(|| other.h.total_cmp(&self.h))
-            .then_with(|| other.index.cmp(&self.index))
+
+/// A 4-ary min-heap of [`Entry`]s: shallower than a binary heap and its four children share
+/// a cache line, which matters on open lists of hundreds of thousands of entries.
+#[derive(Debug, Default)]
+pub(crate) struct OpenList {
+    items: Vec<Entry>,
+}
+
+impl OpenList {
+    #[inline]
+    pub(crate) fn clear(&mut self) {
+        self.items.clear();
+    }
+
+    pub(crate) fn capacity(&self) -> usize {
+        self.items.capacity()
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, e: Entry) {
+        let mut at = self.items.len();
+        self.items.push(e);
+        let key = e.key();
+        while at > 0 {
+            let up = (at - 1) / 4;
+            if self.items[up].key() <= key {
+                break;
+            }
+            self.items[at] = self.items[up];
+            at = up;
+        }
+        self.items[at] = e;
+    }
+
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<Entry> {
+        let top = *self.items.first()?;
+        // cannot fail: the list is not empty
+        let last = self.items.pop().unwrap_or(top);
+        let n = self.items.len();
+        if n == 0 {
+            return Some(top);
+        }
+        let key = last.key();
+        let mut at = 0;
+        loop {
+            let first = 4 * at + 1;
+            if first >= n {
+                break;
+            }
+            let end = (first + 4).min(n);
+            let mut best = first;
+            let mut best_key = self.items[first].key();
+            for k in first + 1..end {
+                let kk = self.items[k].key();
+                if kk < best_key {
+                    best = k;
+                    best_key = kk;
+                }
+            }
+            if best_key >= key {
+                break;
+            }
+            self.items[at] = self.items[best];
+            at = best;
+        }
+        self.items[at] = last;
+        Some(top)
     }
 }
 
@@ -72,7 +143,7 @@ impl Ord for Entry {
 pub struct SearchSpace {
     pub(crate) g: Vec<f64>,
     pub(crate) parent: Vec<u32>,
-    pub(crate) heap: BinaryHeap<Entry>,
+    pub(crate) heap: OpenList,
     pub(crate) touched: Vec<u32>,
 }
 
@@ -190,8 +261,12 @@ impl Moves {
     /// corner.
     #[inline]
     pub(crate) fn pos(&self, i: usize) -> (f64, f64) {
-        let r = i / self.width;
-        let c = i % self.width;
+        self.pos_rc(i / self.width, i % self.width)
+    }
+
+    /// Metric position of the centre of the cell at row `r`, column `c`.
+    #[inline]
+    pub(crate) fn pos_rc(&self, r: usize, c: usize) -> (f64, f64) {
         ((c as f64 + 0.5) * self.dx, (r as f64 + 0.5) * self.dy)
     }
 
@@ -200,18 +275,18 @@ impl Moves {
     pub(crate) fn dist(&self, a: usize, b: usize) -> f64 {
         let (ax, ay) = self.pos(a);
         let (bx, by) = self.pos(b);
-        (ax - bx).hypot(ay - by)
+        ((ax - bx) * (ax - bx) + (ay - by) * (ay - by)).sqrt()
     }
 
-    /// Calls `f(j, length_m, diagonal)` for every 8-neighbour `j` of `i` that is free and
-    /// reachable without cutting the corner of a blocked cell (a diagonal move needs both
-    /// orthogonal neighbours free).
+    /// Calls `f(j, row, col, length_m)` for every 8-neighbour `j` (at `row`, `col`) of `i`
+    /// that is free and reachable without cutting the corner of a blocked cell (a diagonal
+    /// move needs both orthogonal neighbours free).
     #[inline(always)]
     pub(crate) fn for_each_move(
         &self,
         grid: &NavGrid,
         i: usize,
-        mut f: impl FnMut(usize, f64, bool),
+        mut f: impl FnMut(usize, usize, usize, f64),
     ) {
         let w = self.width;
         let r = i / w;
@@ -221,28 +296,28 @@ impl Moves {
         let west = c > 0 && !grid.is_blocked(i - 1);
         let east = c + 1 < w && !grid.is_blocked(i + 1);
         if n {
-            f(i - w, self.dy, false);
+            f(i - w, r - 1, c, self.dy);
         }
         if s {
-            f(i + w, self.dy, false);
+            f(i + w, r + 1, c, self.dy);
         }
         if west {
-            f(i - 1, self.dx, false);
+            f(i - 1, r, c - 1, self.dx);
         }
         if east {
-            f(i + 1, self.dx, false);
+            f(i + 1, r, c + 1, self.dx);
         }
         if n && west && !grid.is_blocked(i - w - 1) {
-            f(i - w - 1, self.dd, true);
+            f(i - w - 1, r - 1, c - 1, self.dd);
         }
         if n && east && !grid.is_blocked(i - w + 1) {
-            f(i - w + 1, self.dd, true);
+            f(i - w + 1, r - 1, c + 1, self.dd);
         }
         if s && west && !grid.is_blocked(i + w - 1) {
-            f(i + w - 1, self.dd, true);
+            f(i + w - 1, r + 1, c - 1, self.dd);
         }
         if s && east && !grid.is_blocked(i + w + 1) {
-            f(i + w + 1, self.dd, true);
+            f(i + w + 1, r + 1, c + 1, self.dd);
         }
     }
 }
@@ -260,7 +335,7 @@ pub(crate) fn best_first(
     start: usize,
     goal: usize,
     weighted: bool,
-    h: impl Fn(usize) -> f64,
+    h: impl Fn(usize, usize) -> f64,
 ) -> Option<GridPath> {
     if grid.len() > MAX_CELLS || start >= grid.len() || goal >= grid.len() {
         return None;
@@ -271,15 +346,11 @@ pub(crate) fn best_first(
     let moves = Moves::new(grid);
     space.prepare(grid.len());
     space.reach(start, 0.0, NO_PARENT);
-    let h0 = h(start);
-    space.heap.push(Entry {
-        f: h0,
-        h: h0 as f32,
-        index: start as u32,
-    });
+    let h0 = h(start / moves.width, start % moves.width);
+    space.heap.push(Entry::new(h0, h0, start));
     let mut expanded = 0usize;
     while let Some(e) = space.heap.pop() {
-        let i = e.index as usize;
+        let i = e.index();
         if space.is_closed(i) {
             continue;
         }
@@ -293,7 +364,7 @@ pub(crate) fn best_first(
             });
         }
         let gi = space.g[i];
-        moves.for_each_move(grid, i, |j, len, _| {
+        moves.for_each_move(grid, i, |j, rj, cj, len| {
             if space.is_closed(j) {
                 return;
             }
@@ -305,12 +376,8 @@ pub(crate) fn best_first(
             let ng = gi + cost;
             if ng < space.g[j] {
                 space.reach(j, ng, i as u32);
-                let hj = h(j);
-                space.heap.push(Entry {
-                    f: ng + hj,
-                    h: hj as f32,
-                    index: j as u32,
-                });
+                let hj = h(rj, cj);
+                space.heap.push(Entry::new(ng + hj, hj, j));
             }
         });
     }

@@ -80,21 +80,17 @@ pub fn theta_star(
     }
     let moves = Moves::new(grid);
     let (gx, gy) = moves.pos(goal);
-    let h = |i: usize| {
-        let (x, y) = moves.pos(i);
-        (x - gx).hypot(y - gy)
+    let h = |r: usize, c: usize| {
+        let (x, y) = moves.pos_rc(r, c);
+        ((x - gx) * (x - gx) + (y - gy) * (y - gy)).sqrt()
     };
     space.prepare(grid.len());
     space.reach(start, 0.0, NO_PARENT);
-    let h0 = h(start);
-    space.heap.push(Entry {
-        f: h0,
-        h: h0 as f32,
-        index: start as u32,
-    });
+    let h0 = h(start / moves.width, start % moves.width);
+    space.heap.push(Entry::new(h0, h0, start));
     let mut expanded = 0usize;
     while let Some(e) = space.heap.pop() {
-        let s = e.index as usize;
+        let s = e.index();
         if space.is_closed(s) {
             continue;
         }
@@ -115,7 +111,7 @@ pub fn theta_star(
         } else {
             (space.g[p as usize], p as usize)
         };
-        moves.for_each_move(grid, s, |j, len, _| {
+        moves.for_each_move(grid, s, |j, rj, cj, len| {
             if space.is_closed(j) {
                 return;
             }
@@ -142,12 +138,8 @@ pub fn theta_star(
             }
             if best < space.g[j] {
                 space.reach(j, best, parent);
-                let hj = h(j);
-                space.heap.push(Entry {
-                    f: best + hj,
-                    h: hj as f32,
-                    index: j as u32,
-                });
+                let hj = h(rj, cj);
+                space.heap.push(Entry::new(best + hj, hj, j));
             }
         });
     }
