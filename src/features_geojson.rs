@@ -38,12 +38,10 @@ where
     W: Write + ?Sized,
     I: IntoIterator<Item = &'a Feature>,
 {
-    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[\n")?;
+    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")?;
     let mut first = true;
     for feature in features {
-        if !first {
-            out.write_all(b",\n")?;
-        }
+        out.write_all(if first { b"\n" } else { b",\n" })?;
         first = false;
         let cell = chart
             .cells

@@ -1,1 +1,129 @@
-fn main() {}
+//! `plan`: the encroute command line.
+//!
+//! One module per subcommand (`info`, `features`, `grid`), each with its clap `Args` and a
+//! `run(&Args, &Context) -> Result<(), Failure>`; `main` only parses, runs and maps the error to
+//! one line on stderr and an exit code. To add a subcommand: a module with its `Args` and `run`,
+//! a variant in [`Command`], an arm in [`run`].
+//!
+//! Exit codes:
+//!
+//! | code | meaning |
+//! |---|---|
+//! | 0 | success |
+//! | 1 | internal error, or anything not listed below |
+//! | 2 | usage: unknown option, bad value (e.g. a negative draft, an unknown object class) |
+//! | 3 | a chart could not be read: missing file, not S-57, malformed data |
+//! | 4 | the grid could not be built: region outside the charts, too many cells for the memory limit, no coverage |
+//! | 5 | no route: an endpoint is blocked or outside the grid, or the goal is unreachable |
+//! | 6 | an output file could not be written (nothing is left half-written) |
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+// The subcommands live in `src/bin/plan/` (a directory, so Cargo does not take each file for a
+// binary of its own).
+#[path = "plan/common.rs"]
+mod common;
+#[path = "plan/failure.rs"]
+mod failure;
+#[path = "plan/features.rs"]
+mod features;
+#[path = "plan/grid.rs"]
+mod grid;
+#[path = "plan/info.rs"]
+mod info;
+
+use common::Context;
+use failure::Failure;
+
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  success
+  1  internal error
+  2  usage error (bad option or value)
+  3  a chart could not be read (missing, not S-57, malformed)
+  4  the grid could not be built (region outside the charts, too large, no coverage)
+  5  no route (endpoint blocked or outside the grid, goal unreachable)
+  6  an output file could not be written";
+
+/// Safe route planning for unmanned surface vehicles on S-57 electronic navigational charts.
+/// Not for navigation.
+#[derive(Debug, Parser)]
+#[command(name = "plan", version, arg_required_else_help = true, after_help = EXIT_CODES)]
+struct Cli {
+    /// Print nothing on stderr but errors (no progress, no status lines).
+    #[arg(short, long, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Show what a chart holds: cells, edition and updates, scale, extent, features per class,
+    /// and the problems met while decoding.
+    Info(info::InfoArgs),
+    /// Write the chart's features as GeoJSON, one Feature per S-57 feature.
+    Features(features::FeaturesArgs),
+    /// Build the navigability grid for a vessel; report it and optionally draw it (PNG) or
+    /// export it (NumPy).
+    Grid(grid::GridCmdArgs),
+}
+
+fn run(cli: &Cli) -> Result<(), Failure> {
+    let ctx = Context::new(cli.quiet);
+    match &cli.command {
+        Command::Info(args) => info::run(args, &ctx),
+        Command::Features(args) => features::run(args, &ctx),
+        Command::Grid(args) => grid::run(args, &ctx),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    // A panic is a bug in encroute: the panic hook has printed it; exit with code 1, not 101.
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&cli)))
+        .unwrap_or_else(|_| {
+            Err(Failure::new(
+                failure::Exit::Internal,
+                anyhow::anyhow!(
+                    "internal error (a bug in encroute; please report it with the command line)"
+                ),
+            ))
+        });
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        // The reader of our stdout went away (`plan features … | head`): not an error.
+        Err(f) if f.is_broken_pipe() => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("plan: error: {f}");
+            ExitCode::from(f.exit as u8)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::*;
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn every_subcommand_shows_an_example() {
+        let mut cmd = Cli::command();
+        for sub in cmd.get_subcommands_mut() {
+            let help = sub.render_long_help().to_string();
+            assert!(
+                help.contains("Examples:\n  plan "),
+                "{} has no example",
+                sub.get_name()
+            );
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! What several subcommands share: how charts are opened, the vessel and grid options, and
+//! progress on stderr.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use encroute::grid::{GridSpec, VesselProfile};
+use encroute::s57::{self, Chart, OpenOptions};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::failure::{Exit, Failure};
+
+/// Options every subcommand has.
+#[derive(Debug, Clone, Copy)]
+pub struct Context {
+    /// `--quiet`: nothing on stderr but errors.
+    pub quiet: bool,
+    /// Progress spinners are drawn (stderr is a terminal and not quiet).
+    pub progress: bool,
+}
+
+impl Context {
+    /// The context for `--quiet` (progress only when stderr is a terminal).
+    pub fn new(quiet: bool) -> Self {
+        Self {
+            quiet,
+            progress: !quiet && std::io::stderr().is_terminal(),
+        }
+    }
+
+    /// Prints a status line on stderr unless quiet.
+    pub fn note(&self, message: impl std::fmt::Display) {
+        if !self.quiet {
+            eprintln!("{message}");
+        }
+    }
+
+    /// A spinner with `message` on stderr while work runs, when progress is drawn. Call
+    /// `finish` on the result to clear it.
+    pub fn spinner(&self, message: impl Into<String>) -> Spinner {
+        if !self.progress {
+            return Spinner(None);
+        }
+        let bar = ProgressBar::new_spinner();
+        if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} ({elapsed})") {
+            bar.set_style(style);
+        }
+        bar.set_message(message.into());
+        bar.enable_steady_tick(Duration::from_millis(100));
+        Spinner(Some(bar))
+    }
+}
+
+/// A running spinner (or nothing when progress is off); cleared when dropped.
+pub struct Spinner(Option<ProgressBar>);
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        if let Some(bar) = self.0.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// The charts to read: base cells (`.000`, updates beside them are applied), directories of
+/// cells or exchange sets (`CATALOG.031`).
+#[derive(Debug, Clone, Args)]
+pub struct ChartArgs {
+    /// Charts: S-57 base cells (.000; their updates .001, .002, … beside them are applied),
+    /// directories holding cells, or exchange-set catalogues (CATALOG.031).
+    #[arg(value_name = "CHART", required = true)]
+    pub charts: Vec<PathBuf>,
+}
+
+/// A decoded chart and how long decoding took.
+pub struct Opened {
+    /// The chart (all cells of all paths given).
+    pub chart: Chart,
+    /// Wall time of decoding.
+    pub elapsed: Duration,
+}
+
+impl ChartArgs {
+    /// Opens every chart given, as one [`Chart`], with a spinner while decoding.
+    ///
+    /// # Errors
+    /// A [`Exit::Chart`] failure naming the path that could not be read and why.
+    pub fn open(&self, ctx: &Context) -> Result<Opened, Failure> {
+        let what = match self.charts.as_slice() {
+            [one] => one.display().to_string(),
+            many => format!("{} charts", many.len()),
+        };
+        let _spinner = ctx.spinner(format!("decoding {what}"));
+        let start = Instant::now();
+        let chart = s57::open_any(&self.charts, &OpenOptions::new()).map_err(chart_failure)?;
+        Ok(Opened {
+            chart,
+            elapsed: start.elapsed(),
+        })
+    }
+}
+
+/// What to tell the user when a chart cannot be read.
+fn chart_failure(e: s57::Error) -> Failure {
+    const HINT: &str = "give S-57 base cells (.000, their updates beside them are applied), \
+                        exchange-set catalogues (CATALOG.031) or directories holding them";
+    let message = match &e {
+        s57::Error::Io { source, path } if source.kind() == std::io::ErrorKind::NotFound => {
+            format!("{} does not exist; {HINT}", path.display())
+        }
+        s57::Error::Format {
+            file,
+            record: Some(0) | None,
+            kind: s57::FormatErrorKind::BadLeader(_) | s57::FormatErrorKind::UnexpectedEof { .. },
+            offset: 0..=23,
+            ..
+        } => format!(
+            "{} is not an S-57 chart (it does not start with an ISO 8211 record); {HINT}",
+            file.display()
+        ),
+        s57::Error::InvalidInput { .. } => e.to_string(),
+        _ => format!("{e}; the file is damaged or not an S-57 cell"),
+    };
+    Failure::msg(Exit::Chart, message)
+}
+
+/// A length in metres that is finite and not negative.
+pub fn metres(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{s}\" is not a number of metres"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not a length: give a number of metres ≥ 0"))
+    }
+}
+
+/// A positive finite number (cell sizes).
+pub fn positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{s}\" is not a number"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not a cell size: give a number > 0"))
+    }
+}
+
+/// The vessel: draft, clearances, air draft.
+#[derive(Debug, Clone, Args)]
+pub struct VesselArgs {
+    /// Vessel draft in metres.
+    #[arg(long, value_name = "M", value_parser = metres)]
+    pub draft: f64,
+    /// Under-keel clearance in metres, added to the draft: water shallower than draft + UKC
+    /// blocks.
+    #[arg(long, value_name = "M", value_parser = metres, default_value_t = 0.0)]
+    pub ukc: f64,
+    /// Hazard clearance in metres: how far to keep from any danger.
+    #[arg(long, value_name = "M", value_parser = metres, default_value_t = 0.0)]
+    pub clearance: f64,
+    /// Air draft in metres: bridges and overhead cables or pipes with less vertical
+    /// clearance block. Without it, overhead obstructions are ignored.
+    #[arg(long, value_name = "M", value_parser = metres)]
+    pub air_draft: Option<f64>,
+}
+
+impl VesselArgs {
+    /// The vessel profile these options describe.
+    pub fn profile(&self) -> VesselProfile {
+        let v = VesselProfile::new(self.draft)
+            .with_ukc(self.ukc)
+            .with_clearance(self.clearance);
+        match self.air_draft {
+            Some(a) => v.with_air_draft(a),
+            None => v,
+        }
+    }
+}
+
+/// The grid: cell size and region.
+#[derive(Debug, Clone, Args)]
+pub struct GridArgs {
+    /// Cell size in metres (square cells in a local transverse Mercator projection).
+    #[arg(long, value_name = "METRES", value_parser = positive, default_value_t = 50.0,
+          conflicts_with = "cell_deg")]
+    pub cell: f64,
+    /// Cell size in degrees of latitude and longitude instead (the paper's mode), e.g. 0.005.
+    #[arg(long, value_name = "DEGREES", value_parser = positive)]
+    pub cell_deg: Option<f64>,
+    /// Grid only this box, south,west,north,east in decimal degrees (default: the charts'
+    /// coverage).
+    #[arg(long, value_name = "S,W,N,E", value_parser = encroute::coords::parse_bbox,
+          allow_hyphen_values = true)]
+    pub bbox: Option<[f64; 4]>,
+}
+
+impl GridArgs {
+    /// The grid spec these options describe.
+    pub fn spec(&self) -> GridSpec {
+        let spec = match self.cell_deg {
+            Some(d) => GridSpec::degrees(d),
+            None => GridSpec::metres(self.cell),
+        };
+        match self.bbox {
+            Some([w, s, e, n]) => spec.with_bbox(s, w, n, e),
+            None => spec,
+        }
+    }
+}
+
+/// Formats a count with thousands separators: 1234567 → "1,234,567".
+pub fn thousands(n: usize) -> String {
+    let s = n.to_string();
+    let mut out = String::with_capacity(s.len() + s.len() / 3);
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// Formats a duration in milliseconds with one decimal below 10 ms.
+pub fn millis(d: Duration) -> String {
+    let ms = d.as_secs_f64() * 1000.0;
+    if ms < 10.0 {
+        format!("{ms:.1} ms")
+    } else {
+        format!("{ms:.0} ms")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_and_print() {
+        assert_eq!(thousands(0), "0");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(1000), "1,000");
+        assert_eq!(thousands(1_234_567), "1,234,567");
+        assert_eq!(metres("2.5"), Ok(2.5));
+        assert!(metres("-1").is_err());
+        assert!(metres("NaN").is_err());
+        assert!(metres("x").is_err());
+        assert!(positive("0").is_err());
+        assert_eq!(millis(Duration::from_micros(2500)), "2.5 ms");
+        assert_eq!(millis(Duration::from_millis(250)), "250 ms");
+    }
+}

@@ -1,0 +1,234 @@
+//! `plan info`: what is in a chart — cells, editions and updates, scale, extent, features per
+//! class, and the problems met while decoding.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use clap::Args;
+use encroute::s57::{CellInfo, Chart, ObjectClass, Severity};
+use serde_json::{json, Value};
+
+use crate::common::{millis, thousands, ChartArgs, Context};
+use crate::failure::{Exit, Failure, OrExit};
+
+/// Options of `plan info`.
+#[derive(Debug, Args)]
+#[command(after_help = "\
+Examples:
+  plan info tests/data/noaa/US4MD81M/US4MD81M.000
+  plan info tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --json")]
+pub struct InfoArgs {
+    #[command(flatten)]
+    charts: ChartArgs,
+    /// Print one JSON object instead of text (every problem included).
+    #[arg(long)]
+    json: bool,
+    /// How many problems to list in the text output (all are counted).
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    problems: usize,
+}
+
+/// Intended usage (DSID INTU) in words.
+fn usage_name(intu: u8) -> &'static str {
+    match intu {
+        1 => "overview",
+        2 => "general",
+        3 => "coastal",
+        4 => "approach",
+        5 => "harbour",
+        6 => "berthing",
+        _ => "unknown",
+    }
+}
+
+/// `YYYYMMDD` → `YYYY-MM-DD` (other text is returned as it is).
+fn date(d: &str) -> String {
+    if d.len() == 8 && d.bytes().all(|b| b.is_ascii_digit()) {
+        format!("{}-{}-{}", &d[..4], &d[4..6], &d[6..])
+    } else {
+        d.to_owned()
+    }
+}
+
+/// Feature counts per class acronym (the number for classes the catalogue does not know), per
+/// cell and in total.
+fn class_counts(chart: &Chart) -> (Vec<BTreeMap<String, usize>>, BTreeMap<String, usize>) {
+    let mut per_cell = vec![BTreeMap::new(); chart.cells.len()];
+    let mut total = BTreeMap::new();
+    for f in &chart.features {
+        let name = class_name(f.objl);
+        if let Some(m) = per_cell.get_mut(f.cell) {
+            *m.entry(name.clone()).or_insert(0) += 1;
+        }
+        *total.entry(name).or_insert(0) += 1;
+    }
+    (per_cell, total)
+}
+
+fn class_name(c: ObjectClass) -> String {
+    c.to_string()
+}
+
+fn cell_json(cell: &CellInfo, classes: &BTreeMap<String, usize>) -> Value {
+    json!({
+        "name": cell.name,
+        "path": cell.path.display().to_string(),
+        "updates": cell.updates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        "edition": cell.edition,
+        "update": cell.update,
+        "issue_date": cell.issue_date,
+        "update_date": cell.update_date,
+        "intended_usage": cell.intended_usage,
+        "scale": cell.scale,
+        "comf": cell.comf,
+        "somf": cell.somf,
+        "bbox": cell.bbox,
+        "coverage_polygons": cell.coverage.len(),
+        "features": classes.values().sum::<usize>(),
+        "classes": classes,
+    })
+}
+
+/// Runs `plan info`.
+pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
+    let opened = args.charts.open(ctx)?;
+    let chart = &opened.chart;
+    let (per_cell, total) = class_counts(chart);
+    let errors = chart
+        .problems
+        .iter()
+        .filter(|p| p.severity == Severity::Error)
+        .count();
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    if args.json {
+        let doc = json!({
+            "cells": chart.cells.iter().zip(&per_cell).map(|(c, k)| cell_json(c, k)).collect::<Vec<_>>(),
+            "bbox": chart.bbox(),
+            "features": chart.features.len(),
+            "classes": total,
+            "problems": {
+                "count": chart.problems.len(),
+                "errors": errors,
+                "warnings": chart.problems.len() - errors,
+                "list": chart.problems.iter().map(|p| json!({
+                    "severity": match p.severity { Severity::Error => "error", Severity::Warning => "warning" },
+                    "file": p.file.display().to_string(),
+                    "record": p.record,
+                    "field": p.field,
+                    "message": p.message,
+                })).collect::<Vec<_>>(),
+            },
+            "decode_ms": opened.elapsed.as_secs_f64() * 1000.0,
+        });
+        serde_json::to_writer_pretty(&mut out, &doc).or_exit(Exit::Output)?;
+        writeln!(out).or_exit(Exit::Output)?;
+    } else {
+        write_text(&mut out, chart, &per_cell, &total, errors, args.problems)
+            .or_exit(Exit::Output)?;
+    }
+    out.flush().or_exit(Exit::Output)?;
+    ctx.note(format!("decoded in {}", millis(opened.elapsed)));
+    Ok(())
+}
+
+fn write_text(
+    out: &mut impl Write,
+    chart: &Chart,
+    per_cell: &[BTreeMap<String, usize>],
+    total: &BTreeMap<String, usize>,
+    errors: usize,
+    max_problems: usize,
+) -> std::io::Result<()> {
+    for cell in &chart.cells {
+        writeln!(out, "{}", cell.name)?;
+        let updates = match cell.updates.len() {
+            0 => String::new(),
+            1 => " + 1 update".to_owned(),
+            n => format!(" + {n} updates"),
+        };
+        writeln!(out, "  file       {}{updates}", cell.path.display())?;
+        let mut edition = format!(
+            "  edition    {}, update {}, issued {}",
+            cell.edition,
+            cell.update,
+            date(&cell.issue_date)
+        );
+        if !cell.update_date.is_empty() {
+            edition.push_str(&format!(", updated {}", date(&cell.update_date)));
+        }
+        writeln!(out, "{edition}")?;
+        writeln!(
+            out,
+            "  scale      1:{}, intended usage {} ({})",
+            cell.scale,
+            cell.intended_usage,
+            usage_name(cell.intended_usage)
+        )?;
+        match cell.bbox {
+            Some([w, s, e, n]) => writeln!(out, "  bbox       S,W,N,E {s},{w},{n},{e}")?,
+            None => writeln!(out, "  bbox       none (no coordinates)")?,
+        }
+    }
+    writeln!(
+        out,
+        "\nfeatures: {} in {} classes",
+        thousands(chart.features.len()),
+        total.len()
+    )?;
+    let several = chart.cells.len() > 1;
+    if several {
+        write!(out, "  {:<8}", "class")?;
+        for c in &chart.cells {
+            write!(out, " {:>9}", c.name)?;
+        }
+        writeln!(out, " {:>9}  name", "total")?;
+    }
+    for (class, n) in total {
+        write!(out, "  {class:<8}")?;
+        if several {
+            for cell in per_cell {
+                write!(out, " {:>9}", cell.get(class).copied().unwrap_or(0))?;
+            }
+        }
+        let name = ObjectClass::from_acronym(class)
+            .and_then(encroute::s57::catalogue::object_class)
+            .map_or("", |d| d.name);
+        writeln!(out, " {n:>9}  {name}")?;
+    }
+    writeln!(
+        out,
+        "\nproblems: {} ({errors} errors, {} warnings)",
+        chart.problems.len(),
+        chart.problems.len() - errors
+    )?;
+    for p in chart.problems.iter().take(max_problems) {
+        let sev = match p.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        writeln!(out, "  {sev}: {p}")?;
+    }
+    if chart.problems.len() > max_problems {
+        writeln!(
+            out,
+            "  … and {} more (see --problems N or --json)",
+            chart.problems.len() - max_problems
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates_and_usage() {
+        assert_eq!(date("20240105"), "2024-01-05");
+        assert_eq!(date(""), "");
+        assert_eq!(date("2024"), "2024");
+        assert_eq!(usage_name(5), "harbour");
+        assert_eq!(usage_name(9), "unknown");
+    }
+}
