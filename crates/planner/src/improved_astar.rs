@@ -62,17 +62,20 @@ pub fn improved_astar(
     let s = moves.pos(start);
     let (sx, sy) = (s.0 - g.0, s.1 - g.1);
     let ls = sx.hypot(sy);
+    // With d = |C − G| and e = |(C − G) × (S − G)| / |S − G| (the distance from C to the line
+    // SG), sin θ = e / d and h = d · 3 / (4 − e/d) = 3d² / (4d − e): one root, one division.
+    let inv_ls = if ls > 0.0 { 1.0 / ls } else { 0.0 };
     best_first(grid, space, start, goal, weighted, move |r, c| {
         let (x, y) = moves.pos_rc(r, c);
         let (cx, cy) = (x - g.0, y - g.1);
-        let d = (cx * cx + cy * cy).sqrt();
-        let denom = d * ls;
-        let sin = if denom > 0.0 {
-            ((cx * sy - sx * cy).abs() / denom).min(1.0)
+        let d2 = cx * cx + cy * cy;
+        let d = d2.sqrt();
+        let e = ((cx * sy - sx * cy).abs() * inv_ls).min(d);
+        if d > 0.0 {
+            3.0 * d2 / (4.0 * d - e)
         } else {
             0.0
-        };
-        d * 3.0 / (4.0 - sin)
+        }
     })
 }
 

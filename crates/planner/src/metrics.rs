@@ -309,3 +309,52 @@ pub fn measure(
 pub(crate) fn as_cells(grid: &NavGrid, path: &[u32]) -> Vec<Cell> {
     path.iter().map(|&i| grid.cell(i as usize)).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use encroute_grid::Frame;
+
+    fn grid(w: u32, h: u32, blocked: &[(u32, u32)]) -> NavGrid {
+        let mut mask = vec![false; (w * h) as usize];
+        for &(r, c) in blocked {
+            mask[(r * w + c) as usize] = true;
+        }
+        let frame = Frame::Degrees {
+            west: 0.0,
+            north: 0.5,
+            dlon: 0.001,
+            dlat: 0.001,
+        };
+        NavGrid::from_mask(frame, w, h, &mask).unwrap()
+    }
+
+    #[test]
+    fn hazards_and_clearance_of_a_straight_leg() {
+        // A 10 × 5 grid, leg along row 2; one blocked cell diagonally next to it and one two
+        // rows away.
+        let g = grid(10, 5, &[(1, 5), (4, 7)]);
+        let w = 10;
+        let path = [2 * w, 2 * w + 9];
+        assert_eq!(hazard_cells(&g, &path), vec![w + 5]);
+        let (_, dy) = g.cell_size_m();
+        // The leg runs along row 2's centre line: half a cell from the square of (1, 5).
+        assert!((min_clearance_m(&g, &path) - 0.5 * dy).abs() < 1e-9);
+        let far = grid(10, 5, &[(4, 7)]);
+        assert_eq!(potential_hazards(&far, &path), 0);
+        assert!((min_clearance_m(&far, &path) - 1.5 * dy).abs() < 1e-9);
+        assert_eq!(min_clearance_m(&grid(10, 5, &[]), &path), f64::INFINITY);
+    }
+
+    #[test]
+    fn turns_count_heading_changes_above_one_degree() {
+        let p = |lon: f64, lat: f64| LonLat::new(lon, lat);
+        let (n, total) = turns(&[p(0.0, 0.0), p(0.01, 0.0), p(0.01, 0.01), p(0.02, 0.01)]);
+        assert_eq!(n, 2);
+        assert!((total - 180.0).abs() < 0.1, "{total}");
+        let (n, _) = turns(&[p(0.0, 0.0), p(0.01, 0.0), p(0.02, 0.0001)]);
+        assert_eq!(n, 0);
+        let d = geodesic_length_m(&[p(0.0, 0.0), p(0.0, 1.0)]);
+        assert!((d - 110_574.4).abs() < 1.0, "{d}");
+    }
+}

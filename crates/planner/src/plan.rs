@@ -363,3 +363,143 @@ pub fn nearest_free(grid: &NavGrid, at: LonLat) -> Option<(usize, NearestFree)> 
         )
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use encroute_grid::Frame;
+
+    /// A 20 × 10 grid of 0.001° cells split by a wall at column 10 (rows 0–9) with a land
+    /// block in the west half.
+    fn split() -> NavGrid {
+        let (w, h) = (20u32, 10u32);
+        let mask: Vec<bool> = (0..w * h)
+            .map(|i| {
+                let (r, c) = (i / w, i % w);
+                c == 10 || ((3..6).contains(&r) && (3..6).contains(&c))
+            })
+            .collect();
+        let frame = Frame::Degrees {
+            west: 10.0,
+            north: 50.0,
+            dlon: 0.001,
+            dlat: 0.001,
+        };
+        NavGrid::from_mask(frame, w, h, &mask).unwrap()
+    }
+
+    fn at(grid: &NavGrid, r: u32, c: u32) -> LonLat {
+        grid.center_of(Cell::new(r, c))
+    }
+
+    #[test]
+    fn algorithm_names_round_trip() {
+        for a in Algorithm::ALL {
+            assert_eq!(a.name().parse::<Algorithm>().unwrap(), a);
+            assert_eq!(a.to_string(), a.name());
+        }
+        assert!("bfs".parse::<Algorithm>().is_err());
+        assert!(PlanOptions::new(Algorithm::ImprovedAStar).weights);
+        assert!(!PlanOptions::new(Algorithm::AStar).weights);
+    }
+
+    #[test]
+    fn separate_waters_are_reported() {
+        let g = split();
+        let err = plan(&g, at(&g, 1, 1), at(&g, 1, 15), &PlanOptions::default()).unwrap_err();
+        assert!(matches!(err, PlanError::NoPath { .. }));
+        assert!(err.to_string().contains("separate waters"), "{err}");
+    }
+
+    #[test]
+    fn blocked_endpoint_is_an_error_unless_snapped() {
+        let g = split();
+        let land = at(&g, 4, 4);
+        let err = plan(&g, land, at(&g, 8, 8), &PlanOptions::default()).unwrap_err();
+        let PlanError::Blocked {
+            which,
+            nearest: Some(n),
+            reason: None,
+            ..
+        } = &err
+        else {
+            panic!("{err}")
+        };
+        assert_eq!(*which, Endpoint::Start);
+        // Two cells to any side of the 3 × 3 block's centre; rows are 111 m, columns 71 m at
+        // 50° N, so the nearest free centre is two columns east or west.
+        let (dx, _) = g.cell_size_m();
+        assert!((n.distance_m - 2.0 * dx).abs() < 1e-6, "{}", n.distance_m);
+        assert!(matches!(n.direction, Compass::E | Compass::W));
+        assert!(err
+            .to_string()
+            .contains("lies in a non-navigable cell; the nearest navigable water is"));
+        let opts = PlanOptions {
+            snap: Some(200.0),
+            ..PlanOptions::default()
+        };
+        let r = plan(&g, land, at(&g, 8, 8), &opts).unwrap();
+        assert_eq!(r.snaps.len(), 1);
+        assert_eq!(r.snaps[0].from, land);
+        assert!(!g.is_blocked(g.index(r.waypoint_cells[0]).unwrap()));
+        let bad = PlanOptions {
+            snap: Some(f64::NAN),
+            ..PlanOptions::default()
+        };
+        assert!(matches!(
+            plan(&g, land, at(&g, 8, 8), &bad),
+            Err(PlanError::InvalidOption { .. })
+        ));
+    }
+
+    #[test]
+    fn outside_and_same_cell() {
+        let g = split();
+        let err = plan(
+            &g,
+            LonLat::new(0.0, 0.0),
+            at(&g, 1, 1),
+            &PlanOptions::default(),
+        );
+        assert!(matches!(
+            err,
+            Err(PlanError::OutsideGrid {
+                which: Endpoint::Start,
+                ..
+            })
+        ));
+        let err = plan(
+            &g,
+            at(&g, 1, 1),
+            LonLat::new(f64::NAN, 1.0),
+            &PlanOptions::default(),
+        );
+        assert!(matches!(
+            err,
+            Err(PlanError::OutsideGrid {
+                which: Endpoint::Goal,
+                ..
+            })
+        ));
+        let r = plan(&g, at(&g, 1, 1), at(&g, 1, 1), &PlanOptions::default()).unwrap();
+        assert_eq!(r.waypoints.len(), 1);
+        assert_eq!(r.cost, 0.0);
+        assert_eq!(r.metrics.distance_nm, 0.0);
+    }
+
+    #[test]
+    fn every_algorithm_plans_around_the_block() {
+        let g = split();
+        let (s, e) = (at(&g, 4, 1), at(&g, 4, 8));
+        let mut planner = Planner::new(&g);
+        for a in Algorithm::ALL {
+            let r = planner.plan(s, e, &PlanOptions::new(a)).unwrap();
+            assert_eq!(r.waypoint_cells.first(), Some(&Cell::new(4, 1)));
+            assert_eq!(r.waypoint_cells.last(), Some(&Cell::new(4, 8)));
+            assert!(r.metrics.turns >= 1, "{a} must turn around the block");
+            assert!(r.metrics.distance_nm > 0.0);
+        }
+        // Buffers: 12 bytes per cell plus the open and touched lists.
+        assert!(planner.space().memory_bytes() >= 12 * g.len());
+    }
+}

@@ -365,16 +365,15 @@ pub(crate) fn best_first(
         }
         let gi = space.g[i];
         moves.for_each_move(grid, i, |j, rj, cj, len| {
-            if space.is_closed(j) {
-                return;
-            }
             let cost = if weighted {
                 len * moves.weight(grid, j)
             } else {
                 len
             };
             let ng = gi + cost;
-            if ng < space.g[j] {
+            // A closed cell already has its optimal cost (consistent heuristic), so it fails
+            // the first test; the second guards against rounding.
+            if ng < space.g[j] && !space.is_closed(j) {
                 space.reach(j, ng, i as u32);
                 let hj = h(rj, cj);
                 space.heap.push(Entry::new(ng + hj, hj, j));
