@@ -84,24 +84,34 @@ pub(crate) enum Location {
 
 /// Locates `p` relative to the closed ring `ring` (crossing number, exact integer arithmetic).
 pub(crate) fn locate(p: Pt, ring: &[Pt]) -> Location {
-    locate_scaled(i128::from(p.x), i128::from(p.y), ring, 1)
+    locate_scaled(i64::from(p.x), i64::from(p.y), ring, 1)
 }
 
 /// Locates the point `(px, py)` relative to `ring` with every ring coordinate multiplied by
 /// `k`: with `k = 2` a segment midpoint (sum of its ends) is located exactly.
-fn locate_scaled(px: i128, py: i128, ring: &[Pt], k: i128) -> Location {
+fn locate_scaled(px: i64, py: i64, ring: &[Pt], k: i64) -> Location {
     let mut inside = false;
-    for w in ring.windows(2) {
-        let (ax, ay) = (k * i128::from(w[0].x), k * i128::from(w[0].y));
-        let (bx, by) = (k * i128::from(w[1].x), k * i128::from(w[1].y));
+    let next = ring.get(1..).unwrap_or_default();
+    for (a, b) in ring.iter().zip(next) {
+        // Both outcomes below need `py` within the segment's y range: test that first, in
+        // i64 (k ≤ 2 keeps every value far from overflow), and skip the exact i128 cross
+        // product for every other segment.
+        let (ay, by) = (k * i64::from(a.y), k * i64::from(b.y));
+        if (ay < py && by < py) || (ay > py && by > py) {
+            continue;
+        }
+        let (ax, bx) = (k * i64::from(a.x), k * i64::from(b.x));
+        let (ax, ay, bx, by) = (
+            i128::from(ax),
+            i128::from(ay),
+            i128::from(bx),
+            i128::from(by),
+        );
+        let (px, py) = (i128::from(px), i128::from(py));
         // > 0 when p is left of a→b.
         let cross = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
-        if cross == 0
-            && ax.min(bx) <= px
-            && px <= ax.max(bx)
-            && ay.min(by) <= py
-            && py <= ay.max(by)
-        {
+        if cross == 0 && ax.min(bx) <= px && px <= ax.max(bx) {
+            // py is within [min(ay, by), max(ay, by)] here.
             return Location::Boundary;
         }
         if (ay > py) != (by > py) && (cross > 0) == (by > ay) {
@@ -128,8 +138,8 @@ pub(crate) fn ring_inside(inner: &[Pt], outer: &[Pt]) -> bool {
         }
     }
     for w in inner.windows(2) {
-        let mx = i128::from(w[0].x) + i128::from(w[1].x);
-        let my = i128::from(w[0].y) + i128::from(w[1].y);
+        let mx = i64::from(w[0].x) + i64::from(w[1].x);
+        let my = i64::from(w[0].y) + i64::from(w[1].y);
         match locate_scaled(mx, my, outer, 2) {
             Location::Inside => return true,
             Location::Outside => return false,
