@@ -71,6 +71,19 @@ fn slice(data: &[u8], base: usize, start: usize, len: usize) -> Result<&[u8]> {
 /// Parses an ASCII decimal number surrounded by optional spaces; `None` when it holds anything
 /// else or is empty.
 fn ascii_number(bytes: &[u8]) -> Option<usize> {
+    // Directory entries and leaders hold digits only: read those in one pass.
+    if !bytes.is_empty() && bytes.len() <= 12 {
+        let mut acc = 0usize;
+        let mut digits = true;
+        for &b in bytes {
+            let d = b.wrapping_sub(b'0');
+            digits &= d <= 9;
+            acc = acc.wrapping_mul(10).wrapping_add(usize::from(d));
+        }
+        if digits {
+            return Some(acc);
+        }
+    }
     let start = bytes.iter().position(|&b| b != b' ')?;
     let end = bytes.iter().rposition(|&b| b != b' ')? + 1;
     let digits = bytes.get(start..end)?;
@@ -80,6 +93,24 @@ fn ascii_number(bytes: &[u8]) -> Option<usize> {
     digits.iter().try_fold(0usize, |acc, &b| {
         b.is_ascii_digit().then(|| acc * 10 + usize::from(b - b'0'))
     })
+}
+
+/// A tag or label of up to 7 bytes packed with its length into one integer, so that lookups
+/// compare integers rather than calling `memcmp`; `None` for longer ones.
+#[inline]
+fn pack(s: &[u8]) -> Option<u64> {
+    if let Ok(&[a, b, c, d]) = <&[u8; 4]>::try_from(s) {
+        // The common case (every S-57 tag and label), without a loop.
+        return Some(u64::from(u32::from_le_bytes([a, b, c, d])) << 8 | 4);
+    }
+    if s.len() > 7 {
+        return None;
+    }
+    let mut key = s.len() as u64;
+    for (i, &b) in s.iter().enumerate() {
+        key |= u64::from(b) << (8 * (i + 1));
+    }
+    Some(key)
 }
 
 /// A record leader (the first 24 bytes of every record).
@@ -202,6 +233,8 @@ impl Format {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SubfieldDesc<'a> {
     label: &'a [u8],
+    /// `pack(label)`.
+    key: Option<u64>,
     format: Format,
     /// Offset from the start of its section (the fixed prefix, or one repeated group), when
     /// every subfield before it in that section has a fixed width.
@@ -224,6 +257,8 @@ impl<'a> SubfieldDesc<'a> {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FieldDesc<'a> {
     tag: &'a [u8],
+    /// `pack(tag)`.
+    key: Option<u64>,
     controls: &'a [u8],
     name: &'a [u8],
     labels: &'a [u8],
@@ -281,9 +316,11 @@ impl<'a> FieldDesc<'a> {
 
     /// The index of the subfield with the given label.
     pub fn index_of(&self, label: &str) -> Option<usize> {
-        self.subfields
-            .iter()
-            .position(|s| s.label == label.as_bytes())
+        let label = label.as_bytes();
+        match pack(label) {
+            Some(key) => self.subfields.iter().position(|s| s.key == Some(key)),
+            None => self.subfields.iter().position(|s| s.label == label),
+        }
     }
 
     /// The index of the first subfield of the repeated set, or `None` when the field does not
@@ -318,6 +355,7 @@ impl<'a> FieldDesc<'a> {
         let formats = trim(parts.next().unwrap_or_default());
         let mut desc = FieldDesc {
             tag,
+            key: pack(tag),
             controls,
             name,
             labels,
@@ -377,6 +415,7 @@ impl<'a> FieldDesc<'a> {
             };
             desc.subfields.push(SubfieldDesc {
                 label,
+                key: pack(label),
                 format,
                 offset,
             });
@@ -608,6 +647,9 @@ pub struct Reader<'a> {
     leader: Leader,
     control_field: Option<&'a [u8]>,
     fields: Vec<FieldDesc<'a>>,
+    /// `fields[i].key`, or `u64::MAX` (which `pack` never returns) for a long tag: scanned
+    /// for every field of every record, so kept contiguous.
+    keys: Vec<u64>,
     ddr_len: usize,
 }
 
@@ -643,6 +685,7 @@ impl<'a> Reader<'a> {
             leader,
             control_field: None,
             fields: Vec::with_capacity(directory.len() / leader.entry_len() + 1),
+            keys: Vec::new(),
             ddr_len: leader.record_length,
         };
         for entry in Entries::new(directory, &leader) {
@@ -658,6 +701,11 @@ impl<'a> Reader<'a> {
                 .map_err(|e| e.with_field(FieldTag::new(tag)))?;
             reader.fields.push(desc);
         }
+        reader.keys = reader
+            .fields
+            .iter()
+            .map(|f| f.key.unwrap_or(u64::MAX))
+            .collect();
         Ok(reader)
     }
 
@@ -683,7 +731,13 @@ impl<'a> Reader<'a> {
 
     /// The description of the field with the given tag.
     pub fn field_desc(&self, tag: &[u8]) -> Option<&FieldDesc<'a>> {
-        self.fields.iter().find(|f| f.tag == tag)
+        match pack(tag) {
+            Some(key) => {
+                let i = self.keys.iter().position(|&k| k == key)?;
+                self.fields.get(i)
+            }
+            None => self.fields.iter().find(|f| f.tag == tag),
+        }
     }
 
     /// The data records, in file order. Iteration stops after the first error.
