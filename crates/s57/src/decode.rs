@@ -7,7 +7,9 @@
 use std::path::Path;
 
 use crate::error::{Error, FieldTag, FormatErrorKind, Result};
-use crate::iso8211::{Field, Reader, Record, Value};
+use crate::iso8211::{
+    Field, FieldDesc, Format, Reader, Record, Value, FIELD_TERMINATOR, UNIT_TERMINATOR,
+};
 use crate::model::{Problem, Severity};
 use crate::records::{
     DatasetId, DatasetParams, FeaturePointer, FeatureRecord, SpatialPointer, VectorKey,
@@ -59,6 +61,185 @@ pub(crate) struct DecodedFile {
     pub dspm: Option<DatasetParams>,
     pub vectors: Vec<DecodedVector>,
     pub features: Vec<DecodedFeature>,
+}
+
+/// `b11`, `b12`, `b14`: unsigned little-endian integers of 1, 2 and 4 bytes.
+const B11: Format = Format::Binary { kind: 1, width: 1 };
+const B12: Format = Format::Binary { kind: 1, width: 2 };
+const B14: Format = Format::Binary { kind: 1, width: 4 };
+/// `B(40)`: a record name (RCNM + RCID).
+const B40: Format = Format::Bits(5);
+
+/// The S-57 layouts of the hottest fields (S-57 Part 3, 7.7), checked once per file against
+/// the DDR. A field whose DDR says exactly this is read directly from its bytes; any other
+/// description goes through the label-driven reader, with the same results.
+#[derive(Debug, Default)]
+struct Layouts {
+    /// VRID `RCNM!RCID!RVER!RUIN` `(b11,b14,b12,b11)`.
+    vrid: bool,
+    /// FRID `RCNM!RCID!PRIM!GRUP!OBJL!RVER!RUIN` `(b11,b14,2b11,2b12,b11)`.
+    frid: bool,
+    /// FOID `AGEN!FIDN!FIDS` `(b12,b14,b12)`.
+    foid: bool,
+    /// ATTF `*ATTL!ATVL` `(b12,A)`.
+    attf: bool,
+    /// NATF `*ATTL!ATVL` `(b12,A)`.
+    natf: bool,
+    /// ATTV `*ATTL!ATVL` `(b12,A)`.
+    attv: bool,
+    /// VRPT `*NAME!ORNT!USAG!TOPI!MASK` `(B(40),4b11)`.
+    vrpt: bool,
+    /// FSPT `*NAME!ORNT!USAG!MASK` `(B(40),3b11)`.
+    fspt: bool,
+}
+
+impl Layouts {
+    fn of(reader: &Reader<'_>) -> Self {
+        let is = |tag: &[u8], repeat: Option<usize>, subs: &[(&str, Format)]| {
+            reader
+                .field_desc(tag)
+                .is_some_and(|d| has_layout(d, repeat, subs))
+        };
+        let attr = [("ATTL", B12), ("ATVL", Format::Char(None))];
+        Layouts {
+            vrid: is(
+                b"VRID",
+                None,
+                &[("RCNM", B11), ("RCID", B14), ("RVER", B12), ("RUIN", B11)],
+            ),
+            frid: is(
+                b"FRID",
+                None,
+                &[
+                    ("RCNM", B11),
+                    ("RCID", B14),
+                    ("PRIM", B11),
+                    ("GRUP", B11),
+                    ("OBJL", B12),
+                    ("RVER", B12),
+                    ("RUIN", B11),
+                ],
+            ),
+            foid: is(
+                b"FOID",
+                None,
+                &[("AGEN", B12), ("FIDN", B14), ("FIDS", B12)],
+            ),
+            attf: is(b"ATTF", Some(0), &attr),
+            natf: is(b"NATF", Some(0), &attr),
+            attv: is(b"ATTV", Some(0), &attr),
+            vrpt: is(
+                b"VRPT",
+                Some(0),
+                &[
+                    ("NAME", B40),
+                    ("ORNT", B11),
+                    ("USAG", B11),
+                    ("TOPI", B11),
+                    ("MASK", B11),
+                ],
+            ),
+            fspt: is(
+                b"FSPT",
+                Some(0),
+                &[("NAME", B40), ("ORNT", B11), ("USAG", B11), ("MASK", B11)],
+            ),
+        }
+    }
+}
+
+/// True when `desc` has exactly the subfields `subs` (labels and formats, in order) and its
+/// repeated set starts at `repeat`.
+fn has_layout(desc: &FieldDesc<'_>, repeat: Option<usize>, subs: &[(&str, Format)]) -> bool {
+    desc.repeat_start() == repeat
+        && desc.subfields().len() == subs.len()
+        && desc
+            .subfields()
+            .iter()
+            .zip(subs)
+            .all(|(s, (label, format))| s.label() == label.as_bytes() && s.format() == *format)
+}
+
+/// The first `N` bytes of a fixed-layout field, or `None` when it is shorter (the
+/// label-driven reader then reports exactly where it ends).
+fn prefix<const N: usize>(field: &Field<'_, '_>) -> Option<[u8; N]> {
+    field.data().get(..N)?.try_into().ok()
+}
+
+fn le16(b: [u8; 2]) -> u16 {
+    u16::from_le_bytes(b)
+}
+
+fn le32(b: [u8; 4]) -> u32 {
+    u32::from_le_bytes(b)
+}
+
+/// The end-of-data error of a repeated group of `width` bytes cut short at `pos`.
+#[cold]
+fn short_group(field: &Field<'_, '_>, pos: usize, width: usize) -> Error {
+    Error::format(
+        field.offset() + pos,
+        FormatErrorKind::UnexpectedEof {
+            needed: width,
+            available: field.data().len().saturating_sub(pos),
+        },
+    )
+    .with_field(FieldTag::new(field.tag()))
+}
+
+/// Fixed-width repeated groups of a field, or the error the label-driven reader gives for
+/// a trailing partial group.
+fn groups_of<'a, const W: usize>(
+    field: &Field<'_, 'a>,
+) -> Result<impl ExactSizeIterator<Item = [u8; W]> + 'a> {
+    let data = field.data();
+    let chunks = data.chunks_exact(W);
+    if chunks.remainder().is_empty() {
+        // `chunks_exact` yields exactly W bytes, so the conversion always succeeds.
+        Ok(chunks.map(|c| <[u8; W]>::try_from(c).unwrap_or([0; W])))
+    } else {
+        Err(short_group(field, data.len() - chunks.remainder().len(), W))
+    }
+}
+
+/// [`attributes`] for the layout `*ATTL!ATVL` `(b12,A)`, reading the bytes directly: a
+/// 2-byte code, then text up to its unit (or field) terminator, or to the end of the data.
+fn attributes_fast(
+    field: &Field<'_, '_>,
+    level: LexicalLevel,
+    out: &mut Vec<(u16, String)>,
+) -> Result<()> {
+    let field = field.with_wide_text(level.is_wide());
+    let data = field.data();
+    let mut pos = 0;
+    while pos < data.len() {
+        let Some(&[lo, hi]) = data.get(pos..pos + 2) else {
+            return Err(short_group(&field, pos, 2));
+        };
+        let rest = data.get(pos + 2..).unwrap_or_default();
+        let (len, used) = if level.is_wide() {
+            let mut i = 0;
+            loop {
+                match (rest.get(i), rest.get(i + 1)) {
+                    (Some(&(UNIT_TERMINATOR | FIELD_TERMINATOR)), Some(&0)) => break (i, i + 2),
+                    (Some(_), Some(_)) => i += 2,
+                    _ => break (rest.len(), rest.len()),
+                }
+            }
+        } else {
+            match rest
+                .iter()
+                .position(|&b| b == UNIT_TERMINATOR || b == FIELD_TERMINATOR)
+            {
+                Some(i) => (i, i + 1),
+                None => (rest.len(), rest.len()),
+            }
+        };
+        let value = rest.get(..len).unwrap_or_default();
+        out.push((u16::from_le_bytes([lo, hi]), text::decode(value, level)));
+        pos += 2 + used;
+    }
+    Ok(())
 }
 
 fn missing(field: &Field<'_, '_>, what: &'static str) -> Error {
@@ -305,6 +486,7 @@ enum Kind {
 struct Levels {
     attf: LexicalLevel,
     natf: LexicalLevel,
+    layouts: Layouts,
 }
 
 fn record(rec: &Record<'_, '_>, file: &mut DecodedFile, levels: &mut Levels) -> Result<Kind> {
@@ -380,6 +562,24 @@ fn one_field(
                     somf: or(uint(&field, "SOMF")?, def.somf),
                 });
             }
+            (b"VRID", _) if levels.layouts.vrid && prefix::<8>(&field).is_some() => {
+                let [rcnm, i0, i1, i2, i3, v0, v1, ruin] = prefix::<8>(&field).unwrap_or_default();
+                *kind = Kind::Vector(DecodedVector {
+                    record: VectorRecord {
+                        rcnm,
+                        rcid: le32([i0, i1, i2, i3]),
+                        rver: le16([v0, v1]),
+                        ..VectorRecord::default()
+                    },
+                    ruin,
+                    vrpc: None,
+                    sgcc: None,
+                    has_attv: false,
+                    has_vrpt: false,
+                    has_sg2d: false,
+                    has_sg3d: false,
+                });
+            }
             (b"VRID", _) => {
                 *kind = Kind::Vector(DecodedVector {
                     record: VectorRecord {
@@ -395,6 +595,25 @@ fn one_field(
                     has_vrpt: false,
                     has_sg2d: false,
                     has_sg3d: false,
+                });
+            }
+            (b"FRID", _) if levels.layouts.frid && prefix::<12>(&field).is_some() => {
+                let [_rcnm, i0, i1, i2, i3, prim, grup, o0, o1, v0, v1, ruin] =
+                    prefix::<12>(&field).unwrap_or_default();
+                *kind = Kind::Feature(DecodedFeature {
+                    record: FeatureRecord {
+                        rcid: le32([i0, i1, i2, i3]),
+                        prim,
+                        grup,
+                        objl: le16([o0, o1]),
+                        rver: le16([v0, v1]),
+                        ..FeatureRecord::default()
+                    },
+                    ruin,
+                    ffpc: None,
+                    fspc: None,
+                    has_attf: false,
+                    has_natf: false,
                 });
             }
             (b"FRID", _) => {
@@ -416,12 +635,30 @@ fn one_field(
             }
             (b"ATTV", Kind::Vector(v)) => {
                 v.has_attv = true;
-                attributes(&field, LexicalLevel::Latin1, &mut v.record.attributes)?;
+                if levels.layouts.attv {
+                    attributes_fast(&field, LexicalLevel::Latin1, &mut v.record.attributes)?;
+                } else {
+                    attributes(&field, LexicalLevel::Latin1, &mut v.record.attributes)?;
+                }
             }
             (b"VRPC", Kind::Vector(v)) => v.vrpc = Some(control(&field, "VPUI", "VPIX", "NVPT")?),
             (b"VRPT", Kind::Vector(v)) => {
                 v.has_vrpt = true;
-                vector_pointers(&field, &mut v.record.pointers)?;
+                if levels.layouts.vrpt {
+                    let groups = groups_of::<9>(&field)?;
+                    v.record.pointers.reserve(groups.len());
+                    v.record.pointers.extend(groups.map(
+                        |[rcnm, i0, i1, i2, i3, ornt, usag, topi, mask]| VectorPointer {
+                            target: (rcnm, le32([i0, i1, i2, i3])),
+                            ornt,
+                            usag,
+                            topi,
+                            mask,
+                        },
+                    ));
+                } else {
+                    vector_pointers(&field, &mut v.record.pointers)?;
+                }
             }
             (b"SGCC", Kind::Vector(v)) => v.sgcc = Some(control(&field, "CCUI", "CCIX", "CCNC")?),
             (b"SG2D", Kind::Vector(v)) => {
@@ -432,6 +669,12 @@ fn one_field(
                 v.has_sg3d = true;
                 coords::<3>(&field, &mut v.record.coords3d)?;
             }
+            (b"FOID", Kind::Feature(f)) if levels.layouts.foid && prefix::<8>(&field).is_some() => {
+                let [a0, a1, f0, f1, f2, f3, s0, s1] = prefix::<8>(&field).unwrap_or_default();
+                f.record.agen = le16([a0, a1]);
+                f.record.fidn = le32([f0, f1, f2, f3]);
+                f.record.fids = le16([s0, s1]);
+            }
             (b"FOID", Kind::Feature(f)) => {
                 f.record.agen = u16_of(uint(&field, "AGEN")?);
                 f.record.fidn = u32_of(uint(&field, "FIDN")?);
@@ -439,15 +682,37 @@ fn one_field(
             }
             (b"ATTF", Kind::Feature(f)) => {
                 f.has_attf = true;
-                attributes(&field, levels.attf, &mut f.record.attf)?;
+                if levels.layouts.attf {
+                    attributes_fast(&field, levels.attf, &mut f.record.attf)?;
+                } else {
+                    attributes(&field, levels.attf, &mut f.record.attf)?;
+                }
             }
             (b"NATF", Kind::Feature(f)) => {
                 f.has_natf = true;
-                attributes(&field, levels.natf, &mut f.record.natf)?;
+                if levels.layouts.natf {
+                    attributes_fast(&field, levels.natf, &mut f.record.natf)?;
+                } else {
+                    attributes(&field, levels.natf, &mut f.record.natf)?;
+                }
             }
             (b"FFPC", Kind::Feature(f)) => f.ffpc = Some(control(&field, "FFUI", "FFIX", "NFPT")?),
             (b"FFPT", Kind::Feature(f)) => feature_pointers(&field, &mut f.record.ffpt)?,
             (b"FSPC", Kind::Feature(f)) => f.fspc = Some(control(&field, "FSUI", "FSIX", "NSPT")?),
+            (b"FSPT", Kind::Feature(f)) if levels.layouts.fspt => {
+                let groups = groups_of::<8>(&field)?;
+                f.record.fspt.reserve(groups.len());
+                f.record
+                    .fspt
+                    .extend(groups.map(|[rcnm, i0, i1, i2, i3, ornt, usag, mask]| {
+                        SpatialPointer {
+                            target: (rcnm, le32([i0, i1, i2, i3])),
+                            ornt,
+                            usag,
+                            mask,
+                        }
+                    }));
+            }
             (b"FSPT", Kind::Feature(f)) => spatial_pointers(&field, &mut f.record.fspt)?,
             _ => {
                 return Err(Error::format(
@@ -491,6 +756,7 @@ pub(crate) fn decode_file(
     let mut levels = Levels {
         attf: LexicalLevel::Latin1,
         natf: LexicalLevel::Latin1,
+        layouts: Layouts::of(&reader),
     };
     let mut seen_dsid = false;
     for rec in reader.records() {
