@@ -448,21 +448,25 @@ pub fn decode_cell_into(
 ) -> Result<usize> {
     let mut problems = Vec::new();
     let DecodedCell {
-        records: cell,
+        records: mut cell,
         updates: applied,
         update_date,
     } = decode_records(base_name, base, updates, &mut problems)?;
     let index = chart.cells.len();
     let file = base_name.to_path_buf();
-    let mut features = Vec::with_capacity(cell.features.len());
+    // Geometry needs only the vector records: the feature records are consumed, so their
+    // attribute text moves into the chart rather than being copied.
+    let records = std::mem::take(&mut cell.features);
+    let mut features = Vec::with_capacity(records.len());
     let mut issues = Vec::new();
     let mut coverage = Vec::new();
-    for fr in &cell.features {
+    for mut fr in records {
         let record = || format!("feature RCID {}", fr.rcid);
         let mut attributes = Vec::with_capacity(fr.attf.len() + fr.natf.len());
-        for (national, list) in [(false, &fr.attf), (true, &fr.natf)] {
+        let (attf, natf) = (std::mem::take(&mut fr.attf), std::mem::take(&mut fr.natf));
+        for (national, list) in [(false, attf), (true, natf)] {
             for (code, raw) in list {
-                let value = match typed(*code, raw) {
+                let value = match typed(code, &raw) {
                     Ok(v) => v,
                     Err(kind) => {
                         problems.push(Problem {
@@ -472,7 +476,7 @@ pub fn decode_cell_into(
                             field: if national { "NATF" } else { "ATTF" }.to_owned(),
                             message: format!(
                                 "attribute {} value {raw:?} is not {}; it is kept as text",
-                                AttributeCode(*code),
+                                AttributeCode(code),
                                 type_name(kind)
                             ),
                         });
@@ -480,15 +484,15 @@ pub fn decode_cell_into(
                     }
                 };
                 attributes.push(Attribute {
-                    code: AttributeCode(*code),
+                    code: AttributeCode(code),
                     value,
-                    raw: raw.clone(),
+                    raw,
                     national,
                 });
             }
         }
         issues.clear();
-        let geometry = crate::geometry::assemble(&cell, fr, &mut issues);
+        let geometry = crate::geometry::assemble(&cell, &fr, &mut issues);
         for issue in issues.drain(..) {
             problems.push(Problem {
                 severity: issue.severity,

@@ -43,8 +43,10 @@ pub fn decode(bytes: &[u8], level: LexicalLevel) -> String {
     match level {
         LexicalLevel::Ascii | LexicalLevel::Latin1 => {
             if bytes.is_ascii() {
-                // ASCII is valid UTF-8 as it is.
-                String::from_utf8_lossy(bytes).into_owned()
+                // ASCII is valid UTF-8 as it is (so the conversion cannot fail).
+                std::str::from_utf8(bytes)
+                    .map(str::to_owned)
+                    .unwrap_or_default()
             } else {
                 bytes.iter().map(|&b| char::from(b)).collect()
             }
