@@ -12,6 +12,7 @@ pub use encroute_planner as planner;
 pub use encroute_s57 as s57;
 
 pub mod coords;
+pub mod export;
 pub mod features_geojson;
 pub mod grid_export;
 pub mod grid_png;
