@@ -1,12 +1,81 @@
 //! Times one algorithm on the five benchmark pairs of US4MD81M at one cell size, with CPU
 //! time so that a busy machine disturbs the numbers less than wall time:
 //! `cargo run --release -p encroute-planner --example speed -- improved-astar 50 5`.
+//! The algorithm may also be `pathfinding-astar` or `pathfinding-dijkstra`: the `pathfinding`
+//! crate on the same grid with the same weighted move costs (and the improved A* heuristic).
+//! A fourth argument names a directory to dump the grid into for `benches/scipy_dijkstra.py`.
 
 use std::error::Error;
 use std::time::Instant;
 
+use encroute_grid::NavGrid;
 use encroute_grid::{build, GridSpec, VesselProfile};
-use encroute_planner::{nearest_free, Algorithm, LonLat, Planner};
+use encroute_planner::{improved_heuristic, nearest_free, Algorithm, LonLat, Planner};
+use pathfinding::num_traits::Zero;
+
+/// A cost for `pathfinding`: an `f64` with a total order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cost(f64);
+impl Eq for Cost {}
+impl PartialOrd for Cost {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Cost {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+impl std::ops::Add for Cost {
+    type Output = Cost;
+    fn add(self, o: Cost) -> Cost {
+        Cost(self.0 + o.0)
+    }
+}
+impl Zero for Cost {
+    fn zero() -> Self {
+        Cost(0.0)
+    }
+    fn is_zero(&self) -> bool {
+        self.0 == 0.0
+    }
+}
+
+/// The planner's moves and weighted costs (paper eq. 1) from the public grid API.
+fn successors(grid: &NavGrid, i: usize) -> Vec<(usize, Cost)> {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let (dx, dy) = grid.cell_size_m();
+    let (r, c) = (i as i64 / w, i as i64 % w);
+    let free = |r: i64, c: i64| {
+        r >= 0 && c >= 0 && r < h && c < w && !grid.is_blocked((r * w + c) as usize)
+    };
+    let mut out = Vec::with_capacity(8);
+    for (dr, dc) in [
+        (-1, 0),
+        (1, 0),
+        (0, -1),
+        (0, 1),
+        (-1, -1),
+        (-1, 1),
+        (1, -1),
+        (1, 1),
+    ] {
+        if !free(r + dr, c + dc) || (dr != 0 && dc != 0 && !(free(r + dr, c) && free(r, c + dc))) {
+            continue;
+        }
+        let len = ((dr as f64 * dy).powi(2) + (dc as f64 * dx).powi(2)).sqrt();
+        let j = ((r + dr) * w + c + dc) as usize;
+        out.push((j, Cost(len * f64::from(grid.weight(j)))));
+    }
+    out
+}
+
+fn pos(grid: &NavGrid, i: usize) -> (f64, f64) {
+    let (dx, dy) = grid.cell_size_m();
+    let w = grid.width() as usize;
+    (((i % w) as f64 + 0.5) * dx, ((i / w) as f64 + 0.5) * dy)
+}
 
 const PAIRS: [((f64, f64), (f64, f64)); 5] = [
     ((38.990, 76.370), (38.410, 76.349)),
@@ -30,7 +99,16 @@ fn cpu_seconds() -> f64 {
 
 fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let algorithm: Algorithm = args.first().map_or("improved-astar", |s| s).parse()?;
+    let name = args
+        .first()
+        .map_or("improved-astar", |s| s.as_str())
+        .to_string();
+    let peer = name.starts_with("pathfinding-");
+    let algorithm: Algorithm = if peer {
+        Algorithm::ImprovedAStar
+    } else {
+        name.parse()?
+    };
     let size: f64 = args.get(1).map_or(Ok(50.0), |s| s.parse())?;
     let reps: usize = args.get(2).map_or(Ok(5), |s| s.parse())?;
     let chart = encroute_s57::open(concat!(
@@ -59,18 +137,57 @@ fn main() -> Result<(), Box<dyn Error>> {
         pairs.push((idx(a)?, idx(b)?));
     }
     let mut planner = Planner::new(&grid);
+    if let Some(dir) = args.get(3) {
+        // Dump the grid for `benches/scipy_dijkstra.py`: weights (f32, infinity = blocked,
+        // row-major), and the shape, cell size, pairs and our optimal weighted costs.
+        let dir = std::path::Path::new(dir);
+        std::fs::create_dir_all(dir)?;
+        let bytes: Vec<u8> = grid
+            .weights()
+            .iter()
+            .flat_map(|w| w.to_le_bytes())
+            .collect();
+        std::fs::write(dir.join("weights.f32"), bytes)?;
+        let (dx, dy) = grid.cell_size_m();
+        let mut meta = format!("{} {} {dx} {dy}\n", grid.width(), grid.height());
+        for &(s, g) in &pairs {
+            let cost = planner
+                .search(Algorithm::Dijkstra, s, g, true)
+                .map_or(f64::NAN, |p| p.cost);
+            meta.push_str(&format!("{s} {g} {cost:.12e}\n"));
+        }
+        std::fs::write(dir.join("meta.txt"), meta)?;
+    }
     let mut expanded = 0;
     let (c0, t0) = (cpu_seconds(), Instant::now());
     for _ in 0..reps {
         for &(s, g) in &pairs {
-            expanded += planner
-                .search(algorithm, s, g, true)
-                .map_or(0, |p| p.expanded);
+            if name == "pathfinding-astar" {
+                let (gs, gg) = (pos(&grid, s), pos(&grid, g));
+                let r = pathfinding::directed::astar::astar(
+                    &s,
+                    |&i| successors(&grid, i),
+                    |&i| Cost(improved_heuristic(pos(&grid, i), gs, gg)),
+                    |&i| i == g,
+                );
+                expanded += usize::from(r.is_some());
+            } else if name == "pathfinding-dijkstra" {
+                let r = pathfinding::directed::dijkstra::dijkstra(
+                    &s,
+                    |&i| successors(&grid, i),
+                    |&i| i == g,
+                );
+                expanded += usize::from(r.is_some());
+            } else {
+                expanded += planner
+                    .search(algorithm, s, g, true)
+                    .map_or(0, |p| p.expanded);
+            }
         }
     }
     let n = (reps * pairs.len()) as f64;
     println!(
-        "{algorithm} {size} m: {:.2} ms CPU, {:.2} ms wall per pair, {:.0} expanded per pair",
+        "{name} {size} m: {:.2} ms CPU, {:.2} ms wall per pair, {:.0} expanded per pair (1 = found, for pathfinding)",
         (cpu_seconds() - c0) * 1e3 / n,
         t0.elapsed().as_secs_f64() * 1e3 / n,
         expanded as f64 / n
