@@ -82,12 +82,24 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         &png::PngOptions::default(),
     )?;
 
+    let start = *route
+        .waypoint_cells
+        .first()
+        .ok_or("the route has no waypoints")?;
     let manifest = json!({
         "waypoints": route.waypoints.iter().map(|p| [p.lon, p.lat]).collect::<Vec<_>>(),
         "distance_nm": route.metrics.distance_nm,
         "xtd_m": rtz_options.xtd_m,
         "turn_radius_m": rtz_options.turn_radius_m,
-        "grid": { "width": grid.width(), "height": grid.height() },
+        "grid": {
+            "width": grid.width(),
+            "height": grid.height(),
+            "blocked": grid.blocked_count(),
+            // The start's cell (row 0 is the northern edge) and its weight: MCAP's rows run
+            // from south to north.
+            "start_cell": [start.row, start.col],
+            "start_weight": grid.weight(grid.index(start).unwrap_or(0)),
+        },
         "dangers": found.len(),
         "name": meta.name,
     });
