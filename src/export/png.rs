@@ -46,7 +46,7 @@ pub const DEPTH_BANDS: [(f64, [u8; 3]); 6] = [
 /// Colour of water without a depth area (and outside the charts).
 pub const NO_DEPTH: [u8; 3] = [232, 232, 232];
 /// Blocked water cells (translucent magenta, the colour of dangers on an ECDIS), with alpha.
-pub const BLOCKED: [u8; 4] = [180, 0, 150, 80];
+pub const BLOCKED: [u8; 4] = [180, 0, 150, 72];
 /// Free cells next to a blocked one (translucent orange) at n = 1, with alpha; more blocked
 /// neighbours make it more opaque.
 pub const RISKY: [u8; 4] = [255, 120, 0, 90];
@@ -762,12 +762,19 @@ fn legend_items() -> Vec<(Swatch, String)> {
 const SWATCH_W: f32 = 30.0;
 const ITEM_GAP: f32 = 22.0;
 
+fn swatch_width(swatch: &Swatch) -> f32 {
+    match swatch {
+        Swatch::Danger => 46.0,
+        _ => SWATCH_W,
+    }
+}
+
 /// Places legend items in rows within `width`: for each item its (x, row), and the height.
 fn legend_layout(items: &[(Swatch, String)], width: f32) -> (Vec<(f32, u32)>, f32) {
     let mut out = Vec::with_capacity(items.len());
     let (mut x, mut row) = (MARGIN, 0u32);
-    for (_, label) in items {
-        let w = SWATCH_W + 8.0 + font::text_width(label, TEXT) as f32;
+    for (swatch, label) in items {
+        let w = swatch_width(swatch) + 8.0 + font::text_width(label, TEXT) as f32;
         if x > MARGIN && x + w > width - MARGIN {
             x = MARGIN;
             row += 1;
@@ -819,10 +826,18 @@ fn draw_legend(pm: &mut Pixmap, items: &[(Swatch, String)], at: &[(f32, u32)], _
             }
             Swatch::Danger => {
                 danger_mark(pm, ObjectClass::WRECKS, x + 7.0, mid);
-                danger_mark(pm, ObjectClass::UWTROC, x + 22.0, mid);
+                danger_mark(pm, ObjectClass::UWTROC, x + 23.0, mid);
+                danger_mark(pm, ObjectClass::OBSTRN, x + 39.0, mid);
             }
         }
-        text(pm, x + SWATCH_W + 8.0, y, label, TEXT, [30, 30, 40]);
+        text(
+            pm,
+            x + swatch_width(swatch) + 8.0,
+            y,
+            label,
+            TEXT,
+            [30, 30, 40],
+        );
     }
 }
 
