@@ -1,0 +1,263 @@
+"""Type stubs of the encroute extension module (Rust, pyo3)."""
+
+import os
+from collections.abc import Iterator, Sequence
+from typing import Any, Final, Optional, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+_Path = Union[str, "os.PathLike[str]"]
+_LatLon = tuple[float, float]
+_Bbox = tuple[float, float, float, float]
+
+__all__: list[str]
+ALGORITHMS: Final[list[str]]
+__version__: Final[str]
+
+class EncrouteError(Exception):
+    """Base class of every error encroute raises."""
+
+class ChartError(EncrouteError):
+    """A chart could not be read."""
+
+class GridError(EncrouteError):
+    """A grid could not be built or made from arrays."""
+
+class NoRouteError(EncrouteError):
+    """No route joins the endpoints."""
+
+class EndpointError(NoRouteError):
+    """An endpoint lies outside the grid or on a non-navigable cell."""
+
+class OptionError(EncrouteError, ValueError):
+    """An argument has a value that cannot be used."""
+
+class ExportError(EncrouteError, OSError):
+    """A route could not be exported or its file written."""
+
+class InternalError(EncrouteError):
+    """A bug in encroute: Rust code panicked."""
+
+@final
+class Chart:
+    """A decoded chart: one or more S-57 cells with their updates applied."""
+
+    @staticmethod
+    def open(paths: Union[_Path, Sequence[_Path]], *, apply_updates: bool = True) -> Chart: ...
+    @property
+    def info(self) -> dict[str, Any]: ...
+    @property
+    def cells(self) -> list[str]: ...
+    @property
+    def problems(self) -> list[Problem]: ...
+    def features(self, class_: Union[str, int, None] = None) -> FeatureIter: ...
+    def to_geojson(self, class_: Union[str, int, None] = None) -> str: ...
+    def grid(
+        self,
+        vessel: Vessel,
+        cell: Optional[float] = None,
+        *,
+        cell_deg: Optional[float] = None,
+        bbox: Optional[_Bbox] = None,
+        memory_limit: Optional[int] = None,
+    ) -> Grid: ...
+    def __len__(self) -> int: ...
+    def __iter__(self) -> FeatureIter: ...
+
+@final
+class FeatureIter:
+    """An iterator over a chart's features."""
+
+    def __iter__(self) -> FeatureIter: ...
+    def __next__(self) -> Feature: ...
+
+@final
+class Feature:
+    """One chart feature: identity, class, attributes and geometry."""
+
+    @property
+    def rcid(self) -> int: ...
+    @property
+    def class_(self) -> str: ...
+    @property
+    def objl(self) -> int: ...
+    @property
+    def prim(self) -> str: ...
+    @property
+    def lnam(self) -> str: ...
+    @property
+    def rver(self) -> int: ...
+    @property
+    def cell(self) -> str: ...
+    @property
+    def attributes(self) -> dict[str, Union[int, float, str, list[int], None]]: ...
+    @property
+    def related(self) -> list[str]: ...
+    @property
+    def geometry(self) -> Optional[Geometry]: ...
+    @property
+    def __geo_interface__(self) -> dict[str, Any]: ...
+
+@final
+class Geometry:
+    """The geometry of one feature: GeoJSON through __geo_interface__, or WKB."""
+
+    @property
+    def type(self) -> Optional[str]: ...
+    @property
+    def coordinates(self) -> Any: ...
+    @property
+    def __geo_interface__(self) -> dict[str, Any]: ...
+    @property
+    def wkb(self) -> bytes: ...
+    @property
+    def bounds(self) -> Optional[_Bbox]: ...
+    @property
+    def rings(self) -> list[list[tuple[tuple[float, float], ...]]]: ...
+
+@final
+class Problem:
+    """A problem met while decoding: where, and what was wrong."""
+
+    @property
+    def severity(self) -> str: ...
+    @property
+    def file(self) -> str: ...
+    @property
+    def record(self) -> str: ...
+    @property
+    def field(self) -> str: ...
+    @property
+    def message(self) -> str: ...
+
+@final
+class Vessel:
+    """A vessel: draft, clearances and the rules it sails by. Lengths in metres."""
+
+    def __new__(
+        cls,
+        draft: float,
+        ukc: float = 0.0,
+        clearance: float = 0.0,
+        air_draft: Optional[float] = None,
+        *,
+        unknown_depth_dangerous: bool = True,
+        restricted: str = "prohibited-or-avoided",
+    ) -> Vessel: ...
+    @property
+    def draft(self) -> float: ...
+    @property
+    def ukc(self) -> float: ...
+    @property
+    def clearance(self) -> float: ...
+    @property
+    def air_draft(self) -> Optional[float]: ...
+    @property
+    def unknown_depth_dangerous(self) -> bool: ...
+    @property
+    def restricted(self) -> str: ...
+    @property
+    def safety_depth(self) -> float: ...
+    def __getnewargs_ex__(
+        self,
+    ) -> tuple[tuple[float, float, float, Optional[float]], dict[str, Any]]: ...
+
+@final
+class Grid:
+    """A navigability grid for one vessel: NumPy arrays, the geo-transform and planning."""
+
+    @staticmethod
+    def from_arrays(
+        blocked: npt.ArrayLike,
+        cell_size_m: Optional[float] = None,
+        *,
+        cell_deg: Optional[float] = None,
+        origin: _LatLon = ...,
+        weights: Optional[npt.ArrayLike] = None,
+    ) -> Grid: ...
+    @property
+    def shape(self) -> tuple[int, int]: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def blocked(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def weights(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def neighbour_counts(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def blocked_count(self) -> int: ...
+    @property
+    def geo_transform(self) -> tuple[float, float, float, float, float, float]: ...
+    @property
+    def crs(self) -> str: ...
+    @property
+    def cell_size_m(self) -> tuple[float, float]: ...
+    @property
+    def frame(self) -> dict[str, Any]: ...
+    @property
+    def vessel(self) -> Optional[Vessel]: ...
+    def cell_of(self, lat: float, lon: float) -> Optional[tuple[int, int]]: ...
+    def center_of(self, row: int, col: int) -> _LatLon: ...
+    def reason(self, row: int, col: int) -> Optional[str]: ...
+    def plan(
+        self,
+        start: _LatLon,
+        goal: _LatLon,
+        algorithm: str = "improved-astar",
+        *,
+        smooth: Optional[bool] = None,
+        weights: Optional[bool] = None,
+        snap: Optional[float] = None,
+    ) -> Route: ...
+    def compare(
+        self,
+        start: _LatLon,
+        goal: _LatLon,
+        algorithms: Optional[Sequence[str]] = None,
+        *,
+        snap: Optional[float] = None,
+    ) -> list[dict[str, Any]]: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any]]: ...
+    @staticmethod
+    def _restore(state: Any) -> Grid: ...
+    def __len__(self) -> int: ...
+
+@final
+class Route:
+    """A planned route: waypoints, metrics and exports."""
+
+    @property
+    def waypoints(self) -> list[_LatLon]: ...
+    @property
+    def metrics(self) -> dict[str, Any]: ...
+    @property
+    def algorithm(self) -> str: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def path(self) -> list[tuple[int, int]]: ...
+    @property
+    def waypoint_cells(self) -> list[tuple[int, int]]: ...
+    @property
+    def snaps(self) -> list[dict[str, Any]]: ...
+    @property
+    def __geo_interface__(self) -> dict[str, Any]: ...
+    def to_geojson(self, name: str = "encroute route") -> str: ...
+    def to_gpx(self, name: str = "encroute route") -> str: ...
+    def to_rtz(
+        self,
+        name: str = "encroute route",
+        *,
+        xtd_m: Optional[float] = None,
+        turn_radius_m: Optional[float] = None,
+        vessel_name: Optional[str] = None,
+    ) -> str: ...
+    def write_mcap(self, path: _Path, name: str = "encroute route") -> None: ...
+    def to_png(self, path: _Path, name: str = "encroute route", *, size: int = 1400) -> None: ...
+    @staticmethod
+    def waypoint_name(index: int) -> str: ...
+    def __len__(self) -> int: ...

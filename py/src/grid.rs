@@ -1,0 +1,709 @@
+//! `Vessel` and `Grid`: the vessel profile and its navigability grid, with NumPy arrays.
+
+use std::sync::Arc;
+
+use encroute::grid::{
+    BlockReason, Cell, Frame, GridError, LocalProjection, NavGrid, RestrictedAreas, VesselProfile,
+};
+use encroute::planner::{Algorithm, LonLat, PlanOptions, Planner};
+use encroute::s57::{self, ObjectClass};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyIndexError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBytes, PyDict};
+
+use crate::route::{algorithm, metrics_dict, Route};
+use crate::{detached, Error};
+
+/// A vessel: draft, clearances and the rules it sails by. Lengths in metres.
+#[pyclass(module = "encroute", frozen, eq, from_py_object)]
+#[derive(Clone, PartialEq)]
+pub(crate) struct Vessel {
+    pub(crate) profile: VesselProfile,
+}
+
+fn restricted_name(r: RestrictedAreas) -> &'static str {
+    match r {
+        RestrictedAreas::Ignore => "ignore",
+        RestrictedAreas::ProhibitedOrAvoided => "prohibited-or-avoided",
+        RestrictedAreas::AlsoEntryRestricted => "also-entry-restricted",
+    }
+}
+
+fn length(name: &str, v: f64) -> Result<f64, Error> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::Option(format!(
+            "{name} must be a finite, non-negative number of metres, not {v}"
+        )))
+    }
+}
+
+#[pymethods]
+impl Vessel {
+    /// A vessel of `draft` metres keeping `ukc` metres under the keel and `clearance` metres
+    /// from every danger; with `air_draft`, bridges and overhead cables lower than that block.
+    /// `unknown_depth_dangerous`: whether depths the chart does not give block.
+    /// `restricted`: `"ignore"`, `"prohibited-or-avoided"` (RESTRN 7, 14) or
+    /// `"also-entry-restricted"` (and RESTRN 8).
+    #[new]
+    #[pyo3(signature = (draft, ukc = 0.0, clearance = 0.0, air_draft = None, *,
+                        unknown_depth_dangerous = true, restricted = "prohibited-or-avoided"))]
+    fn new(
+        draft: f64,
+        ukc: f64,
+        clearance: f64,
+        air_draft: Option<f64>,
+        unknown_depth_dangerous: bool,
+        restricted: &str,
+    ) -> PyResult<Self> {
+        let restricted = match restricted {
+            "ignore" => RestrictedAreas::Ignore,
+            "prohibited-or-avoided" => RestrictedAreas::ProhibitedOrAvoided,
+            "also-entry-restricted" => RestrictedAreas::AlsoEntryRestricted,
+            other => {
+                return Err(Error::Option(format!(
+                    "unknown restricted-area rule {other:?}; expected \"ignore\", \
+                     \"prohibited-or-avoided\" or \"also-entry-restricted\""
+                ))
+                .into())
+            }
+        };
+        let mut profile = VesselProfile::new(length("draft", draft)?)
+            .with_ukc(length("ukc", ukc)?)
+            .with_clearance(length("clearance", clearance)?);
+        if let Some(a) = air_draft {
+            profile = profile.with_air_draft(length("air_draft", a)?);
+        }
+        profile.unknown_depth_dangerous = unknown_depth_dangerous;
+        profile.restricted = restricted;
+        Ok(Self { profile })
+    }
+
+    /// Maximum draft, metres.
+    #[getter]
+    fn draft(&self) -> f64 {
+        self.profile.draft
+    }
+
+    /// Under-keel clearance, metres.
+    #[getter]
+    fn ukc(&self) -> f64 {
+        self.profile.ukc
+    }
+
+    /// Hazard clearance, metres.
+    #[getter]
+    fn clearance(&self) -> f64 {
+        self.profile.clearance
+    }
+
+    /// Air draft, metres, or `None`.
+    #[getter]
+    fn air_draft(&self) -> Option<f64> {
+        self.profile.air_draft
+    }
+
+    /// Whether depths the chart does not give block.
+    #[getter]
+    fn unknown_depth_dangerous(&self) -> bool {
+        self.profile.unknown_depth_dangerous
+    }
+
+    /// Which restricted areas block.
+    #[getter]
+    fn restricted(&self) -> &'static str {
+        restricted_name(self.profile.restricted)
+    }
+
+    /// The safety depth: draft + under-keel clearance, metres.
+    #[getter]
+    fn safety_depth(&self) -> f64 {
+        self.profile.safety_depth()
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<((f64, f64, f64, Option<f64>), Bound<'py, PyDict>)> {
+        let kw = PyDict::new(py);
+        kw.set_item(
+            "unknown_depth_dangerous",
+            self.profile.unknown_depth_dangerous,
+        )?;
+        kw.set_item("restricted", self.restricted())?;
+        Ok((
+            (
+                self.profile.draft,
+                self.profile.ukc,
+                self.profile.clearance,
+                self.profile.air_draft,
+            ),
+            kw,
+        ))
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.profile;
+        let air = p
+            .air_draft
+            .map_or_else(|| "None".to_string(), |a| format!("{a}"));
+        format!(
+            "Vessel(draft={}, ukc={}, clearance={}, air_draft={air}, \
+             unknown_depth_dangerous={}, restricted='{}')",
+            p.draft,
+            p.ukc,
+            p.clearance,
+            if p.unknown_depth_dangerous {
+                "True"
+            } else {
+                "False"
+            },
+            self.restricted()
+        )
+    }
+}
+
+/// A navigability grid for one vessel: NumPy arrays, the geo-transform and planning.
+#[pyclass(module = "encroute", frozen)]
+pub(crate) struct Grid {
+    pub(crate) grid: Arc<NavGrid>,
+    pub(crate) chart: Option<Arc<s57::Chart>>,
+    pub(crate) vessel: Option<VesselProfile>,
+    blocked: PyOnceLock<Py<PyArray2<bool>>>,
+    weights: PyOnceLock<Py<PyArray2<f32>>>,
+}
+
+impl Grid {
+    pub(crate) fn new(
+        grid: NavGrid,
+        chart: Option<Arc<s57::Chart>>,
+        vessel: Option<VesselProfile>,
+    ) -> Self {
+        Self {
+            grid: Arc::new(grid),
+            chart,
+            vessel,
+            blocked: PyOnceLock::new(),
+            weights: PyOnceLock::new(),
+        }
+    }
+
+    fn shape(&self) -> [usize; 2] {
+        [self.grid.height() as usize, self.grid.width() as usize]
+    }
+}
+
+/// A read-only 2-D array over `data` (moved, not copied) with the grid's shape.
+fn readonly_2d<'py, T: numpy::Element>(
+    py: Python<'py>,
+    data: Vec<T>,
+    shape: [usize; 2],
+) -> PyResult<Bound<'py, PyArray2<T>>> {
+    let a = PyArray1::from_vec(py, data).reshape(shape)?;
+    let kw = PyDict::new(py);
+    kw.set_item("write", false)?;
+    a.call_method("setflags", (), Some(&kw))?;
+    Ok(a)
+}
+
+/// `(lat, lon)` → [`LonLat`].
+pub(crate) fn lonlat(p: (f64, f64)) -> LonLat {
+    LonLat::new(p.1, p.0)
+}
+
+/// The frame of a grid given by the caller: metric cells with the north-west corner at
+/// `origin`, or degree cells.
+fn user_frame(
+    cell_size_m: Option<f64>,
+    cell_deg: Option<f64>,
+    origin: (f64, f64),
+) -> Result<Frame, Error> {
+    let (lat, lon) = origin;
+    if !(lat.is_finite() && lon.is_finite() && (-90.0..=90.0).contains(&lat)) {
+        return Err(Error::Option(format!(
+            "origin must be a (lat, lon) position in degrees, not ({lat}, {lon})"
+        )));
+    }
+    let positive = |name: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(Error::Option(format!(
+                "{name} must be a positive number, not {v}"
+            )))
+        }
+    };
+    match (cell_size_m, cell_deg) {
+        (Some(_), Some(_)) => Err(Error::Option(
+            "give cell_size_m or cell_deg, not both".into(),
+        )),
+        (None, None) => Err(Error::Option(
+            "give the cell size: cell_size_m (metres) or cell_deg (degrees)".into(),
+        )),
+        (Some(m), None) => Ok(Frame::Metric {
+            projection: LocalProjection::new(lon, lat),
+            x0: 0.0,
+            y0: 0.0,
+            size: positive("cell_size_m", m)?,
+        }),
+        (None, Some(d)) => {
+            let d = positive("cell_deg", d)?;
+            Ok(Frame::Degrees {
+                west: lon,
+                north: lat,
+                dlon: d,
+                dlat: d,
+            })
+        }
+    }
+}
+
+/// The frame as a tuple for pickling.
+fn frame_state(frame: &Frame) -> (String, Vec<f64>) {
+    match *frame {
+        Frame::Degrees {
+            west,
+            north,
+            dlon,
+            dlat,
+        } => ("degrees".into(), vec![west, north, dlon, dlat]),
+        Frame::Metric {
+            projection,
+            x0,
+            y0,
+            size,
+        } => {
+            let (lon0, lat0) = projection.origin();
+            ("metric".into(), vec![lon0, lat0, x0, y0, size])
+        }
+    }
+}
+
+fn frame_from_state(kind: &str, v: &[f64]) -> Result<Frame, Error> {
+    match (kind, v) {
+        ("degrees", &[west, north, dlon, dlat]) => Ok(Frame::Degrees {
+            west,
+            north,
+            dlon,
+            dlat,
+        }),
+        ("metric", &[lon0, lat0, x0, y0, size]) => Ok(Frame::Metric {
+            projection: LocalProjection::new(lon0, lat0),
+            x0,
+            y0,
+            size,
+        }),
+        _ => Err(Error::Option("not a pickled encroute.Grid frame".into())),
+    }
+}
+
+/// The pickled form of a grid (version 1).
+type GridState = (
+    u32,
+    (String, Vec<f64>),
+    (u32, u32),
+    Py<PyBytes>,
+    Py<PyBytes>,
+    Vec<(u16, u32, String, String)>,
+    Option<Vessel>,
+);
+
+#[pymethods]
+impl Grid {
+    /// A grid from a boolean mask (True = blocked), rows × columns with row 0 along the north
+    /// edge: square cells of `cell_size_m` metres (a local transverse Mercator frame whose
+    /// north-west corner is `origin = (lat, lon)`), or cells of `cell_deg` degrees with the
+    /// north-west corner at `origin`. The paper's safety weights are computed from the mask;
+    /// `weights`, when given, must agree with them (the planner prices moves with them).
+    #[staticmethod]
+    #[pyo3(signature = (blocked, cell_size_m = None, *, cell_deg = None, origin = (0.0, 0.0), weights = None))]
+    fn from_arrays(
+        py: Python<'_>,
+        blocked: &Bound<'_, PyAny>,
+        cell_size_m: Option<f64>,
+        cell_deg: Option<f64>,
+        origin: (f64, f64),
+        weights: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let frame = user_frame(cell_size_m, cell_deg, origin)?;
+        let np = py.import("numpy")?;
+        let kw = PyDict::new(py);
+        kw.set_item("dtype", np.getattr("bool_")?)?;
+        let mask = np
+            .call_method("ascontiguousarray", (blocked,), Some(&kw))?
+            .cast_into::<numpy::PyArrayDyn<bool>>()
+            .map_err(PyErr::from)?;
+        if mask.ndim() != 2 {
+            return Err(Error::from(GridError::Shape {
+                message: format!(
+                    "the blocked mask must be 2-D (rows × columns), not {}-D",
+                    mask.ndim()
+                ),
+            })
+            .into());
+        }
+        let (h, w) = (mask.shape()[0], mask.shape()[1]);
+        let (Ok(h32), Ok(w32)) = (u32::try_from(h), u32::try_from(w)) else {
+            return Err(Error::from(GridError::TooLarge {
+                what: format!("a mask of {h} × {w} cells"),
+            })
+            .into());
+        };
+        let cells: Vec<bool> = mask.readonly().as_slice().map_err(PyErr::from)?.to_vec();
+        let given: Option<Vec<f32>> = match weights {
+            None => None,
+            Some(wts) => {
+                let kw = PyDict::new(py);
+                kw.set_item("dtype", np.getattr("float32")?)?;
+                let a = np
+                    .call_method("ascontiguousarray", (wts,), Some(&kw))?
+                    .cast_into::<numpy::PyArrayDyn<f32>>()
+                    .map_err(PyErr::from)?;
+                if a.shape() != [h, w] {
+                    return Err(Error::from(GridError::Shape {
+                        message: format!(
+                            "the weights are {:?} but the mask is [{h}, {w}]",
+                            a.shape()
+                        ),
+                    })
+                    .into());
+                }
+                Some(a.readonly().as_slice().map_err(PyErr::from)?.to_vec())
+            }
+        };
+        let grid = detached(py, move || {
+            let grid = NavGrid::from_mask(frame, w32, h32, &cells)?;
+            if let Some(given) = given {
+                let computed = grid.weights();
+                let bad = computed.iter().zip(&given).enumerate().find(|(i, (c, g))| {
+                    !grid.is_blocked(*i) && (*c - *g).abs() > 1e-6 * c.abs().max(1.0)
+                });
+                if let Some((i, (c, g))) = bad {
+                    let cell = grid.cell(i);
+                    return Err(Error::from(GridError::InvalidInput {
+                        message: format!(
+                            "the weight given for cell ({}, {}) is {g} but the paper's weight \
+                             from its {} blocked neighbours is {c}; the planner prices moves \
+                             with the paper's weights of the mask",
+                            cell.row,
+                            cell.col,
+                            grid.blocked_neighbours(i)
+                        ),
+                    }));
+                }
+            }
+            Ok(grid)
+        })?;
+        Ok(Self::new(grid, None, None))
+    }
+
+    /// `(rows, cols)`.
+    #[getter(shape)]
+    fn py_shape(&self) -> (usize, usize) {
+        let [h, w] = self.shape();
+        (h, w)
+    }
+
+    /// Number of columns.
+    #[getter]
+    fn width(&self) -> u32 {
+        self.grid.width()
+    }
+
+    /// Number of rows.
+    #[getter]
+    fn height(&self) -> u32 {
+        self.grid.height()
+    }
+
+    /// The blocked mask, rows × columns, `True` = non-navigable (read-only, made once).
+    #[getter]
+    fn blocked<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<bool>>> {
+        let a = self.blocked.get_or_try_init(py, || -> PyResult<_> {
+            let grid = Arc::clone(&self.grid);
+            let mask = detached(py, move || {
+                Ok(grid.blocked_mask().into_iter().map(|b| b != 0).collect())
+            })?;
+            Ok(readonly_2d(py, mask, self.shape())?.unbind())
+        })?;
+        Ok(a.bind(py).clone())
+    }
+
+    /// The paper's safety weights (eq. 1), rows × columns, `inf` for blocked cells
+    /// (read-only, made once).
+    #[getter]
+    fn weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let a = self.weights.get_or_try_init(py, || -> PyResult<_> {
+            let grid = Arc::clone(&self.grid);
+            let w = detached(py, move || Ok(grid.weights()))?;
+            Ok(readonly_2d(py, w, self.shape())?.unbind())
+        })?;
+        Ok(a.bind(py).clone())
+    }
+
+    /// The number of blocked 8-neighbours of each cell (outside counts as blocked).
+    #[getter]
+    fn neighbour_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let grid = Arc::clone(&self.grid);
+        let n = detached(py, move || Ok(grid.neighbour_counts()))?;
+        readonly_2d(py, n, self.shape())
+    }
+
+    /// Number of blocked cells.
+    #[getter]
+    fn blocked_count(&self) -> usize {
+        self.grid.blocked_count()
+    }
+
+    /// The GDAL-style geo-transform `(x_west, dx, 0, y_north, 0, -dy)` in the grid's CRS.
+    #[getter]
+    fn geo_transform(&self) -> (f64, f64, f64, f64, f64, f64) {
+        let t = self.grid.geo_transform();
+        (t[0], t[1], t[2], t[3], t[4], t[5])
+    }
+
+    /// The CRS of the geo-transform as a PROJ string.
+    #[getter]
+    fn crs(&self) -> String {
+        self.grid.crs_proj4()
+    }
+
+    /// Cell width and height in metres.
+    #[getter]
+    fn cell_size_m(&self) -> (f64, f64) {
+        self.grid.cell_size_m()
+    }
+
+    /// How cells map to the earth: `{"kind": "degrees", "west", "north", "dlon", "dlat"}` or
+    /// `{"kind": "metric", "lon0", "lat0", "x0", "y0", "size"}`.
+    #[getter]
+    fn frame<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (kind, v) = frame_state(self.grid.frame());
+        let names: &[&str] = if kind == "degrees" {
+            &["west", "north", "dlon", "dlat"]
+        } else {
+            &["lon0", "lat0", "x0", "y0", "size"]
+        };
+        let d = PyDict::new(py);
+        d.set_item("kind", kind)?;
+        for (n, x) in names.iter().zip(v) {
+            d.set_item(n, x)?;
+        }
+        Ok(d)
+    }
+
+    /// The vessel the grid was built for, `None` for a grid from arrays.
+    #[getter]
+    fn vessel(&self) -> Option<Vessel> {
+        self.vessel.clone().map(|profile| Vessel { profile })
+    }
+
+    /// The `(row, col)` of the cell holding a position, or `None` outside the grid.
+    fn cell_of(&self, lat: f64, lon: f64) -> Option<(u32, u32)> {
+        self.grid
+            .cell_of(LonLat::new(lon, lat))
+            .map(|c| (c.row, c.col))
+    }
+
+    /// The `(lat, lon)` of a cell's centre.
+    fn center_of(&self, row: u32, col: u32) -> PyResult<(f64, f64)> {
+        let cell = Cell::new(row, col);
+        self.grid.index(cell).ok_or_else(|| {
+            PyIndexError::new_err(format!(
+                "cell ({row}, {col}) is outside the grid of {} × {} cells",
+                self.grid.height(),
+                self.grid.width()
+            ))
+        })?;
+        let p = self.grid.center_of(cell);
+        Ok((p.lat, p.lon))
+    }
+
+    /// Why a cell is blocked (e.g. `"land (LNDARE, RCID 12 in US4MD81M)"`), or `None`.
+    fn reason(&self, row: u32, col: u32) -> PyResult<Option<String>> {
+        let i = self.grid.index(Cell::new(row, col)).ok_or_else(|| {
+            PyIndexError::new_err(format!("cell ({row}, {col}) is outside the grid"))
+        })?;
+        Ok(self.grid.reason(i).map(ToString::to_string))
+    }
+
+    /// Plans a route from `start` to `goal`, both `(lat, lon)`. `algorithm`: one of
+    /// `ALGORITHMS`; `smooth` and `weights` default to the paper's settings for it; `snap`
+    /// moves a blocked endpoint to navigable water at most that many metres away.
+    #[pyo3(signature = (start, goal, algorithm = "improved-astar", *, smooth = None, weights = None, snap = None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature: each keyword is an argument
+    fn plan(
+        &self,
+        py: Python<'_>,
+        start: (f64, f64),
+        goal: (f64, f64),
+        algorithm: &str,
+        smooth: Option<bool>,
+        weights: Option<bool>,
+        snap: Option<f64>,
+    ) -> PyResult<Route> {
+        let mut options = PlanOptions::new(crate::route::algorithm(algorithm)?);
+        if let Some(s) = smooth {
+            options.smooth = s;
+        }
+        if let Some(w) = weights {
+            options.weights = w;
+        }
+        options.snap = snap;
+        let grid = Arc::clone(&self.grid);
+        let route = detached(py, move || {
+            Ok(Planner::new(&grid).plan(lonlat(start), lonlat(goal), &options)?)
+        })?;
+        Ok(Route::new(
+            route,
+            Arc::clone(&self.grid),
+            self.chart.clone(),
+            self.vessel.clone(),
+        ))
+    }
+
+    /// The paper's Table 1: one row per algorithm (default: all of `ALGORITHMS`, each with
+    /// the paper's settings) as a list of dicts, ready for `pandas.DataFrame`.
+    #[pyo3(signature = (start, goal, algorithms = None, *, snap = None))]
+    fn compare<'py>(
+        &self,
+        py: Python<'py>,
+        start: (f64, f64),
+        goal: (f64, f64),
+        algorithms: Option<Vec<String>>,
+        snap: Option<f64>,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let algorithms: Vec<Algorithm> = match algorithms {
+            None => Algorithm::ALL.to_vec(),
+            Some(names) => names
+                .iter()
+                .map(|n| algorithm(n))
+                .collect::<Result<_, _>>()?,
+        };
+        let grid = Arc::clone(&self.grid);
+        let routes = detached(py, move || {
+            let mut planner = Planner::new(&grid);
+            algorithms
+                .into_iter()
+                .map(|a| {
+                    let options = PlanOptions {
+                        snap,
+                        ..PlanOptions::new(a)
+                    };
+                    Ok(planner.plan(lonlat(start), lonlat(goal), &options)?)
+                })
+                .collect::<Result<Vec<_>, Error>>()
+        })?;
+        routes
+            .iter()
+            .map(|r| {
+                let d = PyDict::new(py);
+                d.set_item("algorithm", r.options.algorithm.name())?;
+                d.set_item("weights", r.options.weights)?;
+                d.set_item("smooth", r.options.smooth)?;
+                let m = metrics_dict(py, &r.metrics)?;
+                d.update(m.as_mapping())?;
+                d.set_item("cost", r.cost)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// The pickled form: frame, shape, mask, reasons and vessel (not the chart).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (GridState,))> {
+        let py = slf.py();
+        let this = slf.get();
+        let g = &this.grid;
+        let mask = g.blocked_mask();
+        let reasons = g.reasons();
+        let base = reasons.as_ptr() as usize;
+        let size = std::mem::size_of::<BlockReason>().max(1);
+        let mut reason_of = Vec::with_capacity(g.len() * 4);
+        for i in 0..g.len() {
+            // The reason is an element of `reasons`: its index from its address.
+            let k = g.reason(i).map_or(0, |r| {
+                let k = (r as *const BlockReason as usize).wrapping_sub(base) / size;
+                if k < reasons.len() {
+                    k as u32 + 1
+                } else {
+                    0
+                }
+            });
+            reason_of.extend_from_slice(&k.to_le_bytes());
+        }
+        let reasons: Vec<(u16, u32, String, String)> = reasons
+            .iter()
+            .map(|r| (r.class.0, r.rcid, r.cell_name.clone(), r.why.clone()))
+            .collect();
+        let state: GridState = (
+            1,
+            frame_state(g.frame()),
+            (g.width(), g.height()),
+            PyBytes::new(py, &mask).unbind(),
+            PyBytes::new(py, &reason_of).unbind(),
+            reasons,
+            this.vessel.clone().map(|profile| Vessel { profile }),
+        );
+        let restore = slf.get_type().getattr("_restore")?;
+        Ok((restore, (state,)))
+    }
+
+    /// Rebuilds a grid from its pickled form (used by pickle).
+    #[staticmethod]
+    fn _restore(py: Python<'_>, state: GridState) -> PyResult<Self> {
+        let (version, (kind, values), (w, h), mask, reason_of, reasons, vessel) = state;
+        if version != 1 {
+            return Err(Error::Option(format!(
+                "a pickled encroute.Grid of version {version}; this encroute reads version 1"
+            ))
+            .into());
+        }
+        let frame = frame_from_state(&kind, &values)?;
+        let mask: Vec<bool> = mask.as_bytes(py).iter().map(|&b| b != 0).collect();
+        let reason_of: Vec<u32> = reason_of
+            .as_bytes(py)
+            .chunks_exact(4)
+            .map(|c| <[u8; 4]>::try_from(c).map_or(0, u32::from_le_bytes))
+            .collect();
+        let reasons: Vec<BlockReason> = reasons
+            .into_iter()
+            .map(|(class, rcid, cell_name, why)| BlockReason {
+                class: ObjectClass(class),
+                rcid,
+                cell_name,
+                why,
+            })
+            .collect();
+        let grid = detached(py, move || {
+            Ok(NavGrid::from_parts(
+                frame,
+                w,
+                h,
+                &mask,
+                Some(&reason_of),
+                reasons,
+            )?)
+        })?;
+        Ok(Self::new(grid, None, vessel.map(|v| v.profile)))
+    }
+
+    fn __len__(&self) -> usize {
+        self.grid.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let (dx, dy) = self.grid.cell_size_m();
+        format!(
+            "<encroute.Grid {} × {} cells of {:.1} × {:.1} m, {} blocked>",
+            self.grid.height(),
+            self.grid.width(),
+            dx,
+            dy,
+            self.grid.blocked_count()
+        )
+    }
+}

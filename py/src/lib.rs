@@ -1,0 +1,282 @@
+//! The `encroute._encroute` extension module: Python bindings over the encroute crates.
+//!
+//! Every binding does three things and nothing else: convert its arguments, run the work
+//! (decode, rasterise, plan, export) with the GIL released, and map the error through the one
+//! [`Error`] → `PyErr` conversion below. The Python package `encroute` re-exports what is
+//! defined here.
+
+use std::any::Any;
+use std::fmt::Write as _;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use encroute::grid::GridError;
+use encroute::output::OutputError;
+use encroute::planner::PlanError;
+use encroute::s57;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
+
+mod chart;
+mod convert;
+mod grid;
+mod route;
+
+/// Everything a binding can fail with, each mapped to one Python exception class.
+#[derive(Debug)]
+pub(crate) enum Error {
+    /// A chart could not be read (`ChartError`).
+    Chart(Box<s57::Error>),
+    /// A grid could not be built or made from arrays (`GridError`).
+    Grid(Box<GridError>),
+    /// Planning failed (`EndpointError`, `NoRouteError`, `OptionError` or `GridError`).
+    Plan(Box<PlanError>),
+    /// An output file could not be written (`ExportError`).
+    Output(Box<OutputError>),
+    /// A writer refused the route or failed in memory (`ExportError`).
+    Export(std::io::Error),
+    /// An argument has a value that cannot be used (`OptionError`).
+    Option(String),
+    /// Rust code panicked: a bug, reported as `InternalError` instead of crashing Python.
+    Internal(String),
+}
+
+impl From<s57::Error> for Error {
+    fn from(e: s57::Error) -> Self {
+        Error::Chart(Box::new(e))
+    }
+}
+
+impl From<GridError> for Error {
+    fn from(e: GridError) -> Self {
+        Error::Grid(Box::new(e))
+    }
+}
+
+impl From<PlanError> for Error {
+    fn from(e: PlanError) -> Self {
+        Error::Plan(Box::new(e))
+    }
+}
+
+impl From<OutputError> for Error {
+    fn from(e: OutputError) -> Self {
+        Error::Output(Box::new(e))
+    }
+}
+
+impl From<std::io::Error> for Error {
+    fn from(e: std::io::Error) -> Self {
+        Error::Export(e)
+    }
+}
+
+/// One line as the `plan` command prints it: the error and its causes joined by ": " (a cause
+/// whose text the line already holds is left out), line breaks folded to spaces.
+fn one_line(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut line = String::new();
+    let mut cause = Some(error);
+    while let Some(e) = cause {
+        let text = e.to_string();
+        if !line.contains(&text) {
+            if !line.is_empty() {
+                line.push_str(": ");
+            }
+            line.push_str(&text);
+        }
+        cause = e.source();
+    }
+    line.replace(['\n', '\r'], " ")
+}
+
+impl From<Error> for PyErr {
+    fn from(e: Error) -> PyErr {
+        let (kind, message) = match &e {
+            Error::Chart(e) => (Kind::Chart, one_line(e.as_ref())),
+            Error::Grid(e) => (Kind::Grid, one_line(e.as_ref())),
+            Error::Plan(p) => {
+                let kind = match p.as_ref() {
+                    PlanError::OutsideGrid { .. } | PlanError::Blocked { .. } => Kind::Endpoint,
+                    PlanError::NoPath { .. } => Kind::NoRoute,
+                    PlanError::InvalidOption { .. } => Kind::Option,
+                    _ => Kind::Grid,
+                };
+                (kind, one_line(p.as_ref()))
+            }
+            Error::Output(e) => (Kind::Export, one_line(e.as_ref())),
+            Error::Export(e) => (Kind::Export, one_line(e)),
+            Error::Option(m) => (Kind::Option, m.clone()),
+            Error::Internal(m) => (
+                Kind::Internal,
+                format!("internal error (a bug in encroute, please report it): {m}"),
+            ),
+        };
+        Python::attach(|py| match exception(py, kind) {
+            Ok(ty) => PyErr::from_type(ty, message),
+            Err(err) => err,
+        })
+    }
+}
+
+/// The Python exception classes, in the order they are created (a base before its subclasses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Encroute,
+    Chart,
+    Grid,
+    NoRoute,
+    Endpoint,
+    Option,
+    Export,
+    Internal,
+}
+
+/// Name, base classes and doc of each exception class.
+const EXCEPTIONS: [(Kind, &str, &[Base], &str); 8] = [
+    (
+        Kind::Encroute,
+        "EncrouteError",
+        &[Base::Exception],
+        "Base class of every error encroute raises.",
+    ),
+    (
+        Kind::Chart,
+        "ChartError",
+        &[Base::Kind(Kind::Encroute)],
+        "A chart could not be read: a missing file, not S-57, malformed data, a refused limit.",
+    ),
+    (
+        Kind::Grid,
+        "GridError",
+        &[Base::Kind(Kind::Encroute)],
+        "A grid could not be built: region outside the charts, no coverage, memory limit, \
+         arrays of the wrong shape.",
+    ),
+    (
+        Kind::NoRoute,
+        "NoRouteError",
+        &[Base::Kind(Kind::Encroute)],
+        "No route joins the endpoints (they are in separate waters).",
+    ),
+    (
+        Kind::Endpoint,
+        "EndpointError",
+        &[Base::Kind(Kind::NoRoute)],
+        "An endpoint lies outside the grid or on a non-navigable cell (a NoRouteError).",
+    ),
+    (
+        Kind::Option,
+        "OptionError",
+        &[Base::Kind(Kind::Encroute), Base::ValueError],
+        "An argument has a value that cannot be used (also a ValueError).",
+    ),
+    (
+        Kind::Export,
+        "ExportError",
+        &[Base::Kind(Kind::Encroute), Base::OSError],
+        "A route could not be exported or its file written (also an OSError).",
+    ),
+    (
+        Kind::Internal,
+        "InternalError",
+        &[Base::Kind(Kind::Encroute)],
+        "A bug in encroute: Rust code panicked. Please report it with the input.",
+    ),
+];
+
+/// A base of an exception class.
+#[derive(Debug, Clone, Copy)]
+enum Base {
+    Exception,
+    ValueError,
+    OSError,
+    Kind(Kind),
+}
+
+static TYPES: [PyOnceLock<Py<PyType>>; 8] = [
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+];
+
+/// The Python class of `kind`, created on first use as `encroute.<Name>`.
+fn exception(py: Python<'_>, kind: Kind) -> PyResult<Bound<'_, PyType>> {
+    let slot = EXCEPTIONS
+        .iter()
+        .position(|(k, ..)| *k == kind)
+        // cannot fail: EXCEPTIONS lists every Kind.
+        .unwrap_or(0);
+    let (_, name, bases, doc) = EXCEPTIONS[slot];
+    let ty = TYPES[slot].get_or_try_init(py, || -> PyResult<Py<PyType>> {
+        let mut base_types = Vec::with_capacity(bases.len());
+        for base in bases {
+            base_types.push(match base {
+                Base::Exception => py.get_type::<pyo3::exceptions::PyException>(),
+                Base::ValueError => py.get_type::<pyo3::exceptions::PyValueError>(),
+                Base::OSError => py.get_type::<pyo3::exceptions::PyOSError>(),
+                Base::Kind(k) => exception(py, *k)?,
+            });
+        }
+        let namespace = PyDict::new(py);
+        namespace.set_item("__module__", "encroute")?;
+        namespace.set_item("__doc__", doc)?;
+        let created =
+            py.get_type::<PyType>()
+                .call1((name, PyTuple::new(py, base_types)?, namespace))?;
+        Ok(created.cast_into::<PyType>()?.unbind())
+    })?;
+    Ok(ty.bind(py).clone())
+}
+
+/// Runs `work` with the GIL released, turning a panic into [`Error::Internal`].
+pub(crate) fn detached<T, F>(py: Python<'_>, work: F) -> Result<T, Error>
+where
+    T: Send,
+    F: FnOnce() -> Result<T, Error> + Send,
+{
+    py.detach(|| catch_unwind(AssertUnwindSafe(work)))
+        .unwrap_or_else(|panic| Err(Error::Internal(panic_message(panic.as_ref()))))
+}
+
+/// Runs `work` with the GIL held, turning a panic into [`Error::Internal`].
+pub(crate) fn guarded<T>(work: impl FnOnce() -> Result<T, Error>) -> Result<T, Error> {
+    catch_unwind(AssertUnwindSafe(work))
+        .unwrap_or_else(|panic| Err(Error::Internal(panic_message(panic.as_ref()))))
+}
+
+fn panic_message(panic: &(dyn Any + Send)) -> String {
+    let mut s = String::new();
+    if let Some(m) = panic.downcast_ref::<&str>() {
+        s.push_str(m);
+    } else if let Some(m) = panic.downcast_ref::<String>() {
+        s.push_str(m);
+    } else {
+        let _ = write!(s, "a panic without a message");
+    }
+    s
+}
+
+/// The extension module.
+#[pymodule]
+fn _encroute(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    for (kind, name, ..) in EXCEPTIONS {
+        m.add(name, exception(py, kind)?)?;
+    }
+    m.add_class::<chart::Chart>()?;
+    m.add_class::<chart::Feature>()?;
+    m.add_class::<chart::FeatureIter>()?;
+    m.add_class::<chart::Geometry>()?;
+    m.add_class::<chart::Problem>()?;
+    m.add_class::<grid::Vessel>()?;
+    m.add_class::<grid::Grid>()?;
+    m.add_class::<route::Route>()?;
+    m.add("ALGORITHMS", route::algorithm_names())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

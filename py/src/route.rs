@@ -1,0 +1,273 @@
+//! `Route`: a planned route, its metrics and its exports (GeoJSON, GPX, RTZ, MCAP, PNG).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use encroute::export::{self, geojson, gpx, mcap, png, rtz, RouteMeta};
+use encroute::grid::{dangers, NavGrid, VesselProfile};
+use encroute::planner::{self, Algorithm, Metrics};
+use encroute::s57;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::{detached, Error};
+
+/// The algorithm named `name` (as `ALGORITHMS` lists them).
+pub(crate) fn algorithm(name: &str) -> Result<Algorithm, Error> {
+    name.parse::<Algorithm>().map_err(|e| match e {
+        planner::PlanError::InvalidOption { message } => Error::Option(message),
+        other => Error::from(other),
+    })
+}
+
+/// The names of the algorithms, in the order of the paper's Table 1.
+pub(crate) fn algorithm_names() -> Vec<&'static str> {
+    Algorithm::ALL.iter().map(|a| a.name()).collect()
+}
+
+/// The metrics of the paper's Table 1 as a dict.
+pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("distance_nm", m.distance_nm)?;
+    d.set_item("route_nodes", m.route_nodes)?;
+    d.set_item("nodes_traversed", m.nodes_traversed)?;
+    d.set_item("potential_hazards", m.potential_hazards)?;
+    d.set_item("turns", m.turns)?;
+    d.set_item("total_turn_deg", m.total_turn_deg)?;
+    d.set_item("min_clearance_m", m.min_clearance_m)?;
+    d.set_item("search_time_ms", m.search_time.as_secs_f64() * 1e3)?;
+    d.set_item("path_cost", m.path_cost)?;
+    Ok(d)
+}
+
+/// A planned route: waypoints, metrics and exports.
+#[pyclass(module = "encroute", frozen)]
+pub(crate) struct Route {
+    route: Arc<planner::Route>,
+    grid: Arc<NavGrid>,
+    chart: Option<Arc<s57::Chart>>,
+    vessel: Option<VesselProfile>,
+}
+
+impl Route {
+    pub(crate) fn new(
+        route: planner::Route,
+        grid: Arc<NavGrid>,
+        chart: Option<Arc<s57::Chart>>,
+        vessel: Option<VesselProfile>,
+    ) -> Self {
+        Self {
+            route: Arc::new(route),
+            grid,
+            chart,
+            vessel,
+        }
+    }
+
+    /// Runs `write` into a buffer with the GIL released and returns the text.
+    fn text<F>(&self, py: Python<'_>, write: F) -> PyResult<String>
+    where
+        F: FnOnce(&planner::Route, &mut Vec<u8>) -> std::io::Result<()> + Send,
+    {
+        let route = Arc::clone(&self.route);
+        let bytes = detached(py, move || {
+            let mut out = Vec::new();
+            write(&route, &mut out)?;
+            Ok(out)
+        })?;
+        String::from_utf8(bytes)
+            .map_err(|e| Error::Internal(format!("a writer produced invalid UTF-8: {e}")).into())
+    }
+
+    fn chart_or_empty(&self) -> Arc<s57::Chart> {
+        self.chart
+            .clone()
+            .unwrap_or_else(|| Arc::new(s57::Chart::default()))
+    }
+}
+
+#[pymethods]
+impl Route {
+    /// The waypoints as `(lat, lon)` in degrees, start first.
+    #[getter]
+    fn waypoints(&self) -> Vec<(f64, f64)> {
+        self.route
+            .waypoints
+            .iter()
+            .map(|p| (p.lat, p.lon))
+            .collect()
+    }
+
+    /// The metrics of the paper's Table 1 (distance in NM, nodes, hazards, turns, …).
+    #[getter]
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        metrics_dict(py, &self.route.metrics)
+    }
+
+    /// The algorithm's name.
+    #[getter]
+    fn algorithm(&self) -> &'static str {
+        self.route.options.algorithm.name()
+    }
+
+    /// The search objective: metres, weighted by the safety weights when the search was.
+    #[getter]
+    fn cost(&self) -> f64 {
+        self.route.cost
+    }
+
+    /// The search's cells `(row, col)`, start first.
+    #[getter]
+    fn path(&self) -> Vec<(u32, u32)> {
+        self.route.path.iter().map(|c| (c.row, c.col)).collect()
+    }
+
+    /// The cells `(row, col)` of the waypoints.
+    #[getter]
+    fn waypoint_cells(&self) -> Vec<(u32, u32)> {
+        self.route
+            .waypoint_cells
+            .iter()
+            .map(|c| (c.row, c.col))
+            .collect()
+    }
+
+    /// Endpoints moved to navigable water because of `snap`: dicts with `which`, `from`,
+    /// `to` (`(lat, lon)`), `distance_m` and `direction`.
+    #[getter]
+    fn snaps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        for s in &self.route.snaps {
+            let d = PyDict::new(py);
+            d.set_item("which", s.which.to_string())?;
+            d.set_item("from", (s.from.lat, s.from.lon))?;
+            d.set_item("to", (s.to.lat, s.to.lon))?;
+            d.set_item("distance_m", s.distance_m)?;
+            d.set_item("direction", s.direction.to_string())?;
+            out.append(d)?;
+        }
+        Ok(out)
+    }
+
+    /// The route as a GeoJSON LineString mapping (lon, lat), for shapely.
+    #[getter]
+    fn __geo_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let mut coords: Vec<(f64, f64)> = self
+            .route
+            .waypoints
+            .iter()
+            .map(|p| (p.lon, p.lat))
+            .collect();
+        if let [only] = coords.as_slice() {
+            let only = *only;
+            coords.push(only);
+        }
+        d.set_item("type", "LineString")?;
+        d.set_item("coordinates", coords)?;
+        Ok(d)
+    }
+
+    /// The route as GeoJSON (RFC 7946): a FeatureCollection with the line and the waypoints.
+    #[pyo3(signature = (name = "encroute route"))]
+    fn to_geojson(&self, py: Python<'_>, name: &str) -> PyResult<String> {
+        let meta = RouteMeta::new(name);
+        self.text(py, move |r, out| geojson::write_route(out, r, &meta))
+    }
+
+    /// The route as GPX 1.1 (a `rte` with one `rtept` per waypoint).
+    #[pyo3(signature = (name = "encroute route"))]
+    fn to_gpx(&self, py: Python<'_>, name: &str) -> PyResult<String> {
+        let meta = RouteMeta::new(name);
+        self.text(py, move |r, out| gpx::write_gpx(out, r, &meta))
+    }
+
+    /// The route as RTZ 1.0 for ECDIS (IEC 61174). `xtd_m` (cross-track distance) defaults to
+    /// the vessel's hazard clearance.
+    #[pyo3(signature = (name = "encroute route", *, xtd_m = None, turn_radius_m = None, vessel_name = None))]
+    fn to_rtz(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        xtd_m: Option<f64>,
+        turn_radius_m: Option<f64>,
+        vessel_name: Option<String>,
+    ) -> PyResult<String> {
+        let clearance = self.vessel.as_ref().map_or(0.0, |v| v.clearance);
+        let mut options = rtz::RtzOptions::new(xtd_m.unwrap_or(clearance));
+        if let Some(t) = turn_radius_m {
+            options.turn_radius_m = t;
+        }
+        options.vessel_name = vessel_name;
+        let name = name.to_owned();
+        self.text(py, move |r, out| rtz::write_rtz(out, r, &name, &options))
+    }
+
+    /// Writes an MCAP file for Foxglove: the grid, the route, the dangers and the waypoints.
+    #[pyo3(signature = (path, name = "encroute route"))]
+    fn write_mcap(&self, py: Python<'_>, path: PathBuf, name: &str) -> PyResult<()> {
+        let (route, grid, chart) = (
+            Arc::clone(&self.route),
+            Arc::clone(&self.grid),
+            self.chart_or_empty(),
+        );
+        let vessel = self.vessel.clone().unwrap_or_default();
+        let meta = RouteMeta::new(name);
+        detached(py, move || {
+            let dangers = dangers(&chart, &vessel);
+            let scene = mcap::McapScene {
+                grid: &grid,
+                route: &route,
+                chart: &chart,
+                dangers: &dangers,
+                meta: &meta,
+            };
+            Ok(mcap::write_mcap_file(&path, &scene)?)
+        })?;
+        Ok(())
+    }
+
+    /// Writes a PNG picture of the chart, the grid and the route (`size`: the map's longer
+    /// side in pixels).
+    #[pyo3(signature = (path, name = "encroute route", *, size = 1400))]
+    fn to_png(&self, py: Python<'_>, path: PathBuf, name: &str, size: u32) -> PyResult<()> {
+        let (route, grid, chart) = (
+            Arc::clone(&self.route),
+            Arc::clone(&self.grid),
+            self.chart_or_empty(),
+        );
+        let meta = RouteMeta::new(name);
+        detached(py, move || {
+            let scene = png::PngScene {
+                chart: &chart,
+                grid: &grid,
+                route: &route,
+                meta: &meta,
+            };
+            let options = png::PngOptions { map_side: size };
+            Ok(png::write_png_file(&path, &scene, &options)?)
+        })?;
+        Ok(())
+    }
+
+    /// The name a chartplotter shows for waypoint `index` (0-based), e.g. `"WP001"`.
+    #[staticmethod]
+    fn waypoint_name(index: usize) -> String {
+        export::waypoint_name(index)
+    }
+
+    fn __len__(&self) -> usize {
+        self.route.waypoints.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let m = &self.route.metrics;
+        format!(
+            "<encroute.Route {}: {} waypoints, {:.3} NM, {} potential hazards>",
+            self.algorithm(),
+            self.route.waypoints.len(),
+            m.distance_nm,
+            m.potential_hazards
+        )
+    }
+}

@@ -1,0 +1,116 @@
+"""Every exception class, raised where it should be, with the command line's message."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import encroute
+from conftest import LAND, MD, START
+
+PLAN = os.environ.get("ENCROUTE_PLAN")
+
+
+def cli_error(*args: str) -> str:
+    """The message `plan` prints for a failing command, without its `plan: error: ` prefix."""
+    assert PLAN
+    out = subprocess.run([PLAN, *args], capture_output=True, text=True, check=False)
+    assert out.returncode != 0
+    line = out.stderr.strip().splitlines()[0]
+    return line.removeprefix("plan: error: ")
+
+
+def test_the_tree() -> None:
+    for cls in (encroute.ChartError, encroute.GridError, encroute.NoRouteError,
+                encroute.OptionError, encroute.ExportError, encroute.InternalError):
+        assert issubclass(cls, encroute.EncrouteError) and cls.__module__ == "encroute"
+    assert issubclass(encroute.EndpointError, encroute.NoRouteError)
+    assert issubclass(encroute.OptionError, ValueError)
+    assert issubclass(encroute.ExportError, OSError)
+    assert not issubclass(encroute.EncrouteError, ValueError)
+
+
+def test_chart_errors(tmp_path: Path) -> None:
+    missing = tmp_path / "NOPE.000"
+    with pytest.raises(encroute.ChartError, match="cannot read") as e:
+        encroute.Chart.open(missing)
+    if PLAN:
+        assert str(e.value) == cli_error("info", str(missing))
+    garbage = tmp_path / "XX000000.000"
+    garbage.write_bytes(b"this is not ISO 8211" * 10)
+    with pytest.raises(encroute.ChartError, match="malformed") as e:
+        encroute.Chart.open(garbage)
+    if PLAN:
+        assert str(e.value) == cli_error("info", str(garbage))
+    with pytest.raises(encroute.ChartError):
+        encroute.Chart.open(MD.with_suffix(".001"))  # an update, not a base cell
+    with pytest.raises(encroute.OptionError):
+        encroute.Chart.open([])
+    with pytest.raises(encroute.OptionError):
+        encroute.Chart.open(42)  # type: ignore[arg-type]
+
+
+def test_grid_errors(chart: encroute.Chart, vessel: encroute.Vessel) -> None:
+    with pytest.raises(encroute.GridError, match="does not overlap") as e:
+        chart.grid(vessel, bbox=(10.0, 10.0, 10.1, 10.1))
+    if PLAN:
+        assert str(e.value) == cli_error("grid", str(MD), "--draft", "2.5", "--ukc", "0.5",
+                                         "--bbox", "10,10,10.1,10.1")
+    with pytest.raises(encroute.GridError, match="MiB"):
+        chart.grid(vessel, cell=5, memory_limit=1 << 20)
+    with pytest.raises(encroute.GridError):
+        chart.grid(vessel, cell=0.0)
+
+
+def test_route_errors(grid: encroute.Grid) -> None:
+    with pytest.raises(encroute.EndpointError, match="start .* lies on land") as e:
+        grid.plan(LAND, START)
+    assert "nearest navigable water" in str(e.value)
+    with pytest.raises(encroute.EndpointError, match="outside the grid"):
+        grid.plan(START, (10.0, 10.0))
+    wall = np.zeros((20, 20), dtype=bool)
+    wall[:, 10] = True
+    walled = encroute.Grid.from_arrays(wall, cell_size_m=10.0, origin=(38.0, -76.0))
+    with pytest.raises(encroute.NoRouteError, match="separate waters") as e:
+        walled.plan(walled.center_of(5, 2), walled.center_of(5, 17))
+    assert not isinstance(e.value, encroute.EndpointError)
+    # A blocked endpoint within the snap distance moves to the nearest navigable cell.
+    lake = np.zeros((20, 20), dtype=bool)
+    lake[5:8, 5:8] = True
+    g = encroute.Grid.from_arrays(lake, cell_size_m=10.0, origin=(38.0, -76.0))
+    with pytest.raises(encroute.EndpointError, match="snap distance"):
+        g.plan(g.center_of(6, 6), g.center_of(15, 15), snap=5.0)
+    route = g.plan(g.center_of(6, 6), g.center_of(15, 15), snap=25.0)
+    (snap,) = route.snaps
+    assert snap["which"] == "start" and snap["distance_m"] == pytest.approx(20.0)
+
+
+def test_option_errors(chart: encroute.Chart, grid: encroute.Grid, vessel: encroute.Vessel) -> None:
+    with pytest.raises(encroute.OptionError, match="unknown algorithm"):
+        grid.plan(START, START, algorithm="bfs")
+    with pytest.raises(encroute.OptionError, match="snap"):
+        grid.plan(START, START, snap=-1.0)
+    with pytest.raises(encroute.OptionError, match="unknown object class"):
+        chart.features(class_="NOTACLASS")
+    with pytest.raises(encroute.OptionError, match="draft"):
+        encroute.Vessel(draft=-1)
+    with pytest.raises(encroute.OptionError, match="restricted"):
+        encroute.Vessel(draft=1, restricted="sometimes")
+    with pytest.raises(ValueError, match="not both"):
+        chart.grid(vessel, cell=50, cell_deg=0.005)
+
+
+def test_export_errors(grid: encroute.Grid, tmp_path: Path) -> None:
+    route = grid.plan(START, START)
+    with pytest.raises(encroute.ExportError, match="cannot write"):
+        route.to_png(tmp_path / "no" / "such" / "dir.png")
+    with pytest.raises(OSError):
+        route.write_mcap(tmp_path / "missing-dir" / "x.mcap")
+    with pytest.raises(encroute.ExportError):
+        route.to_rtz(xtd_m=1e9)
+    with pytest.raises(encroute.ExportError):
+        route.to_png(tmp_path / "big.png", size=0)
