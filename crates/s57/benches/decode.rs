@@ -75,8 +75,8 @@ fn walk(cell: &Cell) -> (usize, usize) {
 fn bench(c: &mut Criterion) {
     // Feature counts with the updates applied (US4MD81M: its 3 updates; US5AK5QG has none).
     let cells = [
-        (Cell::load("US4MD81M"), 5_046),
-        (Cell::load("US5AK5QG"), 1_213),
+        (Cell::load("US4MD81M"), 7_339),
+        (Cell::load("US5AK5QG"), 527),
     ];
     let mut group = c.benchmark_group("decode");
     for (cell, features) in &cells {
