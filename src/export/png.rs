@@ -433,7 +433,7 @@ fn draw_cells(pm: &mut Pixmap, map: &Map<'_>) {
             let mut worst = 0u8;
             'cells: for r in r0..r1 {
                 for c in c0..c1 {
-                    let k = (r * gw + c) as usize;
+                    let k = r as usize * gw as usize + c as usize;
                     let v = if grid.is_blocked(k) {
                         9
                     } else {
