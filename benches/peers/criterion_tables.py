@@ -212,15 +212,20 @@ def goals_section(benches: list[dict[str, Any]], gdal: list[dict[str, Any]]) -> 
     plan = [b for b in benches if b["group"].startswith("five-pairs/")]
     for s in sorted({b["size_m"] for b in plan if b["size_m"]}, reverse=True):
         ia = next((b for b in plan if b["size_m"] == s and b["function"] == "improved-astar"), None)
-        for fn, target in (("pathfinding-astar", 3.0), ("pathfinding-dijkstra", 3.0)):
-            p = next((b for b in plan if b["size_m"] == s and b["function"] == fn), None)
-            if ia and p:
-                r = p["median_s"] / ia["median_s"]
-                rows.append(goal_row(
-                    f"{s:g} m: improved A* ≥ {target:g}× faster than the `pathfinding` crate's "
-                    f"`{fn.split('-')[1]}` (criterion)", doctools.ratio(r), target, r,
-                    f"same costs, both optimal (asserted in the bench); {doctools.ms(ia['median_s'])}"
-                    f" ms vs {doctools.ms(p['median_s'])} ms"))
+        p = next((b for b in plan if b["size_m"] == s and b["function"] == "pathfinding-astar"),
+                 None)
+        pd = next((b for b in plan if b["size_m"] == s and b["function"] == "pathfinding-dijkstra"),
+                  None)
+        if ia and p:
+            r = p["median_s"] / ia["median_s"]
+            also = (f"; its `dijkstra` {doctools.ms(pd['median_s'])} ms "
+                    f"({doctools.ratio(pd['median_s'] / ia['median_s'])})") if pd else ""
+            rows.append(goal_row(
+                f"{s:g} m: improved A* ≥ 3× faster than the `pathfinding` crate's `astar` "
+                "(criterion)", doctools.ratio(r), 3.0, r,
+                f"same successors, costs and heuristic, both optimal (asserted in the bench); "
+                f"five pairs {doctools.ms(ia['median_s'])} ms vs {doctools.ms(p['median_s'])} ms"
+                + also))
     if not rows:
         return "No results yet: run `benches/run_all.sh`."
     return doctools.table(["goal (from the issues)", "measured", "verdict", "context"], rows)

@@ -69,8 +69,11 @@ def log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
-def median_time(fn: Callable[[], Any], runs: int) -> tuple[float, list[float], Any]:
-    """Median wall time of `runs` calls of `fn` (seconds), every time, and the last result."""
+def median_time(fn: Callable[[], Any], runs: int, warmup: int = 0) -> tuple[float, list[float], Any]:
+    """Median wall time of `runs` calls of `fn` (seconds) after `warmup` untimed calls, every
+    time, and the last result."""
+    for _ in range(warmup):
+        fn()
     times, result = [], None
     for _ in range(max(1, runs)):
         t = time.perf_counter()
@@ -425,8 +428,11 @@ def plan_all(grid: Grid, args: argparse.Namespace) -> tuple[list[Result], dict[s
 
     def record(tool: str, pair: int, fn: Callable[[], Any], convert: Callable[..., Result],
                n: int = runs) -> None:
+        # One untimed call before a tool's first pair (imports, first-touch of its arrays),
+        # except for networkx, whose calls take seconds and have nothing to warm up.
+        warm = 1 if pair == 0 and n == runs else 0
         try:
-            t, ts, out = median_time(fn, n)
+            t, ts, out = median_time(fn, n, warm)
             results.append(convert(tool, pair, t, ts, out))
         except Exception as e:  # a peer failing is a result, not a crash of the whole run
             results.append(Result(tool, grid.size_m, pair, float("nan"), [], None, error=str(e)))
@@ -450,7 +456,7 @@ def plan_all(grid: Grid, args: argparse.Namespace) -> tuple[list[Result], dict[s
         def conv(tool: str, k: int, t: float, ts: list[float], out: Any) -> Result:
             path, cost, reached = out
             return Result(tool, grid.size_m, k, t, ts, check_path(grid, path), expanded=reached,
-                          expanded_note="all reachable (no early exit)", reported_cost=cost)
+                          expanded_note="all reachable", reported_cost=cost)
         record("scipy dijkstra", k, lambda: sg.run(s, g), conv)
     del sg
     # scikit-image
@@ -468,7 +474,7 @@ def plan_all(grid: Grid, args: argparse.Namespace) -> tuple[list[Result], dict[s
         def conv_mcp(tool: str, k: int, t: float, ts: list[float], out: Any) -> Result:
             path, cost, reached = out
             return Result(tool, grid.size_m, k, t, ts, check_path(grid, path), expanded=reached,
-                          expanded_note="cells reached", reported_cost=cost)
+                          expanded_note="reached", reported_cost=cost)
         record("skimage MCP_Geometric", k, run_mcp, conv_mcp)
     del mcp
     # pyastar2d
@@ -526,9 +532,9 @@ def plan_all(grid: Grid, args: argparse.Namespace) -> tuple[list[Result], dict[s
 
 
 def run_subprocess(cmd: list[str], runs: int) -> dict[str, Any]:
-    """Median wall time and peak RSS of a command whose stdout goes to /dev/null (after one
-    warm-up run)."""
-    times, peak = [], 0
+    """Median wall time, median CPU time (user + system) and peak RSS of a command whose
+    stdout goes to /dev/null (after one warm-up run)."""
+    times, cpu, peak = [], [], 0
     for i in range(runs + 1):
         with open(os.devnull, "wb") as null:
             t = time.perf_counter()
@@ -541,8 +547,10 @@ def run_subprocess(cmd: list[str], runs: int) -> dict[str, Any]:
             raise RuntimeError(f"{' '.join(cmd)} exited {proc.returncode}: {err.strip()[:300]}")
         if i > 0:
             times.append(elapsed)
+            cpu.append(usage.ru_utime + usage.ru_stime)
         peak = max(peak, usage.ru_maxrss * 1024)
-    return {"time_s": statistics.median(times), "times_s": times, "peak_rss": peak}
+    return {"time_s": statistics.median(times), "times_s": times,
+            "cpu_s": statistics.median(cpu), "peak_rss": peak}
 
 
 def decode_all(args: argparse.Namespace, plan: Path | None) -> dict[str, Any]:
@@ -575,7 +583,8 @@ def decode_all(args: argparse.Namespace, plan: Path | None) -> dict[str, Any]:
             for f in chart.features():
                 g = f.geometry
                 if g is not None:
-                    g.wkb()
+                    wkb = g.wkb  # a property of bytes
+                    assert len(wkb) > 0
                 n += 1
             return n
 
@@ -737,7 +746,8 @@ def pair_tables(report: dict[str, Any]) -> str:
 
 def decode_table(dec: dict[str, Any]) -> str:
     mb = dec["bytes"] / 1e6
-    header = ["reader", "median (ms)", "MB/s", "peak RSS (MB)", "× slower than encroute"]
+    header = ["reader", "median wall (ms)", "median CPU (ms)", "MB/s (wall)", "peak RSS (MB)",
+              "× slower than encroute"]
     body = []
     by_kind: dict[str, float] = {}
     for r in dec["rows"]:
@@ -748,7 +758,9 @@ def decode_table(dec: dict[str, Any]) -> str:
         rat = "1" if r["tool"].startswith("encroute") else (
             doctools.ratio(r["time_s"] / ref) if ref else "–")
         rss = f"{r['peak_rss'] / 1e6:.0f}" if "peak_rss" in r else "(in process)"
-        body.append([r["tool"], doctools.ms(r["time_s"]), f"{mb / r['time_s']:.0f}", rss, rat])
+        cpu = doctools.ms(r["cpu_s"]) if "cpu_s" in r else "–"
+        body.append([r["tool"], doctools.ms(r["time_s"]), cpu, f"{mb / r['time_s']:.0f}", rss,
+                     rat])
     return (f"US4MD81M.000 with its updates: {', '.join(dec['files'])}, "
             f"{dec['bytes']:,} bytes together.\n\n" + doctools.table(header, body))
 
