@@ -6,7 +6,7 @@
 //! The Python cross-checks in `tests/python/test_exports.py` run it:
 //!
 //! ```text
-//! cargo run --release --example write_exports -- OUT_DIR [CELL_METRES]
+//! cargo run --release --example write_exports -- OUT_DIR [CELL_METRES | CELL_DEGREESdeg]
 //! ```
 
 use std::path::PathBuf;
@@ -33,18 +33,22 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args_os().skip(1);
     let out = PathBuf::from(
         args.next()
-            .ok_or("usage: write_exports OUT_DIR [CELL_METRES]")?,
+            .ok_or("usage: write_exports OUT_DIR [CELL_METRES | CELL_DEGREESdeg]")?,
     );
-    let cell: f64 = match args.next() {
-        Some(s) => s.to_string_lossy().parse()?,
-        None => 100.0,
+    // Metres by default, degrees with a `deg` suffix (`0.005deg`, the paper's cells).
+    let spec = match args.next().map(|s| s.to_string_lossy().into_owned()) {
+        Some(s) => match s.strip_suffix("deg") {
+            Some(deg) => GridSpec::degrees(deg.parse()?),
+            None => GridSpec::metres(s.parse()?),
+        },
+        None => GridSpec::metres(100.0),
     };
     std::fs::create_dir_all(&out)?;
     let chart_path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/noaa/US4MD81M/US4MD81M.000");
     let chart = open(&chart_path)?;
     let vessel = VesselProfile::new(2.5).with_ukc(0.5).with_clearance(30.0);
-    let grid = build(&chart, &vessel, &GridSpec::metres(cell))?;
+    let grid = build(&chart, &vessel, &spec)?;
     let route = plan(
         &grid,
         LonLat::new(-76.370, 38.990),

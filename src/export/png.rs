@@ -109,11 +109,21 @@ pub fn render(scene: &PngScene<'_>, options: &PngOptions) -> io::Result<Pixmap> 
             options.map_side
         )));
     }
-    let longer = grid.width().max(grid.height()) as f32;
-    let s = (options.map_side as f32 / longer).min(64.0);
-    let map_w = ((grid.width() as f32 * s).round() as u32).max(1);
-    let map_h = ((grid.height() as f32 * s).round() as u32).max(1);
-    let map = Map { grid, s };
+    // Square pixels on the ground: a degree grid's cells are narrower than tall away from the
+    // equator, and are drawn so.
+    let (cw, ch) = grid.cell_size_m();
+    let (ew, ns) = (f64::from(grid.width()) * cw, f64::from(grid.height()) * ch);
+    let metres_per_px = ew.max(ns) / f64::from(options.map_side);
+    if !(metres_per_px.is_finite() && metres_per_px > 0.0) {
+        return Err(invalid("the grid's cells have no size on the ground"));
+    }
+    let (sx, sy) = (
+        (cw / metres_per_px).min(64.0) as f32,
+        (ch / metres_per_px).min(64.0) as f32,
+    );
+    let map_w = ((grid.width() as f32 * sx).round() as u32).clamp(1, MAX_SIDE);
+    let map_h = ((grid.height() as f32 * sy).round() as u32).clamp(1, MAX_SIDE);
+    let map = Map { grid, sx, sy };
 
     let mut pm = pixmap(map_w, map_h)?;
     pm.fill(rgb(NO_DEPTH));
@@ -239,22 +249,23 @@ fn subtitle(route: &Route) -> String {
     )
 }
 
-/// The grid's extent mapped to pixels: `s` pixels per cell.
+/// The grid's extent mapped to pixels: `sx` × `sy` pixels per cell.
 struct Map<'a> {
     grid: &'a NavGrid,
-    s: f32,
+    sx: f32,
+    sy: f32,
 }
 
 impl Map<'_> {
     fn px(&self, p: LonLat) -> Option<(f32, f32)> {
         let (c, r) = self.grid.frame().to_grid(p);
-        let (x, y) = ((c as f32) * self.s, (r as f32) * self.s);
+        let (x, y) = ((c as f32) * self.sx, (r as f32) * self.sy);
         (x.is_finite() && y.is_finite()).then_some((x, y))
     }
 
     /// Metres per pixel, west–east.
     fn metres_per_px(&self) -> f32 {
-        self.grid.cell_size_m().0 as f32 / self.s
+        self.grid.cell_size_m().0 as f32 / self.sx
     }
 }
 
@@ -406,12 +417,12 @@ fn draw_cells(pm: &mut Pixmap, map: &Map<'_>) {
     let Some(mut overlay) = Pixmap::new(w, h) else {
         return;
     };
-    let span = |px: u32, n: u32| -> (u32, u32) {
-        let a = ((px as f32 / map.s).floor() as u32).min(n - 1);
-        let b = ((((px + 1) as f32) / map.s).ceil() as u32).clamp(a + 1, n);
+    let span = |px: u32, n: u32, s: f32| -> (u32, u32) {
+        let a = ((px as f32 / s).floor() as u32).min(n - 1);
+        let b = ((((px + 1) as f32) / s).ceil() as u32).clamp(a + 1, n);
         (a, b)
     };
-    let cols: Vec<(u32, u32)> = (0..w).map(|x| span(x, gw)).collect();
+    let cols: Vec<(u32, u32)> = (0..w).map(|x| span(x, gw, map.sx)).collect();
     let premul = |c: [u8; 4]| {
         let m = |v: u8| ((u16::from(v) * u16::from(c[3]) + 127) / 255) as u8;
         // cannot fail: every channel is premultiplied by alpha, so none exceeds it.
@@ -427,7 +438,7 @@ fn draw_cells(pm: &mut Pixmap, map: &Map<'_>) {
         .collect();
     let pixels = overlay.pixels_mut();
     for y in 0..h {
-        let (r0, r1) = span(y, gh);
+        let (r0, r1) = span(y, gh, map.sy);
         for (x, &(c0, c1)) in cols.iter().enumerate() {
             // 0 free, 1..=8 risky with n blocked neighbours, 9 blocked.
             let mut worst = 0u8;
@@ -528,8 +539,8 @@ fn danger_mark(pm: &mut Pixmap, class: ObjectClass, x: f32, y: f32) {
 }
 
 fn draw_route(pm: &mut Pixmap, map: &Map<'_>, route: &Route) {
-    let s = map.s;
-    let centre = |c: encroute_grid::Cell| ((c.col as f32 + 0.5) * s, (c.row as f32 + 0.5) * s);
+    let centre =
+        |c: encroute_grid::Cell| ((c.col as f32 + 0.5) * map.sx, (c.row as f32 + 0.5) * map.sy);
     // The search's path through cell centres: thin and dashed.
     let mut pb = PathBuilder::new();
     for (i, &c) in route.path.iter().enumerate() {
