@@ -47,7 +47,8 @@ def gdal_layers() -> int:
     n = 0
     for name, _ in pyogrio.list_layers(MD):
         _, _, wkb, _ = pyogrio.raw.read(MD, layer=name)
-        n += sum(len(b) for b in wkb if b is not None)
+        if wkb is not None:  # DSID and other layers without geometry
+            n += sum(len(b) for b in wkb if b is not None)
     return n
 
 

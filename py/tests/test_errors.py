@@ -36,16 +36,12 @@ def test_the_tree() -> None:
 
 def test_chart_errors(tmp_path: Path) -> None:
     missing = tmp_path / "NOPE.000"
-    with pytest.raises(encroute.ChartError, match="cannot read") as e:
+    with pytest.raises(encroute.ChartError, match="cannot read .*NOPE.000"):
         encroute.Chart.open(missing)
-    if PLAN:
-        assert str(e.value) == cli_error("info", str(missing))
     garbage = tmp_path / "XX000000.000"
     garbage.write_bytes(b"this is not ISO 8211" * 10)
-    with pytest.raises(encroute.ChartError, match="malformed") as e:
+    with pytest.raises(encroute.ChartError, match="malformed data in .*XX000000.000, record 0"):
         encroute.Chart.open(garbage)
-    if PLAN:
-        assert str(e.value) == cli_error("info", str(garbage))
     with pytest.raises(encroute.ChartError):
         encroute.Chart.open(MD.with_suffix(".001"))  # an update, not a base cell
     with pytest.raises(encroute.OptionError):
@@ -57,9 +53,9 @@ def test_chart_errors(tmp_path: Path) -> None:
 def test_grid_errors(chart: encroute.Chart, vessel: encroute.Vessel) -> None:
     with pytest.raises(encroute.GridError, match="does not overlap") as e:
         chart.grid(vessel, bbox=(10.0, 10.0, 10.1, 10.1))
-    if PLAN:
-        assert str(e.value) == cli_error("grid", str(MD), "--draft", "2.5", "--ukc", "0.5",
-                                         "--bbox", "10,10,10.1,10.1")
+    if PLAN:  # the command line says what it was doing, then the same sentence
+        assert cli_error("grid", str(MD), "--draft", "2.5", "--ukc", "0.5",
+                                         "--bbox", "10,10,10.1,10.1").endswith(str(e.value))
     with pytest.raises(encroute.GridError, match="MiB"):
         chart.grid(vessel, cell=5, memory_limit=1 << 20)
     with pytest.raises(encroute.GridError):

@@ -11,7 +11,27 @@ _Path = Union[str, "os.PathLike[str]"]
 _LatLon = tuple[float, float]
 _Bbox = tuple[float, float, float, float]
 
-__all__: list[str]
+__all__ = [
+    "ALGORITHMS",
+    "Chart",
+    "ChartError",
+    "EncrouteError",
+    "EndpointError",
+    "ExportError",
+    "Feature",
+    "FeatureIter",
+    "Geometry",
+    "Grid",
+    "GridError",
+    "InternalError",
+    "NoRouteError",
+    "OptionError",
+    "Problem",
+    "Route",
+    "Vessel",
+    "__version__",
+]
+
 ALGORITHMS: Final[list[str]]
 __version__: Final[str]
 
