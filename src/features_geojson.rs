@@ -38,18 +38,27 @@ where
     W: Write + ?Sized,
     I: IntoIterator<Item = &'a Feature>,
 {
-    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")?;
+    // Features are formatted into a buffer handed to `out` in large pieces: many tiny writes
+    // through a `dyn Write` cost more than the formatting itself.
+    const FLUSH_AT: usize = 1 << 16;
+    let mut buf: Vec<u8> = Vec::with_capacity(FLUSH_AT + (FLUSH_AT >> 2));
+    buf.extend_from_slice(b"{\"type\":\"FeatureCollection\",\"features\":[");
     let mut first = true;
     for feature in features {
-        out.write_all(if first { b"\n" } else { b",\n" })?;
+        buf.extend_from_slice(if first { b"\n" } else { b",\n" });
         first = false;
         let cell = chart
             .cells
             .get(feature.cell)
             .map_or("", |c| c.name.as_str());
-        write_feature(out, feature, cell)?;
+        write_feature(&mut buf, feature, cell)?;
+        if buf.len() >= FLUSH_AT {
+            out.write_all(&buf)?;
+            buf.clear();
+        }
     }
-    out.write_all(b"\n]}\n")
+    buf.extend_from_slice(b"\n]}\n");
+    out.write_all(&buf)
 }
 
 /// Writes one GeoJSON Feature (no trailing separator) for `feature` of the cell named `cell`.
@@ -82,11 +91,9 @@ pub fn write_feature<W: Write + ?Sized>(
     w.raw(b",\"FIDS\":")?;
     w.uint(u64::from(feature.fids))?;
     w.raw(b",\"LNAM\":\"")?;
-    write!(
-        w.0,
-        "{:04X}{:08X}{:04X}",
-        feature.agen, feature.fidn, feature.fids
-    )?;
+    w.hex(u64::from(feature.agen), 4)?;
+    w.hex(u64::from(feature.fidn), 8)?;
+    w.hex(u64::from(feature.fids), 4)?;
     w.raw(b"\",\"RVER\":")?;
     w.uint(u64::from(feature.rver))?;
     w.raw(b",\"cell\":")?;
@@ -184,6 +191,19 @@ impl<W: Write + ?Sized> Out<'_, W> {
     #[inline]
     fn raw(&mut self, bytes: &[u8]) -> io::Result<()> {
         self.0.write_all(bytes)
+    }
+
+    /// `v` as `digits` upper-case hexadecimal digits (`%0nX`; `v` fits in them here).
+    #[inline]
+    fn hex(&mut self, v: u64, digits: u32) -> io::Result<()> {
+        const HEX: &[u8; 16] = b"0123456789ABCDEF";
+        let mut text = [0u8; 16];
+        let n = digits.min(16) as usize;
+        for (i, t) in text[..n].iter_mut().enumerate() {
+            let shift = 4 * (n - 1 - i);
+            *t = HEX[((v >> shift) & 0xF) as usize];
+        }
+        self.0.write_all(&text[..n])
     }
 
     #[inline]
