@@ -489,25 +489,36 @@ struct Levels {
     layouts: Layouts,
 }
 
-fn record(rec: &Record<'_, '_>, file: &mut DecodedFile, levels: &mut Levels) -> Result<Kind> {
+fn record(
+    rec: &Record<'_, '_>,
+    file: &mut DecodedFile,
+    levels: &mut Levels,
+    skipped: &mut Vec<FieldTag>,
+) -> Result<Kind> {
     let mut kind = Kind::None;
     for field in rec.fields() {
-        if let Err(e) = one_field(&field, &mut kind, file, levels) {
-            return Err(match rcid_of(&kind) {
-                Some(r) => e.with_rcid(r),
-                None => e,
-            });
+        match one_field(&field, &mut kind, file, levels) {
+            Ok(true) => {}
+            Ok(false) => skipped.push(FieldTag::new(field.tag())),
+            Err(e) => {
+                return Err(match rcid_of(&kind) {
+                    Some(r) => e.with_rcid(r),
+                    None => e,
+                })
+            }
         }
     }
     Ok(kind)
 }
 
+/// Decodes one field into the record being built; `Ok(false)` when S-57 does not allow the
+/// field where it stands (it is then left out, and the record kept).
 fn one_field(
     field: &Field<'_, '_>,
     kind: &mut Kind,
     file: &mut DecodedFile,
     levels: &mut Levels,
-) -> Result<()> {
+) -> Result<bool> {
     let field = *field;
     {
         let tag = field.tag();
@@ -714,16 +725,10 @@ fn one_field(
                     }));
             }
             (b"FSPT", Kind::Feature(f)) => spatial_pointers(&field, &mut f.record.fspt)?,
-            _ => {
-                return Err(Error::format(
-                    field.offset(),
-                    FormatErrorKind::BadValue("a field S-57 does not allow in this record"),
-                )
-                .with_field(FieldTag::new(tag)));
-            }
+            _ => return Ok(false),
         }
     }
-    Ok(())
+    Ok(true)
 }
 
 fn rcid_of(kind: &Kind) -> Option<u32> {
@@ -734,12 +739,24 @@ fn rcid_of(kind: &Kind) -> Option<u32> {
     }
 }
 
-/// Decodes every record of one S-57 file (base or update). A record whose fields cannot be
-/// decoded is skipped and reported in `problems`; a file whose record structure is broken (or
-/// whose first record is not DSID) is an error.
+/// How a record is named in problems: its index in the file, and its RCID when known.
+fn record_name(index: u32, rcid: Option<u32>) -> String {
+    match rcid {
+        Some(r) => format!("record {index} (RCID {r})"),
+        None => format!("record {index}"),
+    }
+}
+
+/// Decodes every record of one S-57 file (base or update). What can be confined is reported
+/// in `problems` and decoding goes on: a field the DDR does not describe, that lies outside
+/// its record or that S-57 does not allow where it stands is left out of its record; a record
+/// whose directory is malformed or whose fields cannot be decoded is skipped. A file whose
+/// DDR or record structure is broken (so that the next record cannot be found), or whose
+/// first record is not a valid DSID, is an error.
 ///
 /// # Errors
-/// [`Error::Format`] for a malformed DDR, leader or directory, or a missing/bad DSID.
+/// [`Error::Format`] for a malformed DDR or leader, data ending inside a record, or a
+/// missing/bad DSID.
 pub(crate) fn decode_file(
     path: &Path,
     bytes: &[u8],
@@ -759,33 +776,92 @@ pub(crate) fn decode_file(
         layouts: Layouts::of(&reader),
     };
     let mut seen_dsid = false;
-    for rec in reader.records() {
-        let rec = rec.map_err(|e| e.with_file(path))?;
+    let mut skipped = Vec::new();
+    let mut records = reader.records();
+    let skip_record = |problems: &mut Vec<Problem>, e: Error, index: Option<u32>| {
+        let (field, rcid, record) = match &e {
+            Error::Format {
+                field,
+                rcid,
+                record,
+                ..
+            } => (*field, *rcid, *record),
+            _ => (None, None, None),
+        };
+        problems.push(Problem {
+            severity: Severity::Error,
+            file: path.to_path_buf(),
+            record: record
+                .or(index)
+                .map(|i| record_name(i, rcid))
+                .unwrap_or_default(),
+            field: field.map(|f| f.to_string()).unwrap_or_default(),
+            message: format!("the record is skipped: {e}"),
+        });
+    };
+    while let Some(rec) = records.next() {
+        let rec = match rec {
+            Ok(r) => r,
+            Err(e) => {
+                let e = e.with_file(path);
+                if records.stopped() || !seen_dsid {
+                    return Err(e);
+                }
+                skip_record(problems, e, None);
+                continue;
+            }
+        };
         let first = !seen_dsid;
-        let kind = match record(&rec, &mut file, &mut levels) {
+        skipped.clear();
+        let kind = match record(&rec, &mut file, &mut levels, &mut skipped) {
             Ok(k) => k,
             Err(e) => {
                 let e = e.with_record(rec.index()).with_file(path);
                 if first {
                     return Err(e);
                 }
-                let (field, rcid) = match &e {
-                    Error::Format { field, rcid, .. } => (*field, *rcid),
-                    _ => (None, None),
-                };
-                problems.push(Problem {
-                    severity: Severity::Error,
-                    file: path.to_path_buf(),
-                    record: rcid.map_or_else(
-                        || format!("record {}", rec.index()),
-                        |r| format!("record {} (RCID {r})", rec.index()),
-                    ),
-                    field: field.map(|f| f.to_string()).unwrap_or_default(),
-                    message: format!("the record is skipped: {e}"),
-                });
+                skip_record(problems, e, Some(rec.index()));
                 continue;
             }
         };
+        let name = || record_name(rec.index(), rcid_of(&kind));
+        for e in rec.skipped_fields() {
+            let Error::Format {
+                field,
+                kind,
+                offset,
+                ..
+            } = e
+            else {
+                continue;
+            };
+            let tag = field.unwrap_or(FieldTag(*b"    "));
+            let why = match kind {
+                FormatErrorKind::UndescribedField => {
+                    "is not described in the file's DDR; its data was skipped".to_owned()
+                }
+                other => format!("cannot be read ({other}, at byte {offset}); it was skipped"),
+            };
+            problems.push(Problem {
+                severity: Severity::Error,
+                file: path.to_path_buf(),
+                record: name(),
+                field: tag.to_string(),
+                message: format!("field {tag} {why}"),
+            });
+        }
+        for tag in &skipped {
+            problems.push(Problem {
+                severity: Severity::Warning,
+                file: path.to_path_buf(),
+                record: name(),
+                field: tag.to_string(),
+                message: format!(
+                    "field {tag} is not one S-57 allows in this record (or before its record \
+                     identifier field); its data was skipped"
+                ),
+            });
+        }
         match kind {
             Kind::Dataset => seen_dsid = true,
             _ if first => {
@@ -816,4 +892,170 @@ pub(crate) fn decode_file(
         .with_file(path));
     }
     Ok(file)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::iso8211::write::{FieldData, FileBuilder};
+
+    /// A base file: DSID, then an isolated node whose ARCC field the DDR does not describe
+    /// (as in the IHO test cell AA500004), then a node with an ATTF field, which S-57 does
+    /// not allow in a vector record, then a plain node.
+    fn file() -> Vec<u8> {
+        let mut f = FileBuilder::new();
+        f.describe(
+            "0001",
+            "0500;&   ",
+            "ISO 8211 Record Identifier",
+            "",
+            "(b12)",
+        );
+        f.describe(
+            "DSID",
+            "1600;&   ",
+            "Data set identification field",
+            "RCNM!RCID!EXPP!INTU!DSNM",
+            "(b11,b14,2b11,A)",
+        );
+        f.describe(
+            "VRID",
+            "1600;&   ",
+            "Vector record identifier field",
+            "RCNM!RCID!RVER!RUIN",
+            "(b11,b14,b12,b11)",
+        );
+        f.describe(
+            "ATTF",
+            "2600;&   ",
+            "Feature record attribute field",
+            "*ATTL!ATVL",
+            "(b12,A)",
+        );
+        f.describe(
+            "SG2D",
+            "2500;&   ",
+            "2-D Coordinate field",
+            "*YCOO!XCOO",
+            "(2b24)",
+        );
+        let id = |n| ("0001", FieldData::new().b12(n).end());
+        let vrid = |rcid| {
+            (
+                "VRID",
+                FieldData::new().b11(110).b14(rcid).b12(1).b11(1).end(),
+            )
+        };
+        let sg2d = |y, x| ("SG2D", FieldData::new().b24(y).b24(x).end());
+        f.record(&[
+            id(1),
+            (
+                "DSID",
+                FieldData::new()
+                    .b11(10)
+                    .b14(1)
+                    .b11(1)
+                    .b11(5)
+                    .text("AA500004.000")
+                    .end(),
+            ),
+        ]);
+        f.record(&[
+            id(2),
+            vrid(25),
+            ("ARCC", FieldData::new().b11(1).b11(2).end()),
+            sg2d(-3, 4),
+        ]);
+        f.record(&[
+            id(3),
+            vrid(26),
+            ("ATTF", FieldData::new().b12(116).text("x").end()),
+        ]);
+        f.record(&[id(4), vrid(27), sg2d(-5, 6)]);
+        f.build()
+    }
+
+    #[test]
+    fn fields_that_cannot_be_used_are_skipped_with_a_problem() {
+        let mut problems = Vec::new();
+        let decoded = decode_file(Path::new("AA500004.000"), &file(), &mut problems).unwrap();
+        let nodes: Vec<(u32, &[[i32; 2]])> = decoded
+            .vectors
+            .iter()
+            .map(|v| (v.record.rcid, v.record.coords.as_slice()))
+            .collect();
+        // Every record is kept, with the fields after the skipped one.
+        assert_eq!(
+            nodes,
+            [(25, &[[-3, 4]][..]), (26, &[][..]), (27, &[[-5, 6]][..])]
+        );
+        let rows: Vec<(&str, &str, &str, Severity)> = problems
+            .iter()
+            .map(|p| {
+                assert_eq!(p.file, Path::new("AA500004.000"));
+                (
+                    p.record.as_str(),
+                    p.field.as_str(),
+                    p.message.as_str(),
+                    p.severity,
+                )
+            })
+            .collect();
+        assert_eq!(
+            rows,
+            [
+                (
+                    "record 2 (RCID 25)",
+                    "ARCC",
+                    "field ARCC is not described in the file's DDR; its data was skipped",
+                    Severity::Error
+                ),
+                (
+                    "record 3 (RCID 26)",
+                    "ATTF",
+                    "field ATTF is not one S-57 allows in this record (or before its record \
+                     identifier field); its data was skipped",
+                    Severity::Warning
+                ),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_record_with_a_malformed_directory_is_skipped_with_a_problem() {
+        let mut bytes = file();
+        // Break the directory terminator of the record of node 26 (the fourth record).
+        let mut pos = 0;
+        for _ in 0..3 {
+            pos += crate::iso8211::Leader::parse(&bytes, pos)
+                .unwrap()
+                .record_length;
+        }
+        let leader = crate::iso8211::Leader::parse(&bytes, pos).unwrap();
+        bytes[pos + leader.base_address - 1] = b'X';
+        let mut problems = Vec::new();
+        let decoded = decode_file(Path::new("AA500004.000"), &bytes, &mut problems).unwrap();
+        let rcids: Vec<u32> = decoded.vectors.iter().map(|v| v.record.rcid).collect();
+        assert_eq!(rcids, [25, 27]);
+        let skipped = problems
+            .iter()
+            .find(|p| p.record == "record 3")
+            .expect("the broken record is reported");
+        assert_eq!(skipped.severity, Severity::Error);
+        assert!(
+            skipped.message.contains("the record is skipped")
+                && skipped.message.contains("directory"),
+            "{}",
+            skipped.message
+        );
+
+        // A broken DSID record is still fatal.
+        let mut bytes = file();
+        let ddr = crate::iso8211::Leader::parse(&bytes, 0)
+            .unwrap()
+            .record_length;
+        let leader = crate::iso8211::Leader::parse(&bytes, ddr).unwrap();
+        bytes[ddr + leader.base_address - 1] = b'X';
+        assert!(decode_file(Path::new("AA500004.000"), &bytes, &mut Vec::new()).is_err());
+    }
 }

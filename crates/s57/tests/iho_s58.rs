@@ -216,8 +216,8 @@ fn reader_names(bytes: &[u8]) -> (Vec<(u32, u32)>, Option<Error>) {
     (out, None)
 }
 
-/// Our reader sees the records of the dump, in order; where it stops early (AA500004), the
-/// records before are the dump's and the error names the next record and its field.
+/// Our reader sees the records of the dump, in order; were it to stop early, the records
+/// before would be the dump's and the error would name the next record and its field.
 fn assert_reader_matches(file: &Path, bytes: &[u8], names: &[(u32, u32)]) {
     match reader_names(bytes) {
         (ours, None) => assert_eq!(ours, names, "{}", file.display()),
@@ -313,18 +313,24 @@ fn check_base_against_dump(cell: &Path, dump_path: &Path) -> BTreeMap<u32, usize
         "{}",
         cell.display()
     );
-    // Feature attributes, where the dump's ATVL is ASCII.
-    let by_rcid: BTreeMap<u32, &encroute_s57::records::FeatureRecord> =
-        r.features.iter().map(|f| (f.rcid, f)).collect();
+    // Feature attributes, where the dump's ATVL is ASCII. Features are matched by RCID and,
+    // where a cell repeats an RCID (AA500004 has two features RCID 134), by file order.
+    let mut by_rcid: BTreeMap<u32, Vec<&encroute_s57::records::FeatureRecord>> = BTreeMap::new();
+    for f in &r.features {
+        by_rcid.entry(f.rcid).or_default().push(f);
+    }
+    let mut seen: BTreeMap<u32, usize> = BTreeMap::new();
     let mut compared = 0;
     for rec in &dumped {
         let (Some(_), Some((_, rcid))) = (rec.field("FRID"), rec.name()) else {
             continue;
         };
+        let nth = seen.entry(rcid).or_insert(0);
+        let ours = &by_rcid[&rcid][*nth].attf;
+        *nth += 1;
         let Some(attf) = rec.field("ATTF") else {
             continue;
         };
-        let ours = &by_rcid[&rcid].attf;
         let theirs = dump::attributes(attf);
         if theirs.iter().any(|(_, v)| !v.is_ascii()) {
             continue;
@@ -654,8 +660,37 @@ const EXPECTED: &[(&str, &[Row])] = &[
             ("AA500003.000", "feature RCID 114", "ATTF", W, "NATQUA"),
         ],
     ),
-    // AA500004 does not decode: see `AA500004_FAILS`.
-    ("AA500004", &[]),
+    // Record 28 holds an ARCC field its DDR does not describe: the field is skipped, so
+    // isolated node 25 has no coordinates (see `aa500004_skips_the_undescribed_field`).
+    (
+        "AA500004",
+        &[
+            (
+                "AA500004.000",
+                "record 28 (RCID 25)",
+                "ARCC",
+                E,
+                "field ARCC is not described in the file's DDR; its data was skipped",
+            ),
+            ("AA500004.000", "DSSI", "NOIN", W, "NOIN says 26 records"),
+            ("AA500004.000", "feature RCID 15", "ATTF", W, "NATQUA"),
+            (
+                "AA500004.000",
+                "feature RCID 32",
+                "FSPT",
+                W,
+                "points to 2 nodes",
+            ),
+            ("AA500004.000", "feature RCID 71", "ATTF", W, "NATQUA"),
+            (
+                "AA500004.000",
+                "feature RCID 134",
+                "SG2D",
+                E,
+                "node RCID 25 has no coordinates",
+            ),
+        ],
+    ),
     (
         "AA500005",
         &[
@@ -998,17 +1033,32 @@ fn every_dataset_is_listed() {
     assert_eq!(listed, found);
 }
 
-/// AA500004 holds a record with a field (ARCC, arcs) that its DDR does not describe: the
-/// cell is not valid ISO 8211 from that record on, and opening it names file, record, field.
+/// AA500004 holds a record (28, isolated node RCID 25) with a field (ARCC, arcs) that its
+/// DDR does not describe. The field is skipped with a problem naming file, record and field;
+/// the node is kept without coordinates and every other record decodes.
 #[test]
-fn aa500004_fails_naming_file_record_and_field() {
+fn aa500004_skips_the_undescribed_field() {
     let dir = iho().join("AA500004");
-    let err = open_dataset(&dir).expect("no panic").unwrap_err();
-    assert_names_file_record_field(&err, Path::new("AA500004.000"));
-    let text = err.to_string();
-    assert!(
-        text.contains("record 28") && text.contains("ARCC"),
-        "{text}"
+    let chart = open_dataset(&dir).expect("no panic").unwrap();
+    let p = chart
+        .problems
+        .iter()
+        .find(|p| p.field == "ARCC")
+        .expect("the ARCC field is reported");
+    assert_eq!(p.file.file_name().unwrap(), "AA500004.000");
+    assert_eq!(p.record, "record 28 (RCID 25)");
+    assert_eq!(p.severity, Severity::Error);
+    // 161 feature records (DSSI NOMR 3 + NOGR 158), all decoded, as in the dump.
+    assert_eq!(chart.features.len(), 161);
+    let path = dir.join("ENC_ROOT/AA500004.000");
+    let bytes = std::fs::read(&path).unwrap();
+    let cell = decode_records(&path, &bytes, &[], &mut Vec::new()).unwrap();
+    let node = &cell.records.vectors[&(110, 25)];
+    assert!(node.coords.is_empty() && node.coords3d.is_empty());
+    // The record after it (isolated node 27) is read as usual.
+    assert_eq!(
+        cell.records.vectors[&(110, 27)].coords,
+        [[-325_128_684, 609_654_482]]
     );
 }
 
@@ -1023,7 +1073,7 @@ fn every_dataset_opens_with_the_problems_listed() {
                 continue;
             }
             Ok(Err(e)) => {
-                assert_eq!(*dataset, "AA500004", "{dataset} does not open: {e}");
+                failures.push(format!("{dataset} does not open: {e}"));
                 continue;
             }
             Ok(Ok(chart)) => chart,

@@ -740,13 +740,17 @@ impl<'a> Reader<'a> {
         }
     }
 
-    /// The data records, in file order. Iteration stops after the first error.
+    /// The data records, in file order. A record whose directory is malformed is yielded as
+    /// an error and iteration goes on with the next record when the record's length (from its
+    /// leader) says where that starts; after any other error (a malformed leader, data ending
+    /// inside a record) iteration stops, and [`Records::stopped`] tells which happened.
     pub fn records(&self) -> Records<'_, 'a> {
         Records {
             reader: self,
             pos: self.ddr_len,
             index: 1,
             reuse: None,
+            resume: None,
             failed: false,
         }
     }
@@ -848,10 +852,19 @@ pub struct Records<'r, 'a> {
     pos: usize,
     index: u32,
     reuse: Option<Reuse<'a>>,
+    /// Where the next record starts after the current one failed, when that is known.
+    resume: Option<usize>,
     failed: bool,
 }
 
 impl<'r, 'a> Records<'r, 'a> {
+    /// True once an error has stopped the iteration: the position of the next record is not
+    /// known (a malformed leader, a record whose length cannot be worked out, data ending
+    /// inside a record). An error confined to one record leaves this false.
+    pub fn stopped(&self) -> bool {
+        self.failed
+    }
+
     fn read(&mut self) -> Result<Record<'r, 'a>> {
         let data = self.reader.data;
         let offset = self.pos;
@@ -866,7 +879,17 @@ impl<'r, 'a> Records<'r, 'a> {
                     ));
                 }
                 let head = slice(data, 0, offset, leader.base_address)?;
-                let dir = directory(head, &leader, offset)?;
+                let dir = match directory(head, &leader, offset) {
+                    Ok(d) => d,
+                    Err(e) => {
+                        // The leader still says where the next record starts, unless this
+                        // record's layout was to be reused by the following ones.
+                        if leader.leader_id == b'D' && leader.record_length != 0 {
+                            self.resume = offset.checked_add(leader.record_length);
+                        }
+                        return Err(e);
+                    }
+                };
                 let area_len = if leader.record_length == 0 {
                     // A zero record length: the record ends where its last field ends.
                     let mut end = 0usize;
@@ -889,6 +912,15 @@ impl<'r, 'a> Records<'r, 'a> {
             }
         };
         let area = slice(data, 0, area_offset, area_len)?;
+        // Check every entry once: a field that cannot be read (its entry is malformed or
+        // points outside the field area, or the DDR does not describe its tag) is left out
+        // by `Record::fields` and listed by `Record::skipped_fields`.
+        let skipped = Entries::new(directory, &leader).any(|e| match e {
+            Ok((tag, pos, len)) => {
+                entry_data(area, pos, len).is_none() || self.reader.field_desc(tag).is_none()
+            }
+            Err(_) => true,
+        });
         let record = Record {
             reader: self.reader,
             index: self.index,
@@ -897,18 +929,8 @@ impl<'r, 'a> Records<'r, 'a> {
             directory,
             area,
             area_offset,
+            skipped,
         };
-        // Validate every entry once, so that field access cannot fail later.
-        for e in Entries::new(directory, &leader) {
-            let (tag, pos, len) = e.map_err(|e| at(e, offset + LEADER_LEN))?;
-            slice(area, area_offset, pos, len).map_err(|e| e.with_field(FieldTag::new(tag)))?;
-            if self.reader.field_desc(tag).is_none() {
-                return Err(
-                    Error::format(area_offset + pos, FormatErrorKind::UndescribedField)
-                        .with_field(FieldTag::new(tag)),
-                );
-            }
-        }
         if area_len == 0 && self.reuse.is_some() {
             return Err(Error::format(
                 offset,
@@ -930,7 +952,15 @@ impl<'r, 'a> Iterator for Records<'r, 'a> {
         }
         let index = self.index;
         let r = self.read().map_err(|e| e.with_record(index));
-        self.failed = r.is_err();
+        if r.is_err() {
+            match self.resume.take() {
+                Some(next) => {
+                    self.pos = next;
+                    self.index += 1;
+                }
+                None => self.failed = true,
+            }
+        }
         Some(r)
     }
 }
@@ -945,6 +975,14 @@ pub struct Record<'r, 'a> {
     directory: &'a [u8],
     area: &'a [u8],
     area_offset: usize,
+    /// True when some directory entry is left out of `fields` (see `skipped_fields`).
+    skipped: bool,
+}
+
+/// The data of the directory entry at `pos`, `len` of a field area, when it lies inside.
+#[inline]
+fn entry_data(area: &[u8], pos: usize, len: usize) -> Option<&[u8]> {
+    area.get(pos..pos.checked_add(len)?)
 }
 
 impl<'r, 'a> Record<'r, 'a> {
@@ -963,7 +1001,8 @@ impl<'r, 'a> Record<'r, 'a> {
         &self.leader
     }
 
-    /// The fields of the record, in directory order.
+    /// The fields of the record, in directory order; a field that cannot be read is left
+    /// out (see [`Record::skipped_fields`]).
     pub fn fields(&self) -> Fields<'r, 'a> {
         Fields {
             record: *self,
@@ -976,9 +1015,40 @@ impl<'r, 'a> Record<'r, 'a> {
         self.fields().find(|f| f.tag == tag)
     }
 
-    /// The number of fields.
+    /// The number of directory entries (fields), skipped ones included.
     pub fn field_count(&self) -> usize {
         self.directory.len() / self.leader.entry_len()
+    }
+
+    /// The directory entries that [`Record::fields`] leaves out, each as the error reading it
+    /// would be (naming the record, the field and the byte offset): a field whose tag the DDR
+    /// does not describe ([`FormatErrorKind::UndescribedField`]), a field that lies outside
+    /// the record's field area, or an entry whose length or position is not a number. Empty,
+    /// without allocating, for a well-formed record.
+    pub fn skipped_fields(&self) -> Vec<Error> {
+        if !self.skipped {
+            return Vec::new();
+        }
+        let dir_offset = self.offset + LEADER_LEN;
+        Entries::new(self.directory, &self.leader)
+            .filter_map(|e| {
+                let e = match e {
+                    Err(e) => at(e, dir_offset),
+                    Ok((tag, pos, len)) => match entry_data(self.area, pos, len) {
+                        None => match slice(self.area, self.area_offset, pos, len) {
+                            Err(e) => e.with_field(FieldTag::new(tag)),
+                            Ok(_) => return None,
+                        },
+                        Some(_) if self.reader.field_desc(tag).is_none() => {
+                            Error::format(self.area_offset + pos, FormatErrorKind::UndescribedField)
+                                .with_field(FieldTag::new(tag))
+                        }
+                        Some(_) => return None,
+                    },
+                };
+                Some(e.with_record(self.index))
+            })
+            .collect()
     }
 }
 
@@ -1009,18 +1079,25 @@ impl<'r, 'a> Iterator for Fields<'r, 'a> {
     type Item = Field<'r, 'a>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        // Entries were validated when the record was read, so the lookups below succeed; a
-        // failure would only end the iteration early.
-        let (tag, pos, len) = self.entries.next()?.ok()?;
-        let raw = self.record.area.get(pos..pos.checked_add(len)?)?;
-        let desc = self.record.reader.field_desc(tag)?;
-        Some(Field::new(
-            desc,
-            tag,
-            raw,
-            self.record.area_offset + pos,
-            self.record.index,
-        ))
+        // Entries that cannot be read are skipped here and listed by `skipped_fields`.
+        loop {
+            let Ok((tag, pos, len)) = self.entries.next()? else {
+                continue;
+            };
+            let Some(raw) = entry_data(self.record.area, pos, len) else {
+                continue;
+            };
+            let Some(desc) = self.record.reader.field_desc(tag) else {
+                continue;
+            };
+            return Some(Field::new(
+                desc,
+                tag,
+                raw,
+                self.record.area_offset + pos,
+                self.record.index,
+            ));
+        }
     }
 }
 

@@ -307,24 +307,119 @@ fn malformed_format_controls_are_errors() {
 }
 
 #[test]
-fn undescribed_fields_and_short_data_are_errors() {
+fn undescribed_fields_are_skipped_and_listed() {
     let mut f = s57_like();
     f.record(&[
         ("0001", FieldData::new().b12(1).end()),
-        ("XXXX", FieldData::new().end()),
+        ("XXXX", FieldData::new().b12(7).end()),
+        ("SG2D", FieldData::new().b24(-5).b24(6).end()),
     ]);
+    f.record(&[("0001", FieldData::new().b12(2).end())]);
     let bytes = f.build();
     let r = Reader::new(&bytes).unwrap();
-    let e = r.records().next().unwrap().unwrap_err();
-    assert!(matches!(
-        e,
+    let recs: Vec<_> = r.records().collect::<Result<_>>().unwrap();
+    assert_eq!(recs.len(), 2);
+    // The record is kept without the field; the fields after it are still read.
+    let tags: Vec<&[u8]> = recs[0].fields().map(|f| f.tag()).collect();
+    assert_eq!(tags, [&b"0001"[..], b"SG2D"]);
+    assert_eq!(recs[0].field_count(), 3);
+    let sg = recs[0].field(b"SG2D").unwrap();
+    assert_eq!(sg.get("XCOO").unwrap(), Some(Value::Int(6)));
+    let skipped = recs[0].skipped_fields();
+    assert_eq!(skipped.len(), 1);
+    match &skipped[0] {
         Error::Format {
             kind: FormatErrorKind::UndescribedField,
             record: Some(1),
+            field: Some(tag),
+            offset,
             ..
+        } => {
+            assert_eq!(*tag, FieldTag(*b"XXXX"));
+            // The field's data starts 3 bytes (0001: b12 + FT) into the field area.
+            assert_eq!(&bytes[*offset as usize..*offset as usize + 3], [7, 0, 0x1E]);
         }
-    ));
+        other => panic!("{other:?}"),
+    }
+    assert!(recs[1].skipped_fields().is_empty());
+}
 
+#[test]
+fn a_field_outside_its_record_is_skipped_and_listed() {
+    let mut f = s57_like();
+    f.record(&[
+        ("0001", FieldData::new().b12(1).end()),
+        ("SG2D", FieldData::new().b24(-5).b24(6).end()),
+    ]);
+    let mut bytes = f.build();
+    let start = Leader::parse(&bytes, 0).unwrap().record_length;
+    let leader = Leader::parse(&bytes, start).unwrap();
+    // The second entry's position: every digit 9, past the end of the field area.
+    let entry = start + LEADER_LEN + leader.entry_len() + leader.size_tag + leader.size_length;
+    bytes[entry..entry + leader.size_position].fill(b'9');
+    let r = Reader::new(&bytes).unwrap();
+    let rec = r.records().next().unwrap().unwrap();
+    let tags: Vec<&[u8]> = rec.fields().map(|f| f.tag()).collect();
+    assert_eq!(tags, [&b"0001"[..]]);
+    match rec.skipped_fields().as_slice() {
+        [Error::Format {
+            kind: FormatErrorKind::UnexpectedEof { .. },
+            record: Some(1),
+            field: Some(tag),
+            ..
+        }] => assert_eq!(*tag, FieldTag(*b"SG2D")),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_malformed_directory_skips_only_its_record() {
+    let mut f = s57_like();
+    for id in 1..=3 {
+        f.record(&[("0001", FieldData::new().b12(id).end())]);
+    }
+    let mut bytes = f.build();
+    let ddr_len = Leader::parse(&bytes, 0).unwrap().record_length;
+    let second = ddr_len + Leader::parse(&bytes, ddr_len).unwrap().record_length;
+    let leader = Leader::parse(&bytes, second).unwrap();
+    // The second record's directory no longer ends with a field terminator.
+    bytes[second + leader.base_address - 1] = b'X';
+    let r = Reader::new(&bytes).unwrap();
+    let mut records = r.records();
+    let ids: Vec<Result<u64>> = records
+        .by_ref()
+        .map(|rec| {
+            rec.map(|rec| {
+                let f = rec.field(b"0001").unwrap();
+                f.value(0).unwrap().and_then(|v| v.as_u64()).unwrap()
+            })
+        })
+        .collect();
+    assert!(!records.stopped());
+    assert_eq!(ids.len(), 3);
+    assert_eq!(ids[0].as_ref().ok(), Some(&1));
+    assert!(matches!(
+        ids[1],
+        Err(Error::Format {
+            kind: FormatErrorKind::BadDirectory(_),
+            record: Some(2),
+            ..
+        })
+    ));
+    assert_eq!(ids[2].as_ref().ok(), Some(&3));
+
+    // A malformed leader stops the iteration: where the next record starts is unknown.
+    bytes[second] = b'x';
+    let r = Reader::new(&bytes).unwrap();
+    let mut records = r.records();
+    assert!(records.next().unwrap().is_ok());
+    assert!(records.next().unwrap().is_err());
+    assert!(records.stopped());
+    assert!(records.next().is_none());
+}
+
+#[test]
+fn short_data_is_an_error() {
     // SG2D whose last pair is cut: the error names the field and the offset.
     let mut f = s57_like();
     let short = FieldData::new().b24(1).b24(2).b24(3).end();
