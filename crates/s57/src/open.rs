@@ -13,7 +13,7 @@ use crate::model::{
     AttrValue, Attribute, CellInfo, Chart, Feature, FeatureRef, Geometry, Primitive, Problem,
     Severity,
 };
-use crate::records::CellRecords;
+use crate::records::{BuildKeyHasher, CellRecords};
 use crate::update::Updater;
 
 /// How to open a cell. Build it with [`OpenOptions::new`] and the setters, or as a struct
@@ -314,7 +314,10 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
             ),
         );
     }
-    let mut vectors = HashMap::with_capacity(decoded.vectors.len());
+    let mut vectors = crate::records::VectorMap::with_capacity_and_hasher(
+        decoded.vectors.len(),
+        Default::default(),
+    );
     let (mut noin, mut nocn, mut noed, mut nofa) = (0u32, 0u32, 0u32, 0u32);
     for v in decoded.vectors {
         let r = v.record;
@@ -391,8 +394,8 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
 }
 
 /// Catalogue types by attribute code (the catalogue's own lookup is a linear search).
-fn attr_types() -> &'static HashMap<u16, AttrType> {
-    static TYPES: OnceLock<HashMap<u16, AttrType>> = OnceLock::new();
+fn attr_types() -> &'static HashMap<u16, AttrType, BuildKeyHasher> {
+    static TYPES: OnceLock<HashMap<u16, AttrType, BuildKeyHasher>> = OnceLock::new();
     TYPES.get_or_init(|| {
         catalogue::attributes()
             .iter()

@@ -6,6 +6,7 @@
 //! records (see `update.rs`) before geometry is assembled from them.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// Record name (RCNM) of an isolated node.
 pub const RCNM_ISOLATED_NODE: u8 = 110;
@@ -20,6 +21,89 @@ pub const RCNM_FEATURE: u8 = 100;
 
 /// The key of a vector record: its record name (RCNM) and identification number (RCID).
 pub type VectorKey = (u8, u32);
+
+/// A fast, deterministic hasher for small integer keys such as [`VectorKey`]: the integers
+/// written are packed into one 64-bit word (a `(u8, u32)` key exactly, without collisions),
+/// which [`Hasher::finish`] mixes with one 64×64→128-bit multiply whose halves are folded
+/// together (the scheme of foldhash and aHash's fallback) and a final xor-shift, so every
+/// input bit reaches the low bits the table indexes by. It is not keyed: a crafted file can at worst slow down
+/// its own decoding, as with any deterministic hash.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KeyHasher(u64);
+
+/// An odd 64-bit constant with well-spread bits (the fractional part of π).
+const KEY_MULTIPLIER: u64 = 0x243f_6a88_85a3_08d3;
+
+impl KeyHasher {
+    /// Appends the `bits`-bit integer `v`: packed exactly while the word has room, else
+    /// mixed in after folding what is there.
+    #[inline]
+    fn add(&mut self, v: u64, bits: u32) {
+        self.0 = if bits < 64 && self.0.leading_zeros() >= bits {
+            self.0 << bits | v
+        } else {
+            fold(self.0 ^ KEY_MULTIPLIER) ^ v
+        };
+    }
+}
+
+/// One folded multiply: the 128-bit product's halves xor-ed.
+#[inline]
+fn fold(x: u64) -> u64 {
+    let full = u128::from(x) * u128::from(KEY_MULTIPLIER);
+    (full as u64) ^ ((full >> 64) as u64)
+}
+
+impl Hasher for KeyHasher {
+    #[inline]
+    fn finish(&self) -> u64 {
+        // The xor-shift brings the product's best-mixed middle bits down to the low bits.
+        let h = fold(self.0);
+        h ^ (h >> 32)
+    }
+
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word.get_mut(..chunk.len())
+                .unwrap_or_default()
+                .copy_from_slice(chunk);
+            self.add(u64::from_le_bytes(word), 64);
+        }
+    }
+
+    #[inline]
+    fn write_u8(&mut self, v: u8) {
+        self.add(u64::from(v), 8);
+    }
+
+    #[inline]
+    fn write_u16(&mut self, v: u16) {
+        self.add(u64::from(v), 16);
+    }
+
+    #[inline]
+    fn write_u32(&mut self, v: u32) {
+        self.add(u64::from(v), 32);
+    }
+
+    #[inline]
+    fn write_u64(&mut self, v: u64) {
+        self.add(v, 64);
+    }
+
+    #[inline]
+    fn write_usize(&mut self, v: usize) {
+        self.add(v as u64, 64);
+    }
+}
+
+/// Builds [`KeyHasher`]s: the hasher of the maps keyed by record identifiers.
+pub type BuildKeyHasher = BuildHasherDefault<KeyHasher>;
+
+/// The vector records of a cell by key.
+pub type VectorMap = HashMap<VectorKey, VectorRecord, BuildKeyHasher>;
 
 /// Dataset identification (DSID) and structure information (DSSI).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -216,7 +300,44 @@ pub struct CellRecords {
     /// DSPM.
     pub dspm: DatasetParams,
     /// Vector records by key.
-    pub vectors: HashMap<VectorKey, VectorRecord>,
+    pub vectors: VectorMap,
     /// Feature records in file order (inserts from updates are appended).
     pub features: Vec<FeatureRecord>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::hash::BuildHasher;
+
+    #[test]
+    fn key_hasher_packs_record_keys_and_spreads_them() {
+        let build = BuildKeyHasher::default();
+        // Deterministic: the same key hashes alike in every map and every run.
+        assert_eq!(build.hash_one((130u8, 7u32)), build.hash_one((130u8, 7u32)));
+        // Keys that differ only in their high RCID bits (a pattern that defeats a plain
+        // multiplicative hash) still differ in the low bits the table indexes by.
+        let mut low: Vec<u64> = (0..4096u32)
+            .map(|k| build.hash_one((130u8, k << 20)) & 0xfff)
+            .collect();
+        low.sort_unstable();
+        low.dedup();
+        // 4096 random values into 4096 slots give about 2590 distinct ones.
+        assert!(low.len() > 2400, "{} distinct low bit patterns", low.len());
+        // Every (RCNM, RCID) key of a map stays distinct and retrievable.
+        let mut map: VectorMap = VectorMap::default();
+        for rcid in 0..1000 {
+            for rcnm in [110, 120, 130] {
+                map.insert((rcnm, rcid), VectorRecord::default());
+            }
+        }
+        assert_eq!(map.len(), 3000);
+        assert!(map.contains_key(&(120, 999)) && !map.contains_key(&(140, 1)));
+        // Longer keys and byte strings go through the same mixing.
+        assert_ne!(build.hash_one("ARCC"), build.hash_one("ARCD"));
+        assert_ne!(
+            build.hash_one((1u64, 2u64, 3u64)),
+            build.hash_one((1u64, 3u64, 2u64))
+        );
+    }
 }

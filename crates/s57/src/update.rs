@@ -15,7 +15,7 @@ use std::path::Path;
 
 use crate::decode::{Control, DecodedFeature, DecodedFile, DecodedVector};
 use crate::model::{Problem, Severity};
-use crate::records::{CellRecords, FeatureRecord, VectorRecord};
+use crate::records::{BuildKeyHasher, CellRecords, FeatureRecord, VectorRecord};
 
 /// The ATVL that deletes an attribute in an update.
 pub const DELETE_MARKER: &str = "\u{7f}";
@@ -30,7 +30,7 @@ pub(crate) struct Updater {
     /// Issue date of the last update applied.
     pub update_date: String,
     /// Feature RCID → index into `CellRecords::features`.
-    index: HashMap<u32, usize>,
+    index: HashMap<u32, usize, BuildKeyHasher>,
     /// False for features deleted by an update (removed from the list by [`Updater::finish`]).
     alive: Vec<bool>,
 }
@@ -48,7 +48,8 @@ fn name_of(rcnm: u8) -> &'static str {
 impl Updater {
     /// Starts from a decoded base cell.
     pub fn new(cell: &CellRecords) -> Self {
-        let mut index = HashMap::with_capacity(cell.features.len());
+        let mut index =
+            HashMap::with_capacity_and_hasher(cell.features.len(), BuildKeyHasher::default());
         for (i, f) in cell.features.iter().enumerate() {
             index.insert(f.rcid, i);
         }
