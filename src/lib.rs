@@ -5,14 +5,50 @@
 //! as GeoJSON ([`features_geojson`]), grids as NumPy arrays ([`npy`], [`grid_export`]) and as
 //! PNG ([`grid_png`]), positions as mariners write them ([`coords`]), and output files that are
 //! never left half-written ([`output`]).
+//!
+//! # From charts to a route
+//!
+//! [`Encroute::builder`] decodes the charts once and builds the vessel's grid once, into an
+//! [`Environment`]; plan as many routes on it as needed ([`facade`] has the details):
+//!
+//! ```
+//! use encroute::grid::{CellSize, VesselProfile};
+//! use encroute::planner::PlanOptions;
+//! use encroute::s57::LonLat;
+//! use encroute::Encroute;
+//!
+//! let bay = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/noaa/US4MD81M/US4MD81M.000");
+//! let env = Encroute::builder()
+//!     .chart(bay) // with its updates .001 to .003
+//!     .vessel(VesselProfile::new(2.5).with_ukc(0.5))
+//!     .cell(CellSize::Degrees(0.005)) // the paper's cells
+//!     .build()?;
+//!
+//! // From off the Bay Bridge to the southern edge of the chart, with the paper's improved A*.
+//! let from = LonLat::new(-76.370, 38.990);
+//! let to = LonLat::new(-76.349, 38.410);
+//! let route = env.plan(from, to, &PlanOptions::default())?;
+//! assert_eq!(env.blocked_leg(&route), None); // every leg stays in free cells
+//! assert!((34.8..37.0).contains(&route.metrics.distance_nm));
+//! println!("{:.1} NM in {} waypoints", route.metrics.distance_nm, route.waypoints.len());
+//!
+//! // The paper's Table 1: every algorithm, without and with smoothing.
+//! let table = env.compare(from, to)?;
+//! assert_eq!(table.rows.len(), 8);
+//! print!("{table}");
+//! # Ok::<(), encroute::Error>(())
+//! ```
 #![deny(missing_docs)]
 
 pub use encroute_grid as grid;
 pub use encroute_planner as planner;
 pub use encroute_s57 as s57;
 
+pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, Timings};
+
 pub mod coords;
 pub mod export;
+pub mod facade;
 pub mod features_geojson;
 pub mod grid_export;
 pub mod grid_png;

@@ -413,8 +413,7 @@ fn nonsense_options_are_usage_errors() {
     );
     fails(&["route-to-nowhere"], 2);
     fails(&["info"], 2);
-    let out = plan(&[]);
-    assert_eq!(out.status.code(), Some(2));
+    // `plan` alone runs the demo (tests/route_cli.rs).
 }
 
 #[test]

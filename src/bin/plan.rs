@@ -1,6 +1,7 @@
 //! `plan`: the encroute command line.
 //!
-//! One module per subcommand (`info`, `features`, `grid`), each with its clap `Args` and a
+//! One module per subcommand (`info`, `features`, `grid`, `route`, `compare`, `demo`; `plan`
+//! alone runs the demo), each with its clap `Args` and a
 //! `run(&Args, &Context) -> Result<(), Failure>`; `main` only parses, runs and maps the error to
 //! one line on stderr and an exit code. To add a subcommand: a module with its `Args` and `run`,
 //! a variant in [`Command`], an arm in [`run`].
@@ -25,6 +26,10 @@ use clap::{Parser, Subcommand};
 // binary of its own).
 #[path = "plan/common.rs"]
 mod common;
+#[path = "plan/compare.rs"]
+mod compare;
+#[path = "plan/demo.rs"]
+mod demo;
 #[path = "plan/failure.rs"]
 mod failure;
 #[path = "plan/features.rs"]
@@ -33,6 +38,8 @@ mod features;
 mod grid;
 #[path = "plan/info.rs"]
 mod info;
+#[path = "plan/route.rs"]
+mod route;
 
 use common::Context;
 use failure::Failure;
@@ -50,13 +57,14 @@ Exit codes:
 /// Safe route planning for unmanned surface vehicles on S-57 electronic navigational charts.
 /// Not for navigation.
 #[derive(Debug, Parser)]
-#[command(name = "plan", version, arg_required_else_help = true, after_help = EXIT_CODES)]
+#[command(name = "plan", version, after_help = EXIT_CODES)]
 struct Cli {
     /// Print nothing on stderr but errors (no progress, no status lines).
     #[arg(short, long, global = true)]
     quiet: bool,
+    /// Without a subcommand: the demo on the bundled chart (`plan demo`).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -69,14 +77,27 @@ enum Command {
     /// Build the navigability grid for a vessel; report it and optionally draw it (PNG) or
     /// export it (NumPy).
     Grid(grid::GridCmdArgs),
+    /// Plan a route between two positions for a vessel; print it and write it as GeoJSON,
+    /// GPX, RTZ, MCAP or PNG.
+    Route(route::RouteArgs),
+    /// The paper's Table 1: every algorithm, without and with smoothing, between two
+    /// positions.
+    Compare(compare::CompareArgs),
+    /// The demo (what `plan` alone runs): the bundled Chesapeake Bay chart, Table 1 at 0.005°
+    /// and 50 m cells, the route in every format in ./encroute-demo/.
+    Demo(demo::DemoArgs),
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
     let ctx = Context::new(cli.quiet);
     match &cli.command {
-        Command::Info(args) => info::run(args, &ctx),
-        Command::Features(args) => features::run(args, &ctx),
-        Command::Grid(args) => grid::run(args, &ctx),
+        None => demo::run(&demo::DemoArgs::defaults(), &ctx),
+        Some(Command::Info(args)) => info::run(args, &ctx),
+        Some(Command::Features(args)) => features::run(args, &ctx),
+        Some(Command::Grid(args)) => grid::run(args, &ctx),
+        Some(Command::Route(args)) => route::run(args, &ctx),
+        Some(Command::Compare(args)) => compare::run(args, &ctx),
+        Some(Command::Demo(args)) => demo::run(args, &ctx),
     }
 }
 

@@ -16,7 +16,6 @@ pub enum Exit {
     /// memory limit, no coverage).
     Grid = 4,
     /// 5: no route: an endpoint is blocked or outside the grid, or the goal is unreachable.
-    #[allow(dead_code)] // used by the route and compare subcommands
     Route = 5,
     /// 6: an output file could not be written.
     Output = 6,

@@ -1,0 +1,519 @@
+//! `plan route`: one route from `--from` to `--to` for a vessel, printed as text or JSON and
+//! written as GeoJSON, GPX, RTZ, MCAP and PNG on request (all files or none).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use encroute::coords::{format_dm, position_arg};
+use encroute::export::{geojson, gpx, mcap, png, rtz, waypoint_name, RouteMeta};
+use encroute::facade::{covers_charts, Environment};
+use encroute::grid::{Frame, GridError};
+use encroute::output::AtomicFiles;
+use encroute::planner::{Algorithm, PlanError, PlanOptions, Position, Route};
+use encroute::s57::LonLat;
+use encroute::Error;
+use serde_json::{json, Value};
+
+use crate::common::{metres, millis, thousands, ChartArgs, Context, GridArgs, VesselArgs};
+use crate::failure::{Exit, Failure, OrExit};
+
+/// Options of `plan route`.
+#[derive(Debug, Args)]
+#[command(after_help = "\
+Safety weights (the paper's eq. 1) are on by default for improved-astar and theta-star and off
+for dijkstra and astar, as in the paper's Table 1; --weights overrides. Every file asked for is
+written completely or not at all.
+
+--json prints one object: distance_nm, route_nodes, nodes_traversed, potential_hazards, turns,
+total_turn_deg, min_clearance_m (null without any danger), cost, time_ms, algorithm, weights,
+smoothed, snaps, waypoints ([{name, lat, lon}]), grid and files.
+
+Examples:
+  plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --to 38.410,-76.349 --draft 2.5 --ukc 0.5
+  plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from \"38°59.4'N 76°22.2'W\" --to \"38°24.6'N 76°20.9'W\" --draft 2.5 --out bay.geojson --gpx bay.gpx --png bay.png
+  plan route tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --from 59.585,-151.420 --to 59.610,-151.255 --draft 2 --cell 25 --json")]
+pub struct RouteArgs {
+    #[command(flatten)]
+    charts: ChartArgs,
+    #[command(flatten)]
+    pub endpoints: EndpointArgs,
+    #[command(flatten)]
+    vessel: VesselArgs,
+    #[command(flatten)]
+    grid: GridArgs,
+    /// The search algorithm.
+    #[arg(long, value_enum, default_value_t = AlgorithmArg::ImprovedAstar)]
+    algorithm: AlgorithmArg,
+    /// Safety weights on or off (default: on for improved-astar and theta-star, off for
+    /// dijkstra and astar).
+    #[arg(long, value_enum, value_name = "on|off")]
+    weights: Option<OnOff>,
+    /// Keep every cell of the search's path instead of smoothing it into few waypoints.
+    #[arg(long)]
+    no_smooth: bool,
+    /// Move an endpoint that lies on a danger to the nearest navigable water when it is at
+    /// most this many metres away (the output says so).
+    #[arg(long, value_name = "METRES", value_parser = metres)]
+    snap: Option<f64>,
+    /// Write the route as GeoJSON (RFC 7946: a LineString with the metrics, and the waypoints).
+    #[arg(long, short, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Write the route as GPX 1.1 (rte/rtept, short waypoint names for chartplotters).
+    #[arg(long, value_name = "FILE")]
+    gpx: Option<PathBuf>,
+    /// Write the route as RTZ 1.0 (IEC 61174) for an ECDIS; legs' cross-track distance is the
+    /// hazard clearance.
+    #[arg(long, value_name = "FILE")]
+    rtz: Option<PathBuf>,
+    /// Write an MCAP file for Foxglove: cost grid, route, dangers and waypoints.
+    #[arg(long, value_name = "FILE")]
+    mcap: Option<PathBuf>,
+    /// Draw the chart, the blocked and risky cells, the grid path and the route to a PNG.
+    #[arg(long, value_name = "FILE")]
+    png: Option<PathBuf>,
+    /// The route's name in the files (default: from the endpoints).
+    #[arg(long, value_name = "TEXT")]
+    name: Option<String>,
+    /// Print the metrics and waypoints as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Where the route begins and ends.
+#[derive(Debug, Clone, Args)]
+pub struct EndpointArgs {
+    /// Start position, LAT,LON in decimal degrees (38.99,-76.37) or degrees and minutes
+    /// (38°59.4'N 76°22.2'W).
+    #[arg(long, value_name = "LAT,LON", value_parser = position_arg, allow_hyphen_values = true)]
+    pub from: LonLat,
+    /// Goal position, in the same forms as --from.
+    #[arg(long, value_name = "LAT,LON", value_parser = position_arg, allow_hyphen_values = true)]
+    pub to: LonLat,
+}
+
+/// `--algorithm` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AlgorithmArg {
+    /// The paper's improved A*: safety weights and pilot quantity.
+    ImprovedAstar,
+    /// A* with the Euclidean heuristic.
+    Astar,
+    /// Dijkstra's algorithm.
+    Dijkstra,
+    /// Theta*: any-angle search with integrated segment costs.
+    ThetaStar,
+}
+
+impl From<AlgorithmArg> for Algorithm {
+    fn from(a: AlgorithmArg) -> Self {
+        match a {
+            AlgorithmArg::ImprovedAstar => Algorithm::ImprovedAStar,
+            AlgorithmArg::Astar => Algorithm::AStar,
+            AlgorithmArg::Dijkstra => Algorithm::Dijkstra,
+            AlgorithmArg::ThetaStar => Algorithm::ThetaStar,
+        }
+    }
+}
+
+/// `--weights` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+impl RouteArgs {
+    /// The planner options these arguments describe.
+    fn options(&self) -> PlanOptions {
+        let algorithm = Algorithm::from(self.algorithm);
+        PlanOptions {
+            algorithm,
+            weights: self
+                .weights
+                .map_or(algorithm.default_weights(), |w| w == OnOff::On),
+            smooth: !self.no_smooth,
+            snap: self.snap,
+        }
+    }
+}
+
+/// Decodes the charts given and builds the grid: the environment `route` and `compare` plan on.
+pub fn environment(
+    charts: &ChartArgs,
+    vessel: &VesselArgs,
+    grid: &GridArgs,
+    ctx: &Context,
+) -> Result<Environment, Failure> {
+    let opened = charts.open(ctx)?;
+    let _spinner = ctx.spinner("building the grid");
+    let start = Instant::now();
+    let env =
+        Environment::new(opened.chart, vessel.profile(), grid.spec()).map_err(|e| match e {
+            Error::Grid(g) => grid_failure(g),
+            other => Failure::new(Exit::Grid, other),
+        })?;
+    ctx.note(format!(
+        "decoded in {}, grid {} × {} = {} cells built in {}",
+        millis(opened.elapsed),
+        env.grid().width(),
+        env.grid().height(),
+        thousands(env.grid().len()),
+        millis(start.elapsed())
+    ));
+    Ok(env)
+}
+
+fn grid_failure(e: GridError) -> Failure {
+    let exit = match e {
+        GridError::InvalidInput { .. } => Exit::Usage,
+        _ => Exit::Grid,
+    };
+    Failure::new(exit, anyhow::Error::new(e).context("cannot build the grid"))
+}
+
+/// The charts' extent in words: `38.347 N to 39.053 N, 76.622 W to 75.998 W`.
+fn extent_text(env: &Environment) -> Option<String> {
+    let [w, s, e, n] = env.chart().bbox()?;
+    let lon = |v: f64| format!("{:.3} {}", v.abs(), if v < 0.0 { 'W' } else { 'E' });
+    let lat = |v: f64| format!("{:.3} {}", v.abs(), if v < 0.0 { 'S' } else { 'N' });
+    Some(format!(
+        "{} to {}, {} to {}",
+        lat(s),
+        lat(n),
+        lon(w),
+        lon(e)
+    ))
+}
+
+/// What to tell the user when no route can be planned: the planner's sentence and what to do.
+pub fn plan_failure(env: &Environment, e: Error) -> Failure {
+    let Error::Plan(p) = e else {
+        return Failure::new(Exit::Internal, e);
+    };
+    let message = match &p {
+        PlanError::OutsideGrid { which, at } if covers_charts(env.spec()) => {
+            let extent = extent_text(env)
+                .map(|x| format!(" (they cover {x})"))
+                .unwrap_or_default();
+            format!(
+                "{which} {} lies outside the charts{extent}; give a position on the charts or add the chart that covers it",
+                Position(*at)
+            )
+        }
+        PlanError::OutsideGrid { .. } => {
+            format!("{p}; give a position inside --bbox or leave --bbox out")
+        }
+        PlanError::Blocked {
+            nearest: Some(_), ..
+        } => {
+            format!("{p}; give a position in navigable water or allow moving it with --snap METRES")
+        }
+        PlanError::Blocked { .. } => {
+            format!("{p}; check the draft, clearances and charts")
+        }
+        PlanError::NoPath { .. } => format!(
+            "{p}; choose a goal in the same waters, or check the draft, clearances and cell size"
+        ),
+        PlanError::InvalidOption { .. } => return Failure::usage(p),
+        _ => p.to_string(),
+    };
+    Failure::msg(Exit::Route, message)
+}
+
+/// The default name of a route: its endpoints.
+pub fn route_name(from: LonLat, to: LonLat) -> String {
+    format!("{} to {}", Position(from), Position(to))
+}
+
+/// The files `route` writes, as one group (all or none).
+pub struct Outputs<'a> {
+    /// GeoJSON.
+    pub geojson: Option<&'a Path>,
+    /// GPX 1.1.
+    pub gpx: Option<&'a Path>,
+    /// RTZ 1.0.
+    pub rtz: Option<&'a Path>,
+    /// MCAP.
+    pub mcap: Option<&'a Path>,
+    /// PNG.
+    pub png: Option<&'a Path>,
+}
+
+impl Outputs<'_> {
+    /// Writes every file asked for, then renames them into place together.
+    pub fn write(
+        &self,
+        env: &Environment,
+        route: &Route,
+        meta: &RouteMeta,
+        ctx: &Context,
+    ) -> Result<Vec<PathBuf>, Failure> {
+        let mut files = AtomicFiles::new();
+        self.add_to(&mut files, env, route, meta, ctx)?;
+        files.commit().or_exit(Exit::Output)
+    }
+
+    /// Writes every file asked for into `files` (renamed into place when the group is
+    /// committed).
+    pub fn add_to(
+        &self,
+        files: &mut AtomicFiles,
+        env: &Environment,
+        route: &Route,
+        meta: &RouteMeta,
+        ctx: &Context,
+    ) -> Result<(), Failure> {
+        if let Some(p) = self.geojson {
+            files
+                .write(p, |w| geojson::write_route(w, route, meta))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = self.gpx {
+            files
+                .write(p, |w| gpx::write_gpx(w, route, meta))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = self.rtz {
+            // IEC 61174 names the route after the file.
+            let name = p
+                .file_stem()
+                .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned());
+            let options = rtz::RtzOptions::new(env.vessel().clearance);
+            files
+                .write(p, |w| rtz::write_rtz(w, route, &name, &options))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = self.mcap {
+            let _spinner = ctx.spinner("writing MCAP");
+            let dangers = env.dangers();
+            let scene = mcap::McapScene {
+                grid: env.grid(),
+                route,
+                chart: env.chart(),
+                dangers: &dangers,
+                meta,
+            };
+            files
+                .write(p, |w| mcap::write_mcap(w, &scene))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = self.png {
+            let _spinner = ctx.spinner("drawing PNG");
+            let scene = png::PngScene {
+                chart: env.chart(),
+                grid: env.grid(),
+                route,
+                meta,
+            };
+            files
+                .write(p, |w| {
+                    png::write_png(w, &scene, &png::PngOptions::default())
+                })
+                .or_exit(Exit::Output)?;
+        }
+        Ok(())
+    }
+}
+
+/// A number for JSON, `null` when not finite.
+pub fn finite(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// The grid in JSON: shape and cell size.
+pub fn grid_json(env: &Environment) -> Value {
+    let g = env.grid();
+    let (w, h) = g.cell_size_m();
+    let frame = match *g.frame() {
+        Frame::Degrees { dlon, dlat, .. } => json!({ "degrees": [dlon, dlat] }),
+        Frame::Metric { size, .. } => json!({ "metres": size }),
+    };
+    json!({
+        "width": g.width(),
+        "height": g.height(),
+        "cell": frame,
+        "cell_size_m": [w, h],
+        "blocked_cells": g.blocked_count(),
+        "safety_depth_m": env.vessel().safety_depth(),
+        "clearance_m": env.vessel().clearance,
+    })
+}
+
+/// The metrics of a route in JSON (the names of `--json`).
+pub fn metrics_json(route: &Route) -> serde_json::Map<String, Value> {
+    let m = &route.metrics;
+    let fields = [
+        ("algorithm", json!(route.options.algorithm.name())),
+        ("weights", json!(route.options.weights)),
+        ("smoothed", json!(route.options.smooth)),
+        ("distance_nm", json!(m.distance_nm)),
+        ("route_nodes", json!(m.route_nodes)),
+        ("nodes_traversed", json!(m.nodes_traversed)),
+        ("potential_hazards", json!(m.potential_hazards)),
+        ("turns", json!(m.turns)),
+        ("total_turn_deg", json!(m.total_turn_deg)),
+        ("min_clearance_m", finite(m.min_clearance_m)),
+        ("cost", finite(route.cost)),
+        ("time_ms", json!(m.search_time.as_secs_f64() * 1000.0)),
+    ];
+    fields
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
+}
+
+/// The route as `--json` prints it.
+fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
+    let mut doc = metrics_json(route);
+    let snaps: Vec<Value> = route
+        .snaps
+        .iter()
+        .map(|s| {
+            json!({
+                "which": s.which.to_string(),
+                "from": { "lat": s.from.lat, "lon": s.from.lon },
+                "to": { "lat": s.to.lat, "lon": s.to.lon },
+                "distance_m": s.distance_m,
+                "direction": s.direction.to_string(),
+            })
+        })
+        .collect();
+    let waypoints: Vec<Value> = route
+        .waypoints
+        .iter()
+        .enumerate()
+        .map(|(i, p)| json!({ "name": waypoint_name(i), "lat": p.lat, "lon": p.lon }))
+        .collect();
+    doc.insert("snaps".into(), Value::Array(snaps));
+    doc.insert("waypoints".into(), Value::Array(waypoints));
+    doc.insert("grid".into(), grid_json(env));
+    doc.insert(
+        "files".into(),
+        files.iter().map(|p| p.display().to_string()).collect(),
+    );
+    Value::Object(doc)
+}
+
+/// The route as text: a summary line and the waypoints.
+fn route_text(route: &Route) -> String {
+    let m = &route.metrics;
+    let clearance = if m.min_clearance_m.is_finite() {
+        format!(", min clearance {:.0} m", m.min_clearance_m)
+    } else {
+        String::new()
+    };
+    let mut s = format!(
+        "route {:.2} NM, {} waypoints, {} turns, {} potential hazards{clearance}\n\
+         {}, weights {}, {}; {} cells traversed in {}\n",
+        m.distance_nm,
+        m.route_nodes,
+        m.turns,
+        m.potential_hazards,
+        route.options.algorithm,
+        if route.options.weights { "on" } else { "off" },
+        if route.options.smooth {
+            "smoothed"
+        } else {
+            "not smoothed"
+        },
+        thousands(m.nodes_traversed),
+        millis(m.search_time),
+    );
+    for snap in &route.snaps {
+        s.push_str(&format!(
+            "{} moved {:.0} m {} to navigable water at {}\n",
+            snap.which,
+            snap.distance_m,
+            snap.direction,
+            format_dm(snap.to)
+        ));
+    }
+    for (i, p) in route.waypoints.iter().enumerate() {
+        s.push_str(&format!("{:<7} {}\n", waypoint_name(i), format_dm(*p)));
+    }
+    s
+}
+
+/// Runs `plan route`.
+pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
+    let options = args.options();
+    let env = environment(&args.charts, &args.vessel, &args.grid, ctx)?;
+    let (from, to) = (args.endpoints.from, args.endpoints.to);
+    let route = {
+        let _spinner = ctx.spinner(format!("searching ({})", options.algorithm));
+        env.plan(from, to, &options)
+            .map_err(|e| plan_failure(&env, e))?
+    };
+    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)));
+    let outputs = Outputs {
+        geojson: args.out.as_deref(),
+        gpx: args.gpx.as_deref(),
+        rtz: args.rtz.as_deref(),
+        mcap: args.mcap.as_deref(),
+        png: args.png.as_deref(),
+    };
+    let written = outputs.write(&env, &route, &meta, ctx)?;
+
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.json {
+        writeln!(out, "{}", route_json(&env, &route, &written)).or_exit(Exit::Output)?;
+    } else {
+        out.write_all(route_text(&route).as_bytes())
+            .or_exit(Exit::Output)?;
+    }
+    out.flush().or_exit(Exit::Output)?;
+    for p in &written {
+        ctx.note(format!("wrote {}", p.display()));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_weights_follow_the_paper() {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct T {
+            #[command(flatten)]
+            r: RouteArgs,
+        }
+        let parse = |extra: &[&str]| {
+            let mut argv = vec![
+                "t",
+                "a.000",
+                "--from",
+                "38.99,-76.37",
+                "--to",
+                "38.41,-76.349",
+                "--draft",
+                "2",
+            ];
+            argv.extend_from_slice(extra);
+            T::try_parse_from(argv).map(|t| t.r.options())
+        };
+        let o = parse(&[]).unwrap();
+        assert_eq!(o.algorithm, Algorithm::ImprovedAStar);
+        assert!(o.weights && o.smooth && o.snap.is_none());
+        let o = parse(&["--algorithm", "dijkstra"]).unwrap();
+        assert!(!o.weights);
+        let o = parse(&["--algorithm", "astar", "--weights", "on", "--no-smooth"]).unwrap();
+        assert!(o.weights && !o.smooth);
+        let o = parse(&["--algorithm", "theta-star", "--snap", "200"]).unwrap();
+        assert!(o.weights && o.snap == Some(200.0));
+        assert!(parse(&["--algorithm", "bfs"]).is_err());
+        assert!(parse(&["--weights", "maybe"]).is_err());
+        assert!(parse(&["--snap", "-3"]).is_err());
+    }
+}

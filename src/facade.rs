@@ -1,0 +1,548 @@
+//! The facade: from charts, a vessel and two positions to a route, in one call.
+//!
+//! [`Encroute::builder`] collects the charts (paths, or a [`Chart`] already decoded), the
+//! [`VesselProfile`] and the grid's cell size; [`EnvironmentBuilder::build`] decodes the charts
+//! and rasterises them into the vessel's [`NavGrid`] once, giving an [`Environment`]. Plan as
+//! many routes on it as needed: [`Environment::plan`] for one, [`Environment::planner`] for a
+//! reusable [`Planner`] that keeps its search buffers between routes, [`Environment::compare`]
+//! for the paper's Table 1 (every algorithm, with and without smoothing). When the vessel or
+//! the cell size changes, [`Environment::regrid`] builds a new grid from the decoded chart
+//! without reading the files again.
+//!
+//! Every failure is an [`Error`] whose variant says which stage failed and carries the typed
+//! error of that stage: [`Error::Plan`] with a [`PlanError::Blocked`] tells which endpoint lies
+//! on what danger and where the nearest navigable water is.
+//!
+//! ```
+//! use encroute::grid::{CellSize, VesselProfile};
+//! use encroute::planner::{Algorithm, PlanError, PlanOptions};
+//! use encroute::s57::LonLat;
+//! use encroute::{Encroute, Error};
+//!
+//! let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/noaa");
+//! let env = Encroute::builder()
+//!     .chart(format!("{noaa}/US5AK5SI/US5AK5SI.000"))
+//!     .chart(format!("{noaa}/US5AK5SJ/US5AK5SJ.000"))
+//!     .vessel(VesselProfile::new(2.0).with_ukc(0.5))
+//!     .cell(CellSize::Metres(25.0))
+//!     .build()?;
+//!
+//! // Across the seam between the two cells.
+//! let (from, to) = (LonLat::new(-151.420, 59.585), LonLat::new(-151.255, 59.610));
+//! let route = env.plan(from, to, &PlanOptions::new(Algorithm::ImprovedAStar))?;
+//! assert_eq!(route.metrics.potential_hazards, 0);
+//! assert_eq!(env.blocked_leg(&route), None);
+//!
+//! // A start on the drying flats is refused, saying why and where the water is.
+//! let on_flats = LonLat::new(-151.45, 59.624);
+//! match env.plan(on_flats, to, &PlanOptions::default()) {
+//!     Err(Error::Plan(e @ PlanError::Blocked { .. })) => println!("{e}"),
+//!     other => panic!("expected a refused start, got {other:?}"),
+//! }
+//! # Ok::<(), encroute::Error>(())
+//! ```
+
+// `Error` is as large as the planner's `PlanError` (an endpoint, its danger and the nearest
+// water) and one tag: boxing it would cost callers the plain `Error::Plan(PlanError::…)`
+// patterns they match on, to save a copy on a path taken once per failed plan.
+#![allow(clippy::result_large_err)]
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use encroute_grid::{CellSize, Danger, GridError, GridSpec, NavGrid, Region, VesselProfile};
+use encroute_planner::{Algorithm, PlanError, PlanOptions, Planner, Route};
+use encroute_s57::{Chart, LonLat, OpenOptions};
+
+/// Everything that can go wrong on the way from charts to a route, by stage.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// No chart was given to the builder.
+    #[error(
+        "no charts were given: add S-57 base cells (.000), exchange-set catalogues (CATALOG.031) \
+         or directories holding them"
+    )]
+    NoCharts,
+    /// The charts could not be read (the error names the file and what was wrong).
+    #[error(transparent)]
+    Chart(#[from] encroute_s57::Error),
+    /// The grid could not be built (region outside the charts, too large, no coverage, bad
+    /// vessel or cell size).
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// No route: an endpoint is outside the grid or on a danger, or the goal is unreachable.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+}
+
+/// The entry point: `Encroute::builder()…build()`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Encroute;
+
+impl Encroute {
+    /// A builder with no charts, the default vessel ([`VesselProfile::default`]: 1 m draft) and
+    /// 50 m cells over the charts' coverage.
+    pub fn builder() -> EnvironmentBuilder {
+        EnvironmentBuilder::default()
+    }
+}
+
+/// Where the chart of an [`Environment`] comes from.
+#[derive(Debug, Clone)]
+enum Source {
+    Paths(Vec<PathBuf>),
+    Decoded(Box<Chart>),
+}
+
+/// Collects charts, vessel and grid spec for [`Environment`]s.
+#[derive(Debug, Clone)]
+pub struct EnvironmentBuilder {
+    source: Source,
+    open_options: OpenOptions,
+    vessel: VesselProfile,
+    spec: GridSpec,
+}
+
+impl Default for EnvironmentBuilder {
+    fn default() -> Self {
+        Self {
+            source: Source::Paths(Vec::new()),
+            open_options: OpenOptions::default(),
+            vessel: VesselProfile::default(),
+            spec: GridSpec::metres(DEFAULT_CELL_M),
+        }
+    }
+}
+
+/// The default cell size of a builder, metres.
+pub const DEFAULT_CELL_M: f64 = 50.0;
+
+impl EnvironmentBuilder {
+    /// Adds charts: S-57 base cells (`.000`, the updates beside them are applied),
+    /// exchange-set catalogues (`CATALOG.031`) or directories holding either (see
+    /// [`encroute_s57::open_any`]). Replaces a chart given with [`decoded`](Self::decoded).
+    pub fn charts<I, P>(mut self, paths: I) -> Self
+    where
+        I: IntoIterator<Item = P>,
+        P: Into<PathBuf>,
+    {
+        let mut list = match self.source {
+            Source::Paths(list) => list,
+            Source::Decoded(_) => Vec::new(),
+        };
+        list.extend(paths.into_iter().map(Into::into));
+        self.source = Source::Paths(list);
+        self
+    }
+
+    /// Adds one chart path (as [`charts`](Self::charts)).
+    pub fn chart(self, path: impl Into<PathBuf>) -> Self {
+        self.charts([path.into()])
+    }
+
+    /// Uses a chart that is already decoded instead of reading files (replaces any paths).
+    pub fn decoded(mut self, chart: Chart) -> Self {
+        self.source = Source::Decoded(Box::new(chart));
+        self
+    }
+
+    /// How the chart files are read (update files applied or not, file size limit).
+    pub fn open_options(mut self, options: OpenOptions) -> Self {
+        self.open_options = options;
+        self
+    }
+
+    /// The vessel the grid is built for.
+    pub fn vessel(mut self, vessel: VesselProfile) -> Self {
+        self.vessel = vessel;
+        self
+    }
+
+    /// The cell size: metres in a local transverse Mercator projection, or degrees (the
+    /// paper's 0.005°).
+    pub fn cell(mut self, cell: CellSize) -> Self {
+        self.spec.cell = cell;
+        self
+    }
+
+    /// Grids only this box (degrees) instead of the charts' whole coverage.
+    pub fn bbox(mut self, south: f64, west: f64, north: f64, east: f64) -> Self {
+        self.spec = self.spec.with_bbox(south, west, north, east);
+        self
+    }
+
+    /// The most memory the grid build may use, bytes (default 2 GiB).
+    pub fn memory_limit(mut self, bytes: u64) -> Self {
+        self.spec = self.spec.with_memory_limit(bytes);
+        self
+    }
+
+    /// The whole grid spec at once (region, cell size, memory limit).
+    pub fn spec(mut self, spec: GridSpec) -> Self {
+        self.spec = spec;
+        self
+    }
+
+    /// Decodes the charts and builds the vessel's grid.
+    ///
+    /// # Errors
+    /// [`Error::NoCharts`] when no chart was given; [`Error::Chart`] when a chart cannot be
+    /// read (missing file, not S-57, malformed); [`Error::Grid`] when the grid cannot be built
+    /// (a bad vessel length or cell size, a box outside the charts, too many cells for the
+    /// memory limit, no coverage).
+    pub fn build(self) -> Result<Environment, Error> {
+        let start = Instant::now();
+        let chart = match self.source {
+            Source::Decoded(chart) => *chart,
+            Source::Paths(paths) if paths.is_empty() => return Err(Error::NoCharts),
+            Source::Paths(paths) => encroute_s57::open_any(&paths, &self.open_options)?,
+        };
+        let decode = start.elapsed();
+        let mut env = Environment::new(chart, self.vessel, self.spec)?;
+        env.timings.decode = decode;
+        Ok(env)
+    }
+}
+
+/// How long the stages of an [`Environment`] took.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Timings {
+    /// Reading and decoding the charts (zero for a chart given decoded).
+    pub decode: Duration,
+    /// Building the grid.
+    pub grid: Duration,
+}
+
+/// A decoded chart and the navigability grid of one vessel on it: plan any number of routes.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    chart: Chart,
+    vessel: VesselProfile,
+    spec: GridSpec,
+    grid: NavGrid,
+    timings: Timings,
+}
+
+impl Environment {
+    /// Builds the grid of `vessel` on `chart`.
+    ///
+    /// # Errors
+    /// [`Error::Grid`] as [`encroute_grid::build`].
+    pub fn new(chart: Chart, vessel: VesselProfile, spec: GridSpec) -> Result<Self, Error> {
+        let start = Instant::now();
+        let grid = encroute_grid::build(&chart, &vessel, &spec)?;
+        Ok(Self {
+            chart,
+            vessel,
+            spec,
+            grid,
+            timings: Timings {
+                decode: Duration::ZERO,
+                grid: start.elapsed(),
+            },
+        })
+    }
+
+    /// Builds a new grid for another vessel or grid spec from the chart already decoded. On
+    /// error the environment keeps its previous grid.
+    ///
+    /// # Errors
+    /// [`Error::Grid`] as [`encroute_grid::build`].
+    pub fn regrid(&mut self, vessel: VesselProfile, spec: GridSpec) -> Result<(), Error> {
+        let start = Instant::now();
+        let grid = encroute_grid::build(&self.chart, &vessel, &spec)?;
+        self.grid = grid;
+        self.vessel = vessel;
+        self.spec = spec;
+        self.timings.grid = start.elapsed();
+        Ok(())
+    }
+
+    /// The decoded chart (every cell, feature and decoding problem).
+    pub fn chart(&self) -> &Chart {
+        &self.chart
+    }
+
+    /// The navigability grid.
+    pub fn grid(&self) -> &NavGrid {
+        &self.grid
+    }
+
+    /// The vessel the grid was built for.
+    pub fn vessel(&self) -> &VesselProfile {
+        &self.vessel
+    }
+
+    /// The spec the grid was built with.
+    pub fn spec(&self) -> &GridSpec {
+        &self.spec
+    }
+
+    /// How long decoding and building took.
+    pub fn timings(&self) -> Timings {
+        self.timings
+    }
+
+    /// The chart's dangers for the vessel (what the grid blocks, feature by feature), for
+    /// maps and exports.
+    pub fn dangers(&self) -> Vec<Danger<'_>> {
+        encroute_grid::dangers(&self.chart, &self.vessel)
+    }
+
+    /// Takes the chart and grid apart.
+    pub fn into_parts(self) -> (Chart, NavGrid) {
+        (self.chart, self.grid)
+    }
+
+    /// A planner on this grid that reuses its search buffers (12 bytes per cell) across
+    /// routes: the way to plan many routes quickly.
+    pub fn planner(&self) -> Planner<'_> {
+        Planner::new(&self.grid)
+    }
+
+    /// Plans one route from `from` to `to` (see [`Planner::plan`]).
+    ///
+    /// # Errors
+    /// [`Error::Plan`]: [`PlanError::OutsideGrid`] for an endpoint outside the grid (outside
+    /// the charts, or outside the box gridded), [`PlanError::Blocked`] for an endpoint on a
+    /// danger (or outside the charts' coverage) that `options.snap` does not allow to move,
+    /// [`PlanError::NoPath`] when the goal cannot be reached, [`PlanError::InvalidOption`] for
+    /// a bad snap distance.
+    pub fn plan(&self, from: LonLat, to: LonLat, options: &PlanOptions) -> Result<Route, Error> {
+        Ok(self.planner().plan(from, to, options)?)
+    }
+
+    /// The paper's Table 1: every algorithm of [`Algorithm::ALL`], without and then with
+    /// smoothing, each with its default safety weights (on for the improved A* and Theta*,
+    /// off for Dijkstra and A*); endpoints are not moved.
+    ///
+    /// # Errors
+    /// As [`plan`](Self::plan) (the first route that fails stops the comparison: every
+    /// algorithm sees the same endpoints, so a refused endpoint or an unreachable goal is the
+    /// same for all).
+    pub fn compare(&self, from: LonLat, to: LonLat) -> Result<Comparison, Error> {
+        self.compare_with(from, to, None)
+    }
+
+    /// As [`compare`](Self::compare), moving a blocked endpoint at most `snap` metres to
+    /// navigable water (see [`PlanOptions::snap`]).
+    ///
+    /// # Errors
+    /// As [`compare`](Self::compare).
+    pub fn compare_with(
+        &self,
+        from: LonLat,
+        to: LonLat,
+        snap: Option<f64>,
+    ) -> Result<Comparison, Error> {
+        let mut planner = self.planner();
+        let mut rows = Vec::with_capacity(2 * Algorithm::ALL.len());
+        for algorithm in Algorithm::ALL {
+            for smooth in [false, true] {
+                let options = PlanOptions {
+                    algorithm,
+                    weights: algorithm.default_weights(),
+                    smooth,
+                    snap,
+                };
+                rows.push(planner.plan(from, to, &options)?);
+            }
+        }
+        Ok(Comparison { rows })
+    }
+
+    /// The index of the first leg of `route` (0 = from waypoint 0 to waypoint 1) whose straight
+    /// line between the waypoints touches a blocked cell of this grid, corners included, or
+    /// whose waypoint lies outside the grid; `None` when every leg stays in free cells. Use it
+    /// to check a route planned earlier against a grid built later (a new vessel, an updated
+    /// chart) with the same frame.
+    pub fn blocked_leg(&self, route: &Route) -> Option<usize> {
+        let grid = &self.grid;
+        let index = |p: LonLat| grid.cell_of(p).and_then(|c| grid.index(c));
+        let cells: Vec<Option<usize>> = route.waypoints.iter().map(|&p| index(p)).collect();
+        if let [only] = cells.as_slice() {
+            return match only {
+                Some(i) if !grid.is_blocked(*i) => None,
+                _ => Some(0),
+            };
+        }
+        cells.windows(2).position(|leg| match leg {
+            [Some(a), Some(b)] => !encroute_planner::line_of_sight(grid, *a, *b),
+            _ => true,
+        })
+    }
+}
+
+/// The paper's Table 1 for one pair of endpoints: one route per algorithm and smoothing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// The routes, in the order of [`Algorithm::ALL`], each without then with smoothing.
+    pub rows: Vec<Route>,
+}
+
+impl Comparison {
+    /// The route of `algorithm` with or without smoothing.
+    pub fn get(&self, algorithm: Algorithm, smooth: bool) -> Option<&Route> {
+        self.rows
+            .iter()
+            .find(|r| r.options.algorithm == algorithm && r.options.smooth == smooth)
+    }
+}
+
+/// The column headings of [`Comparison`]'s table.
+const HEADINGS: [&str; 10] = [
+    "algorithm",
+    "weights",
+    "smoothed",
+    "distance NM",
+    "route nodes",
+    "nodes traversed",
+    "potential hazards",
+    "turns",
+    "min clearance m",
+    "time ms",
+];
+
+impl fmt::Display for Comparison {
+    /// An aligned text table: one row per route, the paper's columns (sailing distance, route
+    /// nodes, nodes traversed, potential hazards, turns) and the minimum clearance and search
+    /// time.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let on_off = |b: bool| if b { "on" } else { "off" }.to_string();
+        let rows: Vec<[String; 10]> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let m = &r.metrics;
+                [
+                    r.options.algorithm.name().to_string(),
+                    on_off(r.options.weights),
+                    on_off(r.options.smooth),
+                    format!("{:.3}", m.distance_nm),
+                    m.route_nodes.to_string(),
+                    m.nodes_traversed.to_string(),
+                    m.potential_hazards.to_string(),
+                    m.turns.to_string(),
+                    if m.min_clearance_m.is_finite() {
+                        format!("{:.0}", m.min_clearance_m)
+                    } else {
+                        "-".to_string()
+                    },
+                    format!("{:.1}", m.search_time.as_secs_f64() * 1000.0),
+                ]
+            })
+            .collect();
+        let mut widths = HEADINGS.map(str::len);
+        for row in &rows {
+            for (w, cell) in widths.iter_mut().zip(row) {
+                *w = (*w).max(cell.chars().count());
+            }
+        }
+        let line = |f: &mut fmt::Formatter<'_>, cells: &[&str]| -> fmt::Result {
+            for (i, (cell, w)) in cells.iter().zip(widths).enumerate() {
+                // Text columns left-aligned, numbers right-aligned.
+                match i {
+                    0 => write!(f, "{cell:<w$}")?,
+                    1 | 2 => write!(f, "  {cell:<w$}")?,
+                    _ => write!(f, "  {cell:>w$}")?,
+                }
+            }
+            writeln!(f)
+        };
+        line(f, &HEADINGS)?;
+        for row in &rows {
+            let cells: Vec<&str> = row.iter().map(String::as_str).collect();
+            line(f, &cells)?;
+        }
+        Ok(())
+    }
+}
+
+/// The grid spec's cell size in words: `50 m` or `0.005°`.
+pub fn cell_size_text(cell: CellSize) -> String {
+    match cell {
+        CellSize::Metres(m) => format!("{m} m"),
+        CellSize::Degrees(d) => format!("{d}°"),
+    }
+}
+
+/// Whether `spec` grids the charts' whole coverage (then an endpoint outside the grid is
+/// outside the charts).
+pub fn covers_charts(spec: &GridSpec) -> bool {
+    matches!(spec.region, Region::Coverage)
+}
+
+/// The bundled demo chart, if it can be found: `tests/data/noaa/US4MD81M/US4MD81M.000` under
+/// the current directory, under the directories above the running executable (a build in
+/// `target/…` of a clone), or under the directory this crate was built from.
+pub fn find_demo_chart() -> Option<PathBuf> {
+    let mut roots: Vec<PathBuf> = Vec::new();
+    if let Ok(dir) = std::env::current_dir() {
+        roots.push(dir);
+    }
+    if let Ok(exe) = std::env::current_exe() {
+        roots.extend(exe.ancestors().skip(1).take(4).map(Path::to_path_buf));
+    }
+    roots.push(PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+    roots
+        .into_iter()
+        .map(|r| r.join(DEMO_CHART))
+        .find(|p| p.is_file())
+}
+
+/// Where the demo chart lies in the repository.
+pub const DEMO_CHART: &str = "tests/data/noaa/US4MD81M/US4MD81M.000";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_builder_without_charts_says_so() {
+        let e = Encroute::builder().build().unwrap_err();
+        assert!(matches!(e, Error::NoCharts));
+        assert!(e.to_string().starts_with("no charts were given"));
+    }
+
+    #[test]
+    fn a_missing_chart_is_a_chart_error() {
+        let e = Encroute::builder()
+            .chart("/nonexistent/XX000000.000")
+            .build()
+            .unwrap_err();
+        assert!(matches!(e, Error::Chart(_)), "{e:?}");
+        assert!(e.to_string().contains("XX000000.000"), "{e}");
+    }
+
+    #[test]
+    fn a_decoded_chart_replaces_paths_and_back() {
+        let b = Encroute::builder().chart("a.000").decoded(Chart::default());
+        assert!(matches!(b.source, Source::Decoded(_)));
+        let b = b.chart("b.000");
+        assert!(matches!(&b.source, Source::Paths(p) if p == &[PathBuf::from("b.000")]));
+        // An empty chart has no coverage: the grid says so.
+        let e = Encroute::builder()
+            .decoded(Chart::default())
+            .build()
+            .unwrap_err();
+        assert!(matches!(e, Error::Grid(GridError::NoCoverage)), "{e:?}");
+    }
+
+    #[test]
+    fn cell_sizes_read_as_words() {
+        assert_eq!(cell_size_text(CellSize::Metres(50.0)), "50 m");
+        assert_eq!(cell_size_text(CellSize::Degrees(0.005)), "0.005°");
+        assert!(covers_charts(&GridSpec::metres(50.0)));
+        assert!(!covers_charts(
+            &GridSpec::metres(50.0).with_bbox(1.0, 2.0, 3.0, 4.0)
+        ));
+    }
+
+    #[test]
+    fn the_demo_chart_is_found_from_the_crate() {
+        let p = find_demo_chart().expect("the bundled chart is in the repository");
+        assert!(p.ends_with(DEMO_CHART));
+    }
+}
