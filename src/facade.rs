@@ -10,14 +10,15 @@
 //! without reading the files again.
 //!
 //! Every failure is an [`Error`] whose variant says which stage failed and carries the typed
-//! error of that stage: [`Error::Plan`] with a [`PlanError::Blocked`] tells which endpoint lies
-//! on what danger and where the nearest navigable water is.
+//! error of that stage: [`Error::Plan`] with a [`PlanError::Blocked`] (see
+//! [`Error::as_plan`]) tells which endpoint lies on what danger and where the nearest
+//! navigable water is.
 //!
 //! ```
 //! use encroute::grid::{CellSize, VesselProfile};
 //! use encroute::planner::{Algorithm, PlanError, PlanOptions};
 //! use encroute::s57::LonLat;
-//! use encroute::{Encroute, Error};
+//! use encroute::Encroute;
 //!
 //! let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/noaa");
 //! let env = Encroute::builder()
@@ -35,17 +36,11 @@
 //!
 //! // A start on the drying flats is refused, saying why and where the water is.
 //! let on_flats = LonLat::new(-151.45, 59.624);
-//! match env.plan(on_flats, to, &PlanOptions::default()) {
-//!     Err(Error::Plan(e @ PlanError::Blocked { .. })) => println!("{e}"),
-//!     other => panic!("expected a refused start, got {other:?}"),
-//! }
+//! let e = env.plan(on_flats, to, &PlanOptions::default()).unwrap_err();
+//! assert!(matches!(e.as_plan(), Some(PlanError::Blocked { .. })), "{e}");
+//! println!("{e}");
 //! # Ok::<(), encroute::Error>(())
 //! ```
-
-// `Error` is as large as the planner's `PlanError` (an endpoint, its danger and the nearest
-// water) and one tag: boxing it would cost callers the plain `Error::Plan(PlanError::…)`
-// patterns they match on, to save a copy on a path taken once per failed plan.
-#![allow(clippy::result_large_err)]
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -73,8 +68,25 @@ pub enum Error {
     #[error(transparent)]
     Grid(#[from] GridError),
     /// No route: an endpoint is outside the grid or on a danger, or the goal is unreachable.
+    /// (Boxed: the planner's explanation is large, and `Result<Route, Error>` stays small.)
     #[error(transparent)]
-    Plan(#[from] PlanError),
+    Plan(Box<PlanError>),
+}
+
+impl From<PlanError> for Error {
+    fn from(e: PlanError) -> Self {
+        Error::Plan(Box::new(e))
+    }
+}
+
+impl Error {
+    /// The planner's explanation when planning failed ([`Error::Plan`]), to match on.
+    pub fn as_plan(&self) -> Option<&PlanError> {
+        match self {
+            Error::Plan(p) => Some(p),
+            _ => None,
+        }
+    }
 }
 
 /// The entry point: `Encroute::builder()…build()`.

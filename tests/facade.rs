@@ -289,29 +289,38 @@ fn across_the_seam_of_the_two_alaska_cells() {
     );
 }
 
+/// The planner's explanation of a failed plan.
+fn plan_error(result: Result<Route, Error>) -> PlanError {
+    match result {
+        Err(Error::Plan(e)) => *e,
+        other => panic!("expected a planning error, got {other:?}"),
+    }
+}
+
 #[test]
 fn endpoints_that_cannot_be_used_say_why() {
     let env = bay_50m();
     let options = PlanOptions::default();
     // On land: which endpoint, what it is on, where the water is.
-    match env.plan(KENT_ISLAND, TO, &options) {
-        Err(Error::Plan(PlanError::Blocked {
+    match plan_error(env.plan(KENT_ISLAND, TO, &options)) {
+        PlanError::Blocked {
             which: Endpoint::Start,
             reason: Some(reason),
             nearest: Some(nearest),
             ..
-        })) => {
+        } => {
             assert_eq!(reason.why, "land");
             assert!(nearest.distance_m > 100.0);
         }
         other => panic!("expected a blocked start, got {other:?}"),
     }
     // Snapping moves a start on the shore of the channel to the water, and says so.
-    match env.plan(KENT_POINT, TO, &options) {
-        Err(Error::Plan(PlanError::Blocked {
+    let e = env.plan(KENT_POINT, TO, &options).unwrap_err();
+    match e.as_plan() {
+        Some(PlanError::Blocked {
             nearest: Some(nearest),
             ..
-        })) => {
+        }) => {
             let snap = PlanOptions {
                 snap: Some(nearest.distance_m + 1.0),
                 ..options
@@ -326,39 +335,34 @@ fn endpoints_that_cannot_be_used_say_why() {
     }
     // South of the chart: outside the grid.
     let south = LonLat::new(-76.349, 37.9);
-    match env.plan(FROM, south, &options) {
-        Err(
-            e @ Error::Plan(PlanError::OutsideGrid {
-                which: Endpoint::Goal,
-                ..
-            }),
-        ) => {
+    match plan_error(env.plan(FROM, south, &options)) {
+        e @ PlanError::OutsideGrid {
+            which: Endpoint::Goal,
+            ..
+        } => {
+            let text = e.to_string();
             assert!(
-                e.to_string()
-                    .starts_with("goal 37.9000 N 76.3490 W lies outside"),
-                "{e}"
+                text.starts_with("goal 37.9000 N 76.3490 W lies outside"),
+                "{text}"
             );
         }
         other => panic!("expected a goal outside the grid, got {other:?}"),
     }
     // Water that the channel does not reach.
     let pond = isolated_water(env.grid(), FROM);
-    match env.plan(FROM, pond, &options) {
-        Err(e @ Error::Plan(PlanError::NoPath { .. })) => {
+    match plan_error(env.plan(FROM, pond, &options)) {
+        e @ PlanError::NoPath { .. } => {
             assert!(e.to_string().contains("separate waters"), "{e}")
         }
         other => panic!("expected no path, got {other:?}"),
     }
+    let nan_snap = PlanOptions {
+        snap: Some(f64::NAN),
+        ..options
+    };
     assert!(matches!(
-        env.plan(
-            FROM,
-            TO,
-            &PlanOptions {
-                snap: Some(f64::NAN),
-                ..options
-            }
-        ),
-        Err(Error::Plan(PlanError::InvalidOption { .. }))
+        plan_error(env.plan(FROM, TO, &nan_snap)),
+        PlanError::InvalidOption { .. }
     ));
 }
 

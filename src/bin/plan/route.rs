@@ -194,6 +194,7 @@ pub fn plan_failure(env: &Environment, e: Error) -> Failure {
     let Error::Plan(p) = e else {
         return Failure::new(Exit::Internal, e);
     };
+    let p = *p;
     let message = match &p {
         PlanError::OutsideGrid { which, at } if covers_charts(env.spec()) => {
             let extent = extent_text(env)
