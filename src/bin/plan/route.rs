@@ -149,13 +149,14 @@ pub fn environment(
     ctx: &Context,
 ) -> Result<Environment, Failure> {
     let opened = charts.open(ctx)?;
-    let _spinner = ctx.spinner("building the grid");
     let start = Instant::now();
-    let env =
+    let env = {
+        let _spinner = ctx.spinner("building the grid");
         Environment::new(opened.chart, vessel.profile(), grid.spec()).map_err(|e| match e {
             Error::Grid(g) => grid_failure(g),
             other => Failure::new(Exit::Grid, other),
-        })?;
+        })?
+    };
     ctx.note(format!(
         "decoded in {}, grid {} × {} = {} cells built in {}",
         millis(opened.elapsed),
