@@ -463,6 +463,7 @@ pub fn decode_cell_into(
     let mut features = Vec::with_capacity(records.len());
     let mut issues = Vec::new();
     let mut coverage = Vec::new();
+    let mut assembler = crate::geometry::Assembler::new(&cell);
     for mut fr in records {
         let record = || format!("feature RCID {}", fr.rcid);
         let mut attributes = Vec::with_capacity(fr.attf.len() + fr.natf.len());
@@ -495,7 +496,7 @@ pub fn decode_cell_into(
             }
         }
         issues.clear();
-        let geometry = crate::geometry::assemble(&cell, &fr, &mut issues);
+        let geometry = assembler.assemble(&fr, &mut issues);
         for issue in issues.drain(..) {
             problems.push(Problem {
                 severity: issue.severity,

@@ -29,7 +29,7 @@
 use std::collections::HashMap;
 
 use super::edge::{self, Edge};
-use super::ring::{ring_inside, signed_area2, IBox, Pt};
+use super::ring::{ring_inside, signed_area2, IBox, Pt, RingIndex};
 use super::{GeometryIssue, Scale};
 use crate::model::{Geometry, LonLat, Polygon, Severity};
 use crate::records::{CellRecords, FeatureRecord, VectorKey, RCNM_EDGE, RCNM_FACE};
@@ -50,16 +50,28 @@ struct Ring {
     first_edge: u32,
 }
 
+/// Working memory of area assembly, kept from one feature to the next by
+/// [`super::Assembler`].
+#[derive(Debug, Default)]
+pub(crate) struct Scratch<'a> {
+    /// Point-in-ring indexes, reused; `index_of[k]` names ring `k`'s, if it has one.
+    indexes: Vec<RingIndex>,
+    index_of: Vec<Option<usize>>,
+    /// Placeholder tying the scratch to the cell it assembles from.
+    _cell: std::marker::PhantomData<&'a CellRecords>,
+}
+
 /// Assembles an area feature; see the module documentation.
-pub(crate) fn assemble(
-    cell: &CellRecords,
+pub(crate) fn assemble<'a>(
+    cell: &'a CellRecords,
     feature: &FeatureRecord,
     scale: Scale,
+    scratch: &mut Scratch<'a>,
     issues: &mut Vec<GeometryIssue>,
 ) -> Geometry {
     let edges = collect_edges(cell, feature, issues);
     let rings = build_rings(&edges, issues);
-    let polygons = classify(rings, scale, issues);
+    let polygons = classify(rings, scale, scratch, issues);
     if polygons.is_empty() {
         Geometry::None
     } else {
@@ -293,7 +305,12 @@ fn finish_ring(
 }
 
 /// Nests the rings and builds the polygons, oriented per RFC 7946.
-fn classify(rings: Vec<Ring>, scale: Scale, issues: &mut Vec<GeometryIssue>) -> Vec<Polygon> {
+fn classify(
+    rings: Vec<Ring>,
+    scale: Scale,
+    scratch: &mut Scratch<'_>,
+    issues: &mut Vec<GeometryIssue>,
+) -> Vec<Polygon> {
     let r = rings.len();
     let mut order: Vec<usize> = (0..r).collect();
     order.sort_by(|&a, &b| {
@@ -303,14 +320,39 @@ fn classify(rings: Vec<Ring>, scale: Scale, issues: &mut Vec<GeometryIssue>) -> 
     let mut parent: Vec<Option<usize>> = vec![None; r];
     let mut depth: Vec<usize> = vec![0; r];
     let mut placed: Vec<usize> = Vec::with_capacity(r);
+    // A large ring tested as a parent (the exterior of a depth area with hundreds of
+    // islands) gets an index of its runs of segments, so each test reads few segments.
+    let Scratch {
+        indexes, index_of, ..
+    } = scratch;
+    index_of.clear();
+    index_of.resize(r, None);
+    let mut built = 0usize;
     for &k in &order {
         let Some(ring) = rings.get(k) else { continue };
         // Placed rings are at least as large; the last one that contains `ring` is the
         // smallest, i.e. its immediate parent.
         let par = placed.iter().rev().copied().find(|&c| {
-            rings.get(c).is_some_and(|outer| {
-                outer.bbox.contains(&ring.bbox) && ring_inside(&ring.pts, &outer.pts)
-            })
+            let Some(outer) = rings.get(c) else {
+                return false;
+            };
+            if !outer.bbox.contains(&ring.bbox) {
+                return false;
+            }
+            let Some(slot) = index_of.get_mut(c) else {
+                return false;
+            };
+            if slot.is_none() && outer.pts.len() >= RingIndex::MIN_POINTS {
+                if built == indexes.len() {
+                    indexes.push(RingIndex::default());
+                }
+                if indexes.get_mut(built).is_some_and(|i| i.build(&outer.pts)) {
+                    *slot = Some(built);
+                    built += 1;
+                }
+            }
+            let index = slot.and_then(|i| indexes.get(i));
+            ring_inside(&ring.pts, &outer.pts, index)
         });
         if let Some(p) = par {
             let d = depth.get(p).copied().unwrap_or(0) + 1;

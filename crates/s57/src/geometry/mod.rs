@@ -52,9 +52,49 @@ impl Scale {
 /// Assembles the WGS-84 geometry of `feature` from the vector records of `cell` (updates
 /// already applied). Problems are pushed to `issues`; the geometry returned is as much as
 /// could be assembled, [`Geometry::None`] when nothing could (or PRIM is 255).
+///
+/// For many features of one cell, an [`Assembler`] gives the same results and reuses its
+/// working memory from one feature to the next.
 pub fn assemble(
     cell: &CellRecords,
     feature: &FeatureRecord,
+    issues: &mut Vec<GeometryIssue>,
+) -> Geometry {
+    Assembler::new(cell).assemble(feature, issues)
+}
+
+/// Assembles the geometry of the features of one cell, as [`assemble`] does, keeping the
+/// buffers it works in (edges, ring adjacency, point-in-ring indexes) from one feature to
+/// the next.
+#[derive(Debug)]
+pub struct Assembler<'a> {
+    cell: &'a CellRecords,
+    area: area::Scratch<'a>,
+}
+
+impl<'a> Assembler<'a> {
+    /// An assembler for the features of `cell`.
+    pub fn new(cell: &'a CellRecords) -> Self {
+        Self {
+            cell,
+            area: area::Scratch::default(),
+        }
+    }
+
+    /// The geometry of `feature`; see [`assemble`].
+    pub fn assemble(
+        &mut self,
+        feature: &FeatureRecord,
+        issues: &mut Vec<GeometryIssue>,
+    ) -> Geometry {
+        assemble_with(self.cell, feature, &mut self.area, issues)
+    }
+}
+
+fn assemble_with<'a>(
+    cell: &'a CellRecords,
+    feature: &FeatureRecord,
+    scratch: &mut area::Scratch<'a>,
     issues: &mut Vec<GeometryIssue>,
 ) -> Geometry {
     if feature.prim == 255 || !matches!(feature.prim, 1..=3) {
@@ -95,7 +135,7 @@ pub fn assemble(
     match feature.prim {
         1 => point(cell, feature, scale, issues),
         2 => line::assemble(cell, feature, scale, issues),
-        _ => area::assemble(cell, feature, scale, issues),
+        _ => area::assemble(cell, feature, scale, scratch, issues),
     }
 }
 

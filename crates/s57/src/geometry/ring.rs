@@ -83,16 +83,87 @@ pub(crate) enum Location {
 }
 
 /// Locates `p` relative to the closed ring `ring` (crossing number, exact integer arithmetic).
+#[cfg(test)]
 pub(crate) fn locate(p: Pt, ring: &[Pt]) -> Location {
-    locate_scaled(i64::from(p.x), i64::from(p.y), ring, 1)
+    locate_scaled(i64::from(p.x), i64::from(p.y), ring, 1, None)
+}
+
+/// The `y` range of each run of [`RingIndex::CHUNK`] consecutive segments of a closed ring:
+/// a point test skips every run whose range does not hold the point's `y` (on the large
+/// rings of a depth area, nearly all of them) and reads the segments of the others. Built
+/// in one pass over the ring, so it pays off from the first test.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RingIndex {
+    /// `(min y, max y)` of the positions of run `c`: segments `c * CHUNK ..` up to the
+    /// next run's first segment, and the position that ends the run's last segment.
+    runs: Vec<(i32, i32)>,
+}
+
+impl RingIndex {
+    /// Segments per run.
+    pub const CHUNK: usize = 16;
+
+    /// Rings with fewer positions are searched whole: an index would not pay off.
+    pub const MIN_POINTS: usize = 4 * Self::CHUNK;
+
+    /// The index of `ring`, or `None` when the ring is too small to be worth it.
+    #[cfg(test)]
+    pub fn new(ring: &[Pt]) -> Option<Self> {
+        let mut index = Self::default();
+        index.build(ring).then_some(index)
+    }
+
+    /// Indexes `ring`, reusing this index's memory; false (and the index left empty) when
+    /// the ring is too small to be worth it.
+    pub fn build(&mut self, ring: &[Pt]) -> bool {
+        self.runs.clear();
+        if ring.len() < Self::MIN_POINTS {
+            return false;
+        }
+        let segments = ring.len() - 1;
+        self.runs.reserve(segments.div_ceil(Self::CHUNK));
+        let mut start = 0;
+        while start < segments {
+            let end = (start + Self::CHUNK).min(segments);
+            // Positions start..=end: every end point of the run's segments.
+            let run = ring.get(start..=end).unwrap_or_default();
+            let (lo, hi) = run.iter().fold((i32::MAX, i32::MIN), |(lo, hi), p| {
+                (lo.min(p.y), hi.max(p.y))
+            });
+            self.runs.push((lo, hi));
+            start = end;
+        }
+        true
+    }
 }
 
 /// Locates the point `(px, py)` relative to `ring` with every ring coordinate multiplied by
-/// `k`: with `k = 2` a segment midpoint (sum of its ends) is located exactly.
-fn locate_scaled(px: i64, py: i64, ring: &[Pt], k: i64) -> Location {
-    let mut inside = false;
+/// `k` (1 or 2): with `k = 2` a segment midpoint (sum of its ends) is located exactly. With
+/// an `index` of the ring the runs of segments wholly above or below the point are skipped,
+/// with the same result: the test below skips each of their segments anyway.
+fn locate_scaled(px: i64, py: i64, ring: &[Pt], k: i64, index: Option<&RingIndex>) -> Location {
     let next = ring.get(1..).unwrap_or_default();
-    for (a, b) in ring.iter().zip(next) {
+    let segments = ring.iter().copied().zip(next.iter().copied());
+    match index {
+        Some(index) if !index.runs.is_empty() => {
+            let runs = index
+                .runs
+                .iter()
+                .enumerate()
+                .filter(|(_, &(lo, hi))| k * i64::from(lo) <= py && py <= k * i64::from(hi));
+            let chunk = RingIndex::CHUNK;
+            let segments = runs.flat_map(|(c, _)| segments.clone().skip(c * chunk).take(chunk));
+            locate_segments(px, py, segments, k)
+        }
+        _ => locate_segments(px, py, segments, k),
+    }
+}
+
+/// The crossing-number test of [`locate_scaled`] over the segments given, in any order.
+#[inline]
+fn locate_segments(px: i64, py: i64, segments: impl Iterator<Item = (Pt, Pt)>, k: i64) -> Location {
+    let mut inside = false;
+    for (a, b) in segments {
         // Both outcomes below need `py` within the segment's y range: test that first, in
         // i64 (k ≤ 2 keeps every value far from overflow), and skip the exact i128 cross
         // product for every other segment.
@@ -129,9 +200,9 @@ fn locate_scaled(px: i64, py: i64, ring: &[Pt], k: i64) -> Location {
 /// that is not on `outer`'s boundary, else by the first such midpoint of its segments (which
 /// separates e.g. a ring from its mirror across a shared chord). Rings that share their whole
 /// boundary are not nested.
-pub(crate) fn ring_inside(inner: &[Pt], outer: &[Pt]) -> bool {
+pub(crate) fn ring_inside(inner: &[Pt], outer: &[Pt], index: Option<&RingIndex>) -> bool {
     for &p in inner {
-        match locate(p, outer) {
+        match locate_scaled(i64::from(p.x), i64::from(p.y), outer, 1, index) {
             Location::Inside => return true,
             Location::Outside => return false,
             Location::Boundary => {}
@@ -140,7 +211,7 @@ pub(crate) fn ring_inside(inner: &[Pt], outer: &[Pt]) -> bool {
     for w in inner.windows(2) {
         let mx = i64::from(w[0].x) + i64::from(w[1].x);
         let my = i64::from(w[0].y) + i64::from(w[1].y);
-        match locate_scaled(mx, my, outer, 2) {
+        match locate_scaled(mx, my, outer, 2, index) {
             Location::Inside => return true,
             Location::Outside => return false,
             Location::Boundary => {}
@@ -187,16 +258,81 @@ mod tests {
         assert_eq!(locate(Pt { x: -2, y: 5 }, &diamond), Location::Outside);
     }
 
+    /// A closed ring of `n` positions on a jagged star (random radii), plus a long thin
+    /// north-south spike so that some runs span most of the ring's height.
+    fn jagged(n: usize, seed: u64) -> Vec<Pt> {
+        let mut state = seed;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as i64
+        };
+        let mut ring: Vec<Pt> = (0..n)
+            .map(|i| {
+                let a = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = 500.0 + (next() % 500) as f64;
+                Pt {
+                    x: (r * a.cos()).round() as i32,
+                    y: (r * a.sin()).round() as i32,
+                }
+            })
+            .collect();
+        ring.insert(n / 4, Pt { x: 3, y: 5000 });
+        ring.push(ring[0]);
+        ring
+    }
+
+    #[test]
+    fn band_index_gives_the_linear_result() {
+        for (n, seed) in [(70, 1), (300, 2), (2000, 3), (5000, 4)] {
+            let ring = jagged(n, seed);
+            let index = RingIndex::new(&ring).expect("large enough");
+            let mut probes: Vec<(i64, i64, i64)> = Vec::new();
+            // Every vertex, every segment midpoint (k = 2), and a grid around the ring.
+            for w in ring.windows(2) {
+                probes.push((i64::from(w[0].x), i64::from(w[0].y), 1));
+                probes.push((
+                    i64::from(w[0].x) + i64::from(w[1].x),
+                    i64::from(w[0].y) + i64::from(w[1].y),
+                    2,
+                ));
+            }
+            for x in (-1100..=1100).step_by(37) {
+                for y in (-1100..=5100).step_by(41) {
+                    probes.push((x, y, 1));
+                    probes.push((2 * x + 1, 2 * y + 1, 2));
+                }
+            }
+            let mut seen = [0usize; 3];
+            for (px, py, k) in probes {
+                let linear = locate_scaled(px, py, &ring, k, None);
+                let banded = locate_scaled(px, py, &ring, k, Some(&index));
+                assert_eq!(linear, banded, "n {n}: ({px}, {py}) / {k}");
+                seen[linear as usize] += 1;
+            }
+            assert!(seen.iter().all(|&c| c > 0), "{seen:?}");
+        }
+        assert!(RingIndex::new(&jagged(8, 5)).is_none());
+        // The last run may be short; every segment is in exactly one run.
+        let ring = jagged(100, 6);
+        let index = RingIndex::new(&ring).unwrap();
+        assert_eq!(
+            index.runs.len(),
+            (ring.len() - 1).div_ceil(RingIndex::CHUNK)
+        );
+    }
+
     #[test]
     fn ring_inside_with_shared_nodes() {
         let outer = pts(&[(0, 0), (10, 0), (10, 10), (0, 10), (0, 0)]);
         // A hole touching the exterior at (0,0).
         let hole = pts(&[(0, 0), (5, 2), (2, 5), (0, 0)]);
-        assert!(ring_inside(&hole, &outer));
-        assert!(!ring_inside(&outer, &hole));
+        assert!(ring_inside(&hole, &outer, None));
+        assert!(!ring_inside(&outer, &hole, None));
         // The lower-left half shares all its vertices with the square.
         let half = pts(&[(0, 0), (10, 0), (0, 10), (0, 0)]);
-        assert!(ring_inside(&half, &outer));
-        assert!(!ring_inside(&outer, &outer));
+        assert!(ring_inside(&half, &outer, None));
+        assert!(!ring_inside(&outer, &outer, None));
     }
 }
