@@ -27,12 +27,13 @@
 //! follows RFC 7946: exteriors counter-clockwise, holes clockwise, every ring closed.
 
 use std::collections::HashMap;
+use std::mem;
 
 use super::edge::{self, Edge};
 use super::ring::{ring_inside, signed_area2, IBox, Pt, RingIndex};
 use super::{GeometryIssue, Scale};
 use crate::model::{Geometry, LonLat, Polygon, Severity};
-use crate::records::{CellRecords, FeatureRecord, VectorKey, RCNM_EDGE, RCNM_FACE};
+use crate::records::{BuildKeyHasher, CellRecords, FeatureRecord, VectorKey, RCNM_EDGE, RCNM_FACE};
 
 /// USAG of an interior ring.
 const USAG_INTERIOR: u8 = 2;
@@ -40,6 +41,7 @@ const USAG_INTERIOR: u8 = 2;
 const USAG_EXTERIOR: [u8; 2] = [1, 3];
 
 /// A closed ring in stored integer coordinates.
+#[derive(Debug)]
 struct Ring {
     pts: Vec<Pt>,
     area2: i128,
@@ -50,15 +52,77 @@ struct Ring {
     first_edge: u32,
 }
 
+/// No edge: the end of a list in [`Adjacency`].
+const NONE: u32 = u32::MAX;
+
+/// The edges of a feature by the node they begin (or end) at, as singly linked lists in
+/// FSPT order: `head[node]` is the first edge not yet known to be used, `next[i]` the edge
+/// after `i`. Used entries are unlinked from the head as met, so every entry is looked at a
+/// bounded number of times over the whole feature.
+#[derive(Debug, Default)]
+struct Adjacency {
+    head: HashMap<VectorKey, u32, BuildKeyHasher>,
+    next: Vec<u32>,
+}
+
+impl Adjacency {
+    /// Links edge `i` in front of the list of `node` (edges are added last to first).
+    fn push_front(&mut self, node: VectorKey, i: u32) {
+        let after = self.head.insert(node, i).unwrap_or(NONE);
+        if let Some(slot) = self.next.get_mut(i as usize) {
+            *slot = after;
+        }
+    }
+
+    /// Empties the lists for a feature of `n` edges, keeping the memory unless a much
+    /// larger feature left it (clearing a hash table costs its capacity).
+    fn reset(&mut self, n: usize) {
+        if self.head.capacity() > 4 * n + 64 {
+            self.head = HashMap::default();
+        }
+        self.head.clear();
+        self.next.clear();
+        self.next.resize(n, NONE);
+    }
+
+    /// The first unused edge at `node`.
+    fn next_unused(&mut self, node: Option<VectorKey>, used: &[bool]) -> Option<usize> {
+        let slot = self.head.get_mut(&node?)?;
+        while *slot != NONE {
+            let j = *slot as usize;
+            if !used.get(j).copied().unwrap_or(true) {
+                return Some(j);
+            }
+            *slot = self.next.get(j).copied().unwrap_or(NONE);
+        }
+        None
+    }
+}
+
 /// Working memory of area assembly, kept from one feature to the next by
-/// [`super::Assembler`].
+/// [`super::Assembler`] (every buffer is cleared before use).
 #[derive(Debug, Default)]
 pub(crate) struct Scratch<'a> {
+    /// The feature's edges in FSPT order.
+    edges: Vec<Edge<'a>>,
+    used: Vec<bool>,
+    by_begin: Adjacency,
+    by_end: Adjacency,
+    /// The walk of the ring being built, and the part prepended to an open one.
+    walk: Vec<(usize, bool)>,
+    back: Vec<(usize, bool)>,
+    rings: Vec<Ring>,
+    /// Position buffers of the rings of earlier features, for reuse.
+    spare_pts: Vec<Vec<Pt>>,
+    /// Ring nesting: rings by decreasing area, parent and depth of each, rings placed.
+    order: Vec<usize>,
+    parent: Vec<Option<usize>>,
+    depth: Vec<usize>,
+    placed: Vec<usize>,
+    polygon_of: Vec<Option<usize>>,
     /// Point-in-ring indexes, reused; `index_of[k]` names ring `k`'s, if it has one.
     indexes: Vec<RingIndex>,
     index_of: Vec<Option<usize>>,
-    /// Placeholder tying the scratch to the cell it assembles from.
-    _cell: std::marker::PhantomData<&'a CellRecords>,
 }
 
 /// Assembles an area feature; see the module documentation.
@@ -69,9 +133,17 @@ pub(crate) fn assemble<'a>(
     scratch: &mut Scratch<'a>,
     issues: &mut Vec<GeometryIssue>,
 ) -> Geometry {
-    let edges = collect_edges(cell, feature, issues);
-    let rings = build_rings(&edges, issues);
-    let polygons = classify(rings, scale, scratch, issues);
+    collect_edges(cell, feature, &mut scratch.edges, issues);
+    build_rings(scratch, issues);
+    let polygons = classify(scratch, scale, issues);
+    // Hand the rings' position buffers back for the next feature.
+    let Scratch {
+        rings, spare_pts, ..
+    } = scratch;
+    spare_pts.extend(rings.drain(..).map(|mut r| {
+        r.pts.clear();
+        r.pts
+    }));
     if polygons.is_empty() {
         Geometry::None
     } else {
@@ -84,9 +156,11 @@ pub(crate) fn assemble<'a>(
 fn collect_edges<'a>(
     cell: &'a CellRecords,
     feature: &FeatureRecord,
+    edges: &mut Vec<Edge<'a>>,
     issues: &mut Vec<GeometryIssue>,
-) -> Vec<Edge<'a>> {
-    let mut edges = Vec::with_capacity(feature.fspt.len());
+) {
+    edges.clear();
+    edges.reserve(feature.fspt.len());
     let mut push = |e: Option<Edge<'a>>| {
         if let Some(e) = e.filter(|e| e.begin.is_some() && e.end.is_some()) {
             edges.push(e);
@@ -135,48 +209,46 @@ fn collect_edges<'a>(
             }),
         }
     }
-    edges
 }
 
-/// The first unused edge in `map[node]`; used entries are dropped from the back as met, so
-/// every entry is looked at a bounded number of times over the whole feature.
-fn next_unused(
-    map: &mut HashMap<VectorKey, Vec<usize>>,
-    node: Option<VectorKey>,
-    used: &[bool],
-) -> Option<usize> {
-    let list = map.get_mut(&node?)?;
-    while let Some(&j) = list.last() {
-        if used.get(j).copied().unwrap_or(true) {
-            list.pop();
-        } else {
-            return Some(j);
-        }
-    }
-    None
-}
-
-/// Chains the edges into closed rings by node identity.
-fn build_rings(edges: &[Edge<'_>], issues: &mut Vec<GeometryIssue>) -> Vec<Ring> {
+/// Chains the edges of `scratch.edges` into closed rings (`scratch.rings`) by node identity.
+fn build_rings(scratch: &mut Scratch<'_>, issues: &mut Vec<GeometryIssue>) {
+    let Scratch {
+        edges,
+        used,
+        by_begin,
+        by_end,
+        walk,
+        back,
+        rings,
+        spare_pts,
+        ..
+    } = scratch;
+    let edges: &[Edge<'_>] = edges;
     let n = edges.len();
-    let mut by_begin: HashMap<VectorKey, Vec<usize>> = HashMap::with_capacity(n);
-    let mut by_end: HashMap<VectorKey, Vec<usize>> = HashMap::with_capacity(n);
-    // Pushed in reverse, so the back of each list (taken first) is the earliest in FSPT order.
+    rings.clear();
+    if u32::try_from(n).is_err() {
+        // More edges than a list index holds (far beyond any real feature): no rings.
+        return;
+    }
+    by_begin.reset(n);
+    by_end.reset(n);
+    // Linked last to first, so each list runs in FSPT order.
     for (i, e) in edges.iter().enumerate().rev() {
         if let (Some(b), Some(en)) = (e.begin, e.end) {
-            by_begin.entry(b).or_default().push(i);
-            by_end.entry(en).or_default().push(i);
+            // cannot truncate: n fits in u32 (checked above).
+            by_begin.push_front(b, i as u32);
+            by_end.push_front(en, i as u32);
         }
     }
-    let mut used = vec![false; n];
-    let mut rings = Vec::new();
+    used.clear();
+    used.resize(n, false);
     // The ring being built: the edges walked, each as (index, walked against its ORNT).
-    let mut walk: Vec<(usize, bool)> = Vec::new();
     for (start, first) in edges.iter().enumerate() {
         if used.get(start).copied().unwrap_or(true) {
             continue;
         }
-        mark(&mut used, start);
+        mark(used, start);
         walk.clear();
         walk.push((start, false));
         let start_node = first.begin;
@@ -189,11 +261,11 @@ fn build_rings(edges: &[Edge<'_>], issues: &mut Vec<GeometryIssue>) -> Vec<Ring>
                 .filter(|e| e.begin == cur && !used.get(last + 1).copied().unwrap_or(true))
                 .map(|_| (last + 1, false));
             let pick = in_order
-                .or_else(|| next_unused(&mut by_begin, cur, &used).map(|j| (j, false)))
-                .or_else(|| next_unused(&mut by_end, cur, &used).map(|j| (j, true)));
+                .or_else(|| by_begin.next_unused(cur, used).map(|j| (j, false)))
+                .or_else(|| by_end.next_unused(cur, used).map(|j| (j, true)));
             let Some((j, flip)) = pick else { break };
             let Some(next) = edges.get(j) else { break };
-            mark(&mut used, j);
+            mark(used, j);
             walk.push((j, flip));
             cur = if flip { next.begin } else { next.end };
             last = j;
@@ -202,20 +274,21 @@ fn build_rings(edges: &[Edge<'_>], issues: &mut Vec<GeometryIssue>) -> Vec<Ring>
             // Open chain: take in what continues it backwards too, so the report names the
             // whole open chain once (and so a chain that closes that way is still a ring).
             let mut head = start_node;
-            let mut back: Vec<(usize, bool)> = Vec::new();
+            back.clear();
             while head != cur {
-                let pick = next_unused(&mut by_end, head, &used)
+                let pick = by_end
+                    .next_unused(head, used)
                     .map(|j| (j, false))
-                    .or_else(|| next_unused(&mut by_begin, head, &used).map(|j| (j, true)));
+                    .or_else(|| by_begin.next_unused(head, used).map(|j| (j, true)));
                 let Some((j, flip)) = pick else { break };
                 let Some(prev) = edges.get(j) else { break };
-                mark(&mut used, j);
+                mark(used, j);
                 back.push((j, flip));
                 head = if flip { prev.end } else { prev.begin };
             }
             back.reverse();
-            back.extend_from_slice(&walk);
-            std::mem::swap(&mut walk, &mut back);
+            back.extend_from_slice(walk);
+            mem::swap(walk, back);
             if head != cur {
                 let ids: Vec<u32> = walk
                     .iter()
@@ -236,7 +309,7 @@ fn build_rings(edges: &[Edge<'_>], issues: &mut Vec<GeometryIssue>) -> Vec<Ring>
                 continue;
             }
         }
-        for &(j, flip) in &walk {
+        for &(j, flip) in walk.iter() {
             if flip {
                 if let Some(e) = edges.get(j) {
                     issues.push(GeometryIssue {
@@ -250,11 +323,11 @@ fn build_rings(edges: &[Edge<'_>], issues: &mut Vec<GeometryIssue>) -> Vec<Ring>
                 }
             }
         }
-        if let Some(ring) = finish_ring(edges, &walk, issues) {
+        let pts = spare_pts.pop().unwrap_or_default();
+        if let Some(ring) = finish_ring(edges, walk, pts, issues) {
             rings.push(ring);
         }
     }
-    rings
 }
 
 fn mark(used: &mut [bool], i: usize) {
@@ -267,6 +340,7 @@ fn mark(used: &mut [bool], i: usize) {
 fn finish_ring(
     edges: &[Edge<'_>],
     walk: &[(usize, bool)],
+    mut pts: Vec<Pt>,
     issues: &mut Vec<GeometryIssue>,
 ) -> Option<Ring> {
     let oriented = || {
@@ -274,7 +348,8 @@ fn finish_ring(
             .filter_map(|&(j, flip)| edges.get(j).map(|&e| if flip { e.flipped() } else { e }))
     };
     let first = oriented().next()?;
-    let mut pts = Vec::with_capacity(oriented().map(|e| e.len_hint()).sum());
+    pts.clear();
+    pts.reserve(oriented().map(|e| e.len_hint()).sum());
     for (i, e) in oriented().enumerate() {
         e.push_points(&mut pts, i > 0);
     }
@@ -306,29 +381,41 @@ fn finish_ring(
 
 /// Nests the rings and builds the polygons, oriented per RFC 7946.
 fn classify(
-    rings: Vec<Ring>,
-    scale: Scale,
     scratch: &mut Scratch<'_>,
+    scale: Scale,
     issues: &mut Vec<GeometryIssue>,
 ) -> Vec<Polygon> {
+    let Scratch {
+        rings,
+        order,
+        parent,
+        depth,
+        placed,
+        polygon_of,
+        indexes,
+        index_of,
+        ..
+    } = scratch;
+    let rings: &[Ring] = rings;
     let r = rings.len();
-    let mut order: Vec<usize> = (0..r).collect();
-    order.sort_by(|&a, &b| {
-        let (aa, ab) = (area_of(&rings, a), area_of(&rings, b));
-        ab.cmp(&aa)
+    // Largest first; equal areas in discovery order.
+    order.clear();
+    order.extend(0..r);
+    order.sort_unstable_by(|&a, &b| {
+        let (aa, ab) = (area_of(rings, a), area_of(rings, b));
+        ab.cmp(&aa).then(a.cmp(&b))
     });
-    let mut parent: Vec<Option<usize>> = vec![None; r];
-    let mut depth: Vec<usize> = vec![0; r];
-    let mut placed: Vec<usize> = Vec::with_capacity(r);
+    parent.clear();
+    parent.resize(r, None);
+    depth.clear();
+    depth.resize(r, 0);
+    placed.clear();
     // A large ring tested as a parent (the exterior of a depth area with hundreds of
     // islands) gets an index of its runs of segments, so each test reads few segments.
-    let Scratch {
-        indexes, index_of, ..
-    } = scratch;
     index_of.clear();
     index_of.resize(r, None);
     let mut built = 0usize;
-    for &k in &order {
+    for &k in order.iter() {
         let Some(ring) = rings.get(k) else { continue };
         // Placed rings are at least as large; the last one that contains `ring` is the
         // smallest, i.e. its immediate parent.
@@ -365,7 +452,8 @@ fn classify(
     }
 
     let mut polygons: Vec<Polygon> = Vec::new();
-    let mut polygon_of: Vec<Option<usize>> = vec![None; r];
+    polygon_of.clear();
+    polygon_of.resize(r, None);
     // Exteriors first, in discovery order, so every hole finds its polygon.
     for (k, ring) in rings.iter().enumerate() {
         let d = depth.get(k).copied().unwrap_or(0);

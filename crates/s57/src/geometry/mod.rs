@@ -793,4 +793,32 @@ mod tests {
         assert_eq!(polys[0].exterior.len(), n as usize + 1);
         assert!(signed_area(&polys[0].exterior) > 0.0);
     }
+
+    #[test]
+    fn one_assembler_for_a_whole_cell_gives_what_fresh_ones_give() {
+        // Reused buffers (edges, adjacency, rings, indexes) must not leak from one feature
+        // into the next: every feature of a real cell, big areas and small, both ways.
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/data/noaa/US5AK5QG/US5AK5QG.000"
+        );
+        let bytes = std::fs::read(path).unwrap();
+        let cell = crate::decode_records(std::path::Path::new(path), &bytes, &[], &mut Vec::new())
+            .unwrap()
+            .records;
+        let mut assembler = Assembler::new(&cell);
+        let (mut reused_issues, mut fresh_issues) = (Vec::new(), Vec::new());
+        let mut areas = 0;
+        // Largest feature first, so later small ones run in buffers grown by it.
+        let mut features: Vec<&FeatureRecord> = cell.features.iter().collect();
+        features.sort_by_key(|f| std::cmp::Reverse(f.fspt.len()));
+        for f in features {
+            let reused = assembler.assemble(f, &mut reused_issues);
+            let fresh = assemble(&cell, f, &mut fresh_issues);
+            assert_eq!(reused, fresh, "feature RCID {}", f.rcid);
+            areas += usize::from(matches!(fresh, Geometry::Area(_)));
+        }
+        assert_eq!(reused_issues, fresh_issues);
+        assert!(areas > 100, "{areas} areas");
+    }
 }
