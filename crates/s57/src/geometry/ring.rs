@@ -64,8 +64,12 @@ pub(crate) fn signed_area2(ring: &[Pt]) -> i128 {
     let (Some(first), Some(last)) = (ring.first(), ring.last()) else {
         return 0;
     };
-    let term =
-        |a: &Pt, b: &Pt| i128::from(a.x) * i128::from(b.y) - i128::from(b.x) * i128::from(a.y);
+    // Each product of two i32 lies in (-2^62, 2^62], so their difference fits in i64
+    // (the extremes, i32::MIN² and i32::MIN * i32::MAX, differ by 2^63 - 2^31); only the
+    // sum needs i128.
+    let term = |a: &Pt, b: &Pt| {
+        i128::from(i64::from(a.x) * i64::from(b.y) - i64::from(b.x) * i64::from(a.y))
+    };
     let mut sum: i128 = ring.windows(2).map(|w| term(&w[0], &w[1])).sum();
     sum += term(last, first);
     sum
@@ -243,6 +247,17 @@ mod tests {
         let ring = pts(&[(-m, -m), (m, -m), (m, m), (-m, m), (-m, -m)]);
         let side = 2 * i128::from(m);
         assert_eq!(signed_area2(&ring), 2 * side * side);
+        // The extreme products of one term: i32::MIN² and i32::MIN * i32::MAX.
+        let (lo, hi) = (i32::MIN, i32::MAX);
+        let ring = pts(&[(lo, lo), (hi, lo), (lo, hi), (hi, hi), (lo, lo)]);
+        let exact: i128 = ring
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                i128::from(a.x) * i128::from(b.y) - i128::from(b.x) * i128::from(a.y)
+            })
+            .sum();
+        assert_eq!(signed_area2(&ring), exact);
     }
 
     #[test]
