@@ -127,6 +127,10 @@ pub struct BlockReason {
 
 impl std::fmt::Display for BlockReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.rcid == 0 && self.cell_name.is_empty() {
+            // A reason of the grid itself (e.g. outside the charts' coverage), not a feature.
+            return f.write_str(&self.why);
+        }
         write!(f, "{} ({}, RCID {}", self.why, self.class, self.rcid)?;
         if !self.cell_name.is_empty() {
             write!(f, " in {}", self.cell_name)?;

@@ -170,6 +170,10 @@ fn blocked_message(
 ) -> String {
     let mut s = format!("{which} {} lies ", Position(at));
     match reason {
+        // "lies on land", but "lies outside the charts' coverage", "lies within 50 m of …".
+        Some(r) if r.why.starts_with("outside ") || r.why.starts_with("within ") => {
+            s.push_str(&r.to_string())
+        }
         Some(r) => s.push_str(&format!("on {r}")),
         None => s.push_str("in a non-navigable cell"),
     }
@@ -219,5 +223,31 @@ mod tests {
         assert_eq!(Compass::from_east_north(1.0, -1.0), Compass::SE);
         assert_eq!(Compass::from_east_north(0.0, 1.0), Compass::N);
         assert_eq!(Compass::from_east_north(-1.0, 0.1), Compass::W);
+    }
+
+    #[test]
+    fn coverage_and_clearance_reasons_read_without_on() {
+        let msg = |why: &str, rcid: u32, cell: &str| {
+            PlanError::Blocked {
+                which: Endpoint::Goal,
+                at: LonLat::new(-76.0, 38.0),
+                reason: Some(BlockReason {
+                    class: ObjectClass::M_COVR,
+                    rcid,
+                    cell_name: cell.into(),
+                    why: why.into(),
+                }),
+                nearest: None,
+                snap: None,
+            }
+            .to_string()
+        };
+        assert_eq!(
+            msg("outside the charts' coverage", 0, ""),
+            "goal 38.0000 N 76.0000 W lies outside the charts' coverage; the grid has no \
+             navigable water"
+        );
+        assert!(msg("within 50 m of land", 7, "US4MD81M")
+            .starts_with("goal 38.0000 N 76.0000 W lies within 50 m of land (M_COVR, RCID 7"));
     }
 }
