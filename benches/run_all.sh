@@ -9,6 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-target}"
 PY="${PYTHON:-python3}"
+# The grid bench runs `python3` for GDAL's side: let it find the same interpreter.
+case "$PY" in */*) PATH="$(cd "$(dirname "$PY")" && pwd):$PATH"; export PATH ;; esac
 RESULTS=target/bench-results
 mkdir -p "$RESULTS"
 start=$(date +%s)
@@ -22,7 +24,7 @@ fi
 
 cargo bench -p encroute-s57 --bench decode
 ENCROUTE_BENCH_GDAL=1 cargo bench -p encroute-grid --bench grid | tee "$RESULTS/grid-bench.txt"
-cargo bench -p encroute-planner --bench plan
+cargo bench -p encroute-planner --bench plan 2>&1 | tee "$RESULTS/plan-bench.txt"
 
 # shellcheck disable=SC2086
 "$PY" benches/peers/peers.py --plan "$CARGO_TARGET_DIR/release/plan" ${PEERS_ARGS:-}

@@ -10,7 +10,8 @@ Reads
 
     python3 benches/peers/criterion_tables.py [--run-summary START_EPOCH "UPTIME AT START"]
 
-(`--run-summary` also records how long the whole run took; `benches/run_all.sh` passes it.)
+(`--run-summary` also records how long the whole run took, and keeps only the criterion
+results written since START_EPOCH; `benches/run_all.sh` passes it.)
 """
 
 from __future__ import annotations
@@ -226,6 +227,20 @@ def goals_section(benches: list[dict[str, Any]], gdal: list[dict[str, Any]]) -> 
                 f"same successors, costs and heuristic, both optimal (asserted in the bench); "
                 f"five pairs {doctools.ms(ia['median_s'])} ms vs {doctools.ms(p['median_s'])} ms"
                 + also))
+    mem = doctools.RESULTS / "plan-bench.txt"
+    if mem.exists():
+        # "50m: 967 × 1481 cells; search buffers 12.00 bytes/cell before a search, 13.56 after …"
+        pat = re.compile(r"^(\d+)m: .*search buffers ([\d.]+) bytes/cell before a search, "
+                         r"([\d.]+) after")
+        for line in mem.read_text(errors="replace").splitlines():
+            m = pat.match(line)
+            if m:
+                after = float(m.group(3))
+                rows.append([f"{m.group(1)} m: search memory ≤ 16 bytes per cell",
+                             f"{after:.2f} B/cell", "met" if after <= 16 else
+                             f"**missed** ({after / 16:.2f}× the limit)",
+                             f"{float(m.group(2)):.2f} B/cell before the first search, "
+                             f"{after:.2f} after the improved A* on all five pairs"])
     if not rows:
         return "No results yet: run `benches/run_all.sh`."
     return doctools.table(["goal (from the issues)", "measured", "verdict", "context"], rows)
@@ -243,9 +258,12 @@ def run_summary(start_epoch: float, uptime_start: str) -> str:
 
 
 def main() -> None:
+    since = 0.0
     if len(sys.argv) == 4 and sys.argv[1] == "--run-summary":
-        doctools.replace_section("run-summary", run_summary(float(sys.argv[2]), sys.argv[3]))
-    benches = load()
+        since = float(sys.argv[2])
+        doctools.replace_section("run-summary", run_summary(since, sys.argv[3]))
+    # Only what this run measured: criterion keeps results of benchmarks since renamed.
+    benches = [b for b in load() if b["mtime"] >= since]
     gdal = grid_gdal()
     for name, body in (("criterion-decode", decode_section(benches)),
                        ("criterion-grid", grid_section(benches)),

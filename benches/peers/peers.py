@@ -14,7 +14,7 @@ What it does, all in this one process:
 2. For each cell size: one navigability grid built by encroute (safety depth 3 m: draft 2.5 m +
    UKC 0.5 m), through the Python package `encroute` if it is installed, else through
    `plan grid --npy` (the NumPy export). Every planner below works on that grid's arrays.
-3. The five endpoint pairs of the planner issue, planned by encroute's improved A* and
+3. The five endpoint pairs of the planner issue, planned by encroute's improved A*, A* and
    Dijkstra (safety weights on, no smoothing), scipy's sparse-graph Dijkstra on the same
    8-connected graph with the same move costs (the exact optimum), scikit-image's
    MCP_Geometric, pyastar2d and (coarse grids only) networkx's astar_path.
@@ -441,7 +441,7 @@ def plan_all(grid: Grid, args: argparse.Namespace) -> tuple[list[Result], dict[s
     # encroute
     if grid.handle is not None:
         for algorithm, tool in (("improved-astar", "encroute improved A*"),
-                                ("dijkstra", "encroute Dijkstra")):
+                                ("astar", "encroute A*"), ("dijkstra", "encroute Dijkstra")):
             fn = encroute_planner(grid, algorithm)
             for k, (s, g) in enumerate(pairs):
                 record(tool, k, lambda: fn(s, g),
@@ -619,8 +619,8 @@ def decode_all(args: argparse.Namespace, plan: Path | None) -> dict[str, Any]:
 # --------------------------------------------------------------------------------------------
 
 
-ORDER = ["encroute improved A*", "encroute Dijkstra", "scipy dijkstra", "skimage MCP_Geometric",
-         "pyastar2d", "networkx astar_path"]
+ORDER = ["encroute improved A*", "encroute A*", "encroute Dijkstra", "scipy dijkstra",
+         "skimage MCP_Geometric", "pyastar2d", "networkx astar_path"]
 
 
 def summarise(results: list[Result], size: float) -> list[dict[str, Any]]:
