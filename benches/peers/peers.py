@@ -773,14 +773,22 @@ def plot(report: dict[str, Any], path: Path) -> None:
 
     fig, ax = plt.subplots(figsize=(8, 5), dpi=110)
     for tool in ORDER:
-        xs, ys = [], []
+        xs, ys, rels, cuts = [], [], [], 0
         for s in report["sizes"]:
             row = next((r for r in s["summary"] if r["tool"] == tool and not r["failed"]), None)
             if row:
                 xs.append(s["shape"][0] * s["shape"][1])
                 ys.append(row["time_s"] * 1e3)
+                rels += [row["rel_min"], row["rel_max"]]
+                cuts += row["corners_cut"] + row["blocked_entered"] + row["non_adjacent"]
         if xs:
-            ax.plot(xs, ys, marker="o", label=tool)
+            label = tool
+            rels = [r for r in rels if r == r]
+            if rels and (max(rels) > 1 + 1e-6 or min(rels) < 1 - 1e-6):
+                label += f" (cost {min(rels):.2f}–{max(rels):.2f}× optimum)"
+            if cuts:
+                label += " (breaks the move rules)"
+            ax.plot(xs, ys, marker="o", label=label)
     for name, pts in report.get("criterion_points", {}).items():
         ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="s", linestyle="--", label=name)
     ax.set_xscale("log")
