@@ -9,9 +9,10 @@
 //! order if it begins there, else with any unused edge that begins there, else, as a last
 //! resort reported as a warning, with an unused edge that *ends* there, walked against its
 //! ORNT. The ring closes when it is back at its first node. Each step uses up one edge, so a
-//! feature of `n` edges takes `O(n)` steps (hash maps keyed by node, drained lazily). A ring
-//! that cannot be closed is reported as an error naming its edges and the node where it broke,
-//! and is left out; the rings that close are kept.
+//! feature of `n` edges takes `O(n)` steps (per node, a list of its edges in FSPT order from
+//! which used ones are unlinked as met). A ring that cannot be closed is reported as an error
+//! naming its edges and the node where it broke, and is left out; the rings that close are
+//! kept.
 //!
 //! Masked edges (MASK 1) are part of the boundary like any other: masking affects drawing only.
 //!
@@ -20,11 +21,13 @@
 //! S-57 lists the exterior ring first with USAG 1 (or 3, exterior truncated by the data limit)
 //! and the holes with USAG 2, but producers are not always careful, so the decision is made
 //! geometrically: rings are nested by exact point-in-ring tests on the stored integer
-//! coordinates; a ring inside an even number of rings is an exterior, inside an odd number a
-//! hole of the smallest ring that contains it. Several exteriors make several polygons. Where
-//! the geometry contradicts USAG (a USAG 2 ring inside no exterior, kept as an exterior; a
-//! USAG 1/3 ring inside an exterior, used as a hole) a warning is reported. Orientation then
-//! follows RFC 7946: exteriors counter-clockwise, holes clockwise, every ring closed.
+//! coordinates (after a bounding-box test; on a large ring, only the runs of segments whose
+//! `y` range holds the point are read); a ring inside an even number of rings is an exterior,
+//! inside an odd number a hole of the smallest ring that contains it. Several exteriors make
+//! several polygons. Where the geometry contradicts USAG (a USAG 2 ring inside no exterior,
+//! kept as an exterior; a USAG 1/3 ring inside an exterior, used as a hole) a warning is
+//! reported. Orientation then follows RFC 7946: exteriors counter-clockwise, holes clockwise,
+//! every ring closed.
 
 use std::collections::HashMap;
 use std::mem;

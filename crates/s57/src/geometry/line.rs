@@ -7,15 +7,26 @@ use crate::records::{CellRecords, FeatureRecord, VectorKey, RCNM_EDGE};
 
 /// Assembles a line feature: each FSPT edge walked in its orientation; an edge that begins at
 /// the node (by identity) where the previous one ended continues the chain, anything else
-/// starts a new chain.
+/// starts a new chain. `current` is working memory for the chain being built (cleared here).
 pub(crate) fn assemble(
     cell: &CellRecords,
     feature: &FeatureRecord,
     scale: Scale,
+    current: &mut Vec<Pt>,
     issues: &mut Vec<GeometryIssue>,
 ) -> Geometry {
-    let mut chains: Vec<Vec<Pt>> = Vec::new();
-    let mut current: Vec<Pt> = Vec::new();
+    let mut chains: Vec<Vec<LonLat>> = Vec::new();
+    let mut short = 0usize;
+    // A finished chain goes out in degrees; one of fewer than two positions is left out.
+    let mut finish = |current: &mut Vec<Pt>| {
+        if current.len() >= 2 {
+            chains.push(current.iter().map(|&p| scale.lonlat(p)).collect());
+        } else {
+            short += 1;
+        }
+        current.clear();
+    };
+    current.clear();
     let mut current_end: Option<VectorKey> = None;
     for sp in &feature.fspt {
         if sp.target.0 != RCNM_EDGE {
@@ -34,34 +45,24 @@ pub(crate) fn assemble(
         };
         let joins = !current.is_empty() && e.begin.is_some() && e.begin == current_end;
         if !joins && !current.is_empty() {
-            chains.push(std::mem::take(&mut current));
+            finish(current);
         }
         // When joining, the chain already ends with this edge's begin node.
-        e.push_points(&mut current, joins);
+        e.push_points(current, joins);
         current_end = e.end;
     }
     if !current.is_empty() {
-        chains.push(current);
+        finish(current);
     }
-    let before = chains.len();
-    chains.retain(|c| c.len() >= 2);
-    if chains.len() < before {
+    if short > 0 {
         issues.push(GeometryIssue {
             severity: Severity::Warning,
             field: "FSPT",
-            message: format!(
-                "{} chain(s) of fewer than two positions left out of the line",
-                before - chains.len()
-            ),
+            message: format!("{short} chain(s) of fewer than two positions left out of the line"),
         });
     }
     if chains.is_empty() {
         return Geometry::None;
     }
-    Geometry::Line(
-        chains
-            .iter()
-            .map(|c| c.iter().map(|&p| scale.lonlat(p)).collect::<Vec<LonLat>>())
-            .collect(),
-    )
+    Geometry::Line(chains)
 }

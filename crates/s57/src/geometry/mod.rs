@@ -70,6 +70,8 @@ pub fn assemble(
 pub struct Assembler<'a> {
     cell: &'a CellRecords,
     area: area::Scratch<'a>,
+    /// The chain being built by line assembly.
+    line: Vec<Pt>,
 }
 
 impl<'a> Assembler<'a> {
@@ -78,6 +80,7 @@ impl<'a> Assembler<'a> {
         Self {
             cell,
             area: area::Scratch::default(),
+            line: Vec::new(),
         }
     }
 
@@ -87,55 +90,47 @@ impl<'a> Assembler<'a> {
         feature: &FeatureRecord,
         issues: &mut Vec<GeometryIssue>,
     ) -> Geometry {
-        assemble_with(self.cell, feature, &mut self.area, issues)
-    }
-}
-
-fn assemble_with<'a>(
-    cell: &'a CellRecords,
-    feature: &FeatureRecord,
-    scratch: &mut area::Scratch<'a>,
-    issues: &mut Vec<GeometryIssue>,
-) -> Geometry {
-    if feature.prim == 255 || !matches!(feature.prim, 1..=3) {
-        if feature.prim != 255 {
+        let cell = self.cell;
+        if feature.prim == 255 || !matches!(feature.prim, 1..=3) {
+            if feature.prim != 255 {
+                issues.push(GeometryIssue {
+                    severity: Severity::Warning,
+                    field: "FRID",
+                    message: format!(
+                        "unknown geometric primitive PRIM {}; no geometry",
+                        feature.prim
+                    ),
+                });
+            }
+            return Geometry::None;
+        }
+        if feature.fspt.is_empty() {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FRID",
+                field: "FSPT",
                 message: format!(
-                    "unknown geometric primitive PRIM {}; no geometry",
+                    "feature of primitive PRIM {} has no spatial pointers; no geometry",
                     feature.prim
                 ),
             });
+            return Geometry::None;
         }
-        return Geometry::None;
-    }
-    if feature.fspt.is_empty() {
-        issues.push(GeometryIssue {
-            severity: Severity::Warning,
-            field: "FSPT",
-            message: format!(
-                "feature of primitive PRIM {} has no spatial pointers; no geometry",
-                feature.prim
-            ),
-        });
-        return Geometry::None;
-    }
-    if cell.dspm.comf == 0 {
-        issues.push(GeometryIssue {
-            severity: Severity::Error,
-            field: "DSPM",
-            message: "coordinate multiplication factor COMF is 0; no geometry".to_owned(),
-        });
-        return Geometry::None;
-    }
-    let scale = Scale {
-        comf: f64::from(cell.dspm.comf),
-    };
-    match feature.prim {
-        1 => point(cell, feature, scale, issues),
-        2 => line::assemble(cell, feature, scale, issues),
-        _ => area::assemble(cell, feature, scale, scratch, issues),
+        if cell.dspm.comf == 0 {
+            issues.push(GeometryIssue {
+                severity: Severity::Error,
+                field: "DSPM",
+                message: "coordinate multiplication factor COMF is 0; no geometry".to_owned(),
+            });
+            return Geometry::None;
+        }
+        let scale = Scale {
+            comf: f64::from(cell.dspm.comf),
+        };
+        match feature.prim {
+            1 => point(cell, feature, scale, issues),
+            2 => line::assemble(cell, feature, scale, &mut self.line, issues),
+            _ => area::assemble(cell, feature, scale, &mut self.area, issues),
+        }
     }
 }
 
@@ -453,6 +448,30 @@ mod tests {
                 ll(&[(5.0, 5.0), (0.0, 0.0)]),
             ])
         );
+    }
+
+    #[test]
+    fn line_leaves_out_chains_of_one_position() {
+        // Edge 22 starts at node 9, which is not in the cell: its chain is node 3 alone.
+        let cell = Cell::new()
+            .node(1, 0, 0)
+            .node(2, 10, 0)
+            .node(3, 20, 0)
+            .edge(21, 1, 2, &[])
+            .edge(22, 9, 3, &[]);
+        let mut issues = Vec::new();
+        let f = feature(2, fspt(&[(21, 1, 255), (22, 1, 255)]));
+        let g = assemble(&cell.0, &f, &mut issues);
+        assert_eq!(g, Geometry::Line(vec![ll(&[(0.0, 0.0), (1.0, 0.0)])]));
+        let messages: Vec<&str> = issues.iter().map(|i| i.message.as_str()).collect();
+        assert_eq!(
+            messages.last().copied(),
+            Some("1 chain(s) of fewer than two positions left out of the line"),
+            "{issues:?}"
+        );
+        // With edge 21 gone as well, nothing is left.
+        let f = feature(2, fspt(&[(22, 1, 255)]));
+        assert_eq!(assemble(&cell.0, &f, &mut issues), Geometry::None);
     }
 
     #[test]
