@@ -70,8 +70,11 @@ pub(crate) fn signed_area2(ring: &[Pt]) -> i128 {
     let term = |a: &Pt, b: &Pt| {
         i128::from(i64::from(a.x) * i64::from(b.y) - i64::from(b.x) * i64::from(a.y))
     };
-    let mut sum: i128 = ring.windows(2).map(|w| term(&w[0], &w[1])).sum();
-    sum += term(last, first);
+    let next = ring.get(1..).unwrap_or_default();
+    let mut sum = term(last, first);
+    for (a, b) in ring.iter().zip(next) {
+        sum += term(a, b);
+    }
     sum
 }
 
@@ -156,8 +159,16 @@ fn locate_scaled(px: i64, py: i64, ring: &[Pt], k: i64, index: Option<&RingIndex
                 .enumerate()
                 .filter(|(_, &(lo, hi))| k * i64::from(lo) <= py && py <= k * i64::from(hi));
             let chunk = RingIndex::CHUNK;
-            let segments = runs.flat_map(|(c, _)| segments.clone().skip(c * chunk).take(chunk));
-            locate_segments(px, py, segments, k)
+            // The positions of run `c`: its segments join consecutive ones.
+            let run = |(c, _): (usize, _)| {
+                let start = c * chunk;
+                let pts = ring
+                    .get(start..=(start + chunk).min(next.len()))
+                    .unwrap_or_default();
+                let ends = pts.get(1..).unwrap_or_default();
+                pts.iter().copied().zip(ends.iter().copied())
+            };
+            locate_segments(px, py, runs.flat_map(run), k)
         }
         _ => locate_segments(px, py, segments, k),
     }
