@@ -61,6 +61,18 @@ impl AtomicFiles {
     where
         F: FnOnce(&mut BufWriter<&File>) -> io::Result<()>,
     {
+        // A device, FIFO or socket (`-o /dev/null`, `/dev/stdout`, a named pipe) cannot be
+        // replaced by a rename — that would put a regular file in its place. Such outputs are
+        // streams: written straight away, not atomic.
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(|e| OutputError::new(path, e))?;
+            let mut w = BufWriter::with_capacity(1 << 16, &file);
+            write(&mut w).map_err(|e| OutputError::new(path, e))?;
+            return w.flush().map_err(|e| OutputError::new(path, e));
+        }
         let dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
@@ -175,6 +187,24 @@ mod tests {
         assert_eq!(done.len(), 2);
         assert_eq!(names(dir.path()), ["a", "b"]);
         assert_eq!(std::fs::read(dir.path().join("b")).unwrap(), b"2");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_to_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let null = Path::new("/dev/null");
+        if !std::fs::metadata(null).is_ok_and(|m| m.file_type().is_char_device()) {
+            return; // no /dev/null device on this system
+        }
+        write_atomic(null, |w| w.write_all(b"route")).unwrap();
+        let mut files = AtomicFiles::new();
+        files.write(null, |w| w.write_all(b"grid")).unwrap();
+        files.commit().unwrap();
+        assert!(std::fs::metadata(null)
+            .unwrap()
+            .file_type()
+            .is_char_device());
     }
 
     #[test]
