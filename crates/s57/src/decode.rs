@@ -42,6 +42,22 @@ pub(crate) struct DecodedVector {
     pub has_sg3d: bool,
 }
 
+impl DecodedVector {
+    /// A vector record from its VRID, before any of its other fields are read.
+    fn new(record: VectorRecord, ruin: u8) -> Self {
+        Self {
+            record,
+            ruin,
+            vrpc: None,
+            sgcc: None,
+            has_attv: false,
+            has_vrpt: false,
+            has_sg2d: false,
+            has_sg3d: false,
+        }
+    }
+}
+
 /// A feature record as found in a file, with its update instruction and controls.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct DecodedFeature {
@@ -52,6 +68,20 @@ pub(crate) struct DecodedFeature {
     pub fspc: Option<Control>,
     pub has_attf: bool,
     pub has_natf: bool,
+}
+
+impl DecodedFeature {
+    /// A feature record from its FRID, before any of its other fields are read.
+    fn new(record: FeatureRecord, ruin: u8) -> Self {
+        Self {
+            record,
+            ruin,
+            ffpc: None,
+            fspc: None,
+            has_attf: false,
+            has_natf: false,
+        }
+    }
 }
 
 /// Every record of one file.
@@ -575,44 +605,32 @@ fn one_field(
             }
             (b"VRID", _) if levels.layouts.vrid && prefix::<8>(&field).is_some() => {
                 let [rcnm, i0, i1, i2, i3, v0, v1, ruin] = prefix::<8>(&field).unwrap_or_default();
-                *kind = Kind::Vector(DecodedVector {
-                    record: VectorRecord {
+                *kind = Kind::Vector(DecodedVector::new(
+                    VectorRecord {
                         rcnm,
                         rcid: le32([i0, i1, i2, i3]),
                         rver: le16([v0, v1]),
                         ..VectorRecord::default()
                     },
                     ruin,
-                    vrpc: None,
-                    sgcc: None,
-                    has_attv: false,
-                    has_vrpt: false,
-                    has_sg2d: false,
-                    has_sg3d: false,
-                });
+                ));
             }
             (b"VRID", _) => {
-                *kind = Kind::Vector(DecodedVector {
-                    record: VectorRecord {
+                *kind = Kind::Vector(DecodedVector::new(
+                    VectorRecord {
                         rcnm: u8_of(uint(&field, "RCNM")?),
                         rcid: u32_of(uint(&field, "RCID")?),
                         rver: u16_of(uint(&field, "RVER")?),
                         ..VectorRecord::default()
                     },
-                    ruin: u8_of(uint(&field, "RUIN")?),
-                    vrpc: None,
-                    sgcc: None,
-                    has_attv: false,
-                    has_vrpt: false,
-                    has_sg2d: false,
-                    has_sg3d: false,
-                });
+                    u8_of(uint(&field, "RUIN")?),
+                ));
             }
             (b"FRID", _) if levels.layouts.frid && prefix::<12>(&field).is_some() => {
                 let [_rcnm, i0, i1, i2, i3, prim, grup, o0, o1, v0, v1, ruin] =
                     prefix::<12>(&field).unwrap_or_default();
-                *kind = Kind::Feature(DecodedFeature {
-                    record: FeatureRecord {
+                *kind = Kind::Feature(DecodedFeature::new(
+                    FeatureRecord {
                         rcid: le32([i0, i1, i2, i3]),
                         prim,
                         grup,
@@ -621,15 +639,11 @@ fn one_field(
                         ..FeatureRecord::default()
                     },
                     ruin,
-                    ffpc: None,
-                    fspc: None,
-                    has_attf: false,
-                    has_natf: false,
-                });
+                ));
             }
             (b"FRID", _) => {
-                *kind = Kind::Feature(DecodedFeature {
-                    record: FeatureRecord {
+                *kind = Kind::Feature(DecodedFeature::new(
+                    FeatureRecord {
                         rcid: u32_of(uint(&field, "RCID")?),
                         prim: u8_of(uint(&field, "PRIM")?),
                         grup: u8_of(uint(&field, "GRUP")?),
@@ -637,12 +651,8 @@ fn one_field(
                         rver: u16_of(uint(&field, "RVER")?),
                         ..FeatureRecord::default()
                     },
-                    ruin: u8_of(uint(&field, "RUIN")?),
-                    ffpc: None,
-                    fspc: None,
-                    has_attf: false,
-                    has_natf: false,
-                });
+                    u8_of(uint(&field, "RUIN")?),
+                ));
             }
             (b"ATTV", Kind::Vector(v)) => {
                 v.has_attv = true;
