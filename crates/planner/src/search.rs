@@ -32,42 +32,31 @@ pub struct GridPath {
 }
 
 /// An open-list entry: the open list pops the smallest `f`, then the smallest `h` (the
-/// deepest node), then the smallest index. Costs are non-negative, so
-/// their IEEE bit patterns order like the numbers and the comparison is on integers; the order
-/// is total, so every search is deterministic.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Entry {
-    /// `f.to_bits()`.
-    f: u64,
-    /// `(h as f32).to_bits() << 32 | index`.
-    tie: u64,
-}
+/// deepest node), then the smallest index. Costs are non-negative, so their IEEE bit patterns
+/// order like the numbers: the whole order is one `u128` comparison
+/// (`f` bits · `h` as `f32` bits · index), total and branch-free, so every search is
+/// deterministic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct Entry(u128);
 
 impl Entry {
     #[inline]
     pub(crate) fn new(f: f64, h: f64, index: usize) -> Self {
-        Self {
-            f: f.to_bits(),
-            tie: (u64::from((h as f32).to_bits()) << 32) | index as u64,
-        }
+        Self(
+            (u128::from(f.to_bits()) << 64)
+                | (u128::from((h as f32).to_bits()) << 32)
+                | (index as u128 & 0xFFFF_FFFF),
+        )
     }
 
     #[inline]
     pub(crate) fn index(&self) -> usize {
-        (self.tie & 0xFFFF_FFFF) as usize
+        (self.0 & 0xFFFF_FFFF) as usize
     }
 }
 
-impl Entry {
-    /// The order key: smaller pops first.
-    #[inline]
-    fn key(&self) -> (u64, u64) {
-        (self.f, self.tie)
-    }
-}
-
-/// A 4-ary min-heap of [`Entry`]s: shallower than a binary heap and its four children share
-/// a cache line, which matters on open lists of hundreds of thousands of entries.
+/// A 4-ary min-heap of [`Entry`]s: shallower than a binary heap, its four children share a
+/// cache line, and the smallest of four is picked without branches.
 #[derive(Debug, Default)]
 pub(crate) struct OpenList {
     items: Vec<Entry>,
@@ -87,13 +76,13 @@ impl OpenList {
     pub(crate) fn push(&mut self, e: Entry) {
         let mut at = self.items.len();
         self.items.push(e);
-        let key = e.key();
         while at > 0 {
             let up = (at - 1) / 4;
-            if self.items[up].key() <= key {
+            let parent = self.items[up];
+            if parent <= e {
                 break;
             }
-            self.items[at] = self.items[up];
+            self.items[at] = parent;
             at = up;
         }
         self.items[at] = e;
@@ -108,27 +97,34 @@ impl OpenList {
         if n == 0 {
             return Some(top);
         }
-        let key = last.key();
         let mut at = 0;
         loop {
             let first = 4 * at + 1;
-            if first >= n {
-                break;
-            }
-            let end = (first + 4).min(n);
-            let mut best = first;
-            let mut best_key = self.items[first].key();
-            for k in first + 1..end {
-                let kk = self.items[k].key();
-                if kk < best_key {
-                    best = k;
-                    best_key = kk;
+            let (best, best_e) = if let Some(c) = self.items.get(first..first + 4) {
+                let (i01, e01) = if c[1] < c[0] { (1, c[1]) } else { (0, c[0]) };
+                let (i23, e23) = if c[3] < c[2] { (3, c[3]) } else { (2, c[2]) };
+                if e23 < e01 {
+                    (first + i23, e23)
+                } else {
+                    (first + i01, e01)
                 }
-            }
-            if best_key >= key {
+            } else if first < n {
+                let mut best = first;
+                let mut best_e = self.items[first];
+                for k in first + 1..n {
+                    if self.items[k] < best_e {
+                        best = k;
+                        best_e = self.items[k];
+                    }
+                }
+                (best, best_e)
+            } else {
+                break;
+            };
+            if best_e >= last {
                 break;
             }
-            self.items[at] = self.items[best];
+            self.items[at] = best_e;
             at = best;
         }
         self.items[at] = last;
