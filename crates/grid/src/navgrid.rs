@@ -5,7 +5,8 @@
 //! edge and column 0 along the **west** edge (image order). Each cell is one packed `u32`:
 //! bit 31 = blocked, bits 27–30 = number of blocked 8-neighbours (0–8), bits 0–26 = index of
 //! the reason it is blocked (0 = none). The weights are derived from the neighbour count on
-//! demand, never stored.
+//! demand, never stored — unless the caller replaced them with its own per-cell weights
+//! ([`NavGrid::with_weights`]), which are then kept beside the cells (4 more bytes per cell).
 
 use encroute_s57::{LonLat, ObjectClass};
 use rayon::prelude::*;
@@ -160,6 +161,8 @@ pub struct NavGrid {
     frame: Frame,
     cell_w_m: f64,
     cell_h_m: f64,
+    /// The caller's own weights, row-major (infinity for blocked cells), when given.
+    custom_weights: Option<Vec<f32>>,
 }
 
 impl NavGrid {
@@ -235,6 +238,7 @@ impl NavGrid {
             frame,
             cell_w_m,
             cell_h_m,
+            custom_weights: None,
         })
     }
 
@@ -275,6 +279,7 @@ impl NavGrid {
             frame,
             cell_w_m,
             cell_h_m,
+            custom_weights: None,
         })
     }
 
@@ -343,15 +348,74 @@ impl NavGrid {
             .map_or(8, |&c| ((c & COUNT_MASK) >> COUNT_SHIFT) as u8)
     }
 
-    /// The paper's safety weight of the cell at `index` ([`safety_weight`] of its neighbour
-    /// count), or infinity for a blocked cell.
+    /// The weight of the cell at `index`: the paper's safety weight ([`safety_weight`] of its
+    /// neighbour count), or the caller's own weight when the grid has
+    /// [custom weights](Self::with_weights); infinity for a blocked cell.
     #[inline]
     pub fn weight(&self, index: usize) -> f32 {
         if self.is_blocked(index) {
             f32::INFINITY
+        } else if let Some(w) = &self.custom_weights {
+            w.get(index).copied().unwrap_or(f32::INFINITY)
         } else {
             safety_weight(self.blocked_neighbours(index))
         }
+    }
+
+    /// Replaces the paper's safety weights by the caller's own, one per cell, row-major
+    /// (e.g. a cost map from another tool). Every move of the planners then costs its length
+    /// times the weight of the cell it enters. Blocked cells stay blocked whatever their
+    /// weight (it is stored as infinity).
+    ///
+    /// # Errors
+    /// [`GridError::Shape`] when there are not `width × height` weights;
+    /// [`GridError::InvalidInput`] when a free cell's weight is not a finite number of at
+    /// least 1 (a weight below 1 would make a move cheaper than its length, and the
+    /// planners' distance heuristics would no longer be admissible). The error names the row
+    /// and column of the first such cell.
+    pub fn with_weights(mut self, mut weights: Vec<f32>) -> Result<Self, GridError> {
+        if weights.len() != self.cells.len() {
+            return Err(GridError::Shape {
+                message: format!(
+                    "{} weights were given for a grid of {} × {} = {} cells",
+                    weights.len(),
+                    self.width,
+                    self.height,
+                    self.cells.len()
+                ),
+            });
+        }
+        let bad = self
+            .cells
+            .par_iter()
+            .zip(weights.par_iter())
+            .position_first(|(&c, &w)| c & BLOCKED_BIT == 0 && !(w.is_finite() && w >= 1.0));
+        if let Some(i) = bad {
+            let cell = self.cell(i);
+            return Err(GridError::InvalidInput {
+                message: format!(
+                    "the weight of the free cell at row {}, column {} is {}; every free cell needs a finite weight of at least 1",
+                    cell.row, cell.col, weights[i]
+                ),
+            });
+        }
+        self.cells
+            .par_iter()
+            .zip(weights.par_iter_mut())
+            .for_each(|(&c, w)| {
+                if c & BLOCKED_BIT != 0 {
+                    *w = f32::INFINITY;
+                }
+            });
+        self.custom_weights = Some(weights);
+        Ok(self)
+    }
+
+    /// The caller's own weights given with [`with_weights`](Self::with_weights) (row-major,
+    /// infinity for blocked cells), or `None` when the grid uses the paper's weights.
+    #[inline]
+    pub fn custom_weights(&self) -> Option<&[f32]> {
+        self.custom_weights.as_deref()
     }
 
     /// Why the cell at `index` is blocked, when known.
@@ -451,8 +515,12 @@ impl NavGrid {
         }
     }
 
-    /// The safety weights, row-major (infinity for blocked cells).
+    /// The weights of all cells, row-major (infinity for blocked cells): the paper's safety
+    /// weights, or the caller's own when given.
     pub fn weights(&self) -> Vec<f32> {
+        if let Some(w) = &self.custom_weights {
+            return w.clone();
+        }
         (0..self.cells.len())
             .into_par_iter()
             .map(|i| self.weight(i))
@@ -562,6 +630,38 @@ mod tests {
         let ll = g.center_of(c);
         assert!((ll.lon - -76.3).abs() < 0.01 && (ll.lat - 38.7).abs() < 0.01);
         assert_eq!(g.cell_of(ll), Some(c));
+    }
+
+    #[test]
+    fn custom_weights_replace_the_papers_and_are_checked() {
+        let mut mask = vec![false; 12];
+        mask[5] = true;
+        let g = NavGrid::from_mask(frame(), 4, 3, &mask).unwrap();
+        assert!(g.custom_weights().is_none());
+        let mut w: Vec<f32> = (0..12).map(|i| 1.0 + i as f32).collect();
+        w[5] = 0.0; // blocked: any value, stored as infinity
+        let g = g.with_weights(w).unwrap();
+        assert_eq!(g.weight(0), 1.0);
+        assert_eq!(g.weight(11), 12.0);
+        assert!(g.weight(5).is_infinite());
+        assert!(g.custom_weights().unwrap()[5].is_infinite());
+        assert_eq!(g.weights()[7], 8.0);
+        // A free cell below 1 or not finite is refused with its row and column.
+        let g = NavGrid::from_mask(frame(), 4, 3, &mask).unwrap();
+        let mut w = vec![1.0f32; 12];
+        w[6] = 0.5;
+        let err = g.clone().with_weights(w).unwrap_err().to_string();
+        assert!(
+            err.contains("row 1, column 2") && err.contains("0.5"),
+            "{err}"
+        );
+        let mut w = vec![1.0f32; 12];
+        w[0] = f32::NAN;
+        assert!(g.clone().with_weights(w).is_err());
+        assert!(matches!(
+            g.with_weights(vec![1.0; 11]),
+            Err(GridError::Shape { .. })
+        ));
     }
 
     #[test]

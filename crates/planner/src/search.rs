@@ -247,10 +247,13 @@ impl Moves {
         }
     }
 
-    /// Safety weight of a free cell.
+    /// Weight of a free cell: the paper's safety weight, or the grid's custom weight.
     #[inline]
     pub(crate) fn weight(&self, grid: &NavGrid, j: usize) -> f64 {
-        self.weight_of_count[usize::from(grid.blocked_neighbours(j).min(8))]
+        match grid.custom_weights() {
+            None => self.weight_of_count[usize::from(grid.blocked_neighbours(j).min(8))],
+            Some(w) => w.get(j).map_or(f64::INFINITY, |&w| f64::from(w)),
+        }
     }
 
     /// Metric position of a cell centre: metres east and south of the grid's north-west

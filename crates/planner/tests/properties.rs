@@ -230,8 +230,46 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
 }
 
+/// A random grid with the caller's own weights (1–20 per cell, as a robot's cost map would
+/// give) in place of the paper's.
+fn case_with_weights() -> impl Strategy<Value = Option<(Case, Vec<f32>)>> {
+    case()
+        .prop_flat_map(|c| {
+            let n = c.as_ref().map_or(0, |c| c.mask.len());
+            (Just(c), proptest::collection::vec(1.0f32..20.0, n))
+        })
+        .prop_map(|(c, w)| c.map(|c| (c, w)))
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn optimal_planners_agree_with_the_reference_on_custom_weights(cw in case_with_weights()) {
+        let Some((case, weights)) = cw else { return Ok(()); };
+        let grid = case.grid().with_weights(weights).expect("weights are at least 1");
+        let (s, g) = (case.start, case.goal);
+        let mut space = SearchSpace::new();
+        let want = reference(&grid, s, g, Model::Entered);
+        let d = dijkstra(&grid, &mut space, s, g, true);
+        let a = astar(&grid, &mut space, s, g, true);
+        let ia = improved_astar(&grid, &mut space, s, g, true);
+        match want {
+            None => prop_assert!(d.is_none() && a.is_none() && ia.is_none()),
+            Some(cost) => {
+                for (name, p) in [("dijkstra", d), ("astar", a), ("improved-astar", ia)] {
+                    let p = p.unwrap();
+                    let pic = art(&grid, &p.cells, s, g);
+                    prop_assert!(close(p.cost, cost), "{name}: cost {} vs reference {cost}\n{pic}", p.cost);
+                    prop_assert!(close(encroute_planner::grid_path_cost(&grid, &p.cells, true), p.cost), "{name}: reported cost is not the path's cost\n{pic}");
+                }
+            }
+        }
+        if let Some(t) = theta_star(&grid, &mut space, s, g, true) {
+            let best = reference(&grid, s, g, Model::Integrated).unwrap_or(f64::INFINITY);
+            prop_assert!(t.cost <= best * (1.0 + 1e-9), "theta* {} above the integrated grid optimum {best}", t.cost);
+        }
+    }
 
     #[test]
     fn optimal_planners_agree_with_the_reference(case in case()) {
