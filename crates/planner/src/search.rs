@@ -3,18 +3,18 @@
 //! all run with different heuristics (functions of a cell's row and column).
 //!
 //! # Memory
-//! Per cell the search keeps an `f64` g-cost (8 bytes) and a `u32` parent whose top bit is
-//! the closed flag (4 bytes): **12 bytes per cell**. On top of that come the open list
+//! Per cell the search keeps an `f64` g-cost whose sign bit is the closed flag (8 bytes) and a
+//! `u32` parent (4 bytes): **12 bytes per cell**. Costs are never negative, so a closed cell
+//! stores `−g`: the test "does this move improve the neighbour" (`g_new < g[j]`) fails for a
+//! closed neighbour by itself, and the hot loop reads one array per neighbour instead of two. On top of that come the open list
 //! (a 4-ary heap, 16 bytes per queued entry) and the list of touched cells (4 bytes per touched cell), both
 //! proportional to the cells the search reaches, not to the grid.
 //! [`SearchSpace::memory_bytes`] reports the current total.
 
 use encroute_grid::{safety_weight, NavGrid};
 
-/// Top bit of a parent entry: the cell is closed (expanded).
-pub(crate) const CLOSED: u32 = 1 << 31;
 /// Parent value of a cell without parent (the start, or not reached).
-pub(crate) const NO_PARENT: u32 = CLOSED - 1;
+pub(crate) const NO_PARENT: u32 = u32::MAX >> 1;
 /// The largest number of cells a search can handle (indices must fit in 31 bits).
 pub const MAX_CELLS: usize = NO_PARENT as usize;
 
@@ -132,7 +132,7 @@ impl OpenList {
     }
 }
 
-/// Reusable search buffers for one grid size: g-costs, parents with closed flags, the open
+/// Reusable search buffers for one grid size: g-costs with closed flags, parents, the open
 /// list and the touched-cell list. Reusing one `SearchSpace` across searches avoids
 /// allocating and clearing per search: only the cells the previous search touched are reset.
 #[derive(Debug, Default)]
@@ -193,9 +193,22 @@ impl SearchSpace {
         self.parent[j] = parent;
     }
 
+    /// True when the cell has been expanded (its stored cost is negated, `−0.0` included).
     #[inline]
     pub(crate) fn is_closed(&self, j: usize) -> bool {
-        self.parent[j] & CLOSED != 0
+        self.g[j].is_sign_negative()
+    }
+
+    /// Marks a reached cell as expanded.
+    #[inline]
+    pub(crate) fn close(&mut self, j: usize) {
+        self.g[j] = -self.g[j];
+    }
+
+    /// The cost of the best path found to a cell so far (infinity when not reached).
+    #[inline]
+    pub(crate) fn cost(&self, j: usize) -> f64 {
+        self.g[j].abs()
     }
 
     /// The path from the start to `goal` by following parents.
@@ -203,7 +216,7 @@ impl SearchSpace {
         let mut cells = vec![goal as u32];
         let mut at = goal;
         loop {
-            let p = self.parent[at] & !CLOSED;
+            let p = self.parent[at];
             if p == NO_PARENT {
                 break;
             }
@@ -353,16 +366,16 @@ pub(crate) fn best_first(
         if space.is_closed(i) {
             continue;
         }
-        space.parent[i] |= CLOSED;
+        let gi = space.g[i];
+        space.close(i);
         expanded += 1;
         if i == goal {
             return Some(GridPath {
                 cells: space.trace(goal),
-                cost: space.g[goal],
+                cost: gi,
                 expanded,
             });
         }
-        let gi = space.g[i];
         moves.for_each_move(grid, i, |j, rj, cj, len| {
             let cost = if weighted {
                 len * moves.weight(grid, j)
@@ -370,9 +383,9 @@ pub(crate) fn best_first(
                 len
             };
             let ng = gi + cost;
-            // A closed cell already has its optimal cost (consistent heuristic), so it fails
-            // the first test; the second guards against rounding.
-            if ng < space.g[j] && !space.is_closed(j) {
+            // A closed cell already has its optimal cost (consistent heuristic); its stored
+            // cost is negative, so the test fails for it whatever the rounding.
+            if ng < space.g[j] {
                 space.reach(j, ng, i as u32);
                 let hj = h(rj, cj);
                 space.heap.push(Entry::new(ng + hj, hj, j));

@@ -14,7 +14,7 @@
 
 use encroute_grid::NavGrid;
 
-use crate::search::{Entry, GridPath, Moves, SearchSpace, CLOSED, MAX_CELLS, NO_PARENT};
+use crate::search::{Entry, GridPath, Moves, SearchSpace, MAX_CELLS, NO_PARENT};
 use crate::supercover::walk;
 
 /// The integrated cost of the straight segment between the centres of cells `a` and `b`
@@ -94,22 +94,22 @@ pub fn theta_star(
         if space.is_closed(s) {
             continue;
         }
-        space.parent[s] |= CLOSED;
+        let gs = space.g[s];
+        space.close(s);
         expanded += 1;
         if s == goal {
             return Some(GridPath {
                 cells: space.trace(goal),
-                cost: space.g[goal],
+                cost: gs,
                 expanded,
             });
         }
-        let gs = space.g[s];
         let ws = moves.weight(grid, s);
-        let p = space.parent[s] & !CLOSED;
+        let p = space.parent[s];
         let (gp, pp) = if p == NO_PARENT {
             (f64::INFINITY, 0)
         } else {
-            (space.g[p as usize], p as usize)
+            (space.cost(p as usize), p as usize)
         };
         moves.for_each_move(grid, s, |j, rj, cj, len| {
             if space.is_closed(j) {
