@@ -58,22 +58,22 @@ impl Entry {
 /// A 4-ary min-heap of [`Entry`]s: shallower than a binary heap, its four children share a
 /// cache line, and the smallest of four is picked without branches.
 #[derive(Debug, Default)]
-pub(crate) struct OpenList {
+struct Heap4 {
     items: Vec<Entry>,
 }
 
-impl OpenList {
+impl Heap4 {
     #[inline]
     pub(crate) fn clear(&mut self) {
         self.items.clear();
     }
 
-    pub(crate) fn capacity(&self) -> usize {
+    fn capacity(&self) -> usize {
         self.items.capacity()
     }
 
     #[inline]
-    pub(crate) fn push(&mut self, e: Entry) {
+    fn push(&mut self, e: Entry) {
         let mut at = self.items.len();
         self.items.push(e);
         while at > 0 {
@@ -89,7 +89,7 @@ impl OpenList {
     }
 
     #[inline]
-    pub(crate) fn pop(&mut self) -> Option<Entry> {
+    fn pop(&mut self) -> Option<Entry> {
         let top = *self.items.first()?;
         // cannot fail: the list is not empty
         let last = self.items.pop().unwrap_or(top);
@@ -132,6 +132,155 @@ impl OpenList {
     }
 }
 
+/// Number of bucket slots in the ring of the open list (a power of two).
+const RING: u64 = 4096;
+
+/// The open list: an exact priority queue of [`Entry`]s shaped for best-first search.
+///
+/// Entries are grouped in buckets of `f` width `Δ` (`bucket = ⌊f / Δ⌋`). Only the current
+/// bucket is a heap; the buckets after it, up to `RING`, are unsorted vectors in a ring, and
+/// farther ones share one unsorted overflow vector. A bucket becomes the heap when the search
+/// reaches it, so pops sift through a few dozen entries instead of the thousands a single
+/// heap holds (the heap was two thirds of the search's instructions).
+///
+/// The order is exactly that of one heap of all entries: every entry outside the current
+/// heap lies in a later bucket, hence has a larger `f`. An `f` below the current bucket
+/// (rounding, or the non-monotone `f` of Theta*) simply joins the current heap.
+#[derive(Debug)]
+pub(crate) struct OpenList {
+    /// `1 / Δ`.
+    inv_width: f64,
+    /// Every entry of `cur` lies in a bucket ≤ `cur_bucket`; every other entry in a later one.
+    cur_bucket: u64,
+    cur: Heap4,
+    /// Slot `b % RING` holds the entries of bucket `b`, `cur_bucket < b < cur_bucket + RING`.
+    ring: Vec<Vec<Entry>>,
+    /// Number of entries in the ring.
+    ring_len: usize,
+    /// Entries of buckets from `cur_bucket + RING` on (at the time they were pushed).
+    far: Vec<Entry>,
+    /// Smallest bucket in `far` (`u64::MAX` when empty).
+    far_min: u64,
+}
+
+impl Default for OpenList {
+    fn default() -> Self {
+        Self {
+            inv_width: 1.0,
+            cur_bucket: 0,
+            cur: Heap4::default(),
+            ring: (0..RING).map(|_| Vec::new()).collect(),
+            ring_len: 0,
+            far: Vec::new(),
+            far_min: u64::MAX,
+        }
+    }
+}
+
+impl OpenList {
+    /// Empties the list and sets the bucket width `Δ` (units of `f`). Any positive width
+    /// gives the same order; a width near the typical rise of `f` between pops is fastest.
+    pub(crate) fn reset(&mut self, width: f64) {
+        self.cur.clear();
+        if self.ring_len > 0 {
+            self.ring.iter_mut().for_each(Vec::clear);
+        }
+        self.ring_len = 0;
+        self.far.clear();
+        self.far_min = u64::MAX;
+        self.cur_bucket = 0;
+        self.inv_width = if width > 0.0 && width.is_finite() {
+            1.0 / width
+        } else {
+            1.0
+        };
+    }
+
+    /// Bytes held by the list's buffers.
+    pub(crate) fn memory_bytes(&self) -> usize {
+        let slots: usize = self.ring.iter().map(Vec::capacity).sum();
+        (self.cur.capacity() + slots + self.far.capacity()) * std::mem::size_of::<Entry>()
+            + self.ring.capacity() * std::mem::size_of::<Vec<Entry>>()
+    }
+
+    #[inline]
+    fn bucket(&self, e: Entry) -> u64 {
+        // f ≥ 0; the cast saturates for huge values and infinity.
+        (f64::from_bits((e.0 >> 64) as u64) * self.inv_width) as u64
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, e: Entry) {
+        let b = self.bucket(e);
+        self.place(e, b);
+    }
+
+    #[inline]
+    fn place(&mut self, e: Entry, b: u64) {
+        if b <= self.cur_bucket {
+            self.cur.push(e);
+        } else if b - self.cur_bucket < RING {
+            // cannot fail: the slot index is below RING, the ring's length
+            self.ring[(b % RING) as usize].push(e);
+            self.ring_len += 1;
+        } else {
+            self.far.push(e);
+            self.far_min = self.far_min.min(b);
+        }
+    }
+
+    #[inline]
+    pub(crate) fn pop(&mut self) -> Option<Entry> {
+        loop {
+            if let Some(e) = self.cur.pop() {
+                return Some(e);
+            }
+            if self.ring_len == 0 && self.far.is_empty() {
+                return None;
+            }
+            self.advance();
+        }
+    }
+
+    /// Makes the next non-empty bucket the current heap (the current heap is empty).
+    #[cold]
+    fn advance(&mut self) {
+        let next = if self.ring_len > 0 {
+            // A non-empty slot lies within RING − 1 steps; stop early at the overflow's first
+            // bucket, whose entries must come before later ones.
+            let mut b = self.cur_bucket + 1;
+            while b < self.far_min && self.ring[(b % RING) as usize].is_empty() {
+                b += 1;
+            }
+            b
+        } else {
+            self.far_min
+        };
+        self.cur_bucket = next;
+        let slot = (next % RING) as usize;
+        let mut entries = std::mem::take(&mut self.ring[slot]);
+        self.ring_len -= entries.len();
+        for &e in &entries {
+            self.cur.push(e);
+        }
+        entries.clear();
+        self.ring[slot] = entries;
+        if next >= self.far_min {
+            let far = std::mem::take(&mut self.far);
+            self.far_min = u64::MAX;
+            for &e in &far {
+                let b = self.bucket(e);
+                self.place(e, b);
+            }
+            if self.far.is_empty() {
+                // Keep the larger buffer for the next overflow.
+                self.far = far;
+                self.far.clear();
+            }
+        }
+    }
+}
+
 /// Reusable search buffers for one grid size: g-costs with closed flags, parents, the open
 /// list and the touched-cell list. Reusing one `SearchSpace` across searches avoids
 /// allocating and clearing per search: only the cells the previous search touched are reset.
@@ -152,7 +301,7 @@ impl SearchSpace {
     /// Buffers sized for `grid`.
     pub fn for_grid(grid: &NavGrid) -> Self {
         let mut s = Self::new();
-        s.prepare(grid.len());
+        s.prepare(grid.len(), 1.0);
         s
     }
 
@@ -160,12 +309,13 @@ impl SearchSpace {
     pub fn memory_bytes(&self) -> usize {
         self.g.capacity() * std::mem::size_of::<f64>()
             + self.parent.capacity() * std::mem::size_of::<u32>()
-            + self.heap.capacity() * std::mem::size_of::<Entry>()
+            + self.heap.memory_bytes()
             + self.touched.capacity() * std::mem::size_of::<u32>()
     }
 
-    /// Resets what the previous search touched and sizes the buffers for `n` cells.
-    pub(crate) fn prepare(&mut self, n: usize) {
+    /// Resets what the previous search touched and sizes the buffers for `n` cells; `step`
+    /// is the typical rise of `f` between pops (the open list's bucket width).
+    pub(crate) fn prepare(&mut self, n: usize, step: f64) {
         if self.g.len() != n {
             self.g.clear();
             self.g.resize(n, f64::INFINITY);
@@ -180,7 +330,7 @@ impl SearchSpace {
             }
         }
         self.touched.clear();
-        self.heap.clear();
+        self.heap.reset(step);
     }
 
     /// Marks a cell as reached with cost `g` from `parent`.
@@ -258,6 +408,12 @@ impl Moves {
             dd: dx.hypot(dy),
             weight_of_count,
         }
+    }
+
+    /// The open list's bucket width for searches on this grid: 1/256 of the shorter
+    /// cell side (measured fastest of 1/16 to 1/1024 on US4MD81M: a handful of pops per bucket).
+    pub(crate) fn bucket_width(&self) -> f64 {
+        self.dx.min(self.dy) / 256.0
     }
 
     /// Weight of a free cell: the paper's safety weight, or the grid's custom weight.
@@ -356,7 +512,7 @@ pub(crate) fn best_first(
         return None;
     }
     let moves = Moves::new(grid);
-    space.prepare(grid.len());
+    space.prepare(grid.len(), moves.bucket_width());
     space.reach(start, 0.0, NO_PARENT);
     let h0 = h(start / moves.width, start % moves.width);
     space.heap.push(Entry::new(h0, h0, start));
@@ -431,4 +587,60 @@ pub fn grid_path_cost(grid: &NavGrid, cells: &[u32], weighted: bool) -> f64 {
         };
     }
     total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// One step of an open-list workout: push an entry with this `f` (and a tie value), or pop.
+    #[derive(Debug, Clone)]
+    enum Op {
+        Push(f64, f64),
+        Pop,
+    }
+
+    fn op() -> impl Strategy<Value = Op> {
+        prop_oneof![
+            // Small steps around the current bucket, big jumps past the ring, exact ties.
+            3 => (0.0f64..50.0, 0.0f64..10.0).prop_map(|(f, h)| Op::Push(f, h)),
+            1 => (0.0f64..1e7, 0.0f64..10.0).prop_map(|(f, h)| Op::Push(f, h)),
+            1 => (0u8..4).prop_map(|k| Op::Push(f64::from(k), 1.0)),
+            1 => Just(Op::Push(f64::INFINITY, 0.0)),
+            3 => Just(Op::Pop),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn open_list_pops_in_the_order_of_one_heap(
+            ops in proptest::collection::vec(op(), 1..400),
+            width in prop_oneof![Just(0.05), Just(1.0), Just(7.5), Just(0.0), Just(f64::NAN)],
+        ) {
+            let mut list = OpenList::default();
+            // Reuse after a reset must not see old entries.
+            list.push(Entry::new(3.0, 0.0, 99));
+            list.reset(width);
+            let mut reference = std::collections::BinaryHeap::new();
+            let mut next = 0usize;
+            for op in ops {
+                match op {
+                    Op::Push(f, h) => {
+                        let e = Entry::new(f, h, next);
+                        next += 1;
+                        list.push(e);
+                        reference.push(std::cmp::Reverse(e));
+                    }
+                    Op::Pop => {
+                        prop_assert_eq!(list.pop(), reference.pop().map(|r| r.0));
+                    }
+                }
+            }
+            while let Some(std::cmp::Reverse(e)) = reference.pop() {
+                prop_assert_eq!(list.pop(), Some(e));
+            }
+            prop_assert_eq!(list.pop(), None);
+        }
+    }
 }

@@ -84,7 +84,7 @@ pub fn theta_star(
         let (x, y) = moves.pos_rc(r, c);
         ((x - gx) * (x - gx) + (y - gy) * (y - gy)).sqrt()
     };
-    space.prepare(grid.len());
+    space.prepare(grid.len(), moves.bucket_width());
     space.reach(start, 0.0, NO_PARENT);
     let h0 = h(start / moves.width, start % moves.width);
     space.heap.push(Entry::new(h0, h0, start));
