@@ -301,7 +301,12 @@ fn frame_from_state(kind: &str, v: &[f64]) -> Result<Frame, Error> {
     }
 }
 
-/// The pickled form of a grid (version 1).
+/// The version of [`GridState`] that this encroute writes and reads.
+const GRID_STATE_VERSION: u32 = 2;
+
+/// The pickled form of a grid (version 2): version, frame, `(width, height)`, mask (one byte
+/// per cell), reason index per cell (`u32` little-endian, 0 = none), reasons, vessel, and
+/// the caller's own weights (`f32` little-endian per cell) or `None` for the paper's.
 type GridState = (
     u32,
     (String, Vec<f64>),
@@ -310,6 +315,7 @@ type GridState = (
     Py<PyBytes>,
     Vec<(u16, u32, String, String)>,
     Option<Vessel>,
+    Option<Py<PyBytes>>,
 );
 
 #[pymethods]
@@ -317,8 +323,12 @@ impl Grid {
     /// A grid from a boolean mask (True = blocked), rows × columns with row 0 along the north
     /// edge: square cells of `cell_size_m` metres (a local transverse Mercator frame whose
     /// north-west corner is `origin = (lat, lon)`), or cells of `cell_deg` degrees with the
-    /// north-west corner at `origin`. The paper's safety weights are computed from the mask;
-    /// `weights`, when given, must agree with them (the planner prices moves with them).
+    /// north-west corner at `origin`. Without `weights` the cells get the paper's safety
+    /// weights (eq. 1) computed from the mask; `weights`, an array of the mask's shape, gives
+    /// the cells their own weights instead (e.g. a robot's cost map). The planners price a
+    /// move by its length times the weight of the cell it enters, so every free cell needs a
+    /// finite weight of at least 1 (a `GridError` names the row and column of the first that
+    /// has not); blocked cells stay blocked whatever their weight (`weights` shows `inf`).
     #[staticmethod]
     #[pyo3(signature = (blocked, cell_size_m = None, *, cell_deg = None, origin = (0.0, 0.0), weights = None))]
     fn from_arrays(
@@ -377,26 +387,10 @@ impl Grid {
         };
         let grid = detached(py, move || {
             let grid = NavGrid::from_mask(frame, w32, h32, &cells)?;
-            if let Some(given) = given {
-                let computed = grid.weights();
-                let bad = computed.iter().zip(&given).enumerate().find(|(i, (c, g))| {
-                    !grid.is_blocked(*i) && (*c - *g).abs() > 1e-6 * c.abs().max(1.0)
-                });
-                if let Some((i, (c, g))) = bad {
-                    let cell = grid.cell(i);
-                    return Err(Error::from(GridError::InvalidInput {
-                        message: format!(
-                            "the weight given for cell ({}, {}) is {g} but the paper's weight \
-                             from its {} blocked neighbours is {c}; the planner prices moves \
-                             with the paper's weights of the mask",
-                            cell.row,
-                            cell.col,
-                            grid.blocked_neighbours(i)
-                        ),
-                    }));
-                }
-            }
-            Ok(grid)
+            Ok(match given {
+                Some(weights) => grid.with_weights(weights)?,
+                None => grid,
+            })
         })?;
         Ok(Self::new(grid, None, None))
     }
@@ -433,8 +427,9 @@ impl Grid {
         Ok(a.bind(py).clone())
     }
 
-    /// The paper's safety weights (eq. 1), rows × columns, `inf` for blocked cells
-    /// (read-only, made once).
+    /// The weights the planners price moves with, rows × columns, `inf` for blocked cells
+    /// (read-only, made once): the paper's safety weights (eq. 1), or the weights given to
+    /// `from_arrays`.
     #[getter]
     fn weights<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let a = self.weights.get_or_try_init(py, || -> PyResult<_> {
@@ -613,7 +608,8 @@ impl Grid {
             .collect()
     }
 
-    /// The pickled form: frame, shape, mask, reasons and vessel (not the chart).
+    /// The pickled form: frame, shape, mask, reasons, vessel and custom weights (not the
+    /// chart).
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (GridState,))> {
         let py = slf.py();
         let this = slf.get();
@@ -639,14 +635,19 @@ impl Grid {
             .iter()
             .map(|r| (r.class.0, r.rcid, r.cell_name.clone(), r.why.clone()))
             .collect();
+        let custom = g.custom_weights().map(|w| {
+            let bytes: Vec<u8> = w.iter().flat_map(|x| x.to_le_bytes()).collect();
+            PyBytes::new(py, &bytes).unbind()
+        });
         let state: GridState = (
-            1,
+            GRID_STATE_VERSION,
             frame_state(g.frame()),
             (g.width(), g.height()),
             PyBytes::new(py, &mask).unbind(),
             PyBytes::new(py, &reason_of).unbind(),
             reasons,
             this.vessel.clone().map(|profile| Vessel { profile }),
+            custom,
         );
         let restore = slf.get_type().getattr("_restore")?;
         Ok((restore, (state,)))
@@ -655,13 +656,20 @@ impl Grid {
     /// Rebuilds a grid from its pickled form (used by pickle).
     #[staticmethod]
     fn _restore(py: Python<'_>, state: GridState) -> PyResult<Self> {
-        let (version, (kind, values), (w, h), mask, reason_of, reasons, vessel) = state;
-        if version != 1 {
+        let (version, (kind, values), (w, h), mask, reason_of, reasons, vessel, custom) = state;
+        if version != GRID_STATE_VERSION {
             return Err(Error::Option(format!(
-                "a pickled encroute.Grid of version {version}; this encroute reads version 1"
+                "a pickled encroute.Grid of version {version}; this encroute reads version \
+                 {GRID_STATE_VERSION}"
             ))
             .into());
         }
+        let custom: Option<Vec<f32>> = custom.map(|b| {
+            b.as_bytes(py)
+                .chunks_exact(4)
+                .map(|c| <[u8; 4]>::try_from(c).map_or(f32::NAN, f32::from_le_bytes))
+                .collect()
+        });
         let frame = frame_from_state(&kind, &values)?;
         let mask: Vec<bool> = mask.as_bytes(py).iter().map(|&b| b != 0).collect();
         let reason_of: Vec<u32> = reason_of
@@ -679,14 +687,11 @@ impl Grid {
             })
             .collect();
         let grid = detached(py, move || {
-            Ok(NavGrid::from_parts(
-                frame,
-                w,
-                h,
-                &mask,
-                Some(&reason_of),
-                reasons,
-            )?)
+            let grid = NavGrid::from_parts(frame, w, h, &mask, Some(&reason_of), reasons)?;
+            Ok(match custom {
+                Some(weights) => grid.with_weights(weights)?,
+                None => grid,
+            })
         })?;
         Ok(Self::new(grid, None, vessel.map(|v| v.profile)))
     }

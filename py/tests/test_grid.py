@@ -120,8 +120,8 @@ def test_grid_from_arrays_refuses_what_it_cannot_use() -> None:
     with pytest.raises(encroute.GridError, match="weights"):
         encroute.Grid.from_arrays(mask, cell_size_m=10.0, weights=np.ones((3, 3)))
     bad = paper_weights(mask)
-    bad[0, 0] = 7.0
-    with pytest.raises(encroute.GridError, match=r"cell \(0, 0\)"):
+    bad[0, 0] = 0.5
+    with pytest.raises(encroute.GridError, match="row 0, column 0 is 0.5"):
         encroute.Grid.from_arrays(mask, cell_size_m=10.0, weights=bad)
     with pytest.raises(encroute.OptionError):
         encroute.Grid.from_arrays(mask)

@@ -195,7 +195,13 @@ class Grid:
         cell_deg: Optional[float] = None,
         origin: _LatLon = ...,
         weights: Optional[npt.ArrayLike] = None,
-    ) -> Grid: ...
+    ) -> Grid:
+        """A grid from a boolean mask (True = blocked), row 0 along the north edge.
+
+        Without ``weights`` the cells get the paper's safety weights computed from the mask;
+        ``weights`` (floats, the mask's shape) gives them their own instead. Every free cell
+        needs a finite weight of at least 1, else ``GridError`` names its row and column.
+        """
     @property
     def shape(self) -> tuple[int, int]: ...
     @property
@@ -205,7 +211,8 @@ class Grid:
     @property
     def blocked(self) -> npt.NDArray[np.bool_]: ...
     @property
-    def weights(self) -> npt.NDArray[np.float32]: ...
+    def weights(self) -> npt.NDArray[np.float32]:
+        """The weights the planners use (``inf`` = blocked): the paper's, or those given."""
     @property
     def neighbour_counts(self) -> npt.NDArray[np.uint8]: ...
     @property
