@@ -60,7 +60,8 @@ pub enum Error {
          or directories holding them"
     )]
     NoCharts,
-    /// The charts could not be read (the error names the file and what was wrong).
+    /// The charts could not be read (the error names the file and what was wrong;
+    /// [`describe_chart_error`](crate::describe_chart_error) words it for a user).
     #[error(transparent)]
     Chart(#[from] encroute_s57::Error),
     /// The grid could not be built (region outside the charts, too large, no coverage, bad

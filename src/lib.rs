@@ -44,8 +44,10 @@ pub use encroute_grid as grid;
 pub use encroute_planner as planner;
 pub use encroute_s57 as s57;
 
+pub use chart_error::describe_chart_error;
 pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, Timings};
 
+pub mod chart_error;
 pub mod coords;
 pub mod export;
 pub mod facade;

@@ -359,13 +359,25 @@ fn help_shows_an_example_for_every_subcommand() {
 
 #[test]
 fn unknown_and_non_s57_files_are_chart_errors() {
+    // The library's wording (encroute::describe_chart_error), which Python raises too.
+    const HINT: &str = "give S-57 base cells (.000, their updates beside them are applied), \
+                        exchange-set catalogues (CATALOG.031) or directories holding them";
     let line = fails(&["info", "tests/data/noaa/NOPE/NOPE.000"], 3);
-    assert!(line.contains("NOPE.000"), "{line}");
+    assert_eq!(
+        line,
+        format!("plan: error: tests/data/noaa/NOPE/NOPE.000 does not exist; {HINT}")
+    );
     let line = fails(
         &["features", "tests/data/noaa/NOAA-ENC-USER-AGREEMENT.TXT"],
         3,
     );
-    assert!(line.contains("NOAA-ENC-USER-AGREEMENT.TXT"), "{line}");
+    assert_eq!(
+        line,
+        format!(
+            "plan: error: tests/data/noaa/NOAA-ENC-USER-AGREEMENT.TXT is not an S-57 chart (it \
+             does not start with an ISO 8211 record); {HINT}"
+        )
+    );
     let line = fails(&["grid", "Cargo.toml", "--draft", "2"], 3);
     assert!(line.contains("Cargo.toml"), "{line}");
     let line = fails(&["info", "tests/data/noaa/US4MD81M/US4MD81M.001"], 3);

@@ -92,7 +92,8 @@ fn one_line(error: &(dyn std::error::Error + 'static)) -> String {
 impl From<Error> for PyErr {
     fn from(e: Error) -> PyErr {
         let (kind, message) = match &e {
-            Error::Chart(e) => (Kind::Chart, one_line(e.as_ref())),
+            // The command line's sentence: what is wrong with the path, and what to give.
+            Error::Chart(e) => (Kind::Chart, encroute::describe_chart_error(e)),
             Error::Grid(e) => (Kind::Grid, one_line(e.as_ref())),
             Error::Plan(p) => {
                 let kind = match p.as_ref() {

@@ -34,16 +34,32 @@ def test_the_tree() -> None:
     assert not issubclass(encroute.EncrouteError, ValueError)
 
 
+# What the command line and the package add to a path that is not a chart.
+CHART_HINT = ("give S-57 base cells (.000, their updates beside them are applied), "
+              "exchange-set catalogues (CATALOG.031) or directories holding them")
+
+
 def test_chart_errors(tmp_path: Path) -> None:
     missing = tmp_path / "NOPE.000"
-    with pytest.raises(encroute.ChartError, match="cannot read .*NOPE.000"):
-        encroute.Chart.open(missing)
     garbage = tmp_path / "XX000000.000"
     garbage.write_bytes(b"this is not ISO 8211" * 10)
-    with pytest.raises(encroute.ChartError, match="malformed data in .*XX000000.000, record 0"):
-        encroute.Chart.open(garbage)
-    with pytest.raises(encroute.ChartError):
-        encroute.Chart.open(MD.with_suffix(".001"))  # an update, not a base cell
+    truncated = tmp_path / "US4MD81M.000"  # the real cell cut inside its records
+    truncated.write_bytes(MD.read_bytes()[:4000])
+    update = MD.with_suffix(".001")  # an update, not a base cell
+    messages = {}
+    for path in (missing, garbage, truncated, update):
+        with pytest.raises(encroute.ChartError) as e:
+            encroute.Chart.open(path)
+        messages[path] = str(e.value)
+        if PLAN:  # word for word what `plan` prints
+            assert cli_error("info", str(path)) == messages[path]
+    assert messages[missing] == f"{missing} does not exist; {CHART_HINT}"
+    assert messages[garbage] == (f"{garbage} is not an S-57 chart "
+                                 f"(it does not start with an ISO 8211 record); {CHART_HINT}")
+    assert messages[truncated] == (f"malformed data in {truncated}, record 3, at byte 1884: the data "
+                                   "ends early (35293 bytes needed, 2116 left); "
+                                   "the file is damaged or not an S-57 cell")
+    assert messages[update].startswith(f"invalid input {update}") and "update file" in messages[update]
     with pytest.raises(encroute.OptionError):
         encroute.Chart.open([])
     with pytest.raises(encroute.OptionError):

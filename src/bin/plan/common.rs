@@ -102,28 +102,10 @@ impl ChartArgs {
     }
 }
 
-/// What to tell the user when a chart cannot be read.
+/// What to tell the user when a chart cannot be read: the library's wording
+/// ([`encroute::describe_chart_error`]), which the Python package raises too.
 fn chart_failure(e: s57::Error) -> Failure {
-    const HINT: &str = "give S-57 base cells (.000, their updates beside them are applied), \
-                        exchange-set catalogues (CATALOG.031) or directories holding them";
-    let message = match &e {
-        s57::Error::Io { source, path } if source.kind() == std::io::ErrorKind::NotFound => {
-            format!("{} does not exist; {HINT}", path.display())
-        }
-        s57::Error::Format {
-            file,
-            record: Some(0) | None,
-            kind: s57::FormatErrorKind::BadLeader(_) | s57::FormatErrorKind::UnexpectedEof { .. },
-            offset: 0..=23,
-            ..
-        } => format!(
-            "{} is not an S-57 chart (it does not start with an ISO 8211 record); {HINT}",
-            file.display()
-        ),
-        s57::Error::InvalidInput { .. } => e.to_string(),
-        _ => format!("{e}; the file is damaged or not an S-57 cell"),
-    };
-    Failure::msg(Exit::Chart, message)
+    Failure::msg(Exit::Chart, encroute::describe_chart_error(&e))
 }
 
 /// A length in metres that is finite and not negative.
