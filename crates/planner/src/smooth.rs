@@ -14,7 +14,25 @@
 //!    hazard of the replaced legs, and
 //! 4. keeps its distance: the shortcut comes no closer to a blocked cell's square than the
 //!    replaced legs do (distances compared up to one cell size, beyond which a leg is in
-//!    open water for this purpose).
+//!    open water for this purpose), and
+//! 5. on a grid with the caller's own weights ([`NavGrid::with_weights`]), costs no more: its
+//!    weighted length (each metre times the weight of the cell it lies in) is no more than
+//!    that of the replaced legs. A cost map's weights can mean anything, and rule 2 alone
+//!    would let a shortcut whose legs brush one corner of a costly cell run the length of a
+//!    costly band. The paper's weights only grade how close a cell is to dangers, which
+//!    rules 3 and 4 already bound; checking their cost too would keep the zigzag of a grid
+//!    path wherever a chord clips a corner of a cell beside a danger (measured on US4MD81M at
+//!    50 m: 47 waypoints instead of 6, 0.12 NM longer, no fewer hazards).
+//!
+//! Then each kept interior waypoint may move up to [`NUDGE_CELLS`] cells (Chebyshev) when that
+//! takes its two legs away from dangers: the move is made only when the two new legs obey
+//! rules 1, 2 and 4 against the two legs they replace (on a cost map, the route's weighted
+//! length also stays within that of the input) and their potential hazards are a strict
+//! subset of the old legs', and the route stays shorter than its input by at least 0.1 % (so a
+//! smoothed route is never longer than the path it smooths, even after the move from grid
+//! metres to geodesic miles). Dropping waypoints alone keeps every hazard the grid path brushed
+//! past; on US4MD81M at 50 m the Table 1 route kept two shoal cells that a waypoint one cell
+//! farther out avoids. The endpoints never move.
 //!
 //! Rule 3 makes the potential hazards of the smoothed route a subset of those of the input,
 //! so smoothing never raises that count; rule 4 keeps the minimum clearance of the input
@@ -28,6 +46,9 @@ use encroute_grid::NavGrid;
 use crate::metrics::segment_box_distance;
 use crate::search::Moves;
 use crate::supercover::walk;
+
+/// How far (in cells, Chebyshev distance) the hazard pass may move a waypoint.
+pub const NUDGE_CELLS: usize = 2;
 
 /// The blocked cells (inside the grid) among the 8 neighbours of `k`.
 #[inline]
@@ -74,17 +95,24 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
         });
     };
     let mut leg_clear = vec![step; legs];
+    let custom = grid.custom_weights().is_some();
+    // Weighted length of the input up to each waypoint (rule 5).
+    let mut cost_to = vec![0.0f64; path.len()];
     let mut near: HashMap<u32, Vec<u32>> = HashMap::new();
     for (k, pair) in path.windows(2).enumerate() {
         let mut wmax = 1.0f64;
         let mut clear = step;
-        walk(width, rc(pair[0]), rc(pair[1]), 1.0, |cell, _| {
+        let mut cost = 0.0;
+        let len = moves.dist(pair[0] as usize, pair[1] as usize);
+        walk(width, rc(pair[0]), rc(pair[1]), len, |cell, l| {
             clearance(pair[0], pair[1], cell, &mut clear);
-            wmax = wmax.max(if grid.is_blocked(cell) {
+            let w = if grid.is_blocked(cell) {
                 f64::INFINITY
             } else {
                 moves.weight(grid, cell)
-            });
+            };
+            wmax = wmax.max(w);
+            cost += l * w;
             blocked_around(grid, width, cell, |b| {
                 let v = near.entry(b as u32).or_default();
                 if v.last() != Some(&(k as u32)) {
@@ -95,11 +123,23 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
         });
         leg_weight[k] = wmax;
         leg_clear[k] = clear;
+        cost_to[k + 1] = cost_to[k] + cost;
     }
     let shortcut_ok = |i: usize, j: usize, wlimit: f64, clear_needed: f64| -> bool {
         let len = moves.dist(path[i] as usize, path[j] as usize);
-        walk(width, rc(path[i]), rc(path[j]), len, |cell, _| {
-            if grid.is_blocked(cell) || moves.weight(grid, cell) > wlimit {
+        let budget = if custom {
+            cost_to[j] - cost_to[i]
+        } else {
+            f64::INFINITY
+        };
+        let mut cost = 0.0;
+        walk(width, rc(path[i]), rc(path[j]), len, |cell, l| {
+            if grid.is_blocked(cell) {
+                return false;
+            }
+            let w = moves.weight(grid, cell);
+            cost += l * w;
+            if w > wlimit || cost > budget {
                 return false;
             }
             let mut fine = true;
@@ -138,5 +178,206 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
         out.push(path[j]);
         i = j;
     }
+    let input_len: f64 = path
+        .windows(2)
+        .map(|p| moves.dist(p[0] as usize, p[1] as usize))
+        .sum();
+    nudge(
+        grid,
+        &moves,
+        &mut out,
+        input_len * (1.0 - 1e-3),
+        if custom {
+            cost_to[path.len() - 1]
+        } else {
+            f64::INFINITY
+        },
+    );
     out
+}
+
+/// What a straight leg between two cell centres touches: its potential hazards (sorted), the
+/// largest weight and the clearance to blocked squares near it (capped at one cell).
+struct Leg {
+    hazards: Vec<u32>,
+    weight: f64,
+    clear: f64,
+    len: f64,
+    /// Weighted length: each metre times the weight of the cell it lies in.
+    cost: f64,
+}
+
+/// The [`Leg`] from `a` to `b`, or `None` when it touches a blocked cell.
+fn leg(grid: &NavGrid, moves: &Moves, a: u32, b: u32) -> Option<Leg> {
+    let width = moves.width;
+    let rc = |i: u32| (i as usize / width, i as usize % width);
+    let (pa, pb) = (moves.pos(a as usize), moves.pos(b as usize));
+    let step = moves.dx.min(moves.dy);
+    let mut l = Leg {
+        hazards: Vec::new(),
+        weight: 1.0,
+        clear: step,
+        len: moves.dist(a as usize, b as usize),
+        cost: 0.0,
+    };
+    let ok = walk(width, rc(a), rc(b), l.len, |cell, part| {
+        if grid.is_blocked(cell) {
+            return false;
+        }
+        let w = moves.weight(grid, cell);
+        l.weight = l.weight.max(w);
+        l.cost += part * w;
+        blocked_around(grid, width, cell, |n| {
+            l.hazards.push(n as u32);
+            let (r, c) = ((n / width) as f64, (n % width) as f64);
+            let lo = (c * moves.dx, r * moves.dy);
+            let hi = (lo.0 + moves.dx, lo.1 + moves.dy);
+            l.clear = l.clear.min(segment_box_distance(pa, pb, lo, hi));
+        });
+        true
+    });
+    l.hazards.sort_unstable();
+    l.hazards.dedup();
+    ok.then_some(l)
+}
+
+/// Sorted union of two sorted hazard lists.
+fn union(a: &[u32], b: &[u32]) -> Vec<u32> {
+    let mut u: Vec<u32> = a.iter().chain(b).copied().collect();
+    u.sort_unstable();
+    u.dedup();
+    u
+}
+
+/// The hazard pass (see the module doc): moves interior waypoints up to [`NUDGE_CELLS`] cells
+/// when that strictly shrinks the hazards of their two legs without breaking rules 1, 2, 4.
+/// Among the moves that do, the one leaving the fewest hazards wins, then the shortest; no
+/// move makes the route longer than `max_len` metres or its weighted length more than
+/// `max_cost`.
+fn nudge(grid: &NavGrid, moves: &Moves, route: &mut [u32], max_len: f64, max_cost: f64) {
+    let (width, height) = (moves.width, moves.height);
+    let mut total: f64 = route
+        .windows(2)
+        .map(|p| moves.dist(p[0] as usize, p[1] as usize))
+        .sum();
+    let mut total_cost: f64 = route
+        .windows(2)
+        .filter_map(|p| leg(grid, moves, p[0], p[1]))
+        .map(|l| l.cost)
+        .sum();
+    // A move never adds a hazard and removes at least one, so passes end; three suffice in
+    // practice (a move can free a neighbouring waypoint to move in the next pass).
+    for _ in 0..3 {
+        let mut moved = false;
+        for k in 1..route.len().saturating_sub(1) {
+            let (a, m, b) = (route[k - 1], route[k], route[k + 1]);
+            let (Some(l1), Some(l2)) = (leg(grid, moves, a, m), leg(grid, moves, m, b)) else {
+                continue;
+            };
+            let old = union(&l1.hazards, &l2.hazards);
+            if old.is_empty() {
+                continue;
+            }
+            let wmax = l1.weight.max(l2.weight);
+            let cmin = l1.clear.min(l2.clear);
+            let (r, c) = (m as usize / width, m as usize % width);
+            let mut best: Option<(usize, f64, u32, f64)> = None;
+            for rr in r.saturating_sub(NUDGE_CELLS)..=(r + NUDGE_CELLS).min(height - 1) {
+                for cc in c.saturating_sub(NUDGE_CELLS)..=(c + NUDGE_CELLS).min(width - 1) {
+                    let cand = (rr * width + cc) as u32;
+                    if cand == m || cand == a || cand == b || grid.is_blocked(cand as usize) {
+                        continue;
+                    }
+                    let (Some(n1), Some(n2)) =
+                        (leg(grid, moves, a, cand), leg(grid, moves, cand, b))
+                    else {
+                        continue;
+                    };
+                    let after = total - (l1.len + l2.len) + (n1.len + n2.len);
+                    let after_cost = total_cost - (l1.cost + l2.cost) + (n1.cost + n2.cost);
+                    if n1.weight.max(n2.weight) > wmax
+                        || n1.clear.min(n2.clear) < cmin
+                        || after > max_len
+                        || after_cost > max_cost
+                    {
+                        continue;
+                    }
+                    let new = union(&n1.hazards, &n2.hazards);
+                    if new.len() >= old.len() || !new.iter().all(|h| old.binary_search(h).is_ok()) {
+                        continue;
+                    }
+                    let key = (new.len(), after, cand, after_cost);
+                    if best.is_none_or(|b| (key.0, key.1) < (b.0, b.1)) {
+                        best = Some(key);
+                    }
+                }
+            }
+            if let Some((_, after, cand, after_cost)) = best {
+                route[k] = cand;
+                total = after;
+                total_cost = after_cost;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{improved_astar, segment_cost, SearchSpace};
+    use encroute_grid::Frame;
+
+    /// A 12 × 40 cost map: a weight-50 band across columns 18–21 except a gap in the south
+    /// rows; the route from west to east must detour through the gap, and smoothing must not
+    /// cut across the band because its legs brush a corner of it.
+    #[test]
+    fn smoothing_keeps_off_a_costly_band_of_a_cost_map() {
+        let (w, h) = (40usize, 12usize);
+        let frame = Frame::Degrees {
+            west: -76.5,
+            north: 39.0,
+            dlon: 0.001,
+            dlat: 0.001,
+        };
+        let grid = NavGrid::from_mask(frame, w as u32, h as u32, &vec![false; w * h]).unwrap();
+        let weights: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let (r, c) = (i / w, i % w);
+                if (18..22).contains(&c) && r < 9 {
+                    50.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let grid = grid.with_weights(weights).unwrap();
+        let (s, g) = (2 * w + 2, 2 * w + 37);
+        let mut space = SearchSpace::new();
+        let p = improved_astar(&grid, &mut space, s, g, true).unwrap();
+        let sm = smooth(&grid, &p.cells);
+        let integrated = |cells: &[u32]| -> f64 {
+            cells
+                .windows(2)
+                .map(|x| segment_cost(&grid, x[0] as usize, x[1] as usize, true).unwrap())
+                .sum()
+        };
+        assert!(integrated(&sm) <= integrated(&p.cells) * (1.0 + 1e-12));
+        // No smoothed leg runs through a band cell for more than a corner.
+        for leg in sm.windows(2) {
+            let len = {
+                let (a, b) = (leg[0] as usize, leg[1] as usize);
+                segment_cost(&grid, a, b, false).unwrap()
+            };
+            let cost = segment_cost(&grid, leg[0] as usize, leg[1] as usize, true).unwrap();
+            assert!(
+                cost < len * 1.5,
+                "leg {leg:?} crosses the band: {cost} for {len} m"
+            );
+        }
+        assert!(sm.len() < p.cells.len());
+    }
 }

@@ -265,6 +265,15 @@ proptest! {
                 }
             }
         }
+        // On a cost map, smoothing never raises the route's weighted length.
+        if let Some(p) = improved_astar(&grid, &mut space, s, g, true) {
+            let integrated = |cells: &[u32]| -> f64 {
+                cells.windows(2).map(|w| segment_cost(&grid, w[0] as usize, w[1] as usize, true).unwrap_or(f64::INFINITY)).sum()
+            };
+            let sm = smooth(&grid, &p.cells);
+            let (before, after) = (integrated(&p.cells), integrated(&sm));
+            prop_assert!(after <= before * (1.0 + 1e-9), "smoothing raised the weighted length from {before} to {after}\n{}", art(&grid, &sm, s, g));
+        }
         if let Some(t) = theta_star(&grid, &mut space, s, g, true) {
             let best = reference(&grid, s, g, Model::Integrated).unwrap_or(f64::INFINITY);
             prop_assert!(t.cost <= best * (1.0 + 1e-9), "theta* {} above the integrated grid optimum {best}", t.cost);

@@ -155,6 +155,7 @@ fn paper_claims_hold(rows: &[(Algorithm, bool, Route)]) {
     let astar = row(rows, Algorithm::AStar, false);
     let improved = row(rows, Algorithm::ImprovedAStar, true);
     let theta = row(rows, Algorithm::ThetaStar, true);
+    let theta_raw = row(rows, Algorithm::ThetaStar, false);
     // Far fewer route nodes and turns than the unsmoothed grid searches.
     assert!(improved.metrics.route_nodes * 10 < dijkstra.metrics.route_nodes);
     assert!(improved.metrics.turns < astar.metrics.turns);
@@ -164,8 +165,22 @@ fn paper_claims_hold(rows: &[(Algorithm, bool, Route)]) {
     assert!(astar.metrics.nodes_traversed < dijkstra.metrics.nodes_traversed);
     // Fewer potential hazards than the unweighted searches; Theta* is the shortest.
     assert!(improved.metrics.potential_hazards < astar.metrics.potential_hazards);
-    assert!(theta.metrics.distance_nm <= improved.metrics.distance_nm + 1e-9);
+    // Theta* (any-angle) is the shortest; smoothing's hazard pass may lengthen a route a
+    // little to keep off a danger, never by more than 0.5 %.
+    assert!(theta_raw.metrics.distance_nm <= improved.metrics.distance_nm + 1e-9);
+    assert!(theta.metrics.distance_nm <= improved.metrics.distance_nm * 1.005);
     assert!(theta.metrics.potential_hazards <= improved.metrics.potential_hazards);
+    // Smoothing leaves every route with at most one potential hazard (the 0.005° grid's
+    // start lies in a bay two cells east of land, see `table1_at_0005_degrees`).
+    for (algorithm, smoothed, route) in rows {
+        if *smoothed {
+            assert!(
+                route.metrics.potential_hazards <= 1,
+                "{algorithm:?} smoothed: {} hazards",
+                route.metrics.potential_hazards
+            );
+        }
+    }
     // Sanity of the distance: the pair is ~35 NM apart along the bay.
     assert!((34.0..38.0).contains(&improved.metrics.distance_nm));
 }
@@ -176,6 +191,10 @@ fn table1_at_0005_degrees() {
     let rows = table(grid, "US4MD81M, 0.005° cells");
     exact_costs_agree(grid);
     paper_claims_hold(&rows);
+    // The start cell (38.990 N 76.370 W) lies in a bay with land two cells to its west; the
+    // first leg of the improved A* route passes within one cell of it, the only hazard left.
+    let improved = row(&rows, Algorithm::ImprovedAStar, true);
+    assert_eq!(improved.metrics.potential_hazards, 1);
 }
 
 #[test]
@@ -184,13 +203,11 @@ fn table1_at_50_metres() {
     let rows = table(grid, "US4MD81M, 50 m cells");
     exact_costs_agree(grid);
     paper_claims_hold(&rows);
-    // At 50 m the any-angle route keeps a cell away from every danger.
-    assert_eq!(
-        row(&rows, Algorithm::ThetaStar, true)
-            .metrics
-            .potential_hazards,
-        0
-    );
+    // At 50 m the paper's claim holds: the smoothed improved A* and the any-angle route keep
+    // a cell away from every danger.
+    for algorithm in [Algorithm::ImprovedAStar, Algorithm::ThetaStar] {
+        assert_eq!(row(&rows, algorithm, true).metrics.potential_hazards, 0);
+    }
 }
 
 #[test]
