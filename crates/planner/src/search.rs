@@ -490,14 +490,17 @@ impl Moves {
     }
 }
 
-/// The best-first loop shared by Dijkstra (`h = 0`), A* and the improved A*: expands cells in
-/// order of `f = g + h`, never reopens a closed cell, stops when the goal is closed.
+/// The best-first loop shared by Dijkstra (`h = 0`), A* and the improved A*, open to a
+/// caller's own heuristic: expands cells in order of `f = g + h`, never reopens a closed cell,
+/// stops when the goal is closed. `h(row, col)` estimates the remaining cost from that cell,
+/// in metres (weighted when `weighted`).
 ///
-/// The move cost from `i` to `j` is the metric length of the move, times the safety weight of
-/// `j` when `weighted` (paper eq. 1). With a consistent heuristic (all heuristics of this
-/// crate are: each is 1-Lipschitz in metres and every move costs at least its length) the
-/// returned cost is optimal.
-pub(crate) fn best_first(
+/// The move cost from `i` to `j` is the metric length of the move, times the weight of `j`
+/// when `weighted` (paper eq. 1). With a consistent heuristic (all heuristics of this crate
+/// are: each is 1-Lipschitz in metres and every move costs at least its length) the returned
+/// cost is optimal; with one that is admissible but not consistent it may exceed the optimum,
+/// since closed cells are not reopened.
+pub fn best_first(
     grid: &NavGrid,
     space: &mut SearchSpace,
     start: usize,
