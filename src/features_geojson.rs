@@ -31,6 +31,10 @@ use serde_json::ser::{CompactFormatter, Formatter};
 /// Writes a FeatureCollection of `features` (features of `chart`) to `out`, one Feature per
 /// line, and flushes nothing: the caller owns `out`.
 ///
+/// Features are formatted in batches, each batch split across the threads of the rayon pool
+/// and written in order: the output is byte for byte that of one thread, while memory stays
+/// bounded by a batch (about a megabyte of text), not the whole collection.
+///
 /// # Errors
 /// Any I/O error from `out`.
 pub fn write_feature_collection<'a, W, I>(out: &mut W, chart: &Chart, features: I) -> io::Result<()>
@@ -38,27 +42,36 @@ where
     W: Write + ?Sized,
     I: IntoIterator<Item = &'a Feature>,
 {
-    // Features are formatted into a buffer handed to `out` in large pieces: many tiny writes
-    // through a `dyn Write` cost more than the formatting itself.
-    const FLUSH_AT: usize = 1 << 16;
-    let mut buf: Vec<u8> = Vec::with_capacity(FLUSH_AT + (FLUSH_AT >> 2));
-    buf.extend_from_slice(b"{\"type\":\"FeatureCollection\",\"features\":[");
-    let mut first = true;
-    for feature in features {
-        buf.extend_from_slice(if first { b"\n" } else { b",\n" });
-        first = false;
-        let cell = chart
-            .cells
-            .get(feature.cell)
-            .map_or("", |c| c.name.as_str());
-        write_feature(&mut buf, feature, cell)?;
-        if buf.len() >= FLUSH_AT {
-            out.write_all(&buf)?;
-            buf.clear();
+    use rayon::prelude::*;
+    // Features per batch; a feature is about a kilobyte of GeoJSON on average (NOAA cells).
+    const BATCH: usize = 1024;
+    let threads = rayon::current_num_threads().max(1);
+    let piece = BATCH.div_ceil(threads).max(1);
+    let format = |part: &[(usize, &Feature)]| -> Vec<u8> {
+        let mut buf = Vec::with_capacity(part.len() * 1024);
+        for &(k, feature) in part {
+            buf.extend_from_slice(if k == 0 { b"\n" } else { b",\n" });
+            let cell = chart
+                .cells
+                .get(feature.cell)
+                .map_or("", |c| c.name.as_str());
+            // cannot fail: writing to a Vec never fails
+            let _ = write_feature(&mut buf, feature, cell);
+        }
+        buf
+    };
+    out.write_all(b"{\"type\":\"FeatureCollection\",\"features\":[")?;
+    let mut batch: Vec<(usize, &Feature)> = Vec::with_capacity(BATCH);
+    let mut features = features.into_iter().enumerate().peekable();
+    while features.peek().is_some() {
+        batch.clear();
+        batch.extend(features.by_ref().take(BATCH));
+        let parts: Vec<Vec<u8>> = batch.par_chunks(piece).map(format).collect();
+        for part in &parts {
+            out.write_all(part)?;
         }
     }
-    buf.extend_from_slice(b"\n]}\n");
-    out.write_all(&buf)
+    out.write_all(b"\n]}\n")
 }
 
 /// Writes one GeoJSON Feature (no trailing separator) for `feature` of the cell named `cell`.
@@ -343,6 +356,31 @@ mod tests {
         let mut out = Vec::new();
         write_feature_collection(&mut out, chart, chart.features.iter()).unwrap();
         serde_json::from_slice(&out).unwrap()
+    }
+
+    #[test]
+    fn batches_keep_every_feature_in_order() {
+        // More features than one batch, and a count that leaves a partial last batch.
+        let mut chart = Chart::default();
+        chart.cells.push(cell("US0TEST0"));
+        for k in 0..2_500u32 {
+            let mut f = feature(ObjectClass::WRECKS, Primitive::Point, Geometry::None);
+            f.rcid = k;
+            chart.features.push(f);
+        }
+        let v = render(&chart);
+        let features = v["features"].as_array().unwrap();
+        assert_eq!(features.len(), 2_500);
+        for (k, f) in features.iter().enumerate() {
+            assert_eq!(
+                f["properties"]["RCID"],
+                json!(k),
+                "feature {k} out of order"
+            );
+        }
+        // The empty collection is still valid JSON.
+        let empty = render(&Chart::default());
+        assert_eq!(empty["features"].as_array().map(Vec::len), Some(0));
     }
 
     #[test]
