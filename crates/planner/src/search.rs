@@ -15,6 +15,9 @@ use encroute_grid::{safety_weight, NavGrid};
 
 /// Parent value of a cell without parent (the start, or not reached).
 pub(crate) const NO_PARENT: u32 = u32::MAX >> 1;
+/// Top bit of a parent entry, free for a search's own flag (Lazy Theta*: the straight segment
+/// from the parent is assumed, not yet checked).
+pub(crate) const PARENT_FLAG: u32 = 1 << 31;
 /// The largest number of cells a search can handle (indices must fit in 31 bits).
 pub const MAX_CELLS: usize = NO_PARENT as usize;
 
@@ -366,7 +369,7 @@ impl SearchSpace {
         let mut cells = vec![goal as u32];
         let mut at = goal;
         loop {
-            let p = self.parent[at];
+            let p = self.parent[at] & !PARENT_FLAG;
             if p == NO_PARENT {
                 break;
             }

@@ -1,20 +1,26 @@
-//! Theta*: any-angle search (Nash, Daniel, Koenig & Felner 2007) with a line-of-sight test
-//! by exact supercover walk and a segment cost that integrates the safety weights of the
-//! cells it crosses.
+//! Any-angle search: Lazy Theta* (Nash, Koenig & Tovey 2010) with a line-of-sight test by
+//! exact supercover walk and a segment cost that integrates the safety weights of the cells it
+//! crosses.
 //!
 //! A segment between two cell centres costs `Σ length inside cell k × w(k)` over the cells
 //! it crosses (plain length without weights); it has line of sight when every cell it
 //! touches, corner-touching cells included, is free. When a cell `s` is expanded, each
-//! neighbour `s'` is offered both the grid move from `s` (path 1, priced the same way: half
-//! the move in each cell) and the straight segment from `s`'s parent (path 2) when that has
-//! line of sight; the cheaper one wins. Because path 1 is always offered and the Euclidean
-//! heuristic is consistent, every cell is closed at a cost no higher than the best 8-connected
-//! path priced with the same integrated cost, and the returned path cost is the exact cost
-//! of its segments.
+//! neighbour `s'` is offered the grid move from `s` (path 1, priced the same way: half the
+//! move in each cell) and the straight segment from `s`'s parent (path 2). Theta* walks
+//! path 2 for every neighbour; the lazy variant assumes it, priced at its length (a lower
+//! bound, since weights are at least 1), and walks it once, when `s'` comes off the open
+//! list: if the segment is blocked or dearer, `s'` takes the cheapest of the true segment and
+//! the grid moves from its closed neighbours, and goes back on the list if that raised its
+//! cost. One walk per cell instead of up to eight.
+//!
+//! Every cell is closed at its checked cost, and that cost is no higher than the best
+//! 8-connected path priced with the same integrated cost (a closed neighbour's grid move is
+//! always among the choices), so the returned path costs no more than that grid path and its
+//! cost is the exact cost of its segments.
 
 use encroute_grid::NavGrid;
 
-use crate::search::{Entry, GridPath, Moves, SearchSpace, MAX_CELLS, NO_PARENT};
+use crate::search::{Entry, GridPath, Moves, SearchSpace, MAX_CELLS, NO_PARENT, PARENT_FLAG};
 use crate::supercover::walk;
 
 /// The integrated cost of the straight segment between the centres of cells `a` and `b`
@@ -88,11 +94,46 @@ pub fn theta_star(
     space.reach(start, 0.0, NO_PARENT);
     let h0 = h(start / moves.width, start % moves.width);
     space.heap.push(Entry::new(h0, h0, start));
+    // The integrated cost of the grid move between neighbours `a` and `b` (`len` metres).
+    let step = |a: usize, b: usize, len: f64| {
+        if weighted {
+            0.5 * len * (moves.weight(grid, a) + moves.weight(grid, b))
+        } else {
+            len
+        }
+    };
     let mut expanded = 0usize;
     while let Some(e) = space.heap.pop() {
         let s = e.index();
         if space.is_closed(s) {
             continue;
+        }
+        if space.parent[s] & PARENT_FLAG != 0 {
+            // Reached by an assumed segment from its parent, priced at its length: price it
+            // now, against the grid moves from the closed neighbours (the cell that offered the
+            // segment is one of them, so the choice is never empty).
+            let p = (space.parent[s] & !PARENT_FLAG) as usize;
+            let assumed = space.g[s];
+            let mut best = segment(grid, &moves, p, s, weighted, f64::INFINITY)
+                .map_or(f64::INFINITY, |c| space.cost(p) + c);
+            let mut parent = p as u32;
+            moves.for_each_move(grid, s, |n, _, _, len| {
+                if space.is_closed(n) {
+                    let c = space.cost(n) + step(n, s, len);
+                    if c < best {
+                        best = c;
+                        parent = n as u32;
+                    }
+                }
+            });
+            space.g[s] = best;
+            space.parent[s] = parent;
+            if best > assumed {
+                // Dearer than it was queued for: back on the list at its true cost.
+                let hs = h(s / moves.width, s % moves.width);
+                space.heap.push(Entry::new(best + hs, hs, s));
+                continue;
+            }
         }
         let gs = space.g[s];
         space.close(s);
@@ -104,7 +145,6 @@ pub fn theta_star(
                 expanded,
             });
         }
-        let ws = moves.weight(grid, s);
         let p = space.parent[s];
         let (gp, pp) = if p == NO_PARENT {
             (f64::INFINITY, 0)
@@ -115,31 +155,17 @@ pub fn theta_star(
             if space.is_closed(j) {
                 return;
             }
-            // Path 1: the grid move, half of it in each cell.
-            let mut best = gs
-                + if weighted {
-                    0.5 * len * (ws + moves.weight(grid, j))
-                } else {
-                    len
-                };
-            let mut parent = s as u32;
-            // Path 2: straight from s's parent, if it can beat path 1 at all (a segment costs
-            // at least its length) and has line of sight.
-            if gp.is_finite() {
-                let bound = best.min(space.g[j]);
-                if gp + moves.dist(pp, j) < bound {
-                    if let Some(c) = segment(grid, &moves, pp, j, weighted, bound - gp) {
-                        if gp + c < best {
-                            best = gp + c;
-                            parent = pp as u32;
-                        }
-                    }
-                }
-            }
-            if best < space.g[j] {
-                space.reach(j, best, parent);
+            // Path 1, exact; path 2 at its lower bound, checked when `j` is popped.
+            let path1 = gs + step(s, j, len);
+            let (cost, parent) = if gp.is_finite() && gp + moves.dist(pp, j) < path1 {
+                (gp + moves.dist(pp, j), pp as u32 | PARENT_FLAG)
+            } else {
+                (path1, s as u32)
+            };
+            if cost < space.g[j] {
+                space.reach(j, cost, parent);
                 let hj = h(rj, cj);
-                space.heap.push(Entry::new(best + hj, hj, j));
+                space.heap.push(Entry::new(cost + hj, hj, j));
             }
         });
     }
