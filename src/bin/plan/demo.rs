@@ -97,7 +97,9 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
             .cell(CellSize::Degrees(0.005))
             .build()
             .map_err(|e| match e {
-                Error::Chart(_) => Failure::new(Exit::Chart, e),
+                Error::Chart(chart) => {
+                    Failure::msg(Exit::Chart, encroute::describe_chart_error(&chart))
+                }
                 _ => Failure::new(Exit::Grid, e),
             })?
     };
