@@ -365,7 +365,9 @@ impl NavGrid {
     /// Replaces the paper's safety weights by the caller's own, one per cell, row-major
     /// (e.g. a cost map from another tool). Every move of the planners then costs its length
     /// times the weight of the cell it enters. Blocked cells stay blocked whatever their
-    /// weight (it is stored as infinity).
+    /// weight (it is stored as infinity). Weights equal to the paper's on every free cell are
+    /// recognised as the paper's (the grid keeps no copy), so handing back
+    /// [`weights`](Self::weights) changes nothing.
     ///
     /// # Errors
     /// [`GridError::Shape`] when there are not `width × height` weights;
@@ -398,6 +400,17 @@ impl NavGrid {
                     cell.row, cell.col, weights[i]
                 ),
             });
+        }
+        let papers = self
+            .cells
+            .par_iter()
+            .zip(weights.par_iter())
+            .all(|(&c, &w)| {
+                c & BLOCKED_BIT != 0 || w == safety_weight(((c & COUNT_MASK) >> COUNT_SHIFT) as u8)
+            });
+        if papers {
+            self.custom_weights = None;
+            return Ok(self);
         }
         self.cells
             .par_iter()
@@ -646,6 +659,11 @@ mod tests {
         assert!(g.weight(5).is_infinite());
         assert!(g.custom_weights().unwrap()[5].is_infinite());
         assert_eq!(g.weights()[7], 8.0);
+        // The paper's own weights handed back are the paper's: no custom copy.
+        let paper = NavGrid::from_mask(frame(), 4, 3, &mask).unwrap();
+        let back = paper.clone().with_weights(paper.weights()).unwrap();
+        assert!(back.custom_weights().is_none());
+        assert_eq!(back, paper);
         // A free cell below 1 or not finite is refused with its row and column.
         let g = NavGrid::from_mask(frame(), 4, 3, &mask).unwrap();
         let mut w = vec![1.0f32; 12];
