@@ -137,12 +137,16 @@ impl Heap4 {
 
 /// Number of bucket slots in the ring of the open list (a power of two).
 const RING: u64 = 4096;
+/// End of a ring slot's list of nodes.
+const NIL: u32 = u32::MAX;
 
 /// The open list: an exact priority queue of [`Entry`]s shaped for best-first search.
 ///
 /// Entries are grouped in buckets of `f` width `Δ` (`bucket = ⌊f / Δ⌋`). Only the current
-/// bucket is a heap; the buckets after it, up to `RING`, are unsorted vectors in a ring, and
-/// farther ones share one unsorted overflow vector. A bucket becomes the heap when the search
+/// bucket is a heap; the buckets after it, up to `RING`, are unsorted lists in a ring, and
+/// farther ones share one unsorted overflow vector. The ring's lists are threaded through one
+/// pool of nodes with a free list, so the ring holds memory for the entries it holds at once
+/// (a few thousand), not for the most each of its slots ever held. A bucket becomes the heap when the search
 /// reaches it, so pops sift through a few dozen entries instead of the thousands a single
 /// heap holds (the heap was two thirds of the search's instructions).
 ///
@@ -156,8 +160,15 @@ pub(crate) struct OpenList {
     /// Every entry of `cur` lies in a bucket ≤ `cur_bucket`; every other entry in a later one.
     cur_bucket: u64,
     cur: Heap4,
-    /// Slot `b % RING` holds the entries of bucket `b`, `cur_bucket < b < cur_bucket + RING`.
-    ring: Vec<Vec<Entry>>,
+    /// First node of slot `b % RING`, which lists the entries of bucket `b`,
+    /// `cur_bucket < b < cur_bucket + RING` (`NIL` when empty).
+    heads: Vec<u32>,
+    /// The pool of ring nodes: an entry each, and the next node of its slot (or of the free
+    /// list).
+    entries: Vec<Entry>,
+    next: Vec<u32>,
+    /// First free node of the pool (`NIL` when none).
+    free: u32,
     /// Number of entries in the ring.
     ring_len: usize,
     /// Entries of buckets from `cur_bucket + RING` on (at the time they were pushed).
@@ -172,7 +183,10 @@ impl Default for OpenList {
             inv_width: 1.0,
             cur_bucket: 0,
             cur: Heap4::default(),
-            ring: (0..RING).map(|_| Vec::new()).collect(),
+            heads: vec![NIL; RING as usize],
+            entries: Vec::new(),
+            next: Vec::new(),
+            free: NIL,
             ring_len: 0,
             far: Vec::new(),
             far_min: u64::MAX,
@@ -186,8 +200,11 @@ impl OpenList {
     pub(crate) fn reset(&mut self, width: f64) {
         self.cur.clear();
         if self.ring_len > 0 {
-            self.ring.iter_mut().for_each(Vec::clear);
+            self.heads.fill(NIL);
         }
+        self.entries.clear();
+        self.next.clear();
+        self.free = NIL;
         self.ring_len = 0;
         self.far.clear();
         self.far_min = u64::MAX;
@@ -201,9 +218,9 @@ impl OpenList {
 
     /// Bytes held by the list's buffers.
     pub(crate) fn memory_bytes(&self) -> usize {
-        let slots: usize = self.ring.iter().map(Vec::capacity).sum();
-        (self.cur.capacity() + slots + self.far.capacity()) * std::mem::size_of::<Entry>()
-            + self.ring.capacity() * std::mem::size_of::<Vec<Entry>>()
+        (self.cur.capacity() + self.entries.capacity() + self.far.capacity())
+            * std::mem::size_of::<Entry>()
+            + (self.next.capacity() + self.heads.capacity()) * std::mem::size_of::<u32>()
     }
 
     #[inline]
@@ -222,9 +239,22 @@ impl OpenList {
     fn place(&mut self, e: Entry, b: u64) {
         if b <= self.cur_bucket {
             self.cur.push(e);
-        } else if b - self.cur_bucket < RING {
-            // cannot fail: the slot index is below RING, the ring's length
-            self.ring[(b % RING) as usize].push(e);
+        } else if b - self.cur_bucket < RING && self.entries.len() < NIL as usize {
+            let slot = (b % RING) as usize;
+            // cannot fail: slots are below RING, the length of `heads`; node indices come
+            // from the pool or are its new last node
+            let node = if self.free != NIL {
+                let node = self.free;
+                self.free = self.next[node as usize];
+                self.entries[node as usize] = e;
+                self.next[node as usize] = self.heads[slot];
+                node
+            } else {
+                self.entries.push(e);
+                self.next.push(self.heads[slot]);
+                (self.entries.len() - 1) as u32
+            };
+            self.heads[slot] = node;
             self.ring_len += 1;
         } else {
             self.far.push(e);
@@ -252,7 +282,7 @@ impl OpenList {
             // A non-empty slot lies within RING − 1 steps; stop early at the overflow's first
             // bucket, whose entries must come before later ones.
             let mut b = self.cur_bucket + 1;
-            while b < self.far_min && self.ring[(b % RING) as usize].is_empty() {
+            while b < self.far_min && self.heads[(b % RING) as usize] == NIL {
                 b += 1;
             }
             b
@@ -261,13 +291,14 @@ impl OpenList {
         };
         self.cur_bucket = next;
         let slot = (next % RING) as usize;
-        let mut entries = std::mem::take(&mut self.ring[slot]);
-        self.ring_len -= entries.len();
-        for &e in &entries {
-            self.cur.push(e);
+        let mut node = std::mem::replace(&mut self.heads[slot], NIL);
+        while node != NIL {
+            let n = node as usize;
+            self.cur.push(self.entries[n]);
+            node = std::mem::replace(&mut self.next[n], self.free);
+            self.free = n as u32;
+            self.ring_len -= 1;
         }
-        entries.clear();
-        self.ring[slot] = entries;
         if next >= self.far_min {
             let far = std::mem::take(&mut self.far);
             self.far_min = u64::MAX;
