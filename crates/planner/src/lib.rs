@@ -1,7 +1,7 @@
 //! encroute-planner: safe route search on a navigability grid.
 //!
 //! The paper's section 3 done so that a USV can follow the result: Dijkstra, A*, the paper's
-//! improved A* (safety weights, eq. 1, and pilot quantity, eqs. 2–5) and Theta* (any-angle,
+//! improved A* (safety weights, eq. 1, and pilot quantity, eqs. 2–5) and Lazy Theta* (any-angle,
 //! integrated segment costs) on an 8-connected [`NavGrid`](encroute_grid::NavGrid) whose
 //! diagonal moves never cut the corner of a blocked cell; the paper's line-of-sight smoothing
 //! made safe (it never adds a potential hazard); and the metrics of the paper's Table 1.

@@ -21,7 +21,7 @@ pub enum Algorithm {
     AStar,
     /// The paper's improved A*: safety weights and pilot quantity (`"improved-astar"`).
     ImprovedAStar,
-    /// Theta*, any-angle, with integrated segment costs (`"theta-star"`).
+    /// Lazy Theta*, any-angle, with integrated segment costs (`"theta-star"`).
     ThetaStar,
 }
 
