@@ -10,30 +10,21 @@
 //! and prints the cells each expands next to Dijkstra's:
 //! `cargo run --release -p encroute-planner --example heuristic_bound -- 50`.
 
+#[path = "../benches/support/mod.rs"]
+mod support;
+
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::error::Error;
 
 use encroute_grid::{build, GridSpec, NavGrid, VesselProfile};
 use encroute_planner::search::best_first;
-use encroute_planner::{nearest_free, pilot_quantity, Algorithm, LonLat, Planner, SearchSpace};
-
-const PAIRS: [((f64, f64), (f64, f64)); 5] = [
-    ((38.990, 76.370), (38.410, 76.349)),
-    ((38.960, 76.453), (38.629, 76.146)),
-    ((38.760, 76.524), (38.526, 76.312)),
-    ((38.859, 76.280), (38.436, 76.429)),
-    ((38.701, 76.174), (38.985, 76.400)),
-];
+use encroute_planner::{pilot_quantity, Algorithm, Planner, SearchSpace};
+use support::{endpoints, moves, us4md81m};
 
 /// The exact weighted cost from every cell to `goal` (moves as the planner's: 8-connected, no
 /// corner cutting, length × weight of the cell entered).
 fn cost_to_goal(grid: &NavGrid, goal: usize) -> Vec<f64> {
-    let (w, h) = (grid.width() as i64, grid.height() as i64);
-    let (dx, dy) = grid.cell_size_m();
-    let free = |r: i64, c: i64| {
-        r >= 0 && c >= 0 && r < h && c < w && !grid.is_blocked((r * w + c) as usize)
-    };
     let mut dist = vec![f64::INFINITY; grid.len()];
     let mut open = BinaryHeap::new();
     dist[goal] = 0.0;
@@ -43,25 +34,9 @@ fn cost_to_goal(grid: &NavGrid, goal: usize) -> Vec<f64> {
         if du > dist[u] {
             continue;
         }
-        // Every move v → u costs its length times the weight of u.
+        // Moves are symmetric; every move v → u costs its length times the weight of u.
         let wu = f64::from(grid.weight(u));
-        let (r, c) = (u as i64 / w, u as i64 % w);
-        for (dr, dc) in [
-            (-1, 0),
-            (1, 0),
-            (0, -1),
-            (0, 1),
-            (-1, -1),
-            (-1, 1),
-            (1, -1),
-            (1, 1),
-        ] {
-            let (rv, cv) = (r + dr, c + dc);
-            if !free(rv, cv) || (dr != 0 && dc != 0 && !(free(rv, c) && free(r, cv))) {
-                continue;
-            }
-            let len = ((dr as f64 * dy).powi(2) + (dc as f64 * dx).powi(2)).sqrt();
-            let v = (rv * w + cv) as usize;
+        for (v, len) in moves(grid, u) {
             let dv = du + len * wu;
             if dv < dist[v] {
                 dist[v] = dv;
@@ -74,10 +49,7 @@ fn cost_to_goal(grid: &NavGrid, goal: usize) -> Vec<f64> {
 
 fn main() -> Result<(), Box<dyn Error>> {
     let size: f64 = std::env::args().nth(1).map_or(Ok(50.0), |s| s.parse())?;
-    let chart = encroute_s57::open(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/noaa/US4MD81M/US4MD81M.000"
-    ))?;
+    let chart = encroute_s57::open(us4md81m())?;
     let grid = build(
         &chart,
         &VesselProfile::new(2.5).with_ukc(0.5),
@@ -92,20 +64,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("{size} m cells, safety depth 3 m: cells expanded per heuristic");
     println!("pair  dijkstra  paper (euclid × p)  h* × p  h*  octile");
     let mut sums = [0usize; 5];
-    for (k, (a, b)) in PAIRS.iter().enumerate() {
-        let idx = |(lat, lon): (f64, f64)| -> Result<usize, Box<dyn Error>> {
-            let p = LonLat::new(-lon, lat);
-            let i = grid
-                .cell_of(p)
-                .and_then(|c| grid.index(c))
-                .ok_or("pair outside the grid")?;
-            Ok(if grid.is_blocked(i) {
-                nearest_free(&grid, p).ok_or("no water")?.0
-            } else {
-                i
-            })
-        };
-        let (s, g) = (idx(*a)?, idx(*b)?);
+    for (k, (s, g)) in endpoints(&grid)?.into_iter().enumerate() {
         let d = planner
             .search(Algorithm::Dijkstra, s, g, true)
             .ok_or("no route")?;

@@ -5,85 +5,15 @@
 //! crate on the same grid with the same weighted move costs (and the improved A* heuristic).
 //! A fourth argument names a directory to dump the grid into for `benches/scipy_dijkstra.py`.
 
+#[path = "../benches/support/mod.rs"]
+mod support;
+
 use std::error::Error;
 use std::time::Instant;
 
-use encroute_grid::NavGrid;
 use encroute_grid::{build, GridSpec, VesselProfile};
-use encroute_planner::{improved_heuristic, nearest_free, Algorithm, LonLat, Planner};
-use pathfinding::num_traits::Zero;
-
-/// A cost for `pathfinding`: an `f64` with a total order.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Cost(f64);
-impl Eq for Cost {}
-impl PartialOrd for Cost {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Cost {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
-    }
-}
-impl std::ops::Add for Cost {
-    type Output = Cost;
-    fn add(self, o: Cost) -> Cost {
-        Cost(self.0 + o.0)
-    }
-}
-impl Zero for Cost {
-    fn zero() -> Self {
-        Cost(0.0)
-    }
-    fn is_zero(&self) -> bool {
-        self.0 == 0.0
-    }
-}
-
-/// The planner's moves and weighted costs (paper eq. 1) from the public grid API.
-fn successors(grid: &NavGrid, i: usize) -> Vec<(usize, Cost)> {
-    let (w, h) = (grid.width() as i64, grid.height() as i64);
-    let (dx, dy) = grid.cell_size_m();
-    let (r, c) = (i as i64 / w, i as i64 % w);
-    let free = |r: i64, c: i64| {
-        r >= 0 && c >= 0 && r < h && c < w && !grid.is_blocked((r * w + c) as usize)
-    };
-    let mut out = Vec::with_capacity(8);
-    for (dr, dc) in [
-        (-1, 0),
-        (1, 0),
-        (0, -1),
-        (0, 1),
-        (-1, -1),
-        (-1, 1),
-        (1, -1),
-        (1, 1),
-    ] {
-        if !free(r + dr, c + dc) || (dr != 0 && dc != 0 && !(free(r + dr, c) && free(r, c + dc))) {
-            continue;
-        }
-        let len = ((dr as f64 * dy).powi(2) + (dc as f64 * dx).powi(2)).sqrt();
-        let j = ((r + dr) * w + c + dc) as usize;
-        out.push((j, Cost(len * f64::from(grid.weight(j)))));
-    }
-    out
-}
-
-fn pos(grid: &NavGrid, i: usize) -> (f64, f64) {
-    let (dx, dy) = grid.cell_size_m();
-    let w = grid.width() as usize;
-    (((i % w) as f64 + 0.5) * dx, ((i / w) as f64 + 0.5) * dy)
-}
-
-const PAIRS: [((f64, f64), (f64, f64)); 5] = [
-    ((38.990, 76.370), (38.410, 76.349)),
-    ((38.960, 76.453), (38.629, 76.146)),
-    ((38.760, 76.524), (38.526, 76.312)),
-    ((38.859, 76.280), (38.436, 76.429)),
-    ((38.701, 76.174), (38.985, 76.400)),
-];
+use encroute_planner::{improved_heuristic, Algorithm, Planner};
+use support::{endpoints, pos, successors, us4md81m, Cost};
 
 fn cpu_seconds() -> f64 {
     // /proc/self/stat fields 14 and 15: user and system time in clock ticks (100 Hz).
@@ -111,31 +41,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     };
     let size: f64 = args.get(1).map_or(Ok(50.0), |s| s.parse())?;
     let reps: usize = args.get(2).map_or(Ok(5), |s| s.parse())?;
-    let chart = encroute_s57::open(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/noaa/US4MD81M/US4MD81M.000"
-    ))?;
+    let chart = encroute_s57::open(us4md81m())?;
     let grid = build(
         &chart,
         &VesselProfile::new(2.5).with_ukc(0.5),
         &GridSpec::metres(size),
     )?;
-    let idx = |(lat, lon): (f64, f64)| {
-        let p = LonLat::new(-lon, lat);
-        let i = grid
-            .cell_of(p)
-            .and_then(|c| grid.index(c))
-            .ok_or("pair outside grid")?;
-        Ok::<usize, Box<dyn Error>>(if grid.is_blocked(i) {
-            nearest_free(&grid, p).ok_or("no water")?.0
-        } else {
-            i
-        })
-    };
-    let mut pairs = Vec::new();
-    for (a, b) in PAIRS {
-        pairs.push((idx(a)?, idx(b)?));
-    }
+    let pairs = endpoints(&grid)?;
     let mut planner = Planner::new(&grid);
     if let Some(dir) = args.get(3) {
         // Dump the grid for `benches/scipy_dijkstra.py`: weights (f32, infinity = blocked,
