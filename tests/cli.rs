@@ -1,76 +1,15 @@
 //! End-to-end tests of the `plan` command line on the real charts in `tests/data/noaa`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
 use encroute::s57::{self, Geometry};
 use serde_json::Value;
 
-const MD: &str = "tests/data/noaa/US4MD81M/US4MD81M.000";
-const SI: &str = "tests/data/noaa/US5AK5SI/US5AK5SI.000";
-const SJ: &str = "tests/data/noaa/US5AK5SJ/US5AK5SJ.000";
-const QG: &str = "tests/data/noaa/US5AK5QG/US5AK5QG.000";
-
-fn chart(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn plan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_plan"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the plan binary runs")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = plan(args);
-    assert!(
-        out.status.success(),
-        "plan {args:?} failed ({:?}): {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-fn stdout_json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
-}
-
-/// Runs a command that must fail: checks the exit code and that stderr is one line starting
-/// with `plan: error:` (clap's usage errors: the first line starts with `error:`). Returns
-/// the first line.
-fn fails(args: &[&str], code: i32) -> String {
-    let out = plan(args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(code), "plan {args:?}: {err}");
-    assert!(out.stdout.is_empty(), "plan {args:?} wrote to stdout");
-    let first = err.lines().next().unwrap_or_default().to_owned();
-    if code == 2 && first.starts_with("error:") {
-        return first; // clap's own message, with its usage lines after it
-    }
-    assert!(first.starts_with("plan: error: "), "{err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "more than one line: {err}"
-    );
-    first
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use common::{fails, files_in, json, ok, repo, MD, QG, SI, SJ};
 
 #[test]
 fn info_reports_cells_classes_and_problems() {
-    let lib = s57::open(chart(MD)).unwrap();
+    let lib = s57::open(repo(MD)).unwrap();
     let out = ok(&["info", MD, "--quiet"]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.starts_with("US4MD81M\n"), "{text}");
@@ -95,7 +34,7 @@ fn info_reports_cells_classes_and_problems() {
     );
     assert!(out.stderr.is_empty(), "--quiet printed on stderr");
 
-    let v = stdout_json(&ok(&["info", MD, "--json", "-q"]));
+    let v = json(&ok(&["info", MD, "--json", "-q"]));
     assert_eq!(v["cells"][0]["name"], "US4MD81M");
     assert_eq!(v["cells"][0]["update"], 3);
     assert_eq!(v["cells"][0]["scale"], 80_000);
@@ -117,13 +56,13 @@ fn info_reports_cells_classes_and_problems() {
 
 #[test]
 fn info_on_the_two_adjacent_alaska_cells() {
-    let v = stdout_json(&ok(&["info", SI, SJ, "--json"]));
+    let v = json(&ok(&["info", SI, SJ, "--json"]));
     let cells = v["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 2);
     assert_eq!(cells[0]["name"], "US5AK5SI");
     assert_eq!(cells[1]["name"], "US5AK5SJ");
-    let si = s57::open(chart(SI)).unwrap();
-    let sj = s57::open(chart(SJ)).unwrap();
+    let si = s57::open(repo(SI)).unwrap();
+    let sj = s57::open(repo(SJ)).unwrap();
     assert_eq!(cells[0]["features"], si.features.len());
     assert_eq!(cells[1]["features"], sj.features.len());
     assert_eq!(v["features"], si.features.len() + sj.features.len());
@@ -160,8 +99,8 @@ fn first_json_position(g: &Value) -> Option<[f64; 2]> {
 #[test]
 fn features_match_the_decoder_exactly_on_every_noaa_cell() {
     for cell in [MD, SI, SJ, QG] {
-        let lib = s57::open(chart(cell)).unwrap();
-        let v = stdout_json(&ok(&["features", cell, "--format", "geojson", "-q"]));
+        let lib = s57::open(repo(cell)).unwrap();
+        let v = json(&ok(&["features", cell, "--format", "geojson", "-q"]));
         assert_eq!(v["type"], "FeatureCollection");
         let features = v["features"].as_array().unwrap();
         assert_eq!(features.len(), lib.features.len(), "{cell}");
@@ -199,7 +138,7 @@ fn features_match_the_decoder_exactly_on_every_noaa_cell() {
 
 #[test]
 fn features_of_one_class_and_of_two_cells() {
-    let v = stdout_json(&ok(&["features", MD, "--class", "SOUNDG", "-q"]));
+    let v = json(&ok(&["features", MD, "--class", "SOUNDG", "-q"]));
     let features = v["features"].as_array().unwrap();
     assert!(!features.is_empty());
     for f in features {
@@ -211,7 +150,7 @@ fn features_of_one_class_and_of_two_cells() {
             .iter()
             .all(|c| c.as_array().unwrap().len() == 3));
     }
-    let v = stdout_json(&ok(&["features", SI, SJ, "--class", "lndare,DEPARE", "-q"]));
+    let v = json(&ok(&["features", SI, SJ, "--class", "lndare,DEPARE", "-q"]));
     let features = v["features"].as_array().unwrap();
     let cells: std::collections::BTreeSet<&str> = features
         .iter()
@@ -324,16 +263,16 @@ fn grid_writes_png_npy_and_sidecar() {
 
 #[test]
 fn grid_of_the_two_adjacent_alaska_cells() {
-    let v = stdout_json(&ok(&[
+    let v = json(&ok(&[
         "grid", SI, SJ, "--draft", "3", "--cell", "50", "--json",
     ]));
-    let one = stdout_json(&ok(&["grid", SI, "--draft", "3", "--cell", "50", "--json"]));
+    let one = json(&ok(&["grid", SI, "--draft", "3", "--cell", "50", "--json"]));
     assert!(v["cells"].as_u64().unwrap() > one["cells"].as_u64().unwrap());
     let share = v["blocked_share"].as_f64().unwrap();
     assert!(share > 0.0 && share < 1.0, "{share}");
     assert_eq!(v["safety_depth_m"], 3.0);
     // In degrees, with a box inside both cells' extent.
-    let v = stdout_json(&ok(&[
+    let v = json(&ok(&[
         "grid",
         SI,
         SJ,

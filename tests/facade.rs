@@ -1,8 +1,12 @@
 //! End-to-end tests of the facade (`Encroute::builder` → `Environment` → routes) on the real
 //! NOAA charts in `tests/data/noaa`.
 
+mod common;
+
 use std::path::PathBuf;
 use std::sync::OnceLock;
+
+use common::isolated_water;
 
 use encroute::grid::{CellSize, GridSpec, NavGrid, VesselProfile};
 use encroute::planner::{
@@ -385,47 +389,4 @@ fn charts_that_cannot_be_read_are_chart_errors() {
         .build()
         .unwrap_err();
     assert!(matches!(bad_vessel, Error::Grid(_)), "{bad_vessel:?}");
-}
-
-/// The centre of a free cell that no navigable path joins to `from`'s cell: a flood fill over
-/// the grid's moves (8 neighbours, no corner cutting), independent of the planner.
-pub fn isolated_water(grid: &NavGrid, from: LonLat) -> LonLat {
-    let (w, h) = (grid.width() as usize, grid.height() as usize);
-    let start = grid.index(grid.cell_of(from).unwrap()).unwrap();
-    let mut seen = vec![false; grid.len()];
-    let mut stack = vec![start];
-    seen[start] = true;
-    while let Some(i) = stack.pop() {
-        let (r, c) = ((i / w) as i64, (i % w) as i64);
-        for (dr, dc) in [
-            (-1i64, -1i64),
-            (-1, 0),
-            (-1, 1),
-            (0, -1),
-            (0, 1),
-            (1, -1),
-            (1, 0),
-            (1, 1),
-        ] {
-            let (rr, cc) = (r + dr, c + dc);
-            if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
-                continue;
-            }
-            let j = rr as usize * w + cc as usize;
-            let side_a = (r + dr) as usize * w + c as usize;
-            let side_b = r as usize * w + cc as usize;
-            if seen[j]
-                || grid.is_blocked(j)
-                || (dr != 0 && dc != 0 && (grid.is_blocked(side_a) || grid.is_blocked(side_b)))
-            {
-                continue;
-            }
-            seen[j] = true;
-            stack.push(j);
-        }
-    }
-    let k = (0..grid.len())
-        .find(|&k| !grid.is_blocked(k) && !seen[k])
-        .expect("the chart has water the channel does not reach");
-    grid.center_of(grid.cell(k))
 }

@@ -2,77 +2,20 @@
 //! charts in `tests/data/noaa`: routes, their files read back, Table 1, and bad input that
 //! gives one sentence, its exit code and no file.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-use encroute::grid::{CellSize, NavGrid, VesselProfile};
+use std::path::{Path, PathBuf};
+
+use encroute::grid::{CellSize, VesselProfile};
 use encroute::planner::line_of_sight;
 use encroute::s57::LonLat;
 use encroute::Encroute;
 use serde_json::Value;
 
-const MD: &str = "tests/data/noaa/US4MD81M/US4MD81M.000";
-const SI: &str = "tests/data/noaa/US5AK5SI/US5AK5SI.000";
-const SJ: &str = "tests/data/noaa/US5AK5SJ/US5AK5SJ.000";
+use common::{fails, files_in, isolated_water, json, ok, plan_in, MD, SI, SJ};
+
 const FROM: &str = "38.990,-76.370";
 const TO: &str = "38.410,-76.349";
-
-fn plan_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_plan"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the plan binary runs")
-}
-
-fn plan(args: &[&str]) -> Output {
-    plan_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = plan(args);
-    assert!(
-        out.status.success(),
-        "plan {args:?} failed ({:?}): {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-fn json(out: &Output) -> Value {
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
-}
-
-/// Runs a command that must fail with `code`; checks that nothing went to stdout and that the
-/// error is one line (`plan: error: …`, or clap's `error: …` line for usage errors). Returns
-/// that line.
-fn fails(args: &[&str], code: i32) -> String {
-    let out = plan(args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(code), "plan {args:?}: {err}");
-    assert!(out.stdout.is_empty(), "plan {args:?} wrote to stdout");
-    let first = err.lines().next().unwrap_or_default().to_owned();
-    if code == 2 && first.starts_with("error: ") {
-        return first;
-    }
-    assert!(first.starts_with("plan: error: "), "{err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "more than one line: {err}"
-    );
-    first
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("temporary paths are UTF-8")
@@ -454,50 +397,6 @@ fn plan_alone_runs_the_demo_and_writes_every_file() {
         route["features"][0]["properties"]["distance_nm"],
         tables[1]["rows"][5]["distance_nm"]
     );
-}
-
-/// A free cell's centre that no navigable path joins to `from` (flood fill over the grid's
-/// moves: 8 neighbours, no corner cutting).
-fn isolated_water(grid: &NavGrid, from: LonLat) -> LonLat {
-    let (w, h) = (grid.width() as usize, grid.height() as usize);
-    let start = grid.index(grid.cell_of(from).unwrap()).unwrap();
-    let mut seen = vec![false; grid.len()];
-    let mut stack = vec![start];
-    seen[start] = true;
-    while let Some(i) = stack.pop() {
-        let (r, c) = ((i / w) as i64, (i % w) as i64);
-        for (dr, dc) in [
-            (-1i64, -1i64),
-            (-1, 0),
-            (-1, 1),
-            (0, -1),
-            (0, 1),
-            (1, -1),
-            (1, 0),
-            (1, 1),
-        ] {
-            let (rr, cc) = (r + dr, c + dc);
-            if rr < 0 || cc < 0 || rr >= h as i64 || cc >= w as i64 {
-                continue;
-            }
-            let j = rr as usize * w + cc as usize;
-            let corner_cut = dr != 0 && dc != 0 && {
-                let (a, b) = (
-                    (r + dr) as usize * w + c as usize,
-                    r as usize * w + cc as usize,
-                );
-                grid.is_blocked(a) || grid.is_blocked(b)
-            };
-            if !seen[j] && !grid.is_blocked(j) && !corner_cut {
-                seen[j] = true;
-                stack.push(j);
-            }
-        }
-    }
-    let k = (0..grid.len())
-        .find(|&k| !grid.is_blocked(k) && !seen[k])
-        .expect("water the channel does not reach");
-    grid.center_of(grid.cell(k))
 }
 
 #[test]
