@@ -92,8 +92,19 @@ def test_a_route_detours_around_a_costly_band() -> None:
         assert route.metrics["distance_nm"] > 1.5 * straight.metrics["distance_nm"]
         assert route.metrics["distance_nm"] * 1852 == pytest.approx(path_length_m(route.path), rel=1e-3)
 
-    # Smoothing keeps the search's objective.
-    assert g.plan(start, goal, smooth=True).cost == pytest.approx(route.cost, rel=1e-9)
+    # Smoothing keeps the search's objective, and its straight legs stay off the band too: on
+    # a cost map a shortcut may not cost more than the legs it replaces.
+    smooth = g.plan(start, goal, smooth=True)
+    assert smooth.cost == pytest.approx(route.cost, rel=1e-9)
+    cells = smooth.waypoint_cells
+    assert 2 < len(cells) < len(route.path)
+    for (r0, c0), (r1, c1) in zip(cells, cells[1:]):
+        # Points along the leg, none of them exactly on a cell corner (a diagonal step of the
+        # grid path itself passes the corner of a band cell). Cell centres are at integer
+        # (row, col); a point's cell is the nearest centre.
+        for t in (np.arange(2000) + 0.5) / 2000:
+            r, c = round(r0 + t * (r1 - r0)), round(c0 + t * (c1 - c0))
+            assert weights[r, c] == 1.0, f"leg {(r0, c0)} -> {(r1, c1)} crosses the band at {(r, c)}"
 
 
 def test_a_cheap_band_is_crossed() -> None:
