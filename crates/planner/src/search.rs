@@ -262,8 +262,11 @@ impl OpenList {
         }
     }
 
+    /// Pops the smallest entry. Entries that `dead` reports (their cell was closed since they
+    /// were queued, so the search would skip them) may be dropped, unseen, when their bucket
+    /// comes up instead of being sifted through the heap.
     #[inline]
-    pub(crate) fn pop(&mut self) -> Option<Entry> {
+    pub(crate) fn pop(&mut self, dead: impl Fn(usize) -> bool) -> Option<Entry> {
         loop {
             if let Some(e) = self.cur.pop() {
                 return Some(e);
@@ -271,13 +274,14 @@ impl OpenList {
             if self.ring_len == 0 && self.far.is_empty() {
                 return None;
             }
-            self.advance();
+            self.advance(&dead);
         }
     }
 
-    /// Makes the next non-empty bucket the current heap (the current heap is empty).
+    /// Makes the next non-empty bucket the current heap (the current heap is empty), leaving
+    /// out the entries `dead` reports.
     #[cold]
-    fn advance(&mut self) {
+    fn advance(&mut self, dead: &impl Fn(usize) -> bool) {
         let next = if self.ring_len > 0 {
             // A non-empty slot lies within RING − 1 steps; stop early at the overflow's first
             // bucket, whose entries must come before later ones.
@@ -294,7 +298,10 @@ impl OpenList {
         let mut node = std::mem::replace(&mut self.heads[slot], NIL);
         while node != NIL {
             let n = node as usize;
-            self.cur.push(self.entries[n]);
+            let e = self.entries[n];
+            if !dead(e.index()) {
+                self.cur.push(e);
+            }
             node = std::mem::replace(&mut self.next[n], self.free);
             self.free = n as u32;
             self.ring_len -= 1;
@@ -554,7 +561,7 @@ pub fn best_first(
     let h0 = h(start / moves.width, start % moves.width);
     space.heap.push(Entry::new(h0, h0, start));
     let mut expanded = 0usize;
-    while let Some(e) = space.heap.pop() {
+    while let Some(e) = space.heap.pop(|j| space.g[j].is_sign_negative()) {
         let i = e.index();
         if space.is_closed(i) {
             continue;
@@ -670,14 +677,41 @@ mod tests {
                         reference.push(std::cmp::Reverse(e));
                     }
                     Op::Pop => {
-                        prop_assert_eq!(list.pop(), reference.pop().map(|r| r.0));
+                        prop_assert_eq!(list.pop(|_| false), reference.pop().map(|r| r.0));
                     }
                 }
             }
             while let Some(std::cmp::Reverse(e)) = reference.pop() {
-                prop_assert_eq!(list.pop(), Some(e));
+                prop_assert_eq!(list.pop(|_| false), Some(e));
             }
-            prop_assert_eq!(list.pop(), None);
+            prop_assert_eq!(list.pop(|_| false), None);
+        }
+
+        #[test]
+        fn open_list_may_drop_dead_entries_but_keeps_the_order_of_the_others(
+            fs in proptest::collection::vec(0.0f64..100.0, 1..300),
+        ) {
+            // Entries whose index is a multiple of 3 are "dead": they may be dropped, the
+            // others must all come out, in the order of one heap.
+            let dead = |i: usize| i % 3 == 0;
+            let mut list = OpenList::default();
+            list.reset(0.5);
+            let mut want: Vec<Entry> = Vec::new();
+            for (i, &f) in fs.iter().enumerate() {
+                let e = Entry::new(f, 0.0, i);
+                list.push(e);
+                if !dead(i) {
+                    want.push(e);
+                }
+            }
+            want.sort();
+            let mut got = Vec::new();
+            while let Some(e) = list.pop(dead) {
+                got.push(e);
+            }
+            prop_assert!(got.windows(2).all(|w| w[0] <= w[1]), "out of order");
+            got.retain(|e| !dead(e.index()));
+            prop_assert_eq!(got, want);
         }
     }
 }

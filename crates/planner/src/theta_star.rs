@@ -103,7 +103,7 @@ pub fn theta_star(
         }
     };
     let mut expanded = 0usize;
-    while let Some(e) = space.heap.pop() {
+    while let Some(e) = space.heap.pop(|j| space.g[j].is_sign_negative()) {
         let s = e.index();
         if space.is_closed(s) {
             continue;
