@@ -56,6 +56,12 @@ impl Entry {
     pub(crate) fn index(&self) -> usize {
         (self.0 & 0xFFFF_FFFF) as usize
     }
+
+    /// The `f` the entry was queued with.
+    #[inline]
+    pub(crate) fn f(&self) -> f64 {
+        f64::from_bits((self.0 >> 64) as u64)
+    }
 }
 
 /// A 4-ary min-heap of [`Entry`]s: shallower than a binary heap, its four children share a

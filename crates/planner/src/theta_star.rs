@@ -108,6 +108,12 @@ pub fn theta_star(
         if space.is_closed(s) {
             continue;
         }
+        // An entry queued before the cell's cost was raised (checking an assumed segment can
+        // raise it, unlike any other step of a search) is stale: the cell went back on the
+        // list at its true cost, and expanding it now would close it too early.
+        if e.f() < space.g[s] + h(s / moves.width, s % moves.width) {
+            continue;
+        }
         if space.parent[s] & PARENT_FLAG != 0 {
             // Reached by an assumed segment from its parent, priced at its length: price it
             // now, against the grid moves from the closed neighbours (the cell that offered the
