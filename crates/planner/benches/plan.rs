@@ -12,19 +12,17 @@ mod support;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use encroute_grid::{build, GridSpec, VesselProfile};
 use encroute_planner::{improved_heuristic, Algorithm, Planner, SearchSpace};
-use support::{endpoints, pos, successors, us4md81m, Cost};
+use support::{bay_grid, endpoints, pos, successors, us4md81m, Cost};
 
 fn bench(c: &mut Criterion) {
     let chart = encroute_s57::open(us4md81m()).expect("US4MD81M decodes");
-    let vessel = VesselProfile::new(2.5).with_ukc(0.5);
     let sizes: Vec<f64> = std::env::var("PLAN_BENCH_SIZES")
         .ok()
         .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![100.0, 50.0, 25.0]);
     for size in sizes {
-        let grid = build(&chart, &vessel, &GridSpec::metres(size)).expect("grid builds");
+        let grid = bay_grid(&chart, size).expect("grid builds");
         let pairs = endpoints(&grid).expect("the pairs lie in navigable water");
         let mut planner = Planner::new(&grid);
         // Check once, outside the timed loops, that the exact searches agree.

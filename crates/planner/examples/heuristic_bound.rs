@@ -17,10 +17,10 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::error::Error;
 
-use encroute_grid::{build, GridSpec, NavGrid, VesselProfile};
+use encroute_grid::NavGrid;
 use encroute_planner::search::best_first;
 use encroute_planner::{pilot_quantity, Algorithm, Planner, SearchSpace};
-use support::{endpoints, moves, us4md81m};
+use support::{bay_grid, endpoints, moves, us4md81m};
 
 /// The exact weighted cost from every cell to `goal` (moves as the planner's: 8-connected, no
 /// corner cutting, length × weight of the cell entered).
@@ -50,11 +50,7 @@ fn cost_to_goal(grid: &NavGrid, goal: usize) -> Vec<f64> {
 fn main() -> Result<(), Box<dyn Error>> {
     let size: f64 = std::env::args().nth(1).map_or(Ok(50.0), |s| s.parse())?;
     let chart = encroute_s57::open(us4md81m())?;
-    let grid = build(
-        &chart,
-        &VesselProfile::new(2.5).with_ukc(0.5),
-        &GridSpec::metres(size),
-    )?;
+    let grid = bay_grid(&chart, size)?;
     let w = grid.width() as usize;
     let (dx, dy) = grid.cell_size_m();
     let dd = dx.hypot(dy);

@@ -11,9 +11,8 @@ mod support;
 use std::error::Error;
 use std::time::Instant;
 
-use encroute_grid::{build, GridSpec, VesselProfile};
 use encroute_planner::{improved_heuristic, Algorithm, Planner};
-use support::{endpoints, pos, successors, us4md81m, Cost};
+use support::{bay_grid, endpoints, pos, successors, us4md81m, Cost};
 
 fn cpu_seconds() -> f64 {
     // /proc/self/stat fields 14 and 15: user and system time in clock ticks (100 Hz).
@@ -42,11 +41,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let size: f64 = args.get(1).map_or(Ok(50.0), |s| s.parse())?;
     let reps: usize = args.get(2).map_or(Ok(5), |s| s.parse())?;
     let chart = encroute_s57::open(us4md81m())?;
-    let grid = build(
-        &chart,
-        &VesselProfile::new(2.5).with_ukc(0.5),
-        &GridSpec::metres(size),
-    )?;
+    let grid = bay_grid(&chart, size)?;
     let pairs = endpoints(&grid)?;
     let mut planner = Planner::new(&grid);
     if let Some(dir) = args.get(3) {

@@ -232,7 +232,7 @@ impl OpenList {
     #[inline]
     fn bucket(&self, e: Entry) -> u64 {
         // f ≥ 0; the cast saturates for huge values and infinity.
-        (f64::from_bits((e.0 >> 64) as u64) * self.inv_width) as u64
+        (e.f() * self.inv_width) as u64
     }
 
     #[inline]

@@ -80,53 +80,28 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     let width = moves.width;
     let rc = |i: u32| (i as usize / width, i as usize % width);
     let legs = path.len() - 1;
-    // Per leg: the largest weight it touches; per nearby danger: the legs it is near.
-    let mut leg_weight = vec![1.0f64; legs];
     let step = moves.dx.min(moves.dy);
-    // Distance from the segment a–b to the nearest blocked cell within one cell of the cells
-    // it touches, capped at one cell size (a farther blocked cell is at least that far).
-    let clearance = |a: u32, b: u32, cell: usize, best: &mut f64| {
-        let (pa, pb) = (moves.pos(a as usize), moves.pos(b as usize));
-        blocked_around(grid, width, cell, |n| {
-            let (r, c) = ((n / width) as f64, (n % width) as f64);
-            let lo = (c * moves.dx, r * moves.dy);
-            let hi = (lo.0 + moves.dx, lo.1 + moves.dy);
-            *best = best.min(segment_box_distance(pa, pb, lo, hi));
-        });
-    };
-    let mut leg_clear = vec![step; legs];
     let custom = grid.custom_weights().is_some();
-    // Weighted length of the input up to each waypoint (rule 5).
+    // Per leg: the largest weight it touches and its clearance; per nearby danger: the legs it
+    // is near (in order); the weighted length of the input up to each waypoint (rule 5).
+    let mut leg_weight = vec![1.0f64; legs];
+    let mut leg_clear = vec![step; legs];
     let mut cost_to = vec![0.0f64; path.len()];
+    let mut input_len = 0.0;
     let mut near: HashMap<u32, Vec<u32>> = HashMap::new();
     for (k, pair) in path.windows(2).enumerate() {
-        let mut wmax = 1.0f64;
-        let mut clear = step;
-        let mut cost = 0.0;
-        let len = moves.dist(pair[0] as usize, pair[1] as usize);
-        walk(width, rc(pair[0]), rc(pair[1]), len, |cell, l| {
-            clearance(pair[0], pair[1], cell, &mut clear);
-            let w = if grid.is_blocked(cell) {
-                f64::INFINITY
-            } else {
-                moves.weight(grid, cell)
-            };
-            wmax = wmax.max(w);
-            cost += l * w;
-            blocked_around(grid, width, cell, |b| {
-                let v = near.entry(b as u32).or_default();
-                if v.last() != Some(&(k as u32)) {
-                    v.push(k as u32);
-                }
-            });
-            true
-        });
-        leg_weight[k] = wmax;
-        leg_clear[k] = clear;
-        cost_to[k + 1] = cost_to[k] + cost;
+        let l = leg(grid, &moves, pair[0], pair[1]);
+        for &b in &l.hazards {
+            near.entry(b).or_default().push(k as u32);
+        }
+        leg_weight[k] = l.weight;
+        leg_clear[k] = l.clear;
+        cost_to[k + 1] = cost_to[k] + l.cost;
+        input_len += l.len;
     }
     let shortcut_ok = |i: usize, j: usize, wlimit: f64, clear_needed: f64| -> bool {
         let len = moves.dist(path[i] as usize, path[j] as usize);
+        let (pa, pb) = (moves.pos(path[i] as usize), moves.pos(path[j] as usize));
         let budget = if custom {
             cost_to[j] - cost_to[i]
         } else {
@@ -152,7 +127,9 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
             });
             if fine {
                 let mut clear = step;
-                clearance(path[i], path[j], cell, &mut clear);
+                blocked_around(grid, width, cell, |n| {
+                    clear = clear.min(square_distance(&moves, pa, pb, n));
+                });
                 fine = clear >= clear_needed;
             }
             fine
@@ -178,10 +155,6 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
         out.push(path[j]);
         i = j;
     }
-    let input_len: f64 = path
-        .windows(2)
-        .map(|p| moves.dist(p[0] as usize, p[1] as usize))
-        .sum();
     nudge(
         grid,
         &moves,
@@ -196,10 +169,21 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     out
 }
 
+/// Distance from the segment `pa`–`pb` (metric positions) to the square of cell `n`.
+#[inline]
+fn square_distance(moves: &Moves, pa: (f64, f64), pb: (f64, f64), n: usize) -> f64 {
+    let (r, c) = ((n / moves.width) as f64, (n % moves.width) as f64);
+    let lo = (c * moves.dx, r * moves.dy);
+    let hi = (lo.0 + moves.dx, lo.1 + moves.dy);
+    segment_box_distance(pa, pb, lo, hi)
+}
+
 /// What a straight leg between two cell centres touches: its potential hazards (sorted), the
 /// largest weight and the clearance to blocked squares near it (capped at one cell).
 struct Leg {
     hazards: Vec<u32>,
+    /// The leg touches a blocked cell (its weight and cost are then infinite).
+    blocked: bool,
     weight: f64,
     clear: f64,
     len: f64,
@@ -207,38 +191,40 @@ struct Leg {
     cost: f64,
 }
 
-/// The [`Leg`] from `a` to `b`, or `None` when it touches a blocked cell.
-fn leg(grid: &NavGrid, moves: &Moves, a: u32, b: u32) -> Option<Leg> {
+/// The [`Leg`] from `a` to `b`.
+fn leg(grid: &NavGrid, moves: &Moves, a: u32, b: u32) -> Leg {
     let width = moves.width;
     let rc = |i: u32| (i as usize / width, i as usize % width);
     let (pa, pb) = (moves.pos(a as usize), moves.pos(b as usize));
-    let step = moves.dx.min(moves.dy);
     let mut l = Leg {
         hazards: Vec::new(),
+        blocked: false,
         weight: 1.0,
-        clear: step,
+        clear: moves.dx.min(moves.dy),
         len: moves.dist(a as usize, b as usize),
         cost: 0.0,
     };
-    let ok = walk(width, rc(a), rc(b), l.len, |cell, part| {
+    walk(width, rc(a), rc(b), l.len, |cell, part| {
         if grid.is_blocked(cell) {
-            return false;
+            l.blocked = true;
+        } else {
+            let w = moves.weight(grid, cell);
+            l.weight = l.weight.max(w);
+            l.cost += part * w;
         }
-        let w = moves.weight(grid, cell);
-        l.weight = l.weight.max(w);
-        l.cost += part * w;
         blocked_around(grid, width, cell, |n| {
             l.hazards.push(n as u32);
-            let (r, c) = ((n / width) as f64, (n % width) as f64);
-            let lo = (c * moves.dx, r * moves.dy);
-            let hi = (lo.0 + moves.dx, lo.1 + moves.dy);
-            l.clear = l.clear.min(segment_box_distance(pa, pb, lo, hi));
+            l.clear = l.clear.min(square_distance(moves, pa, pb, n));
         });
         true
     });
+    if l.blocked {
+        l.weight = f64::INFINITY;
+        l.cost = f64::INFINITY;
+    }
     l.hazards.sort_unstable();
     l.hazards.dedup();
-    ok.then_some(l)
+    l
 }
 
 /// Sorted union of two sorted hazard lists.
@@ -262,7 +248,8 @@ fn nudge(grid: &NavGrid, moves: &Moves, route: &mut [u32], max_len: f64, max_cos
         .sum();
     let mut total_cost: f64 = route
         .windows(2)
-        .filter_map(|p| leg(grid, moves, p[0], p[1]))
+        .map(|p| leg(grid, moves, p[0], p[1]))
+        .filter(|l| !l.blocked)
         .map(|l| l.cost)
         .sum();
     // A move never adds a hazard and removes at least one, so passes end; three suffice in
@@ -271,9 +258,10 @@ fn nudge(grid: &NavGrid, moves: &Moves, route: &mut [u32], max_len: f64, max_cos
         let mut moved = false;
         for k in 1..route.len().saturating_sub(1) {
             let (a, m, b) = (route[k - 1], route[k], route[k + 1]);
-            let (Some(l1), Some(l2)) = (leg(grid, moves, a, m), leg(grid, moves, m, b)) else {
+            let (l1, l2) = (leg(grid, moves, a, m), leg(grid, moves, m, b));
+            if l1.blocked || l2.blocked {
                 continue;
-            };
+            }
             let old = union(&l1.hazards, &l2.hazards);
             if old.is_empty() {
                 continue;
@@ -288,11 +276,10 @@ fn nudge(grid: &NavGrid, moves: &Moves, route: &mut [u32], max_len: f64, max_cos
                     if cand == m || cand == a || cand == b || grid.is_blocked(cand as usize) {
                         continue;
                     }
-                    let (Some(n1), Some(n2)) =
-                        (leg(grid, moves, a, cand), leg(grid, moves, cand, b))
-                    else {
+                    let (n1, n2) = (leg(grid, moves, a, cand), leg(grid, moves, cand, b));
+                    if n1.blocked || n2.blocked {
                         continue;
-                    };
+                    }
                     let after = total - (l1.len + l2.len) + (n1.len + n2.len);
                     let after_cost = total_cost - (l1.cost + l2.cost) + (n1.cost + n2.cost);
                     if n1.weight.max(n2.weight) > wmax

@@ -111,7 +111,8 @@ pub fn theta_star(
         // An entry queued before the cell's cost was raised (checking an assumed segment can
         // raise it, unlike any other step of a search) is stale: the cell went back on the
         // list at its true cost, and expanding it now would close it too early.
-        if e.f() < space.g[s] + h(s / moves.width, s % moves.width) {
+        let hs = h(s / moves.width, s % moves.width);
+        if e.f() < space.g[s] + hs {
             continue;
         }
         if space.parent[s] & PARENT_FLAG != 0 {
@@ -136,7 +137,6 @@ pub fn theta_star(
             space.parent[s] = parent;
             if best > assumed {
                 // Dearer than it was queued for: back on the list at its true cost.
-                let hs = h(s / moves.width, s % moves.width);
                 space.heap.push(Entry::new(best + hs, hs, s));
                 continue;
             }

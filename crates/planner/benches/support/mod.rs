@@ -8,8 +8,9 @@
 
 use std::path::PathBuf;
 
-use encroute_grid::NavGrid;
+use encroute_grid::{build, GridError, GridSpec, NavGrid, VesselProfile};
 use encroute_planner::{nearest_free, LonLat};
+use encroute_s57::Chart;
 use pathfinding::num_traits::Zero;
 
 /// The five benchmark pairs: (lat N, lon W) → (lat N, lon W).
@@ -27,6 +28,19 @@ pub fn us4md81m() -> PathBuf {
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/noaa/US4MD81M/US4MD81M.000"
     ))
+}
+
+/// The benchmark grid: square cells of `size` metres over the whole chart, for a vessel of
+/// 2.5 m draft with 0.5 m under-keel clearance (safety depth 3 m).
+///
+/// # Errors
+/// As [`encroute_grid::build`].
+pub fn bay_grid(chart: &Chart, size: f64) -> Result<NavGrid, GridError> {
+    build(
+        chart,
+        &VesselProfile::new(2.5).with_ukc(0.5),
+        &GridSpec::metres(size),
+    )
 }
 
 /// Flat indices of the pairs' cells, an endpoint in a blocked cell moved to the nearest
