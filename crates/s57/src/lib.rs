@@ -46,6 +46,7 @@
 //! that would leave the exchange set's root are reported as problems naming the CATD record.
 #![deny(missing_docs)]
 
+mod bbox;
 pub mod catalogue;
 pub mod codes;
 mod decode;
@@ -59,6 +60,7 @@ pub mod records;
 pub mod text;
 mod update;
 
+pub use bbox::BBox;
 pub use codes::{AttributeCode, ObjectClass};
 pub use error::{Error, FieldTag, FormatErrorKind};
 pub use exchange::{open_any, CatalogEntry, CellFiles, ExchangeSet, Implementation};

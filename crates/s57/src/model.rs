@@ -5,6 +5,7 @@
 
 use std::path::PathBuf;
 
+use crate::bbox::BBox;
 use crate::codes::{AttributeCode, ObjectClass};
 
 /// A WGS-84 position in decimal degrees, longitude first (GeoJSON order).
@@ -296,13 +297,10 @@ impl Chart {
 
     /// The bounding box of all cells: `[west, south, east, north]`.
     pub fn bbox(&self) -> Option<[f64; 4]> {
-        self.cells.iter().filter_map(|c| c.bbox).reduce(|a, b| {
-            [
-                a[0].min(b[0]),
-                a[1].min(b[1]),
-                a[2].max(b[2]),
-                a[3].max(b[3]),
-            ]
-        })
+        self.cells
+            .iter()
+            .filter_map(|c| c.bbox.map(BBox::from_array))
+            .reduce(|a, b| a.union(&b))
+            .map(BBox::to_array)
     }
 }
