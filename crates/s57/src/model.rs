@@ -265,6 +265,46 @@ pub struct Problem {
     pub message: String,
 }
 
+impl Problem {
+    /// A problem met in `file`, at `record` (e.g. `feature RCID 42`, or empty) and `field`
+    /// (e.g. `FSPT`, or empty); `message` is one sentence saying what was wrong.
+    pub fn new(
+        severity: Severity,
+        file: impl Into<PathBuf>,
+        record: impl Into<String>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        Problem {
+            severity,
+            file: file.into(),
+            record: record.into(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// A [`Severity::Error`] problem; see [`Problem::new`].
+    pub fn error(
+        file: impl Into<PathBuf>,
+        record: impl Into<String>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        Self::new(Severity::Error, file, record, field, message)
+    }
+
+    /// A [`Severity::Warning`] problem; see [`Problem::new`].
+    pub fn warning(
+        file: impl Into<PathBuf>,
+        record: impl Into<String>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        Self::new(Severity::Warning, file, record, field, message)
+    }
+}
+
 impl std::fmt::Display for Problem {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}", self.file.display())?;
@@ -293,6 +333,43 @@ impl Chart {
     /// The features of one object class.
     pub fn features_of(&self, class: ObjectClass) -> impl Iterator<Item = &Feature> + '_ {
         self.features.iter().filter(move |f| f.objl == class)
+    }
+
+    /// Adds the cells, features and problems of `other` after this chart's own, re-indexing
+    /// each added [`Feature::cell`] so it still names its cell in [`Chart::cells`]. This is
+    /// how several cells, each decoded on its own, become one chart.
+    ///
+    /// ```
+    /// let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa");
+    /// let mut chart = encroute_s57::open(format!("{noaa}/US5AK5SI/US5AK5SI.000"))?;
+    /// chart.append(encroute_s57::open(format!("{noaa}/US5AK5SJ/US5AK5SJ.000"))?);
+    /// assert_eq!(chart.cells.len(), 2);
+    /// assert!(chart.features.iter().any(|f| f.cell == 1));
+    /// # Ok::<(), encroute_s57::Error>(())
+    /// ```
+    pub fn append(&mut self, other: Chart) {
+        let Chart {
+            cells,
+            mut features,
+            problems,
+        } = other;
+        let offset = self.cells.len();
+        if offset != 0 {
+            for f in &mut features {
+                f.cell += offset;
+            }
+        }
+        self.cells.extend(cells);
+        if self.features.is_empty() {
+            self.features = features;
+        } else {
+            self.features.extend(features);
+        }
+        if self.problems.is_empty() {
+            self.problems = problems;
+        } else {
+            self.problems.extend(problems);
+        }
     }
 
     /// The bounding box of all cells: `[west, south, east, north]`.
