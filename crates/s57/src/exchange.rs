@@ -18,19 +18,17 @@
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 
+use crate::discover::{merge_into, open_discovered, Discoverer};
 use crate::error::{Error, FieldTag, Result};
 use crate::iso8211::{Field, Reader, Value};
 use crate::model::{Chart, Problem, Severity};
-use crate::open::{decode_cell_into, find_updates, OpenOptions};
+use crate::open::{find_updates, read_limited, OpenOptions};
 
 /// The file name of an exchange set catalogue.
 pub const CATALOG_FILE_NAME: &str = "CATALOG.031";
 
 /// The name S-57 gives the root directory of an ENC exchange set.
 pub const ROOT_DIR_NAME: &str = "ENC_ROOT";
-
-/// Deepest directory nesting searched below a directory given to [`open_any`].
-const MAX_DEPTH: usize = 16;
 
 /// The implementation of a catalogued file (CATD IMPL).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -93,14 +91,14 @@ impl CatalogEntry {
         cell_file_name(self.file_name())
     }
 
-    fn record(&self) -> String {
+    pub(crate) fn record(&self) -> String {
         format!("CATD RCID {}", self.rcid)
     }
 }
 
 /// `(stem, number)` for a name ending in a three-digit extension (not the catalogue, whose
 /// extension `031` is digits too).
-fn cell_file_name(name: &str) -> Option<(&str, u32)> {
+pub(crate) fn cell_file_name(name: &str) -> Option<(&str, u32)> {
     if name.eq_ignore_ascii_case(CATALOG_FILE_NAME) {
         return None;
     }
@@ -189,24 +187,23 @@ impl ExchangeSet {
             .and_then(Path::file_name)
             .and_then(|n| n.to_str());
         if let Some(name) = root_name.filter(|n| !n.eq_ignore_ascii_case(ROOT_DIR_NAME)) {
-            problems.push(Problem {
-                severity: Severity::Warning,
-                file: catalog.clone(),
-                record: String::new(),
-                field: String::new(),
-                message: format!(
+            problems.push(Problem::warning(
+                &catalog,
+                "",
+                "",
+                format!(
                     "the exchange set root directory is named {name:?}; S-57 names it {ROOT_DIR_NAME}"
                 ),
-            });
+            ));
         }
         let mut set_problem = |severity, entry: &CatalogEntry, field: &str, message: String| {
-            problems.push(Problem {
+            problems.push(Problem::new(
                 severity,
-                file: catalog.clone(),
-                record: entry.record(),
-                field: field.to_owned(),
+                &catalog,
+                entry.record(),
+                field,
                 message,
-            });
+            ));
         };
         let canon_root = root.canonicalize().map_err(|source| Error::Io {
             path: root.clone(),
@@ -308,32 +305,16 @@ impl ExchangeSet {
                 continue;
             }
             match read_limited(path, options) {
-                Ok(bytes) => problems.extend(self.crc_problem(entry, path, &bytes)),
-                Err(e) => problems.push(Problem {
-                    severity: Severity::Error,
-                    file: path.clone(),
-                    record: entry.record(),
-                    field: "CRCS".into(),
-                    message: format!("the CRC cannot be checked: {e}"),
-                }),
+                Ok(bytes) => problems.extend(crc_problem(&self.catalog, entry, path, &bytes)),
+                Err(e) => problems.push(Problem::error(
+                    path,
+                    entry.record(),
+                    "CRCS",
+                    format!("the CRC cannot be checked: {e}"),
+                )),
             }
         }
         problems
-    }
-
-    fn crc_problem(&self, entry: &CatalogEntry, path: &Path, bytes: &[u8]) -> Option<Problem> {
-        let expected = entry.crc?;
-        let actual = crc32fast::hash(bytes);
-        (actual != expected).then(|| Problem {
-            severity: Severity::Error,
-            file: path.to_path_buf(),
-            record: entry.record(),
-            field: "CRCS".into(),
-            message: format!(
-                "the file's CRC-32 is {actual:08X} but {} says {expected:08X}: the file is corrupt or was changed after the catalogue was made (it is loaded as it is)",
-                self.catalog.display()
-            ),
-        })
     }
 
     /// Opens the set's cells, each with its listed updates in order (no updates when
@@ -344,26 +325,40 @@ impl ExchangeSet {
     /// When no cell can be loaded: the error that stopped the first cell, or
     /// [`Error::InvalidInput`] quoting the problems met (e.g. every base cell is missing).
     pub fn open(&self, options: &OpenOptions) -> Result<Chart> {
-        let mut chart = Chart::default();
-        let mut opener = Opener::new(options);
-        opener.exchange_set(&mut chart, self);
-        if opener.loaded == 0 {
-            return Err(match opener.first_error.take() {
-                Some(e) => e,
-                None => nothing_loaded(&self.catalog, &chart.problems),
-            });
-        }
-        Ok(chart)
+        let mut found = Discoverer::new(options, Some(&self.catalog));
+        found.exchange_set(self);
+        open_discovered(&found.out, options, None)
     }
 
     /// [`ExchangeSet::open`] into an existing chart; returns how many cells were added. A
     /// cell that cannot be read or decoded becomes a [`Severity::Error`] problem and the
     /// other cells still load.
     pub fn open_into(&self, chart: &mut Chart, options: &OpenOptions) -> usize {
-        let mut opener = Opener::new(options);
-        opener.exchange_set(chart, self);
-        opener.loaded
+        let mut found = Discoverer::new(options, Some(&self.catalog));
+        found.exchange_set(self);
+        // Only cells given by path stop a merge, and an exchange set has none.
+        merge_into(chart, &found.out, options).map_or(0, |m| m.loaded)
     }
+}
+
+/// The CRC mismatch of a file listed in `catalog` by `entry`, if its CRC-32 differs.
+pub(crate) fn crc_problem(
+    catalog: &Path,
+    entry: &CatalogEntry,
+    path: &Path,
+    bytes: &[u8],
+) -> Option<Problem> {
+    let expected = entry.crc?;
+    let actual = crc32fast::hash(bytes);
+    (actual != expected).then(|| Problem::error(
+        path,
+        entry.record(),
+        "CRCS",
+        format!(
+            "the file's CRC-32 is {actual:08X} but {} says {expected:08X}: the file is corrupt or was changed after the catalogue was made (it is loaded as it is)",
+            catalog.display()
+        ),
+    ))
 }
 
 /// Text of a catalogue subfield: ASCII (lexical level 0) as stored, bytes beyond ASCII taken
@@ -392,13 +387,7 @@ fn parse_catalog(
     }
     let mut entries = Vec::new();
     let mut problem = |severity, record: String, field: &str, message: String| {
-        problems.push(Problem {
-            severity,
-            file: path.to_path_buf(),
-            record,
-            field: field.to_owned(),
-            message,
-        });
+        problems.push(Problem::new(severity, path, record, field, message));
     };
     for rec in reader.records() {
         let rec = match rec {
@@ -634,26 +623,8 @@ fn group_cells(entries: &[CatalogEntry]) -> Vec<CellFiles> {
         .collect()
 }
 
-/// Reads a file, refusing one over the size limit before reading it.
-fn read_limited(path: &Path, options: &OpenOptions) -> Result<Vec<u8>> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > options.max_file_size {
-        return Err(Error::LimitExceeded {
-            file: path.to_path_buf(),
-            what: "file size in bytes",
-            limit: options.max_file_size,
-            actual: len,
-        });
-    }
-    std::fs::read(path).map_err(io)
-}
-
 /// The error when nothing could be loaded: it quotes the first problems met.
-fn nothing_loaded(path: &Path, problems: &[Problem]) -> Error {
+pub(crate) fn nothing_loaded(path: &Path, problems: &[Problem]) -> Error {
     let mut reason = String::from("no cell could be loaded");
     let serious: Vec<&Problem> = problems
         .iter()
@@ -673,7 +644,7 @@ fn nothing_loaded(path: &Path, problems: &[Problem]) -> Error {
 }
 
 /// A problem from an error that stopped a file from loading, keeping its record and field.
-fn error_problem(path: &Path, e: &Error, what: &str) -> Problem {
+pub(crate) fn error_problem(path: &Path, e: &Error, what: &str) -> Problem {
     let (record, field) = match e {
         Error::Format {
             record,
@@ -691,271 +662,19 @@ fn error_problem(path: &Path, e: &Error, what: &str) -> Problem {
         ),
         _ => (String::new(), String::new()),
     };
-    Problem {
-        severity: Severity::Error,
-        file: path.to_path_buf(),
-        record,
-        field,
-        message: format!("{what}: {e}"),
-    }
+    Problem::error(path, record, field, format!("{what}: {e}"))
 }
 
-fn is_catalog(path: &Path) -> bool {
+pub(crate) fn is_catalog(path: &Path) -> bool {
     path.file_name()
         .and_then(|n| n.to_str())
         .is_some_and(|n| n.eq_ignore_ascii_case(CATALOG_FILE_NAME))
 }
 
-fn is_base_cell(path: &Path) -> bool {
+pub(crate) fn is_base_cell(path: &Path) -> bool {
     path.extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e == "000")
-}
-
-/// Loads cells into a chart once each (by canonical path), turning failures into problems.
-struct Opener<'o> {
-    options: &'o OpenOptions,
-    /// Canonical paths of the base cells loaded or tried.
-    seen: HashSet<PathBuf>,
-    /// Cells added.
-    loaded: usize,
-    /// The first error that stopped a cell from loading.
-    first_error: Option<Error>,
-}
-
-impl<'o> Opener<'o> {
-    fn new(options: &'o OpenOptions) -> Self {
-        Opener {
-            options,
-            seen: HashSet::new(),
-            loaded: 0,
-            first_error: None,
-        }
-    }
-
-    /// True the first time a base cell is met.
-    fn first_time(&mut self, base: &Path) -> bool {
-        let key = base.canonicalize().unwrap_or_else(|_| base.to_path_buf());
-        self.seen.insert(key)
-    }
-
-    /// Reads and decodes one cell with the given updates (each with its CATD entry, for
-    /// the CRC check); a failure is pushed to the chart's problems and kept.
-    fn cell(
-        &mut self,
-        chart: &mut Chart,
-        base: (&Path, Option<&CatalogEntry>),
-        updates: &[(&Path, Option<&CatalogEntry>)],
-        set: Option<&ExchangeSet>,
-    ) -> Result<usize> {
-        let check = |chart: &mut Chart, path: &Path, entry: Option<&CatalogEntry>, bytes: &[u8]| {
-            if let (Some(set), Some(entry)) = (set, entry) {
-                chart.problems.extend(set.crc_problem(entry, path, bytes));
-            }
-        };
-        let base_bytes = read_limited(base.0, self.options)?;
-        check(chart, base.0, base.1, &base_bytes);
-        let mut update_bytes = Vec::with_capacity(updates.len());
-        for &(path, entry) in updates {
-            match read_limited(path, self.options) {
-                Ok(bytes) => {
-                    check(chart, path, entry, &bytes);
-                    update_bytes.push((path, bytes));
-                }
-                Err(e) => {
-                    // The decoder reports the gap this leaves in the chain.
-                    chart
-                        .problems
-                        .push(error_problem(path, &e, "the update file cannot be read"));
-                }
-            }
-        }
-        let refs: Vec<(&Path, &[u8])> = update_bytes
-            .iter()
-            .map(|(p, b)| (*p, b.as_slice()))
-            .collect();
-        let index = decode_cell_into(chart, base.0, &base_bytes, &refs)?;
-        self.loaded += 1;
-        Ok(index)
-    }
-
-    /// [`Opener::cell`] for a cell met while searching: a failure becomes a problem.
-    fn found_cell(
-        &mut self,
-        chart: &mut Chart,
-        base: (&Path, Option<&CatalogEntry>),
-        updates: &[(&Path, Option<&CatalogEntry>)],
-        set: Option<&ExchangeSet>,
-    ) {
-        if !self.first_time(base.0) {
-            return;
-        }
-        if let Err(e) = self.cell(chart, base, updates, set) {
-            chart
-                .problems
-                .push(error_problem(base.0, &e, "the cell cannot be loaded"));
-            self.first_error.get_or_insert(e);
-        }
-    }
-
-    /// A base cell found by name (no catalogue), with the updates beside it.
-    fn cell_by_name(&mut self, chart: &mut Chart, base: &Path) {
-        let updates = if self.options.apply_updates {
-            match find_updates(base) {
-                Ok(u) => u,
-                Err(e) => {
-                    chart.problems.push(error_problem(
-                        base,
-                        &e,
-                        "the updates beside the cell cannot be listed",
-                    ));
-                    Vec::new()
-                }
-            }
-        } else {
-            Vec::new()
-        };
-        let updates: Vec<(&Path, Option<&CatalogEntry>)> =
-            updates.iter().map(|u| (u.as_path(), None)).collect();
-        self.found_cell(chart, (base, None), &updates, None);
-    }
-
-    /// Every cell of an exchange set, with its problems.
-    fn exchange_set(&mut self, chart: &mut Chart, set: &ExchangeSet) {
-        chart.problems.extend(set.problems.iter().cloned());
-        for cell in &set.cells {
-            let Some(base_entry) = cell.base.and_then(|b| set.entries.get(b)) else {
-                continue;
-            };
-            let Some(base) = &base_entry.path else {
-                if !cell.updates.is_empty() {
-                    chart.problems.push(Problem {
-                        severity: Severity::Error,
-                        file: set.catalog.clone(),
-                        record: base_entry.record(),
-                        field: "FILE".into(),
-                        message: format!(
-                            "cell {} is not loaded: its base cell is missing, so its {} update file(s) cannot be applied",
-                            cell.name,
-                            cell.updates.len()
-                        ),
-                    });
-                }
-                continue;
-            };
-            let updates: Vec<(&Path, Option<&CatalogEntry>)> = if self.options.apply_updates {
-                cell.updates
-                    .iter()
-                    .filter_map(|&u| {
-                        let e = set.entries.get(u)?;
-                        Some((e.path.as_deref()?, Some(e)))
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            self.found_cell(chart, (base, Some(base_entry)), &updates, Some(set));
-        }
-        // Text and picture files are not loaded, but their CRCs are checked too.
-        for entry in &set.entries {
-            if entry.cell_file().is_some() || entry.crc.is_none() {
-                continue;
-            }
-            let Some(path) = entry.path.as_deref().filter(|p| *p != set.catalog) else {
-                continue;
-            };
-            match read_limited(path, self.options) {
-                Ok(bytes) => chart.problems.extend(set.crc_problem(entry, path, &bytes)),
-                Err(e) => {
-                    chart
-                        .problems
-                        .push(error_problem(path, &e, "the file's CRC cannot be checked"))
-                }
-            }
-        }
-    }
-
-    /// A directory: every catalogue below it, then the base cells no catalogue lists.
-    fn directory(&mut self, chart: &mut Chart, dir: &Path) {
-        let mut catalogs = Vec::new();
-        let mut cells = Vec::new();
-        walk(dir, 0, &mut catalogs, &mut cells);
-        let mut listed: HashSet<PathBuf> = HashSet::new();
-        for catalog in &catalogs {
-            match ExchangeSet::read_with(catalog, self.options) {
-                Ok(set) => {
-                    listed.extend(
-                        set.entries
-                            .iter()
-                            .filter_map(|e| e.path.as_ref()?.canonicalize().ok()),
-                    );
-                    self.exchange_set(chart, &set);
-                }
-                Err(e) => chart.problems.push(error_problem(
-                    catalog,
-                    &e,
-                    "the catalogue cannot be read; the cells beside it are opened by name",
-                )),
-            }
-        }
-        if catalogs.is_empty() {
-            chart.problems.push(Problem {
-                severity: Severity::Warning,
-                file: dir.to_path_buf(),
-                record: String::new(),
-                field: String::new(),
-                message: format!(
-                    "no {CATALOG_FILE_NAME} below this directory: its {} base cell(s) are opened by name, with the updates beside them and no CRC check",
-                    cells.len()
-                ),
-            });
-        }
-        for cell in &cells {
-            let known = cell
-                .canonicalize()
-                .map(|c| listed.contains(&c))
-                .unwrap_or(false);
-            if known {
-                continue;
-            }
-            if !catalogs.is_empty() {
-                chart.problems.push(Problem {
-                    severity: Severity::Warning,
-                    file: cell.clone(),
-                    record: String::new(),
-                    field: String::new(),
-                    message: format!(
-                        "the cell is not listed in any {CATALOG_FILE_NAME} found; it is opened by name with the updates beside it"
-                    ),
-                });
-            }
-            self.cell_by_name(chart, cell);
-        }
-    }
-}
-
-/// Collects catalogues and base cells below `dir`, sorted, without following symbolic links
-/// to directories.
-fn walk(dir: &Path, depth: usize, catalogs: &mut Vec<PathBuf>, cells: &mut Vec<PathBuf>) {
-    let Ok(read) = std::fs::read_dir(dir) else {
-        return;
-    };
-    let mut entries: Vec<(PathBuf, std::fs::FileType)> = read
-        .filter_map(|e| e.ok())
-        .filter_map(|e| Some((e.path(), e.file_type().ok()?)))
-        .collect();
-    entries.sort_by(|a, b| a.0.cmp(&b.0));
-    for (path, kind) in entries {
-        if kind.is_dir() {
-            if depth < MAX_DEPTH {
-                walk(&path, depth + 1, catalogs, cells);
-            }
-        } else if is_catalog(&path) {
-            catalogs.push(path);
-        } else if is_base_cell(&path) && path.is_file() {
-            cells.push(path);
-        }
-    }
 }
 
 /// Opens any mix of base cells (`.000`), exchange set catalogues (`CATALOG.031`) and
@@ -965,12 +684,18 @@ fn walk(dir: &Path, depth: usize, catalogs: &mut Vec<PathBuf>, cells: &mut Vec<P
 /// - A `.000` is opened with the updates beside it (`.001`, `.002`, …, as [`find_updates`]).
 /// - A `CATALOG.031` is opened as an exchange set ([`ExchangeSet`]): its cells with the
 ///   updates it lists, CRCs checked.
-/// - A directory is searched (recursively, symbolic links to directories not followed) for
-///   catalogues; base cells that no catalogue lists, or every base cell when there is no
-///   catalogue, are opened by name.
+/// - A directory is searched recursively (up to 16 levels) for catalogues; base cells that
+///   no catalogue lists, or every base cell when there is no catalogue, are opened by name.
+///   Symbolic links to files and directories are followed; a link to a directory already
+///   searched (a parent of the link, or one reached another way) is not followed, and is
+///   reported as a [`Severity::Warning`] problem naming the link and where it points.
 ///
-/// A cell met twice is loaded once. Problems of the exchange sets (missing files, CRC
-/// mismatches, rejected names) and of decoding are on [`Chart::problems`].
+/// A cell met twice (by canonical path: also through a link and directly) is loaded once.
+/// Problems of the exchange sets (missing files, CRC mismatches, rejected names) and of
+/// decoding are on [`Chart::problems`], in the order met.
+///
+/// This is [`crate::discover`], then the cells decoded in parallel ([`crate::par_load`]) and
+/// merged in discovery order ([`Chart::append`]).
 ///
 /// ```
 /// let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa");
@@ -990,53 +715,10 @@ fn walk(dir: &Path, depth: usize, catalogs: &mut Vec<PathBuf>, cells: &mut Vec<P
 /// nothing could be loaded at all: the error that stopped the first cell found, or
 /// [`Error::InvalidInput`] quoting the problems met.
 pub fn open_any<P: AsRef<Path>>(paths: &[P], options: &OpenOptions) -> Result<Chart> {
-    let mut chart = Chart::default();
-    let mut opener = Opener::new(options);
-    for path in paths {
-        let path = path.as_ref();
-        let meta = std::fs::metadata(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        if meta.is_dir() {
-            opener.directory(&mut chart, path);
-        } else if is_catalog(path) {
-            let set = ExchangeSet::read_with(path, options)?;
-            opener.exchange_set(&mut chart, &set);
-        } else {
-            if cell_file_name(
-                path.file_name()
-                    .and_then(|n| n.to_str())
-                    .unwrap_or_default(),
-            )
-            .is_some_and(|(_, n)| n != 0)
-            {
-                return Err(Error::InvalidInput {
-                    path: path.to_path_buf(),
-                    reason: "this is an update file; open the base cell (.000) instead".into(),
-                });
-            }
-            if !opener.first_time(path) {
-                continue;
-            }
-            let updates = if options.apply_updates {
-                find_updates(path)?
-            } else {
-                Vec::new()
-            };
-            let updates: Vec<(&Path, Option<&CatalogEntry>)> =
-                updates.iter().map(|u| (u.as_path(), None)).collect();
-            opener.cell(&mut chart, (path, None), &updates, None)?;
-        }
-    }
-    if opener.loaded == 0 {
-        let first = paths.first().map(|p| p.as_ref().to_path_buf());
-        return Err(match opener.first_error.take() {
-            Some(e) => e,
-            None => nothing_loaded(&first.unwrap_or_default(), &chart.problems),
-        });
-    }
-    Ok(chart)
+    let mut found = Discoverer::new(options, paths.first().map(AsRef::as_ref));
+    // A path that stops discovery is the error, unless a cell given before it fails first.
+    let stopped = paths.iter().find_map(|p| found.path(p.as_ref()).err());
+    open_discovered(&found.out, options, stopped)
 }
 
 #[cfg(test)]

@@ -42,6 +42,37 @@
 //! # Ok::<(), encroute_s57::Error>(())
 //! ```
 //!
+//! Discover, then load: [`discover`] lists the cells of the same mix of paths as
+//! [`CellSource`]s without reading any cell file (catalogues read, symbolic links followed);
+//! [`load`] decodes one source into a one-cell [`Chart`], [`par_load`] many in parallel, and
+//! [`summarise`] reads a cell's [`CellInfo`] (edition, update, scale, bounding box, coverage)
+//! and its no-data areas without decoding its features, for the index of a chart portfolio.
+//! [`open_any`] is [`discover`], [`par_load`] and [`Chart::append`], in discovery order:
+//!
+//! ```
+//! use encroute_s57::{discover, par_load, summarise, Chart, OpenOptions};
+//!
+//! let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa");
+//! let options = OpenOptions::default();
+//! let found = discover(&[noaa], &options)?;
+//! assert_eq!(found.cells().len(), 4);
+//! // Index every cell cheaply: name, scale and coverage, no features decoded.
+//! let summaries = found
+//!     .cells()
+//!     .iter()
+//!     .map(|source| summarise(source, &options))
+//!     .collect::<Result<Vec<_>, _>>()?;
+//! let harbour = summaries.iter().position(|s| s.info.scale == 12_000).unwrap();
+//! assert_eq!(summaries[harbour].info.name, "US5AK5QG");
+//! // Decode only the cells a route needs.
+//! let mut chart = Chart::default();
+//! for one in par_load(&found.cells()[harbour..=harbour], &options) {
+//!     chart.append(one?);
+//! }
+//! assert_eq!(chart.cells, [summaries[harbour].info.clone()]);
+//! # Ok::<(), encroute_s57::Error>(())
+//! ```
+//!
 //! [`ExchangeSet`] reads a catalogue on its own. Missing files, CRC mismatches and file names
 //! that would leave the exchange set's root are reported as problems naming the CATD record.
 #![deny(missing_docs)]
@@ -50,6 +81,7 @@ mod bbox;
 pub mod catalogue;
 pub mod codes;
 mod decode;
+pub mod discover;
 pub mod error;
 pub mod exchange;
 pub mod geometry;
@@ -62,6 +94,9 @@ mod update;
 
 pub use bbox::BBox;
 pub use codes::{AttributeCode, ObjectClass};
+pub use discover::{
+    discover, load, par_load, summarise, CellSource, CellSummary, Discovery, Listing,
+};
 pub use error::{Error, FieldTag, FormatErrorKind};
 pub use exchange::{open_any, CatalogEntry, CellFiles, ExchangeSet, Implementation};
 pub use model::{

@@ -124,7 +124,9 @@ pub fn find_updates(base: &Path) -> Result<Vec<PathBuf>> {
     Ok(found.into_iter().map(|(_, p)| p).collect())
 }
 
-fn read(path: &Path, options: &OpenOptions) -> Result<Vec<u8>> {
+/// Reads a file, refusing one over [`OpenOptions::max_file_size`] before reading it: the one
+/// reader of cell, update, catalogue and text files.
+pub(crate) fn read_limited(path: &Path, options: &OpenOptions) -> Result<Vec<u8>> {
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
@@ -162,10 +164,10 @@ pub fn open_files_into(
     updates: &[PathBuf],
     options: &OpenOptions,
 ) -> Result<usize> {
-    let base_bytes = read(base, options)?;
+    let base_bytes = read_limited(base, options)?;
     let mut update_bytes = Vec::with_capacity(updates.len());
     for u in updates {
-        update_bytes.push((u.as_path(), read(u, options)?));
+        update_bytes.push((u.as_path(), read_limited(u, options)?));
     }
     let refs: Vec<(&Path, &[u8])> = update_bytes
         .iter()
@@ -188,9 +190,7 @@ pub fn open_files_into(
 /// # Errors
 /// [`Error::Format`] when the base file is not valid ISO 8211 / S-57.
 pub fn decode_cell(base_name: &Path, base: &[u8], updates: &[(&Path, &[u8])]) -> Result<Chart> {
-    let mut chart = Chart::default();
-    decode_cell_into(&mut chart, base_name, base, updates)?;
-    Ok(chart)
+    decode_one(base_name, base, updates)
 }
 
 /// The records of one cell with its updates applied, before geometry assembly.
@@ -223,29 +223,27 @@ pub fn decode_records(
         let expected = updater.updn + 1;
         if let Some(n) = update_number(name) {
             if n > expected {
-                problems.push(Problem {
-                    severity: Severity::Error,
-                    file: name.to_path_buf(),
-                    record: String::new(),
-                    field: String::new(),
-                    message: format!(
+                problems.push(Problem::error(
+                    *name,
+                    "",
+                    "",
+                    format!(
                         "update {expected} is missing from the chain: this and the {} later update file(s) are not applied",
                         updates.len() - i - 1
                     ),
-                });
+                ));
                 break;
             }
         }
         let upd = match decode_file(name, bytes, problems) {
             Ok(u) => u,
             Err(e) => {
-                problems.push(Problem {
-                    severity: Severity::Error,
-                    file: name.to_path_buf(),
-                    record: String::new(),
-                    field: String::new(),
-                    message: format!("the update file cannot be decoded, so it and later ones are not applied: {e}"),
-                });
+                problems.push(Problem::error(
+                    *name,
+                    "",
+                    "",
+                    format!("the update file cannot be decoded, so it and later ones are not applied: {e}"),
+                ));
                 break;
             }
         };
@@ -270,13 +268,7 @@ fn update_number(name: &Path) -> Option<u32> {
 /// Moves a decoded base file into [`CellRecords`], reporting what does not fit a base cell.
 fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) -> CellRecords {
     let mut warn = |severity, record: String, field: &str, message: String| {
-        problems.push(Problem {
-            severity,
-            file: file.to_path_buf(),
-            record,
-            field: field.to_owned(),
-            message,
-        });
+        problems.push(Problem::new(severity, file, record, field, message));
     };
     let dsid = decoded.dsid;
     let dspm = match decoded.dspm {
@@ -449,14 +441,25 @@ pub fn decode_cell_into(
     base: &[u8],
     updates: &[(&Path, &[u8])],
 ) -> Result<usize> {
+    let one = decode_one(base_name, base, updates)?;
+    let index = chart.cells.len();
+    chart.append(one);
+    Ok(index)
+}
+
+/// The feature-record problem naming `rcid`.
+fn feature_record(rcid: u32) -> String {
+    format!("feature RCID {rcid}")
+}
+
+/// Decodes a cell into a chart of its own (every [`Feature::cell`] is 0).
+fn decode_one(base_name: &Path, base: &[u8], updates: &[(&Path, &[u8])]) -> Result<Chart> {
     let mut problems = Vec::new();
     let DecodedCell {
         records: mut cell,
         updates: applied,
         update_date,
     } = decode_records(base_name, base, updates, &mut problems)?;
-    let index = chart.cells.len();
-    let file = base_name.to_path_buf();
     // Geometry needs only the vector records: the feature records are consumed, so their
     // attribute text moves into the chart rather than being copied.
     let records = std::mem::take(&mut cell.features);
@@ -465,7 +468,6 @@ pub fn decode_cell_into(
     let mut coverage = Vec::new();
     let mut assembler = crate::geometry::Assembler::new(&cell);
     for mut fr in records {
-        let record = || format!("feature RCID {}", fr.rcid);
         let mut attributes = Vec::with_capacity(fr.attf.len() + fr.natf.len());
         let (attf, natf) = (std::mem::take(&mut fr.attf), std::mem::take(&mut fr.natf));
         for (national, list) in [(false, attf), (true, natf)] {
@@ -473,17 +475,16 @@ pub fn decode_cell_into(
                 let value = match typed(code, &raw) {
                     Ok(v) => v,
                     Err(kind) => {
-                        problems.push(Problem {
-                            severity: Severity::Warning,
-                            file: file.clone(),
-                            record: record(),
-                            field: if national { "NATF" } else { "ATTF" }.to_owned(),
-                            message: format!(
+                        problems.push(Problem::warning(
+                            base_name,
+                            feature_record(fr.rcid),
+                            if national { "NATF" } else { "ATTF" },
+                            format!(
                                 "attribute {} value {raw:?} is not {}; it is kept as text",
                                 AttributeCode(code),
                                 type_name(kind)
                             ),
-                        });
+                        ));
                         AttrValue::Text(raw.clone())
                     }
                 };
@@ -495,17 +496,7 @@ pub fn decode_cell_into(
                 });
             }
         }
-        issues.clear();
-        let geometry = assembler.assemble(&fr, &mut issues);
-        for issue in issues.drain(..) {
-            problems.push(Problem {
-                severity: issue.severity,
-                file: file.clone(),
-                record: record(),
-                field: issue.field.to_owned(),
-                message: issue.message,
-            });
-        }
+        let geometry = assemble(&mut assembler, &fr, base_name, &mut issues, &mut problems);
         if fr.objl == ObjectClass::M_COVR.0 {
             let catcov = attributes.iter().find(|a| a.code == AttributeCode::CATCOV);
             if catcov.is_some_and(|a| a.value == AttrValue::Enum(1)) {
@@ -515,7 +506,7 @@ pub fn decode_cell_into(
             }
         }
         features.push(Feature {
-            cell: index,
+            cell: 0,
             rcid: fr.rcid,
             prim: Primitive::from_code(fr.prim),
             grup: fr.grup,
@@ -538,6 +529,44 @@ pub fn decode_cell_into(
             geometry,
         });
     }
+    let info = cell_info(&cell, base_name, applied, update_date, coverage);
+    Ok(Chart {
+        cells: vec![info],
+        features,
+        problems,
+    })
+}
+
+/// Assembles one feature's geometry, its issues becoming problems naming the feature.
+fn assemble(
+    assembler: &mut crate::geometry::Assembler<'_>,
+    fr: &crate::records::FeatureRecord,
+    file: &Path,
+    issues: &mut Vec<crate::geometry::GeometryIssue>,
+    problems: &mut Vec<Problem>,
+) -> Geometry {
+    issues.clear();
+    let geometry = assembler.assemble(fr, issues);
+    for issue in issues.drain(..) {
+        problems.push(Problem::new(
+            issue.severity,
+            file,
+            feature_record(fr.rcid),
+            issue.field,
+            issue.message,
+        ));
+    }
+    geometry
+}
+
+/// What is known of a decoded cell, with the coverage gathered from its M_COVR features.
+fn cell_info(
+    cell: &CellRecords,
+    base_name: &Path,
+    updates: Vec<PathBuf>,
+    update_date: String,
+    coverage: Vec<crate::model::Polygon>,
+) -> CellInfo {
     let name = {
         let dsnm = cell.dsid.dsnm.trim();
         let stem = Path::new(dsnm)
@@ -554,10 +583,10 @@ pub fn decode_cell_into(
             stem.to_owned()
         }
     };
-    let info = CellInfo {
+    CellInfo {
         name,
-        path: file,
-        updates: applied,
+        path: base_name.to_path_buf(),
+        updates,
         edition: cell.dsid.edtn.trim().parse().unwrap_or(0),
         update: cell.dsid.updn.trim().parse().unwrap_or(0),
         issue_date: cell.dsid.isdt.trim().to_owned(),
@@ -566,13 +595,62 @@ pub fn decode_cell_into(
         scale: cell.dspm.cscl,
         comf: cell.dspm.comf,
         somf: cell.dspm.somf,
-        bbox: bbox(&cell),
+        bbox: bbox(cell),
         coverage,
-    };
-    chart.cells.push(info);
-    chart.features.extend(features);
-    chart.problems.extend(problems);
-    Ok(index)
+    }
+}
+
+/// A cell's information and no-data coverage, from [`summarise_cell`].
+pub(crate) struct CellSummaryParts {
+    pub info: CellInfo,
+    /// The polygons of M_COVR features with CATCOV = 2.
+    pub no_data: Vec<crate::model::Polygon>,
+}
+
+/// The [`CellInfo`] that [`decode_cell`] gives, and the no-data coverage, decoding the
+/// records and applying the updates as it does but typing no attribute and assembling the
+/// geometry of the M_COVR features only.
+///
+/// # Errors
+/// As [`decode_cell`].
+pub(crate) fn summarise_cell(
+    base_name: &Path,
+    base: &[u8],
+    updates: &[(&Path, &[u8])],
+    problems: &mut Vec<Problem>,
+) -> Result<CellSummaryParts> {
+    let DecodedCell {
+        records: cell,
+        updates: applied,
+        update_date,
+    } = decode_records(base_name, base, updates, problems)?;
+    let mut issues = Vec::new();
+    let (mut coverage, mut no_data) = (Vec::new(), Vec::new());
+    let mut assembler = crate::geometry::Assembler::new(&cell);
+    for fr in cell
+        .features
+        .iter()
+        .filter(|f| f.objl == ObjectClass::M_COVR.0)
+    {
+        let geometry = assemble(&mut assembler, fr, base_name, &mut issues, problems);
+        // As a full decode finds it: the first CATCOV among ATTF then NATF, typed.
+        let catcov = fr
+            .attf
+            .iter()
+            .chain(&fr.natf)
+            .find(|(code, _)| *code == AttributeCode::CATCOV.0)
+            .and_then(|(code, raw)| typed(*code, raw).ok());
+        let into = match catcov {
+            Some(AttrValue::Enum(1)) => &mut coverage,
+            Some(AttrValue::Enum(2)) => &mut no_data,
+            _ => continue,
+        };
+        if let Geometry::Area(polys) = geometry {
+            into.extend(polys);
+        }
+    }
+    let info = cell_info(&cell, base_name, applied, update_date, coverage);
+    Ok(CellSummaryParts { info, no_data })
 }
 
 /// The bounding box of every coordinate of the cell's vector records, in degrees.
