@@ -1,5 +1,7 @@
 //! Decoding speed on real NOAA cells: the raw ISO 8211 record walk, S-57 record decoding with
-//! the update chain applied, and the whole cell with every geometry assembled.
+//! the update chain applied, and the whole cell with every geometry assembled; and, for the
+//! 124 cells of the Great Lakes exchange set, a cell summary (what a portfolio index needs)
+//! against a full load.
 //!
 //! Files are read into memory once; throughput is the bytes of the base cell plus its updates.
 //! Each bench's result is checked once, outside the timed loop.
@@ -11,7 +13,8 @@ use std::path::{Path, PathBuf};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use encroute_s57::iso8211::Reader;
-use encroute_s57::{decode_cell, decode_records, find_updates};
+use encroute_s57::{decode_cell, decode_records, discover, find_updates, load, summarise};
+use encroute_s57::{CellSource, OpenOptions};
 
 /// A base cell and its updates, in memory.
 struct Cell {
@@ -117,5 +120,44 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// Summarise against load, every cell of the Great Lakes exchange set, one thread. Both read
+/// the files, so the difference is the decoding left out.
+fn portfolio(c: &mut Criterion) {
+    let root =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/noaa-great-lakes/ENC_ROOT");
+    let options = OpenOptions::default();
+    let found = discover(&[&root], &options).expect("the exchange set is found");
+    let sources: &[CellSource] = found.cells();
+    assert_eq!(sources.len(), 124);
+    let bytes: u64 = sources
+        .iter()
+        .flat_map(CellSource::files)
+        .map(|p| std::fs::metadata(p).map_or(0, |m| m.len()))
+        .sum();
+    for s in sources {
+        let info = summarise(s, &options).expect("the cell summarises").info;
+        let chart = load(s, &options).expect("the cell loads");
+        assert_eq!(chart.cells, [info], "{}", s.name);
+    }
+    let mut group = c.benchmark_group("great_lakes_124_cells");
+    group.sample_size(10);
+    group.throughput(Throughput::Bytes(bytes));
+    group.bench_function("summarise", |b| {
+        b.iter(|| {
+            for s in sources {
+                black_box(summarise(black_box(s), &options).expect("the cell summarises"));
+            }
+        });
+    });
+    group.bench_function("load", |b| {
+        b.iter(|| {
+            for s in sources {
+                black_box(load(black_box(s), &options).expect("the cell loads"));
+            }
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, portfolio);
 criterion_main!(benches);
