@@ -133,6 +133,34 @@ pub fn dangers<'a>(chart: &'a Chart, vessel: &VesselProfile) -> Vec<Danger<'a>> 
     out
 }
 
+/// A danger of one of several charts: which chart (index into the slice given to
+/// [`dangers_of`]) and the danger itself ([`Danger::feature`] indexes that chart's features).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartDanger<'a> {
+    /// Index of the chart in the slice given to [`dangers_of`].
+    pub chart: usize,
+    /// The danger.
+    pub danger: Danger<'a>,
+}
+
+/// Every danger of several charts for this vessel, in order of precedence (table row, then
+/// chart, then feature order): for one chart, the order of [`dangers`]; for charts each of one
+/// cell, the order [`dangers`] gives on the same cells opened together into one chart.
+pub fn dangers_of<'a>(charts: &[&'a Chart], vessel: &VesselProfile) -> Vec<ChartDanger<'a>> {
+    let mut out: Vec<ChartDanger<'a>> = charts
+        .iter()
+        .enumerate()
+        .flat_map(|(chart, c)| {
+            dangers(c, vessel)
+                .into_iter()
+                .map(move |danger| ChartDanger { chart, danger })
+        })
+        .collect();
+    // Stable: within one table row, chart order then feature order are kept.
+    out.sort_by_key(|d| d.danger.rank);
+    out
+}
+
 /// The dangers one feature makes (none, one, or one per shallow sounding).
 fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Danger<'a>> {
     if matches!(f.geometry, Geometry::None) {

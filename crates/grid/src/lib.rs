@@ -5,6 +5,12 @@
 //! vessel (the table in [`dangers`]), touches water outside the charts' coverage, or lies within
 //! the vessel's hazard clearance of such a cell; every other cell carries the paper's safety
 //! weight (eq. 1 of Wang et al.), from the number of blocked cells among its 8 neighbours.
+//! Where chart cells overlap, the largest-scale cell whose coverage holds a point decides it,
+//! and a point inside any cell's coverage is never "outside coverage" (see [`build`]).
+//!
+//! [`build_charts`] does the same on several charts at once without merging them (one decoded
+//! cell each, as a portfolio hands them over), and gives the grid [`build`] gives on the same
+//! cells opened together.
 //!
 //! ```
 //! use encroute_grid::{build, GridSpec, VesselProfile};
@@ -58,8 +64,10 @@ mod raster;
 pub mod region;
 pub mod vessel;
 
-pub use build::build;
-pub use dangers::{dangers, Danger, DangerRule, DangerShape, DANGER_TABLE};
+pub use build::{build, build_charts};
+pub use dangers::{
+    dangers, dangers_of, ChartDanger, Danger, DangerRule, DangerShape, DANGER_TABLE,
+};
 pub use error::GridError;
 pub use navgrid::{safety_weight, BlockReason, Cell, Frame, NavGrid};
 pub use projection::LocalProjection;

@@ -139,6 +139,21 @@ pub(crate) fn fill(rings: &[Vec<Pt>], w: u32, h: u32, emit: &mut impl FnMut(u32,
     }
 }
 
+/// Emits every cell whose closed square touches one of the rings (each ring closed, when its
+/// last point differs from the first, by an edge back to the first).
+pub(crate) fn boundary(rings: &[Vec<Pt>], w: u32, h: u32, emit: &mut impl FnMut(u32, u32, u32)) {
+    for ring in rings {
+        match ring.as_slice() {
+            [p] => segment(*p, *p, w, h, emit),
+            _ => {
+                for (p, q) in edges(ring) {
+                    segment(p, q, w, h, emit);
+                }
+            }
+        }
+    }
+}
+
 /// Emits every cell whose closed square touches the closed polygon (boundary and interior).
 pub(crate) fn polygon(rings: &[Vec<Pt>], w: u32, h: u32, emit: &mut impl FnMut(u32, u32, u32)) {
     for ring in rings {

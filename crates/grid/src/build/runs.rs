@@ -1,0 +1,107 @@
+//! Dangers rasterised into runs of grid cells, sorted by row.
+
+use encroute_s57::{Geometry, LonLat};
+use rayon::prelude::*;
+
+use super::sources::{project, project_polygon, Job};
+use crate::dangers::{ChartDanger, DangerShape};
+use crate::navgrid::Frame;
+use crate::raster;
+
+/// A run of cells `c0..=c1` in row `row`, blocked for reason index `reason` (1-based).
+#[derive(Clone, Copy)]
+pub(super) struct Run {
+    pub row: u32,
+    pub c0: u32,
+    pub c1: u32,
+    pub reason: u32,
+    /// Scale group of the danger's chart cell: it applies where `group <= coarsest`.
+    pub group: u16,
+}
+
+/// Runs sorted by row, with the index of each row's first run (`h + 1` entries).
+pub(super) struct Runs {
+    pub runs: Vec<Run>,
+    pub row_start: Vec<usize>,
+}
+
+impl Runs {
+    /// The runs of row `r`.
+    pub fn row(&self, r: usize) -> &[Run] {
+        match (self.row_start.get(r), self.row_start.get(r + 1)) {
+            (Some(&a), Some(&b)) => &self.runs[a..b],
+            _ => &[],
+        }
+    }
+}
+
+/// The runs of every danger; danger `k` blocks for reason `k + 1`.
+pub(super) fn rasterise(job: &Job<'_>, dangers: &[ChartDanger<'_>]) -> Runs {
+    let (w, h) = job.size();
+    let mut runs: Vec<Run> = dangers
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(k, d)| {
+            let cell = job
+                .charts
+                .get(d.chart)
+                .and_then(|c| c.features.get(d.danger.feature))
+                .map_or(usize::MAX, |f| f.cell);
+            let group = job.group(d.chart, cell);
+            let mut out = Vec::new();
+            let mut emit = |row, c0, c1| {
+                out.push(Run {
+                    row,
+                    c0,
+                    c1,
+                    reason: k as u32 + 1,
+                    group,
+                })
+            };
+            touching(job.frame(), w, h, &d.danger.shape, &mut emit);
+            out
+        })
+        .collect();
+    runs.par_sort_unstable_by_key(|r| r.row);
+    let mut row_start = vec![0usize; h as usize + 1];
+    for r in &runs {
+        row_start[r.row as usize + 1] += 1;
+    }
+    for i in 0..h as usize {
+        row_start[i + 1] += row_start[i];
+    }
+    Runs { runs, row_start }
+}
+
+/// Emits the cells whose closed square touches the danger.
+fn touching(
+    frame: &Frame,
+    w: u32,
+    h: u32,
+    shape: &DangerShape<'_>,
+    emit: &mut impl FnMut(u32, u32, u32),
+) {
+    match *shape {
+        DangerShape::Point(p) => raster::polyline(&project(frame, &[p]), w, h, emit),
+        DangerShape::Geometry(g) => match g {
+            Geometry::None => {}
+            Geometry::Point(p) => raster::polyline(&project(frame, &[*p]), w, h, emit),
+            Geometry::Soundings(s) => {
+                let pts: Vec<LonLat> = s.iter().map(|s| LonLat::new(s.lon, s.lat)).collect();
+                for p in project(frame, &pts) {
+                    raster::segment(p, p, w, h, emit);
+                }
+            }
+            Geometry::Line(chains) => {
+                for chain in chains {
+                    raster::polyline(&project(frame, chain), w, h, emit);
+                }
+            }
+            Geometry::Area(polys) => {
+                for p in polys {
+                    raster::polygon(&project_polygon(frame, p), w, h, emit);
+                }
+            }
+        },
+    }
+}

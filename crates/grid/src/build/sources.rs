@@ -1,0 +1,176 @@
+//! What a build starts from: the charts' cells in scale groups, their coverage in grid
+//! coordinates, the frame, and one block reason per danger.
+
+use encroute_s57::{Chart, LonLat, ObjectClass, Polygon};
+
+use crate::coverage::{CoverPolygon, OUTSIDE};
+use crate::dangers::ChartDanger;
+use crate::error::GridError;
+use crate::navgrid::{BlockReason, Frame};
+use crate::raster::Pt;
+use crate::region::{layout, GridSpec, Layout};
+use crate::vessel::VesselProfile;
+
+/// The charts of one build, laid out on one frame.
+pub(super) struct Job<'a> {
+    pub charts: &'a [&'a Chart],
+    pub lay: Layout,
+    /// Scale group of every chart cell: `groups[chart][cell]`, 0 = largest scale.
+    groups: Vec<Vec<u16>>,
+}
+
+impl<'a> Job<'a> {
+    /// Checks the vessel, groups the cells by scale and lays out the grid.
+    pub fn new(
+        charts: &'a [&'a Chart],
+        vessel: &VesselProfile,
+        spec: &GridSpec,
+        clearance: bool,
+    ) -> Result<Self, GridError> {
+        vessel
+            .validate()
+            .map_err(|message| GridError::InvalidInput { message })?;
+        let groups = scale_groups(charts)?;
+        let extent = coverage_extent(charts).ok_or(GridError::NoCoverage)?;
+        let lay = layout(spec, extent, clearance)?;
+        Ok(Self {
+            charts,
+            lay,
+            groups,
+        })
+    }
+
+    pub fn frame(&self) -> &Frame {
+        &self.lay.frame
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.lay.width, self.lay.height)
+    }
+
+    /// The scale group of cell `cell` of chart `chart` (0, finest, for a cell index that
+    /// names no cell: its dangers then apply wherever there is coverage).
+    pub fn group(&self, chart: usize, cell: usize) -> u16 {
+        self.groups
+            .get(chart)
+            .and_then(|g| g.get(cell))
+            .copied()
+            .unwrap_or(0)
+    }
+
+    /// Every coverage polygon of every chart cell, in grid coordinates, with its group.
+    pub fn cover_polygons(&self) -> Vec<CoverPolygon> {
+        let mut out = Vec::new();
+        for (k, chart) in self.charts.iter().enumerate() {
+            for (i, cell) in chart.cells.iter().enumerate() {
+                out.extend(cell.coverage.iter().map(|p| CoverPolygon {
+                    group: self.group(k, i),
+                    rings: project_polygon(self.frame(), p),
+                }));
+            }
+        }
+        out
+    }
+}
+
+/// The sort key of a compilation scale: its denominator, unknown (0) last.
+fn scale_key(scale: u32) -> u32 {
+    match scale {
+        0 => u32::MAX,
+        s => s,
+    }
+}
+
+/// Group of every chart cell: the rank of its scale among the distinct scales, largest first.
+fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
+    let mut scales: Vec<u32> = charts
+        .iter()
+        .flat_map(|c| &c.cells)
+        .map(|c| scale_key(c.scale))
+        .collect();
+    scales.sort_unstable();
+    scales.dedup();
+    if scales.len() >= usize::from(OUTSIDE) {
+        return Err(GridError::TooLarge {
+            what: format!("charts of {} distinct scales", scales.len()),
+        });
+    }
+    let group = |s: u32| {
+        // cannot fail: every scale is in `scales`, which has fewer than u16::MAX entries.
+        scales.binary_search(&scale_key(s)).unwrap_or(0) as u16
+    };
+    Ok(charts
+        .iter()
+        .map(|c| c.cells.iter().map(|cell| group(cell.scale)).collect())
+        .collect())
+}
+
+/// `[west, south, east, north]` of every coverage polygon of the charts.
+fn coverage_extent(charts: &[&Chart]) -> Option<[f64; 4]> {
+    charts
+        .iter()
+        .flat_map(|c| &c.cells)
+        .flat_map(|c| &c.coverage)
+        .flat_map(|p| &p.exterior)
+        .filter(|p| p.lon.is_finite() && p.lat.is_finite())
+        .fold(None, |acc: Option<[f64; 4]>, p| {
+            Some(match acc {
+                None => [p.lon, p.lat, p.lon, p.lat],
+                Some(b) => [
+                    b[0].min(p.lon),
+                    b[1].min(p.lat),
+                    b[2].max(p.lon),
+                    b[3].max(p.lat),
+                ],
+            })
+        })
+}
+
+/// Positions in continuous grid coordinates, non-finite ones left out.
+pub(super) fn project(frame: &Frame, pts: &[LonLat]) -> Vec<Pt> {
+    pts.iter()
+        .filter(|p| p.lon.is_finite() && p.lat.is_finite())
+        .map(|&p| {
+            let (c, r) = frame.to_grid(p);
+            [c, r]
+        })
+        .collect()
+}
+
+/// The rings of a polygon (exterior first) in grid coordinates.
+pub(super) fn project_polygon(frame: &Frame, p: &Polygon) -> Vec<Vec<Pt>> {
+    std::iter::once(&p.exterior)
+        .chain(&p.holes)
+        .map(|ring| project(frame, ring))
+        .collect()
+}
+
+/// One block reason per danger, in the dangers' order, then the reason "outside the charts'
+/// coverage"; returns the reasons and the 1-based index of that last one.
+pub(super) fn reasons(charts: &[&Chart], dangers: &[ChartDanger<'_>]) -> (Vec<BlockReason>, u32) {
+    let mut reasons: Vec<BlockReason> = dangers
+        .iter()
+        .map(|d| {
+            let chart = charts.get(d.chart);
+            let f = chart.and_then(|c| c.features.get(d.danger.feature));
+            BlockReason {
+                class: f.map_or(ObjectClass::M_COVR, |f| f.objl),
+                rcid: f.map_or(0, |f| f.rcid),
+                cell_name: chart
+                    .zip(f)
+                    .and_then(|(c, f)| c.cells.get(f.cell))
+                    .map(|c| c.name.clone())
+                    .unwrap_or_default(),
+                why: d.danger.why.clone(),
+            }
+        })
+        .collect();
+    reasons.push(BlockReason {
+        class: ObjectClass::M_COVR,
+        rcid: 0,
+        cell_name: String::new(),
+        why: "outside the charts' coverage".to_string(),
+    });
+    let outside = reasons.len() as u32;
+    (reasons, outside)
+}
