@@ -21,6 +21,10 @@
 //!    danger highest in the table among those that apply.
 //! 6. With a hazard clearance, the blocked set is dilated exactly (`clearance.rs`).
 //! 7. The 8-neighbour counts (and so the paper's weights) are computed in [`NavGrid`].
+//!
+//! [`build_optimistic`] runs the same steps for a coarse search level, with steps 3 and 4
+//! turned round (a cell is blocked only when none of its closed square can be navigable) and
+//! no step 6.
 
 mod apply;
 mod runs;
@@ -34,6 +38,7 @@ use crate::error::GridError;
 use crate::navgrid::NavGrid;
 use crate::region::GridSpec;
 use crate::vessel::VesselProfile;
+use runs::Mode;
 use sources::Job;
 
 /// Builds the navigability grid of `vessel` on `chart` over the region and cell size of
@@ -76,7 +81,7 @@ pub fn build_charts(
     let coarsest = coverage::coarsest(&job.cover_polygons(), w, h);
     let dangers = dangers_of(charts, vessel);
     let (mut reasons, outside) = sources::reasons(charts, &dangers);
-    let runs = runs::rasterise(&job, &dangers);
+    let runs = runs::rasterise(&job, &dangers, Mode::Conservative);
     drop(dangers);
     let mut cells = apply::cells(&runs, &coarsest, w, outside);
     drop(runs);
@@ -84,5 +89,44 @@ pub fn build_charts(
     if vessel.clearance > 0.0 {
         apply::dilate(&mut cells, &mut reasons, vessel, &job.lay);
     }
+    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
+}
+
+/// Builds the grid of an optimistic coarse search level: one that never loses a passage a
+/// finer level has.
+///
+/// A cell is blocked only when no point of its closed square can be navigable:
+/// - it lies wholly inside one polygon of an area danger (its centre inside the polygon and
+///   none of the polygon's rings touching the square) whose chart cell is at least as fine as
+///   the finest cell whose coverage touches the square (so no finer chart can free a part of
+///   it), or
+/// - no coverage polygon touches it at all.
+///
+/// Point, line and sounding dangers never block, and there is no hazard-clearance dilation;
+/// weights are the paper's, from the blocked count, and reasons as in [`build`].
+///
+/// Why no passage is lost: a point that any grid of [`build_charts`] on the same charts
+/// leaves free lies in the coverage and in no area danger whose cell is at least as fine as
+/// the finest cell governing the point; so a coarse square holding it is free. A continuous
+/// safe path therefore passes only through coarse closed squares that hold a safe point, and
+/// every such square is free — including where the path crosses a corner, since a corner
+/// point belongs to all four closed squares around it, so all four are free and a diagonal
+/// move between them cuts no blocked corner.
+///
+/// # Errors
+/// As [`build`].
+pub fn build_optimistic(
+    charts: &[&Chart],
+    vessel: &VesselProfile,
+    spec: &GridSpec,
+) -> Result<NavGrid, GridError> {
+    let job = Job::new(charts, vessel, spec, false)?;
+    let (w, h) = job.size();
+    let finest = coverage::finest_touching(&job.cover_polygons(), w, h);
+    let dangers = dangers_of(charts, vessel);
+    let (reasons, outside) = sources::reasons(charts, &dangers);
+    let runs = runs::rasterise(&job, &dangers, Mode::Optimistic);
+    drop(dangers);
+    let cells = apply::cells(&runs, &finest, w, outside);
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
 }

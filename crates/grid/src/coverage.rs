@@ -34,6 +34,9 @@
 //! their order and their lengths vary linearly: the length at the slab's middle times its
 //! width is the slab's exact area. Walking the groups finest first, the part each group adds
 //! to the union so far is the area it governs; what no group covers is the uncovered area.
+//!
+//! [`finest_touching`] gives what an optimistic coarse level needs instead: the finest group
+//! whose coverage touches the closed square at all.
 
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::Vector;
@@ -97,6 +100,22 @@ pub(crate) fn coarsest(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
         .collect();
     for (&i, &o) in boundary.iter().zip(&decided) {
         owner[i] = o;
+    }
+    owner
+}
+
+/// The finest group whose coverage touches each closed square (boundary or interior), or
+/// [`OUTSIDE`] when none does.
+pub(crate) fn finest_touching(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
+    let wu = w as usize;
+    let mut owner = vec![OUTSIDE; wu * h as usize];
+    for p in polys {
+        raster::polygon(&p.rings, w, h, &mut |r, c0, c1| {
+            let row = r as usize * wu;
+            for o in &mut owner[row + c0 as usize..=row + c1 as usize] {
+                *o = (*o).min(p.group);
+            }
+        });
     }
     owner
 }

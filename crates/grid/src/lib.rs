@@ -10,7 +10,9 @@
 //!
 //! [`build_charts`] does the same on several charts at once without merging them (one decoded
 //! cell each, as a portfolio hands them over), and gives the grid [`build`] gives on the same
-//! cells opened together.
+//! cells opened together. [`build_optimistic`] builds the grid of a coarse search level that
+//! never loses a passage a finer level has: a cell is blocked there only when no point of its
+//! closed square can be navigable.
 //!
 //! ```
 //! use encroute_grid::{build, GridSpec, VesselProfile};
@@ -64,7 +66,7 @@ mod raster;
 pub mod region;
 pub mod vessel;
 
-pub use build::{build, build_charts};
+pub use build::{build, build_charts, build_optimistic};
 pub use dangers::{
     dangers, dangers_of, ChartDanger, Danger, DangerRule, DangerShape, DANGER_TABLE,
 };

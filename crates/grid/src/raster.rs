@@ -154,6 +154,34 @@ pub(crate) fn boundary(rings: &[Vec<Pt>], w: u32, h: u32, emit: &mut impl FnMut(
     }
 }
 
+/// Emits the runs of cells whose closed square lies wholly inside the polygon: the centre is
+/// inside (even-odd over all rings, as [`fill`]) and no ring touches the square (as
+/// [`segment`] finds touching cells, so a square a ring only grazes within [`EPS`] is left
+/// out too).
+pub(crate) fn interior(rings: &[Vec<Pt>], w: u32, h: u32, emit: &mut impl FnMut(u32, u32, u32)) {
+    let mut touched: Vec<(u32, u32, u32)> = Vec::new();
+    boundary(rings, w, h, &mut |r, a, b| touched.push((r, a, b)));
+    touched.sort_unstable();
+    fill(rings, w, h, &mut |r, c0, c1| {
+        let lo = touched.partition_point(|t| t.0 < r);
+        let hi = touched.partition_point(|t| t.0 <= r);
+        let mut start = c0;
+        for &(_, a, b) in &touched[lo..hi] {
+            if a > c1 {
+                break;
+            }
+            if a > start {
+                emit(r, start, a - 1);
+            }
+            start = start.max(b + 1);
+            if start > c1 {
+                return;
+            }
+        }
+        emit(r, start, c1);
+    });
+}
+
 /// Emits every cell whose closed square touches the closed polygon (boundary and interior).
 pub(crate) fn polygon(rings: &[Vec<Pt>], w: u32, h: u32, emit: &mut impl FnMut(u32, u32, u32)) {
     for ring in rings {
@@ -203,6 +231,24 @@ mod tests {
         // All 100 cells touch the outer square except the hole's strict inside: rows/cols 4..=5.
         assert_eq!(got.len(), 100 - 4);
         assert!(!got.contains(&(4, 4)) && got.contains(&(3, 3)) && got.contains(&(9, 9)));
+    }
+
+    #[test]
+    fn the_interior_leaves_out_every_square_a_ring_touches() {
+        let outer = vec![[0.5, 0.5], [9.5, 0.5], [9.5, 9.5], [0.5, 9.5], [0.5, 0.5]];
+        let hole = vec![[3.2, 3.2], [3.2, 6.8], [6.8, 6.8], [6.8, 3.2], [3.2, 3.2]];
+        let rings = [outer, hole];
+        let got = cells(|e| interior(&rings, 10, 10, &mut |r, a, b| e(r, a, b)));
+        // Rows/cols 1..=8 lie inside the outer square; of those, 3..=6 touch the hole.
+        let want: Vec<(u32, u32)> = (1..=8)
+            .flat_map(|r| (1..=8).map(move |c| (r, c)))
+            .filter(|&(r, c)| !((3..=6).contains(&r) && (3..=6).contains(&c)))
+            .collect();
+        assert_eq!(got, want);
+        // A ring along grid lines: the squares it runs along are touched, so not interior.
+        let exact = [vec![[2.0, 2.0], [6.0, 2.0], [6.0, 6.0], [2.0, 6.0]]];
+        let got = cells(|e| interior(&exact, 10, 10, &mut |r, a, b| e(r, a, b)));
+        assert_eq!(got, [(3, 3), (3, 4), (4, 3), (4, 4)]);
     }
 
     #[test]

@@ -35,8 +35,17 @@ impl Runs {
     }
 }
 
+/// How the cells of one danger are found.
+#[derive(Clone, Copy)]
+pub(super) enum Mode {
+    /// Every cell whose closed square touches the danger.
+    Conservative,
+    /// Only cells whose closed square lies wholly inside one area danger polygon.
+    Optimistic,
+}
+
 /// The runs of every danger; danger `k` blocks for reason `k + 1`.
-pub(super) fn rasterise(job: &Job<'_>, dangers: &[ChartDanger<'_>]) -> Runs {
+pub(super) fn rasterise(job: &Job<'_>, dangers: &[ChartDanger<'_>], mode: Mode) -> Runs {
     let (w, h) = job.size();
     let mut runs: Vec<Run> = dangers
         .par_iter()
@@ -58,7 +67,10 @@ pub(super) fn rasterise(job: &Job<'_>, dangers: &[ChartDanger<'_>]) -> Runs {
                     group,
                 })
             };
-            touching(job.frame(), w, h, &d.danger.shape, &mut emit);
+            match mode {
+                Mode::Conservative => touching(job.frame(), w, h, &d.danger.shape, &mut emit),
+                Mode::Optimistic => inside(job.frame(), w, h, &d.danger.shape, &mut emit),
+            }
             out
         })
         .collect();
@@ -103,5 +115,21 @@ fn touching(
                 }
             }
         },
+    }
+}
+
+/// Emits the cells whose closed square lies wholly inside one polygon of an area danger;
+/// nothing for points, lines and soundings.
+fn inside(
+    frame: &Frame,
+    w: u32,
+    h: u32,
+    shape: &DangerShape<'_>,
+    emit: &mut impl FnMut(u32, u32, u32),
+) {
+    if let DangerShape::Geometry(Geometry::Area(polys)) = *shape {
+        for p in polys {
+            raster::interior(&project_polygon(frame, p), w, h, emit);
+        }
     }
 }
