@@ -65,9 +65,19 @@ const PART_EPS: f64 = 1e-12;
 /// `coarsest(s)` of every grid cell (row-major), or [`OUTSIDE`] when the square is not
 /// wholly covered.
 pub(crate) fn coarsest(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
+    let mut owner = by_centre(polys, w, h);
+    let boundary = boundary_cells(polys, w, h);
+    let decided = measure_squares(polys, &boundary, w as usize);
+    for (&i, &o) in boundary.iter().zip(&decided) {
+        owner[i] = o;
+    }
+    owner
+}
+
+/// The finest group whose coverage holds each square's centre, or [`OUTSIDE`].
+fn by_centre(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
     let wu = w as usize;
     let mut owner = vec![OUTSIDE; wu * h as usize];
-    // Interiors by centre, the most detailed group winning.
     for p in polys {
         raster::fill(&p.rings, w, h, &mut |r, c0, c1| {
             let row = r as usize * wu;
@@ -76,7 +86,12 @@ pub(crate) fn coarsest(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
             }
         });
     }
-    let boundary = boundary_cells(polys, w, h);
+    owner
+}
+
+/// `coarsest` of each square at the given indices (row-major, `wu` columns), measured
+/// exactly from the polygons near it (parry BVH on their AABBs).
+fn measure_squares(polys: &[CoverPolygon], squares: &[usize], wu: usize) -> Vec<u16> {
     let aabbs: Vec<Aabb> = polys
         .iter()
         .map(|p| {
@@ -85,7 +100,7 @@ pub(crate) fn coarsest(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
         })
         .collect();
     let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
-    let decided: Vec<u16> = boundary
+    squares
         .par_iter()
         .map(|&i| {
             let (r, c) = ((i / wu) as f64, (i % wu) as f64);
@@ -97,11 +112,7 @@ pub(crate) fn coarsest(polys: &[CoverPolygon], w: u32, h: u32) -> Vec<u16> {
                 .collect();
             decide(pieces)
         })
-        .collect();
-    for (&i, &o) in boundary.iter().zip(&decided) {
-        owner[i] = o;
-    }
-    owner
+        .collect()
 }
 
 /// The finest group whose coverage touches each closed square (boundary or interior), or
