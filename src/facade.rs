@@ -72,6 +72,22 @@ pub enum Error {
     /// (Boxed: the planner's explanation is large, and `Result<Route, Error>` stays small.)
     #[error(transparent)]
     Plan(Box<PlanError>),
+    /// The portfolio could not be opened, or one of its cells could not be decoded.
+    #[error(transparent)]
+    Portfolio(#[from] encroute_portfolio::Error),
+    /// An endpoint lies outside every cell's data coverage (M_COVR CATCOV 1) of the portfolio.
+    #[error(
+        "{which} {} lies outside every chart's coverage (the charts cover {extent}); give a position on the charts or add the chart that covers it",
+        encroute_planner::Position(*.at)
+    )]
+    OutsideCoverage {
+        /// Which endpoint.
+        which: encroute_planner::Endpoint,
+        /// The position asked for.
+        at: LonLat,
+        /// The box of every cell's coverage.
+        extent: encroute_s57::BBox,
+    },
 }
 
 impl From<PlanError> for Error {
@@ -99,6 +115,17 @@ impl Encroute {
     /// 50 m cells over the charts' coverage.
     pub fn builder() -> EnvironmentBuilder {
         EnvironmentBuilder::default()
+    }
+
+    /// A builder for a whole portfolio: ENC_ROOT directories, `CATALOG.031` files, directories
+    /// of cells or base cells, indexed once; routes between any two positions in it choose
+    /// their cells and follow the charts' resolution ([`crate::voyage`]).
+    pub fn portfolio<I, P>(paths: I) -> crate::voyage::PortfolioBuilder
+    where
+        I: IntoIterator<Item = P>,
+        P: Into<PathBuf>,
+    {
+        crate::voyage::PortfolioBuilder::new(paths.into_iter().map(Into::into).collect())
     }
 }
 

@@ -42,10 +42,12 @@
 
 pub use encroute_grid as grid;
 pub use encroute_planner as planner;
+pub use encroute_portfolio as portfolio;
 pub use encroute_s57 as s57;
 
 pub use chart_error::describe_chart_error;
 pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, Timings};
+pub use voyage::{PortfolioEnvironment, PortfolioRoute};
 
 pub mod chart_error;
 pub mod coords;
@@ -56,3 +58,4 @@ pub mod grid_export;
 pub mod grid_png;
 pub mod npy;
 pub mod output;
+pub mod voyage;

@@ -38,8 +38,12 @@ mod features;
 mod grid;
 #[path = "plan/info.rs"]
 mod info;
+#[path = "plan/portfolio_info.rs"]
+mod portfolio_info;
 #[path = "plan/route.rs"]
 mod route;
+#[path = "plan/voyage.rs"]
+mod voyage;
 
 use common::Context;
 use failure::Failure;

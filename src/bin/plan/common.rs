@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::Args;
+use encroute::facade::DEFAULT_CELL_M;
 use encroute::grid::{GridSpec, VesselProfile};
 use encroute::s57::{self, Chart, OpenOptions};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -169,10 +170,11 @@ impl VesselArgs {
 /// The grid: cell size and region.
 #[derive(Debug, Clone, Args)]
 pub struct GridArgs {
-    /// Cell size in metres (square cells in a local transverse Mercator projection).
-    #[arg(long, value_name = "METRES", value_parser = positive, default_value_t = 50.0,
-          conflicts_with = "cell_deg")]
-    pub cell: f64,
+    /// Cell size in metres (square cells in a local transverse Mercator projection); default
+    /// 50, except that `plan route` without --cell, --cell-deg and --bbox follows the charts'
+    /// own scales (harbour cells fine, overview cells coarse).
+    #[arg(long, value_name = "METRES", value_parser = positive, conflicts_with = "cell_deg")]
+    pub cell: Option<f64>,
     /// Cell size in degrees of latitude and longitude instead (the paper's mode), e.g. 0.005.
     #[arg(long, value_name = "DEGREES", value_parser = positive)]
     pub cell_deg: Option<f64>,
@@ -188,12 +190,20 @@ impl GridArgs {
     pub fn spec(&self) -> GridSpec {
         let spec = match self.cell_deg {
             Some(d) => GridSpec::degrees(d),
-            None => GridSpec::metres(self.cell),
+            None => GridSpec::metres(self.cell.unwrap_or(DEFAULT_CELL_M)),
         };
         match self.bbox {
             Some([w, s, e, n]) => spec.with_bbox(s, w, n, e),
             None => spec,
         }
+    }
+}
+
+impl GridArgs {
+    /// True when no cell size and no box were given: the route chooses its charts and its
+    /// resolution from the portfolio.
+    pub fn follows_charts(&self) -> bool {
+        self.cell.is_none() && self.cell_deg.is_none() && self.bbox.is_none()
     }
 }
 

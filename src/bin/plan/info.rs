@@ -14,7 +14,11 @@ use crate::failure::{Exit, Failure, OrExit};
 /// Options of `plan info`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
+A directory or CATALOG.031 is shown as a portfolio, from its index (cells by band, editions,
+updates, coverage, problems; cached, so a second run is instant); --features decodes it all.
+
 Examples:
+  plan info tests/data/noaa-great-lakes/ENC_ROOT
   plan info tests/data/noaa/US4MD81M/US4MD81M.000
   plan info tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --json")]
 pub struct InfoArgs {
@@ -26,10 +30,21 @@ pub struct InfoArgs {
     /// How many problems to list in the text output (all are counted).
     #[arg(long, value_name = "N", default_value_t = 10)]
     problems: usize,
+    /// For directories and catalogues too, decode every feature and count them per class
+    /// (without it, a directory or catalogue is shown from its index: cells by band,
+    /// editions, updates, coverage and problems, without decoding features).
+    #[arg(long)]
+    features: bool,
+}
+
+fn is_catalog(p: &std::path::Path) -> bool {
+    p.file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.eq_ignore_ascii_case("CATALOG.031"))
 }
 
 /// Intended usage (DSID INTU) in words.
-fn usage_name(intu: u8) -> &'static str {
+pub fn usage_name(intu: u8) -> &'static str {
     match intu {
         1 => "overview",
         2 => "general",
@@ -42,7 +57,7 @@ fn usage_name(intu: u8) -> &'static str {
 }
 
 /// `YYYYMMDD` → `YYYY-MM-DD` (other text is returned as it is).
-fn date(d: &str) -> String {
+pub fn date(d: &str) -> String {
     if d.len() == 8 && d.bytes().all(|b| b.is_ascii_digit()) {
         format!("{}-{}-{}", &d[..4], &d[4..6], &d[6..])
     } else {
@@ -91,6 +106,14 @@ fn cell_json(cell: &CellInfo, classes: &BTreeMap<String, usize>) -> Value {
 
 /// Runs `plan info`.
 pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
+    let portfolio = args
+        .charts
+        .charts
+        .iter()
+        .any(|p| p.is_dir() || is_catalog(p));
+    if portfolio && !args.features {
+        return crate::portfolio_info::run(&args.charts.charts, args.json, args.problems, ctx);
+    }
     let opened = args.charts.open(ctx)?;
     let chart = &opened.chart;
     let (per_cell, total) = class_counts(chart);

@@ -36,13 +36,13 @@ Examples:
   plan route tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --from 59.585,-151.420 --to 59.610,-151.255 --draft 2 --cell 25 --json")]
 pub struct RouteArgs {
     #[command(flatten)]
-    charts: ChartArgs,
+    pub charts: ChartArgs,
     #[command(flatten)]
     pub endpoints: EndpointArgs,
     #[command(flatten)]
-    vessel: VesselArgs,
+    pub vessel: VesselArgs,
     #[command(flatten)]
-    grid: GridArgs,
+    pub grid: GridArgs,
     /// The search algorithm.
     #[arg(long, value_enum, default_value_t = AlgorithmArg::ImprovedAstar)]
     algorithm: AlgorithmArg,
@@ -59,26 +59,26 @@ pub struct RouteArgs {
     snap: Option<f64>,
     /// Write the route as GeoJSON (RFC 7946: a LineString with the metrics, and the waypoints).
     #[arg(long, short, value_name = "FILE")]
-    out: Option<PathBuf>,
+    pub out: Option<PathBuf>,
     /// Write the route as GPX 1.1 (rte/rtept, short waypoint names for chartplotters).
     #[arg(long, value_name = "FILE")]
-    gpx: Option<PathBuf>,
+    pub gpx: Option<PathBuf>,
     /// Write the route as RTZ 1.0 (IEC 61174) for an ECDIS; legs' cross-track distance is the
     /// hazard clearance.
     #[arg(long, value_name = "FILE")]
-    rtz: Option<PathBuf>,
+    pub rtz: Option<PathBuf>,
     /// Write an MCAP file for Foxglove: cost grid, route, dangers and waypoints.
     #[arg(long, value_name = "FILE")]
-    mcap: Option<PathBuf>,
+    pub mcap: Option<PathBuf>,
     /// Draw the chart, the blocked and risky cells, the grid path and the route to a PNG.
     #[arg(long, value_name = "FILE")]
-    png: Option<PathBuf>,
+    pub png: Option<PathBuf>,
     /// The route's name in the files (default: from the endpoints).
     #[arg(long, value_name = "TEXT")]
-    name: Option<String>,
+    pub name: Option<String>,
     /// Print the metrics and waypoints as one JSON object.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
 }
 
 /// Where the route begins and ends.
@@ -128,7 +128,7 @@ pub enum OnOff {
 
 impl RouteArgs {
     /// The planner options these arguments describe.
-    fn options(&self) -> PlanOptions {
+    pub fn options(&self) -> PlanOptions {
         let algorithm = Algorithm::from(self.algorithm);
         PlanOptions {
             algorithm,
@@ -168,7 +168,7 @@ pub fn environment(
     Ok(env)
 }
 
-fn grid_failure(e: GridError) -> Failure {
+pub fn grid_failure(e: GridError) -> Failure {
     let exit = match e {
         GridError::InvalidInput { .. } => Exit::Usage,
         _ => Exit::Grid,
@@ -195,32 +195,43 @@ pub fn plan_failure(env: &Environment, e: Error) -> Failure {
     let Error::Plan(p) = e else {
         return Failure::new(Exit::Internal, e);
     };
-    let p = *p;
-    let message = match &p {
-        PlanError::OutsideGrid { which, at } if covers_charts(env.spec()) => {
-            let extent = extent_text(env)
-                .map(|x| format!(" (they cover {x})"))
-                .unwrap_or_default();
+    let extent = covers_charts(env.spec()).then(|| {
+        extent_text(env)
+            .map(|x| format!(" (they cover {x})"))
+            .unwrap_or_default()
+    });
+    planner_failure(*p, extent)
+}
+
+/// The planner's sentence and what to do; `charts_extent` is `Some` (the extent in words, or
+/// empty) when the grid covers the charts given, so that "outside the grid" means outside the
+/// charts.
+pub fn planner_failure(p: PlanError, charts_extent: Option<String>) -> Failure {
+    let message = match (&p, charts_extent) {
+        (PlanError::OutsideGrid { which, at }, Some(extent)) => {
             format!(
                 "{which} {} lies outside the charts{extent}; give a position on the charts or add the chart that covers it",
                 Position(*at)
             )
         }
-        PlanError::OutsideGrid { .. } => {
+        (PlanError::OutsideGrid { .. }, None) => {
             format!("{p}; give a position inside --bbox or leave --bbox out")
         }
-        PlanError::Blocked {
-            nearest: Some(_), ..
-        } => {
+        (
+            PlanError::Blocked {
+                nearest: Some(_), ..
+            },
+            _,
+        ) => {
             format!("{p}; give a position in navigable water or allow moving it with --snap METRES")
         }
-        PlanError::Blocked { .. } => {
+        (PlanError::Blocked { .. }, _) => {
             format!("{p}; check the draft, clearances and charts")
         }
-        PlanError::NoPath { .. } => format!(
+        (PlanError::NoPath { .. }, _) => format!(
             "{p}; choose a goal in the same waters, or check the draft, clearances and cell size"
         ),
-        PlanError::InvalidOption { .. } => return Failure::usage(p),
+        (PlanError::InvalidOption { .. }, _) => return Failure::usage(p),
         _ => p.to_string(),
     };
     Failure::msg(Exit::Route, message)
@@ -372,10 +383,9 @@ pub fn metrics_json(route: &Route) -> serde_json::Map<String, Value> {
         .collect()
 }
 
-/// The route as `--json` prints it.
-fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
-    let mut doc = metrics_json(route);
-    let snaps: Vec<Value> = route
+/// The snaps of a route in JSON.
+pub fn snaps_json(route: &Route) -> Value {
+    route
         .snaps
         .iter()
         .map(|s| {
@@ -387,15 +397,24 @@ fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
                 "direction": s.direction.to_string(),
             })
         })
-        .collect();
-    let waypoints: Vec<Value> = route
+        .collect()
+}
+
+/// The waypoints of a route in JSON: `[{name, lat, lon}]`.
+pub fn waypoints_json(route: &Route) -> Value {
+    route
         .waypoints
         .iter()
         .enumerate()
         .map(|(i, p)| json!({ "name": waypoint_name(i), "lat": p.lat, "lon": p.lon }))
-        .collect();
-    doc.insert("snaps".into(), Value::Array(snaps));
-    doc.insert("waypoints".into(), Value::Array(waypoints));
+        .collect()
+}
+
+/// The route as `--json` prints it.
+fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
+    let mut doc = metrics_json(route);
+    doc.insert("snaps".into(), snaps_json(route));
+    doc.insert("waypoints".into(), waypoints_json(route));
     doc.insert("grid".into(), grid_json(env));
     doc.insert(
         "files".into(),
@@ -405,7 +424,7 @@ fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
 }
 
 /// The route as text: a summary line and the waypoints.
-fn route_text(route: &Route) -> String {
+pub fn route_text(route: &Route) -> String {
     let m = &route.metrics;
     let clearance = if m.min_clearance_m.is_finite() {
         format!(", min clearance {:.0} m", m.min_clearance_m)
@@ -446,6 +465,9 @@ fn route_text(route: &Route) -> String {
 
 /// Runs `plan route`.
 pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
+    if args.grid.follows_charts() {
+        return crate::voyage::run(args, ctx);
+    }
     let options = args.options();
     let env = environment(&args.charts, &args.vessel, &args.grid, ctx)?;
     let (from, to) = (args.endpoints.from, args.endpoints.to);

@@ -1,0 +1,211 @@
+//! `plan route` on a portfolio: without `--cell`, `--cell-deg` or `--bbox`, the charts given
+//! are opened as a portfolio (indexed, cached), the route decodes only the cells it needs and
+//! is planned at the resolution each chart calls for.
+
+use std::io::Write;
+use std::time::Instant;
+
+use encroute::export::{geojson, gpx, rtz, RouteMeta};
+use encroute::output::AtomicFiles;
+use encroute::planner::Route;
+use encroute::portfolio::PortfolioOptions;
+use encroute::voyage::PortfolioRoute;
+use encroute::{Encroute, Error, PortfolioEnvironment};
+use serde_json::{json, Value};
+
+use crate::common::{millis, thousands, Context};
+use crate::failure::{Exit, Failure, OrExit};
+use crate::route::{
+    grid_failure, metrics_json, planner_failure, route_name, route_text, snaps_json,
+    waypoints_json, RouteArgs,
+};
+
+/// Opens the portfolio of the charts given, saying how the index was made.
+pub fn open(args: &RouteArgs, ctx: &Context) -> Result<PortfolioEnvironment, Failure> {
+    let env = {
+        let _spinner = ctx.spinner("indexing the charts");
+        Encroute::portfolio(args.charts.charts.iter().cloned())
+            .options(PortfolioOptions::default())
+            .vessel(args.vessel.profile())
+            .build()
+            .map_err(failure)?
+    };
+    let stats = env.portfolio().stats();
+    ctx.note(format!(
+        "indexed {} chart cells in {} ({} from the cache)",
+        thousands(env.portfolio().cells().len()),
+        millis(stats.elapsed),
+        stats.cached
+    ));
+    Ok(env)
+}
+
+/// What to tell the user when a portfolio route fails.
+pub fn failure(e: Error) -> Failure {
+    match e {
+        Error::Plan(p) => planner_failure(*p, None),
+        Error::OutsideCoverage { .. } => Failure::msg(Exit::Route, e),
+        Error::Grid(g) => grid_failure(g),
+        Error::Portfolio(encroute::portfolio::Error::Chart(c)) | Error::Chart(c) => {
+            Failure::msg(Exit::Chart, encroute::describe_chart_error(&c))
+        }
+        Error::Portfolio(p) => Failure::msg(Exit::Chart, p),
+        other => Failure::new(Exit::Internal, other),
+    }
+}
+
+/// Runs `plan route` on a portfolio.
+pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
+    let env = open(args, ctx)?;
+    let options = args.options();
+    let (from, to) = (args.endpoints.from, args.endpoints.to);
+    let start = Instant::now();
+    let route = {
+        let _spinner = ctx.spinner(format!(
+            "planning ({}), decoding the cells it needs",
+            options.algorithm
+        ));
+        env.plan(from, to, &options).map_err(failure)?
+    };
+    ctx.note(summary(&route, start.elapsed()));
+    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)));
+    let flat = route.to_route();
+    let written = write(args, &env, &route, &flat, &meta, ctx)?;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.json {
+        writeln!(out, "{}", route_json(&env, &route, &flat, &written)).or_exit(Exit::Output)?;
+    } else {
+        out.write_all(route_text(&flat).as_bytes())
+            .or_exit(Exit::Output)?;
+    }
+    out.flush().or_exit(Exit::Output)?;
+    for p in &written {
+        ctx.note(format!("wrote {}", p.display()));
+    }
+    Ok(())
+}
+
+/// One line: cells used, the levels and windows.
+fn summary(route: &PortfolioRoute, elapsed: std::time::Duration) -> String {
+    let sizes: Vec<String> = route
+        .legs
+        .iter()
+        .map(|l| format!("{} m", l.cell_m))
+        .collect();
+    let coarse = route
+        .coarse
+        .map(|(m, n)| format!("a {m:.0} m coarse level of {} cells, ", thousands(n)))
+        .unwrap_or_default();
+    format!(
+        "planned in {} on {} chart cells: {coarse}{} window(s) at {}",
+        millis(elapsed),
+        route.cells_used,
+        route.legs.len(),
+        sizes.join(", ")
+    )
+}
+
+/// Writes every file asked for, all or none: GeoJSON, GPX and RTZ from the route, PNG and
+/// MCAP on an overview grid of the route's box.
+fn write(
+    args: &RouteArgs,
+    env: &PortfolioEnvironment,
+    route: &PortfolioRoute,
+    flat: &Route,
+    meta: &RouteMeta,
+    ctx: &Context,
+) -> Result<Vec<std::path::PathBuf>, Failure> {
+    let mut files = AtomicFiles::new();
+    if args.png.is_some() || args.mcap.is_some() {
+        let overview = {
+            let _spinner = ctx.spinner("building the overview grid");
+            env.overview(route).map_err(failure)?
+        };
+        let outputs = crate::route::Outputs {
+            geojson: None,
+            gpx: None,
+            rtz: None,
+            mcap: args.mcap.as_deref(),
+            png: args.png.as_deref(),
+        };
+        outputs.add_to(&mut files, &overview.0, &overview.1, meta, ctx)?;
+    }
+    if let Some(p) = args.out.as_deref() {
+        files
+            .write(p, |w| geojson::write_route(w, flat, meta))
+            .or_exit(Exit::Output)?;
+    }
+    if let Some(p) = args.gpx.as_deref() {
+        files
+            .write(p, |w| gpx::write_gpx(w, flat, meta))
+            .or_exit(Exit::Output)?;
+    }
+    if let Some(p) = args.rtz.as_deref() {
+        let name = p
+            .file_stem()
+            .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned());
+        let options = rtz::RtzOptions::new(env.vessel().clearance);
+        files
+            .write(p, |w| rtz::write_rtz(w, flat, &name, &options))
+            .or_exit(Exit::Output)?;
+    }
+    files.commit().or_exit(Exit::Output)
+}
+
+/// The route as `--json` prints it: the keys of a single-grid route, with `grid` the first
+/// window's and `portfolio` saying which cells and windows were used.
+fn route_json(
+    env: &PortfolioEnvironment,
+    route: &PortfolioRoute,
+    flat: &Route,
+    files: &[std::path::PathBuf],
+) -> Value {
+    let mut doc = metrics_json(flat);
+    doc.insert("snaps".into(), snaps_json(flat));
+    doc.insert("waypoints".into(), waypoints_json(flat));
+    let windows: Vec<Value> = route
+        .windows()
+        .iter()
+        .map(|w| {
+            json!({
+                "cell_m": w.cell_m,
+                "width": w.width,
+                "height": w.height,
+                "charts": w.charts,
+                "waypoints": w.waypoints,
+                "bbox": w.bbox.to_array(),
+            })
+        })
+        .collect();
+    if let Some(first) = route.legs.first() {
+        let g = &first.grid;
+        doc.insert(
+            "grid".into(),
+            json!({
+                "width": g.width(),
+                "height": g.height(),
+                "cell": { "metres": first.cell_m },
+                "cell_size_m": [g.cell_size_m().0, g.cell_size_m().1],
+                "blocked_cells": g.blocked_count(),
+                "safety_depth_m": env.vessel().safety_depth(),
+                "clearance_m": env.vessel().clearance,
+            }),
+        );
+    }
+    doc.insert(
+        "portfolio".into(),
+        json!({
+            "cells_indexed": env.portfolio().cells().len(),
+            "cells_used": route.cells_used,
+            "coarse": route.coarse.map(|(m, n)| json!({ "cell_m": m, "cells": n })),
+            "windows": windows,
+            "time_ms": route.elapsed.as_secs_f64() * 1000.0,
+        }),
+    );
+    doc.insert(
+        "files".into(),
+        files.iter().map(|p| p.display().to_string()).collect(),
+    );
+    Value::Object(doc)
+}

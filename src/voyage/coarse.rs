@@ -1,0 +1,123 @@
+//! The coarse level: an optimistic grid over the whole region, searched once to find the
+//! corridor the fine level plans in.
+//!
+//! The coarse grid ([`encroute_grid::build_optimistic`]) blocks a square only when no point
+//! of it can be navigable, so every safe continuous path of the fine level passes only
+//! through free coarse squares: the coarse level never loses a narrow passage. It may offer a
+//! passage the fine level closes; then the fine search of that window fails, and the caller
+//! widens the window or the region (see [`super`]). Coarse squares decide nothing about
+//! safety.
+
+use encroute_grid::{CellSize, GridSpec, NavGrid};
+use encroute_planner::{Algorithm, Planner};
+use encroute_s57::{BBox, LonLat};
+
+use super::windows::{extent_cells, Request};
+use crate::facade::Error;
+
+/// The most cells the coarse grid may have, by default.
+pub const COARSE_MAX_CELLS: u64 = 1_500_000;
+/// Regions wider than this are gridded in degrees (a metric grid's projection would stretch).
+const METRIC_MAX_KM: f64 = 500.0;
+
+/// The coarse route: its positions, the grid it was found on, the cells it expanded.
+pub struct Corridor {
+    /// Centres of the coarse path's cells, start to goal.
+    pub points: Vec<LonLat>,
+    /// The coarse cell size, metres (approximate for degree grids).
+    pub cell_m: f64,
+    /// Cells of the coarse grid.
+    pub cells: usize,
+    /// Cells the coarse search expanded.
+    pub expanded: usize,
+    /// True when the path runs within two cells of the region's edge.
+    pub at_edge: bool,
+}
+
+/// What the coarse search found.
+pub enum Coarse {
+    /// A corridor.
+    Found(Corridor),
+    /// No coarse path: the endpoints are apart in this region.
+    Apart,
+}
+
+/// The coarse cell size for `region`: no finer than the finest the charts call for, and
+/// coarse enough for `max_cells`.
+pub fn coarse_cell_m(region: &BBox, finest_m: f64, max_cells: u64) -> f64 {
+    let (cells_1m, _) = extent_cells(region, 1.0);
+    let fit = (cells_1m as f64 / max_cells.max(1) as f64).sqrt();
+    fit.max(finest_m).max(1.0)
+}
+
+/// Builds the coarse grid over `region` and searches it from `from` to `to`.
+pub fn search(
+    req: &Request<'_>,
+    region: &BBox,
+    finest_m: f64,
+    from: LonLat,
+    to: LonLat,
+) -> Result<Coarse, Error> {
+    let cell_m = coarse_cell_m(region, finest_m, req.coarse_cells);
+    let (_, w_km) = extent_cells(region, cell_m);
+    let cell = if w_km > METRIC_MAX_KM {
+        CellSize::Degrees(cell_m / 111_320.0)
+    } else {
+        CellSize::Metres(cell_m)
+    };
+    let spec = GridSpec {
+        cell,
+        ..GridSpec::metres(cell_m)
+    }
+    .with_bbox(region.south, region.west, region.north, region.east)
+    .with_memory_limit(req.memory_limit);
+    let ids = req.portfolio.select(region);
+    let charts = req.portfolio.charts(&ids)?;
+    let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
+    let grid = encroute_grid::build_optimistic(&refs, req.vessel, &spec)?;
+    let (Some(s), Some(g)) = (free_cell(&grid, from), free_cell(&grid, to)) else {
+        return Ok(Coarse::Apart);
+    };
+    let Some(found) = Planner::new(&grid).search(Algorithm::AStar, s, g, false) else {
+        return Ok(Coarse::Apart);
+    };
+    let points = found
+        .cells
+        .iter()
+        .map(|&i| grid.center_of(grid.cell(i as usize)))
+        .collect();
+    let at_edge = found.cells.iter().any(|&i| near_edge(&grid, i as usize, 2));
+    Ok(Coarse::Found(Corridor {
+        points,
+        cell_m,
+        cells: grid.len(),
+        expanded: found.expanded,
+        at_edge,
+    }))
+}
+
+/// The flat index of the free cell holding `p` (the optimistic grid's own cell, or a free
+/// neighbour: an endpoint on a coarse square's edge may sit in a blocked one).
+fn free_cell(grid: &NavGrid, p: LonLat) -> Option<usize> {
+    let c = grid.cell_of(p)?;
+    let (w, h) = (i64::from(grid.width()), i64::from(grid.height()));
+    let mut best = None;
+    for dr in -1i64..=1 {
+        for dc in -1i64..=1 {
+            let (r, col) = (i64::from(c.row) + dr, i64::from(c.col) + dc);
+            if r < 0 || col < 0 || r >= h || col >= w {
+                continue;
+            }
+            let i = (r * w + col) as usize;
+            if !grid.is_blocked(i) && (best.is_none() || (dr == 0 && dc == 0)) {
+                best = Some(i);
+            }
+        }
+    }
+    best
+}
+
+fn near_edge(grid: &NavGrid, i: usize, k: u32) -> bool {
+    let c = grid.cell(i);
+    c.row < k || c.col < k || c.row + k >= grid.height() || c.col + k >= grid.width()
+}

@@ -1,0 +1,264 @@
+//! Routes across a whole portfolio: cells chosen by the route, resolution that follows the
+//! chart, any length.
+//!
+//! [`Encroute::portfolio`](crate::Encroute::portfolio) opens an ENC portfolio (an `ENC_ROOT`,
+//! a `CATALOG.031`, directories of cells, base cells; indexed once and cached, see
+//! [`encroute_portfolio`]) into a [`PortfolioEnvironment`]; [`PortfolioEnvironment::plan`]
+//! plans between any two positions in it:
+//!
+//! 1. **Endpoints.** Each must lie in some cell's CATCOV 1 coverage (else
+//!    [`Error::OutsideCoverage`] with the portfolio's extent).
+//! 2. **Region.** The box of the endpoints, padded by a third of their distance (at least
+//!    3 km), clipped to the portfolio's extent. Only the cells whose coverage meets it are
+//!    decoded (in parallel, kept for the next route).
+//! 3. **Coarse level** ([`coarse`]): an optimistic grid over the region, coarse enough for
+//!    1.5 M cells, searched once. No coarse path, or a path along the region's edge: the
+//!    region doubles its padding and the coarse level is built again, until the region is
+//!    the whole portfolio; only then is the goal unreachable.
+//! 4. **Fine level** ([`windows`]): the coarse path is cut into overlapping windows, each
+//!    planned with the caller's algorithm on a conservative grid at the resolution its
+//!    largest-scale chart calls for (harbour cells fine, overview cells coarse; or the size the
+//!    caller fixed), joined at points free in both windows' grids. A window whose fine search
+//!    fails (the optimistic coarse level offered a passage the fine level closes) is padded
+//!    twice and four times as wide and planned again; if it still fails the region grows as
+//!    in step 3.
+//!
+//! Safety is decided only by the fine level: every leg lies in free cells of a conservative
+//! grid at the resolution of the charts it crosses, with the vessel's clearance, exactly as a
+//! single-grid route does. Memory and time grow with the route's length (a window holds at
+//! most [`windows::WINDOW_MAX_CELLS`] cells by default, and the route keeps each window's grid
+//! for checking and drawing), not with the area of its bounding box; each window has its own
+//! local projection, so routes of any length work.
+
+mod coarse;
+mod route;
+mod windows;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use encroute_grid::region::DEFAULT_MEMORY_LIMIT;
+use encroute_grid::VesselProfile;
+use encroute_planner::{Endpoint, PlanError, PlanOptions};
+use encroute_portfolio::{Portfolio, PortfolioOptions};
+use encroute_s57::{BBox, LonLat};
+
+pub use coarse::COARSE_MAX_CELLS;
+pub use route::{PortfolioRoute, WindowReport};
+pub use windows::{Leg, WINDOW_MAX_CELLS, WINDOW_MAX_KM};
+
+use crate::facade::Error;
+use windows::Request;
+
+/// Collects the portfolio's paths, the vessel and the resolution.
+#[derive(Debug, Clone)]
+pub struct PortfolioBuilder {
+    paths: Vec<PathBuf>,
+    options: PortfolioOptions,
+    vessel: VesselProfile,
+    cell_m: Option<f64>,
+    memory_limit: u64,
+    levels: (u64, u64),
+}
+
+impl PortfolioBuilder {
+    pub(crate) fn new(paths: Vec<PathBuf>) -> Self {
+        Self {
+            paths,
+            options: PortfolioOptions::default(),
+            vessel: VesselProfile::default(),
+            cell_m: None,
+            memory_limit: DEFAULT_MEMORY_LIMIT,
+            levels: (COARSE_MAX_CELLS, WINDOW_MAX_CELLS),
+        }
+    }
+
+    /// The most cells of the coarse level and of one window (defaults
+    /// [`COARSE_MAX_CELLS`] and [`WINDOW_MAX_CELLS`]): smaller windows use less memory per
+    /// window and cut the route into more of them.
+    pub fn levels(mut self, coarse_cells: u64, window_cells: u64) -> Self {
+        self.levels = (coarse_cells.max(1), window_cells.max(1));
+        self
+    }
+
+    /// How the portfolio is opened (update files, size limit, index cache).
+    pub fn options(mut self, options: PortfolioOptions) -> Self {
+        self.options = options;
+        self
+    }
+
+    /// The vessel routes are planned for.
+    pub fn vessel(mut self, vessel: VesselProfile) -> Self {
+        self.vessel = vessel;
+        self
+    }
+
+    /// One cell size in metres for every window instead of the charts' own
+    /// ([`cell_size_for_scale`](encroute_portfolio::cell_size_for_scale)).
+    pub fn cell_m(mut self, metres: f64) -> Self {
+        self.cell_m = Some(metres);
+        self
+    }
+
+    /// The most memory one grid build may use, bytes (default 2 GiB).
+    pub fn memory_limit(mut self, bytes: u64) -> Self {
+        self.memory_limit = bytes;
+        self
+    }
+
+    /// Opens (indexes) the portfolio.
+    ///
+    /// # Errors
+    /// [`Error::Portfolio`] when no path was given, a path cannot be read or holds no cell.
+    pub fn build(self) -> Result<PortfolioEnvironment, Error> {
+        let portfolio = Portfolio::open(&self.paths, &self.options)?;
+        Ok(PortfolioEnvironment {
+            portfolio,
+            vessel: self.vessel,
+            cell_m: self.cell_m,
+            memory_limit: self.memory_limit,
+            levels: self.levels,
+        })
+    }
+}
+
+/// An indexed portfolio and a vessel: plan routes between any two positions in it.
+#[derive(Debug)]
+pub struct PortfolioEnvironment {
+    portfolio: Portfolio,
+    vessel: VesselProfile,
+    cell_m: Option<f64>,
+    memory_limit: u64,
+    levels: (u64, u64),
+}
+
+/// How many times the region may grow before the goal is called unreachable.
+const MAX_GROWTH: usize = 8;
+
+impl PortfolioEnvironment {
+    /// The portfolio (its index, problems and decoded cells).
+    pub fn portfolio(&self) -> &Portfolio {
+        &self.portfolio
+    }
+
+    /// The vessel.
+    pub fn vessel(&self) -> &VesselProfile {
+        &self.vessel
+    }
+
+    /// Another vessel for the next routes (the index and decoded cells are kept).
+    pub fn set_vessel(&mut self, vessel: VesselProfile) {
+        self.vessel = vessel;
+    }
+
+    /// Plans a route from `from` to `to` (see the [module docs](self)).
+    ///
+    /// # Errors
+    /// [`Error::OutsideCoverage`] for an endpoint outside every cell's coverage;
+    /// [`Error::Plan`] with [`PlanError::Blocked`] for an endpoint on a danger (that
+    /// `options.snap` does not allow to move) and [`PlanError::NoPath`] when no route exists
+    /// in the whole portfolio; [`Error::Portfolio`] when a cell cannot be decoded;
+    /// [`Error::Grid`] when a grid cannot be built (bad vessel, memory).
+    pub fn plan(
+        &self,
+        from: LonLat,
+        to: LonLat,
+        options: &PlanOptions,
+    ) -> Result<PortfolioRoute, Error> {
+        let start = Instant::now();
+        let extent = self.covered(Endpoint::Start, from)?;
+        self.covered(Endpoint::Goal, to)?;
+        let req = Request {
+            portfolio: &self.portfolio,
+            vessel: &self.vessel,
+            options,
+            fixed_cell_m: self.cell_m,
+            memory_limit: self.memory_limit,
+            coarse_cells: self.levels.0,
+            window_cells: self.levels.1,
+        };
+        let span = BBox::of_points(&[from, to]).unwrap_or(BBox::around(from));
+        let distance_m = encroute_planner::metrics::geodesic_length_m(&[from, to]);
+        let mut pad = (distance_m / 3.0).max(3_000.0);
+        let mut last_error = None;
+        for _ in 0..MAX_GROWTH {
+            let region = clip(&span.grow_m(pad), &extent);
+            let whole = region.contains_box(&extent) || region == extent;
+            match route::plan_in(&req, &region, from, to)? {
+                route::Attempt::Done(mut r) if !r.at_edge || whole => {
+                    r.elapsed = start.elapsed();
+                    return Ok(*r);
+                }
+                route::Attempt::Done(_) => {}
+                route::Attempt::Failed(e) => {
+                    if whole {
+                        return Err(e);
+                    }
+                    last_error = Some(e);
+                }
+            }
+            if whole {
+                break;
+            }
+            pad *= 2.0;
+        }
+        Err(last_error.unwrap_or_else(|| {
+            Error::from(PlanError::NoPath {
+                start: from,
+                goal: to,
+            })
+        }))
+    }
+
+    /// A grid and a chart for drawing `route` (PNG, MCAP): the cells its windows used, merged,
+    /// and a conservative grid over the route's box at the finest of its windows' cell sizes
+    /// that keeps the grid under [`WINDOW_MAX_CELLS`]; with the route mapped onto it.
+    ///
+    /// # Errors
+    /// As [`plan`](Self::plan), for decoding and building.
+    pub fn overview(
+        &self,
+        route: &PortfolioRoute,
+    ) -> Result<(crate::Environment, encroute_planner::Route), Error> {
+        let region = BBox::of_points(&route.waypoints)
+            .unwrap_or_default()
+            .grow_m(2_000.0);
+        let finest = route
+            .legs
+            .iter()
+            .map(|l| l.cell_m)
+            .fold(encroute_portfolio::MAX_CELL_M, f64::min);
+        let (cells_1m, _) = windows::extent_cells(&region, 1.0);
+        let cell_m = finest.max((cells_1m as f64 / self.levels.1 as f64).sqrt());
+        let ids = self.portfolio.select(&region);
+        let mut chart = encroute_s57::Chart::default();
+        for c in self.portfolio.charts(&ids)? {
+            chart.append(c.as_ref().clone());
+        }
+        let spec = encroute_grid::GridSpec::metres(cell_m)
+            .with_bbox(region.south, region.west, region.north, region.east)
+            .with_memory_limit(self.memory_limit);
+        let env = crate::Environment::new(chart, self.vessel.clone(), spec)?;
+        let on_grid = route.on_grid(env.grid());
+        Ok((env, on_grid))
+    }
+
+    /// The portfolio's extent when `p` is covered, else the error naming `which`.
+    fn covered(&self, which: Endpoint, p: LonLat) -> Result<BBox, Error> {
+        let extent = self.portfolio.extent().unwrap_or_default();
+        if p.lon.is_finite() && p.lat.is_finite() && self.portfolio.governing(p).is_some() {
+            Ok(extent)
+        } else {
+            Err(Error::OutsideCoverage {
+                which,
+                at: p,
+                extent,
+            })
+        }
+    }
+}
+
+/// `region` clipped to `extent` (the region itself when they do not meet).
+fn clip(region: &BBox, extent: &BBox) -> BBox {
+    region.intersection(extent).unwrap_or(*region)
+}

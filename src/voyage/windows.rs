@@ -1,0 +1,181 @@
+//! The fine level: the coarse route cut into overlapping windows, each planned on its own
+//! conservative grid at the resolution its charts call for, joined at points free in both.
+//!
+//! A window is the box of a run of coarse-path points, padded. Its cell size is the rule of
+//! [`cell_size_for_scale`](encroute_portfolio::cell_size_for_scale) for the largest-scale cell
+//! whose coverage meets the box (or the size the caller fixed), so a window that touches a
+//! harbour cell is planned at harbour resolution. A window is closed when it would pass
+//! [`WINDOW_MAX_CELLS`] cells (by default) or [`WINDOW_MAX_KM`] of width; the next one starts a quarter of
+//! the run back, so consecutive windows overlap.
+//!
+//! **Joints.** Window *k* is searched from its start to the coarse point in the middle of the
+//! overlap with window *k + 1*; walking that path back from its end, the first cell whose
+//! centre `J` lies in a free cell of window *k + 1*'s grid is the joint. The route of window
+//! *k* ends at `J`; window *k + 1* starts in the cell holding `J`, whose closed square is free
+//! in its own grid, so the short leg from `J` to that cell's centre touches no danger of
+//! either grid. Every leg of the final route thus lies in free cells of the grid of the
+//! window it belongs to, a conservative grid at that window's resolution.
+
+use encroute_grid::{GridSpec, NavGrid, VesselProfile};
+use encroute_planner::{measure, smooth, Metrics, PlanError, PlanOptions, Planner};
+use encroute_portfolio::{cell_size_for_scale, Portfolio};
+use encroute_s57::{BBox, LonLat};
+
+use crate::facade::Error;
+
+/// The most cells a window's grid may have, by default.
+pub const WINDOW_MAX_CELLS: u64 = 4_000_000;
+/// The widest a window may be, km (well inside a local projection's 0.1 % zone).
+pub const WINDOW_MAX_KM: f64 = 400.0;
+/// The least padding around a window's run of coarse points, metres.
+pub const MIN_PAD_M: f64 = 1_000.0;
+
+/// One window's plan: the grid it was planned on and the part of the route inside it.
+#[derive(Debug)]
+pub struct Leg {
+    /// The window's conservative grid.
+    pub grid: NavGrid,
+    /// Cell size of the grid, metres.
+    pub cell_m: f64,
+    /// How many chart cells the window's grid was built from.
+    pub charts: usize,
+    /// The search's path in `grid` (flat indices), start to joint.
+    pub path: Vec<u32>,
+    /// The waypoints in `grid` after smoothing (flat indices).
+    pub waypoints: Vec<u32>,
+    /// Metrics of `waypoints` on `grid`.
+    pub metrics: Metrics,
+}
+
+/// What the fine level needs to know of the request.
+pub struct Request<'a> {
+    pub portfolio: &'a Portfolio,
+    pub vessel: &'a VesselProfile,
+    pub options: &'a PlanOptions,
+    /// A cell size fixed by the caller, metres (`None`: follow the charts).
+    pub fixed_cell_m: Option<f64>,
+    pub memory_limit: u64,
+    /// The most cells a window's grid may have.
+    pub window_cells: u64,
+    /// The most cells the coarse grid may have.
+    pub coarse_cells: u64,
+}
+
+/// The cell size a box calls for: the rule for the largest-scale cell meeting it.
+pub fn cell_size_for(req: &Request<'_>, region: &BBox) -> f64 {
+    if let Some(m) = req.fixed_cell_m {
+        return m;
+    }
+    req.portfolio
+        .select(region)
+        .iter()
+        .map(|&i| cell_size_for_scale(req.portfolio.cells()[i].info.scale))
+        .fold(encroute_portfolio::MAX_CELL_M, f64::min)
+}
+
+/// Cells of a metric grid of `cell_m` over `region`, and its width in km.
+pub fn extent_cells(region: &BBox, cell_m: f64) -> (u64, f64) {
+    let lat = region.center().lat.to_radians().cos();
+    let w_km = region.width() * 111.32 * lat;
+    let h_km = region.height() * 111.32;
+    let cells = ((w_km * 1000.0 / cell_m).ceil() * (h_km * 1000.0 / cell_m).ceil()) as u64;
+    (cells, w_km)
+}
+
+/// Cuts the coarse path (positions) into windows: `(first, last)` index pairs, overlapping.
+pub fn cut(req: &Request<'_>, points: &[LonLat], pad_m: f64) -> Vec<(usize, usize)> {
+    let mut windows = Vec::new();
+    let mut a = 0;
+    while a + 1 < points.len() {
+        let mut b = a + 1;
+        while b + 1 < points.len() && fits(req, &points[a..=b + 1], pad_m) {
+            b += 1;
+        }
+        windows.push((a, b));
+        if b + 1 >= points.len() {
+            break;
+        }
+        a = (b - (b - a) / 4).max(a + 1);
+    }
+    if windows.is_empty() {
+        windows.push((0, points.len().saturating_sub(1)));
+    }
+    windows
+}
+
+/// True when the padded box of `run` fits one window at the resolution it calls for.
+fn fits(req: &Request<'_>, run: &[LonLat], pad_m: f64) -> bool {
+    let Some(b) = BBox::of_points(run) else {
+        return false;
+    };
+    let b = b.grow_m(pad_m);
+    let (cells, w_km) = extent_cells(&b, cell_size_for(req, &b));
+    cells <= req.window_cells && w_km <= WINDOW_MAX_KM
+}
+
+/// The conservative grid of a window over `region`.
+pub fn window_grid(req: &Request<'_>, region: &BBox) -> Result<(NavGrid, f64, usize), Error> {
+    let cell_m = cell_size_for(req, region);
+    let ids = req.portfolio.select(region);
+    let charts = req.portfolio.charts(&ids)?;
+    let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
+    let spec = GridSpec::metres(cell_m)
+        .with_bbox(region.south, region.west, region.north, region.east)
+        .with_memory_limit(req.memory_limit);
+    let grid = encroute_grid::build_charts(&refs, req.vessel, &spec)?;
+    Ok((grid, cell_m, refs.len()))
+}
+
+/// Plans one window from `start` to `goal` and cuts its path at the first cell (from the end)
+/// whose centre is free in `next` (the next window's grid), when there is one.
+pub fn plan_leg(
+    grid: NavGrid,
+    cell_m: f64,
+    charts: usize,
+    (start, goal): (LonLat, LonLat),
+    options: &PlanOptions,
+    next: Option<&NavGrid>,
+) -> Result<Leg, Error> {
+    let search = PlanOptions {
+        smooth: false,
+        ..*options
+    };
+    let route = Planner::new(&grid).plan(start, goal, &search)?;
+    let mut path: Vec<u32> = route
+        .path
+        .iter()
+        .filter_map(|&c| grid.index(c).map(|i| i as u32))
+        .collect();
+    if let Some(next) = next {
+        let free_in_next = |i: u32| {
+            let p = grid.center_of(grid.cell(i as usize));
+            next.cell_of(p)
+                .and_then(|c| next.index(c))
+                .is_some_and(|k| !next.is_blocked(k))
+        };
+        let Some(cut) = path.iter().rposition(|&i| free_in_next(i)) else {
+            return Err(Error::from(PlanError::NoPath { start, goal }));
+        };
+        path.truncate(cut + 1);
+    }
+    let waypoints = if options.smooth {
+        smooth(&grid, &path)
+    } else {
+        path.clone()
+    };
+    let metrics = measure(
+        &grid,
+        &waypoints,
+        route.metrics.nodes_traversed,
+        route.metrics.search_time,
+        route.cost,
+    );
+    Ok(Leg {
+        grid,
+        cell_m,
+        charts,
+        path,
+        waypoints,
+        metrics,
+    })
+}
