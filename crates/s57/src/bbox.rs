@@ -19,6 +19,7 @@ use crate::model::LonLat;
 /// assert_eq!(BBox::around(LonLat::new(0.0, 0.0)).grow(1.0), BBox::new(-1.0, -1.0, 1.0, 1.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BBox {
     /// Western longitude, degrees.
     pub west: f64,
@@ -203,8 +204,8 @@ mod tests {
     fn metric_margins_are_never_short() {
         let b = BBox::new(-76.5, 38.9, -76.4, 39.0).grow_m(1852.0);
         assert!((b.north - 39.0 - 1852.0 / 111_320.0).abs() < 1e-12);
-        // At 39° a degree of longitude is about 86.5 km: the margin is at least 1852 m.
-        assert!((-76.5 - b.west) * 86_500.0 >= 1852.0);
+        // At 39° N a degree of longitude is 86.63 km on WGS-84: the margin is at least 1852 m.
+        assert!((-76.5 - b.west) * 86_630.0 >= 1852.0);
         assert_eq!(
             BBox::of_points(&[LonLat::new(2.0, 1.0), LonLat::new(-1.0, 3.0)]),
             Some(BBox::new(-1.0, 1.0, 2.0, 3.0))

@@ -192,6 +192,7 @@ pub fn par_load(sources: &[CellSource], options: &OpenOptions) -> Vec<Result<Cha
 
 /// What the index of a chart portfolio needs of a cell, read without decoding its features.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CellSummary {
     /// The cell, exactly as [`load`] gives it in [`Chart::cells`].
     pub info: CellInfo,

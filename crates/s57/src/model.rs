@@ -10,6 +10,7 @@ use crate::codes::{AttributeCode, ObjectClass};
 
 /// A WGS-84 position in decimal degrees, longitude first (GeoJSON order).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LonLat {
     /// Longitude east of Greenwich in degrees, −180..=180 (S-57 allows values beyond ±180 for
     /// cells that span the antimeridian; they are kept as decoded).
@@ -39,6 +40,7 @@ pub struct Sounding {
 /// One polygon: an exterior ring and its holes. Rings are closed (first == last position).
 /// Orientation follows RFC 7946: exterior counter-clockwise, holes clockwise.
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Polygon {
     /// The outer boundary, counter-clockwise, closed.
     pub exterior: Vec<LonLat>,
@@ -210,6 +212,7 @@ impl Feature {
 
 /// What is known of one cell (one base file with its updates).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CellInfo {
     /// The cell name (DSID DSNM without extension, e.g. `US4MD81M`).
     pub name: String,
@@ -242,6 +245,7 @@ pub struct CellInfo {
 
 /// How serious a [`Problem`] is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Severity {
     /// Unusual but decoded as the standard intends (e.g. an unknown attribute code).
     Warning,
@@ -252,6 +256,7 @@ pub enum Severity {
 
 /// A problem met while decoding: where, and what was wrong. The rest of the chart still loads.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Problem {
     /// How serious it is.
     pub severity: Severity,

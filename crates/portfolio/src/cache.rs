@@ -1,0 +1,224 @@
+//! The index cache on disk: one JSON file per set of roots, each cell's summary stamped with
+//! the size and modification time of every file it was read from.
+//!
+//! A cell is taken from the cache only when every one of its files (base and updates, as the
+//! discovery lists them now) has the size and modification time stamped then; a new, removed or
+//! changed file makes its cell be summarised again. The file is written whole (a temporary
+//! file renamed over the old one), so a run that stops half-way never leaves a torn cache, and
+//! a cache that cannot be read or written only costs time: the index is then built from the
+//! charts and a warning says why.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::UNIX_EPOCH;
+
+use encroute_s57::CellSummary;
+use serde::{Deserialize, Serialize};
+
+/// Bumped whenever the layout of the cache or of a summary changes: older files are ignored.
+const FORMAT: u32 = 1;
+
+/// Where the index cache lives.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum CacheLocation {
+    /// `$ENCROUTE_CACHE_DIR`, else `$XDG_CACHE_HOME/encroute`, else `$HOME/.cache/encroute`;
+    /// no cache when none of them is set.
+    #[default]
+    Default,
+    /// This directory (created when missing).
+    Dir(PathBuf),
+    /// No cache: every run summarises every cell.
+    Off,
+}
+
+impl CacheLocation {
+    /// The directory this location stands for, if any.
+    pub fn dir(&self) -> Option<PathBuf> {
+        let env = |k: &str| {
+            std::env::var_os(k)
+                .filter(|v| !v.is_empty())
+                .map(PathBuf::from)
+        };
+        match self {
+            CacheLocation::Off => None,
+            CacheLocation::Dir(d) => Some(d.clone()),
+            CacheLocation::Default => env("ENCROUTE_CACHE_DIR")
+                .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("encroute")))
+                .or_else(|| env("HOME").map(|d| d.join(".cache").join("encroute"))),
+        }
+    }
+}
+
+/// Size and modification time of one file, as the cache compares them.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Stamp {
+    /// The file.
+    pub path: PathBuf,
+    /// Its size in bytes.
+    pub len: u64,
+    /// Its modification time, nanoseconds since 1970 (0 when the system does not say).
+    pub mtime_ns: u128,
+}
+
+impl Stamp {
+    /// The stamp of `path` now, `None` when it cannot be read.
+    pub fn of(path: &Path) -> Option<Stamp> {
+        let meta = std::fs::metadata(path).ok()?;
+        let mtime_ns = meta
+            .modified()
+            .ok()
+            .and_then(|t| t.duration_since(UNIX_EPOCH).ok())
+            .map_or(0, |d| d.as_nanos());
+        Some(Stamp {
+            path: path.to_path_buf(),
+            len: meta.len(),
+            mtime_ns,
+        })
+    }
+}
+
+/// One cached cell: the stamps of its files and its summary.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct Entry {
+    pub stamps: Vec<Stamp>,
+    pub summary: CellSummary,
+}
+
+#[derive(Serialize, Deserialize)]
+struct File {
+    format: u32,
+    cells: Vec<Entry>,
+}
+
+/// The cached cells of one set of roots, by their stamps.
+#[derive(Debug, Default)]
+pub(crate) struct Cache {
+    path: Option<PathBuf>,
+    entries: HashMap<Vec<Stamp>, CellSummary>,
+}
+
+impl Cache {
+    /// Reads the cache of `roots` at `location`; a missing or unreadable file is an empty
+    /// cache (a warning for one that exists but cannot be used is returned beside it).
+    pub fn read(location: &CacheLocation, roots: &[PathBuf]) -> (Cache, Option<String>) {
+        let Some(dir) = location.dir() else {
+            return (Cache::default(), None);
+        };
+        let path = dir.join(file_name(roots));
+        let mut cache = Cache {
+            path: Some(path.clone()),
+            entries: HashMap::new(),
+        };
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return (cache, None),
+            Err(e) => return (cache, Some(format!("{}: {e}", path.display()))),
+        };
+        match serde_json::from_slice::<File>(&bytes) {
+            Ok(file) if file.format == FORMAT => {
+                cache.entries = file
+                    .cells
+                    .into_iter()
+                    .map(|e| (e.stamps, e.summary))
+                    .collect();
+                (cache, None)
+            }
+            // An older layout: rebuilt without a word.
+            Ok(_) => (cache, None),
+            Err(e) => (
+                cache,
+                Some(format!(
+                    "{}: not an index cache ({e}); it is rebuilt",
+                    path.display()
+                )),
+            ),
+        }
+    }
+
+    /// The summary cached for a cell whose files have exactly these stamps.
+    pub fn get(&self, stamps: &[Stamp]) -> Option<&CellSummary> {
+        self.entries.get(stamps)
+    }
+
+    /// Writes `entries` as the new cache, whole or not at all; the error says why not.
+    pub fn write(&self, entries: &[Entry]) -> Result<(), String> {
+        let Some(path) = &self.path else {
+            return Ok(());
+        };
+        let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+        let dir = path.parent().unwrap_or(Path::new("."));
+        std::fs::create_dir_all(dir).map_err(|e| fail(&e))?;
+        let file = File {
+            format: FORMAT,
+            cells: entries.to_vec(),
+        };
+        let bytes = serde_json::to_vec(&file).map_err(|e| fail(&e))?;
+        let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+        std::fs::write(&tmp, bytes).map_err(|e| fail(&e))?;
+        std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            fail(&e)
+        })
+    }
+
+    /// Where the cache is kept, when it is.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+}
+
+/// `index-<hash>.json`, the hash (FNV-1a, 64 bits) of the canonical roots in order.
+fn file_name(roots: &[PathBuf]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for root in roots {
+        let canonical = root.canonicalize().unwrap_or_else(|_| root.clone());
+        for b in canonical.to_string_lossy().bytes().chain([0]) {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("index-{h:016x}.json")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_change_with_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.000");
+        std::fs::write(&p, b"one").unwrap();
+        let a = Stamp::of(&p).unwrap();
+        assert_eq!(a.len, 3);
+        std::fs::write(&p, b"three").unwrap();
+        assert_ne!(Stamp::of(&p).unwrap(), a);
+        assert_eq!(Stamp::of(&dir.path().join("missing")), None);
+    }
+
+    #[test]
+    fn locations_and_names() {
+        assert_eq!(CacheLocation::Off.dir(), None);
+        let d = PathBuf::from("/tmp/x");
+        assert_eq!(CacheLocation::Dir(d.clone()).dir(), Some(d));
+        let a = file_name(&[PathBuf::from("/a")]);
+        assert_ne!(a, file_name(&[PathBuf::from("/b")]));
+        assert!(a.starts_with("index-") && a.ends_with(".json"));
+    }
+
+    #[test]
+    fn an_unreadable_cache_is_empty_and_said() {
+        let dir = tempfile::tempdir().unwrap();
+        let loc = CacheLocation::Dir(dir.path().to_path_buf());
+        let roots = [PathBuf::from("/nowhere")];
+        let (cache, warn) = Cache::read(&loc, &roots);
+        assert!(warn.is_none() && cache.entries.is_empty());
+        std::fs::write(cache.path().unwrap(), b"{not json").unwrap();
+        let (cache, warn) = Cache::read(&loc, &roots);
+        assert!(cache.entries.is_empty());
+        assert!(warn.unwrap().contains("not an index cache"));
+        cache.write(&[]).unwrap();
+        let (_, warn) = Cache::read(&loc, &roots);
+        assert!(warn.is_none());
+    }
+}

@@ -1,0 +1,36 @@
+//! encroute-portfolio: a whole ENC portfolio — an `ENC_ROOT` of hundreds of cells of every
+//! usage band — indexed once, and only the cells a route needs decoded.
+//!
+//! It sits between the decoder and the grid (`s57 → portfolio → grid → planner`): it knows
+//! cells, scales, coverage and editions, never vessels. [`Portfolio::open`] discovers every
+//! cell (catalogues, directories, symbolic links), reads each one's DSID/DSPM and M_COVR
+//! coverage without decoding its features ([`encroute_s57::summarise`]) and keeps the index in
+//! a cache on disk ([`CacheLocation`]) that notices changed or new files, so a second run
+//! starts at once. [`Portfolio::select`] picks the cells a region needs,
+//! [`Portfolio::governing`] the cell whose data decides a position (largest scale whose CATCOV
+//! 1 coverage holds it), and [`Portfolio::charts`] decodes cells in parallel and keeps them
+//! for the next route.
+//!
+//! ```
+//! use encroute_portfolio::{CacheLocation, Portfolio, PortfolioOptions};
+//!
+//! let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa-great-lakes/ENC_ROOT");
+//! let portfolio = Portfolio::open(&[root], &PortfolioOptions { cache: CacheLocation::Off, ..Default::default() })?;
+//! let bands: Vec<u8> = portfolio.cells().iter().map(|c| c.info.intended_usage).collect();
+//! assert!(bands.contains(&4) && bands.contains(&5) && bands.contains(&6));
+//! # Ok::<(), encroute_portfolio::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+mod cache;
+mod coverage;
+mod error;
+mod index;
+mod portfolio;
+mod resolution;
+
+pub use cache::{CacheLocation, Stamp};
+pub use coverage::polygon_contains;
+pub use error::Error;
+pub use portfolio::{IndexStats, IndexedCell, Portfolio, PortfolioOptions};
+pub use resolution::{cell_size_for_scale, DETAIL_M_PER_SCALE, MAX_CELL_M, MIN_CELL_M};

@@ -1,0 +1,259 @@
+//! The portfolio: every cell found under the paths given, indexed without decoding features,
+//! and the decoded cells kept once loaded.
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use encroute_s57::{BBox, CellInfo, CellSource, Chart, LonLat, OpenOptions, Polygon, Problem};
+use rayon::prelude::*;
+
+use crate::cache::CacheLocation;
+use crate::coverage::polygon_contains;
+use crate::error::Error;
+use crate::index;
+
+/// How a portfolio is opened.
+#[derive(Debug, Clone, Default)]
+pub struct PortfolioOptions {
+    /// How cells are read (updates applied, file size limit).
+    pub open: OpenOptions,
+    /// Where the index cache lives.
+    pub cache: CacheLocation,
+}
+
+/// One cell of the index: where its files are and what its DSID, DSPM and M_COVR say.
+#[derive(Debug, Clone)]
+pub struct IndexedCell {
+    /// The files (base, updates) and the catalogue entries that list them.
+    pub source: CellSource,
+    /// Name, edition, update, dates, usage band, scale, bounding box and CATCOV 1 coverage.
+    pub info: CellInfo,
+    /// The M_COVR CATCOV 2 polygons: where the cell says it has no data.
+    pub no_data: Vec<Polygon>,
+    /// Problems met reading the cell's metadata and coverage.
+    pub problems: Vec<Problem>,
+    /// The bounding box of the CATCOV 1 coverage (of every coordinate when the cell has
+    /// none), `None` for a cell without coordinates.
+    pub coverage_box: Option<BBox>,
+}
+
+impl IndexedCell {
+    /// The index entry of a summarised cell.
+    pub(crate) fn new(source: CellSource, summary: encroute_s57::CellSummary) -> Self {
+        let coverage_box = BBox::of_points(summary.info.coverage.iter().flat_map(|p| &p.exterior))
+            .or(summary.info.bbox.map(BBox::from_array));
+        IndexedCell {
+            source,
+            info: summary.info,
+            no_data: summary.no_data,
+            problems: summary.problems,
+            coverage_box,
+        }
+    }
+
+    /// True when the cell's CATCOV 1 coverage holds `p` (edges included).
+    pub fn covers(&self, p: LonLat) -> bool {
+        self.coverage_box.is_some_and(|b| b.contains(p))
+            && self
+                .info
+                .coverage
+                .iter()
+                .any(|poly| polygon_contains(poly, p))
+    }
+
+    /// The scale denominator for ordering: unknown (0) ranks as the smallest scale.
+    fn scale_rank(&self) -> u32 {
+        match self.info.scale {
+            0 => u32::MAX,
+            s => s,
+        }
+    }
+}
+
+/// How the index was made.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct IndexStats {
+    /// Cells whose summary came from the cache.
+    pub cached: usize,
+    /// Cells summarised from their files.
+    pub summarised: usize,
+    /// Wall time of discovery and indexing.
+    pub elapsed: Duration,
+}
+
+/// Every cell under a set of paths, indexed; decoded cells are loaded on demand and kept.
+///
+/// ```
+/// use encroute_portfolio::{CacheLocation, Portfolio, PortfolioOptions};
+/// use encroute_s57::{BBox, LonLat};
+///
+/// let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa-great-lakes/ENC_ROOT");
+/// let options = PortfolioOptions { cache: CacheLocation::Off, ..Default::default() };
+/// let portfolio = Portfolio::open(&[root], &options)?;
+/// assert_eq!(portfolio.cells().len(), 124);
+/// // Off Rochester, NY: the largest-scale cell whose coverage holds the position decides it.
+/// let here = LonLat::new(-77.60, 43.27);
+/// let cell = &portfolio.cells()[portfolio.governing(here).unwrap()];
+/// println!("{} (1:{}) governs {here:?}", cell.info.name, cell.info.scale);
+/// // Only the cells a region needs are decoded.
+/// let ids = portfolio.select(&BBox::around(here).grow(0.02));
+/// let charts = portfolio.charts(&ids)?;
+/// assert_eq!(charts.len(), ids.len());
+/// # Ok::<(), encroute_portfolio::Error>(())
+/// ```
+#[derive(Debug)]
+pub struct Portfolio {
+    roots: Vec<PathBuf>,
+    cells: Vec<IndexedCell>,
+    problems: Vec<Problem>,
+    options: OpenOptions,
+    stats: IndexStats,
+    decoded: Mutex<Vec<Option<Arc<Chart>>>>,
+}
+
+impl Portfolio {
+    /// Finds every cell under `paths` (ENC_ROOT directories, `CATALOG.031` files, base cells
+    /// `.000`, directories of cells; symbolic links followed) and indexes them from their
+    /// catalogue entries and DSID/DSPM/M_COVR, reading the summaries of unchanged cells from
+    /// the cache.
+    ///
+    /// # Errors
+    /// [`Error::NoPaths`] for no path; [`Error::Chart`] when a path given cannot be read;
+    /// [`Error::Empty`] when no cell could be indexed.
+    pub fn open<P: AsRef<std::path::Path>>(
+        paths: &[P],
+        options: &PortfolioOptions,
+    ) -> Result<Portfolio, Error> {
+        let start = Instant::now();
+        let roots: Vec<PathBuf> = paths.iter().map(|p| p.as_ref().to_path_buf()).collect();
+        if roots.is_empty() {
+            return Err(Error::NoPaths);
+        }
+        let built = index::build(&roots, options)?;
+        let n = built.cells.len();
+        Ok(Portfolio {
+            roots,
+            cells: built.cells,
+            problems: built.problems,
+            options: options.open.clone(),
+            stats: IndexStats {
+                cached: built.cached,
+                summarised: built.summarised,
+                elapsed: start.elapsed(),
+            },
+            decoded: Mutex::new(vec![None; n]),
+        })
+    }
+
+    /// The paths the portfolio was opened from.
+    pub fn roots(&self) -> &[PathBuf] {
+        &self.roots
+    }
+
+    /// Every cell indexed, in discovery order.
+    pub fn cells(&self) -> &[IndexedCell] {
+        &self.cells
+    }
+
+    /// Problems of discovery and indexing (missing files, CRC mismatches, unreadable cells,
+    /// gaps in update chains, an unusable cache).
+    pub fn problems(&self) -> &[Problem] {
+        &self.problems
+    }
+
+    /// How the index was made (cells from the cache, cells summarised, time).
+    pub fn stats(&self) -> IndexStats {
+        self.stats
+    }
+
+    /// The box of every cell's coverage, `None` when no cell has coordinates.
+    pub fn extent(&self) -> Option<BBox> {
+        self.cells
+            .iter()
+            .filter_map(|c| c.coverage_box)
+            .reduce(|a, b| a.union(&b))
+    }
+
+    /// The cells whose coverage box meets `region`, in discovery order.
+    pub fn select(&self, region: &BBox) -> Vec<usize> {
+        (0..self.cells.len())
+            .filter(|&i| {
+                self.cells[i]
+                    .coverage_box
+                    .is_some_and(|b| b.intersects(region))
+            })
+            .collect()
+    }
+
+    /// The cell whose data decides `p`: of the cells whose CATCOV 1 coverage holds it, the one
+    /// of largest scale (the first found among equal scales); `None` outside every coverage.
+    pub fn governing(&self, p: LonLat) -> Option<usize> {
+        (0..self.cells.len())
+            .filter(|&i| self.cells[i].covers(p))
+            .min_by_key(|&i| (self.cells[i].scale_rank(), i))
+    }
+
+    /// The decoded charts of cells `ids` (one [`Chart`] per cell, in the order asked), decoding
+    /// in parallel those not decoded before and keeping them for later calls.
+    ///
+    /// # Errors
+    /// [`Error::Chart`] when a cell cannot be decoded (the error names its file); an id out of
+    /// range is [`Error::Empty`].
+    pub fn charts(&self, ids: &[usize]) -> Result<Vec<Arc<Chart>>, Error> {
+        self.charts_with(ids, &|_, _| {})
+    }
+
+    /// As [`charts`](Self::charts), calling `progress(done, total)` as cells finish decoding.
+    ///
+    /// # Errors
+    /// As [`charts`](Self::charts).
+    pub fn charts_with(
+        &self,
+        ids: &[usize],
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Vec<Arc<Chart>>, Error> {
+        if let Some(&bad) = ids.iter().find(|&&i| i >= self.cells.len()) {
+            return Err(Error::Empty {
+                path: self.roots.first().cloned().unwrap_or_default(),
+                reason: format!("the portfolio has no cell number {bad}"),
+            });
+        }
+        let missing: Vec<usize> = {
+            let decoded = self.lock();
+            let mut m: Vec<usize> = ids
+                .iter()
+                .copied()
+                .filter(|&i| decoded[i].is_none())
+                .collect();
+            m.sort_unstable();
+            m.dedup();
+            m
+        };
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let loaded: Vec<(usize, Result<Chart, encroute_s57::Error>)> = missing
+            .par_iter()
+            .map(|&i| {
+                let chart = encroute_s57::load(&self.cells[i].source, &self.options);
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n, missing.len());
+                (i, chart)
+            })
+            .collect();
+        let mut decoded = self.lock();
+        for (i, chart) in loaded {
+            decoded[i] = Some(Arc::new(chart?));
+        }
+        Ok(ids.iter().filter_map(|&i| decoded[i].clone()).collect())
+    }
+
+    /// How many cells are decoded and kept.
+    pub fn decoded_count(&self) -> usize {
+        self.lock().iter().filter(|c| c.is_some()).count()
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<Option<Arc<Chart>>>> {
+        // A panic while holding the lock leaves the list as it was: keep using it.
+        self.decoded.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
