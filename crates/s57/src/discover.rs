@@ -9,6 +9,11 @@
 //! its features. [`crate::open_any`] is [`discover`], [`par_load`] and [`Chart::append`] in
 //! discovery order.
 //!
+//! A cell cancelled by an update whose DSID EDTN is 0 (S-57 Appendix B.1: the producer
+//! withdraws it, an ECDIS deletes it) is still discovered and loaded as the updates before the
+//! cancellation left it, with a warning on the cancelling file; [`CellSummary::cancelled`] says
+//! which update cancelled it, so that an index can leave it out.
+//!
 //! ```
 //! use encroute_s57::{discover, load, summarise, OpenOptions};
 //!
@@ -39,7 +44,7 @@ use crate::exchange::{
     cell_file_name, crc_problem, error_problem, is_base_cell, is_catalog, nothing_loaded,
     CatalogEntry, ExchangeSet, CATALOG_FILE_NAME,
 };
-use crate::model::{CellInfo, Chart, Polygon, Problem};
+use crate::model::{Cancellation, CellInfo, Chart, Polygon, Problem};
 use crate::open::{
     decode_cell_into, find_updates, read_limited, summarise_cell, CellSummaryParts, OpenOptions,
 };
@@ -202,12 +207,18 @@ pub struct CellSummary {
     /// records and applying the updates, and assembling the M_COVR geometry. Attributes and
     /// geometry of the other features are not looked at, so their problems are not here.
     pub problems: Vec<Problem>,
+    /// The update that cancels the cell (DSID EDTN 0), if one does: the producer has
+    /// withdrawn the cell and an ECDIS deletes it, so an index leaves it out. `info` is still
+    /// the cell as the updates before the cancellation left it (as [`load`] gives it).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub cancelled: Option<Cancellation>,
 }
 
 /// Reads a cell's base and updates (applied, as [`load`] does), its DSID and DSPM and the
 /// geometry of its M_COVR features only: the same [`CellInfo`] as [`load`] (name, edition,
 /// update, dates, usage, scale, factors, bounding box, coverage) at a fraction of the cost,
-/// since no other feature is typed or assembled.
+/// since no other feature is typed or assembled. A cell cancelled by an update (DSID EDTN 0)
+/// has [`CellSummary::cancelled`] set.
 ///
 /// # Errors
 /// As [`load`].
@@ -215,12 +226,16 @@ pub fn summarise(source: &CellSource, options: &OpenOptions) -> Result<CellSumma
     let mut problems = Vec::new();
     let (base, updates) = read_cell(source, options, &mut problems)?;
     let refs = byte_refs(&updates);
-    let CellSummaryParts { info, no_data } =
-        summarise_cell(&source.base, &base, &refs, &mut problems)?;
+    let CellSummaryParts {
+        info,
+        no_data,
+        cancelled,
+    } = summarise_cell(&source.base, &base, &refs, &mut problems)?;
     Ok(CellSummary {
         info,
         no_data,
         problems,
+        cancelled,
     })
 }
 

@@ -19,6 +19,13 @@
 //! # Ok::<(), encroute_s57::Error>(())
 //! ```
 //!
+//! A cell can be cancelled: an update file whose DSID EDTN is 0 withdraws it (S-57 Edition
+//! 3.1, Appendix B.1, ENC Product Specification), as when a producer re-schemes its cells, and
+//! an ECDIS deletes it. The decoder still gives the cell's data as the updates before it left
+//! it, with a [`Severity::Warning`] on the cancelling file's DSID EDTN; no later update is
+//! applied. [`summarise`] says so typed, in [`CellSummary::cancelled`], so that a portfolio
+//! index leaves the cell out.
+//!
 //! Layers, each usable alone: [`iso8211`] reads ISO 8211 records zero-copy; the S-57 layer
 //! turns them into [`records::CellRecords`] and applies updates (problems become
 //! [`Problem`]s naming file, record and field, never silent merges); [`geometry`] assembles
@@ -100,8 +107,8 @@ pub use discover::{
 pub use error::{Error, FieldTag, FormatErrorKind};
 pub use exchange::{open_any, CatalogEntry, CellFiles, ExchangeSet, Implementation};
 pub use model::{
-    AttrValue, Attribute, CellInfo, Chart, Feature, FeatureRef, Geometry, LonLat, Polygon,
-    Primitive, Problem, Severity, Sounding,
+    AttrValue, Attribute, Cancellation, CellInfo, Chart, Feature, FeatureRef, Geometry, LonLat,
+    Polygon, Primitive, Problem, Severity, Sounding,
 };
 pub use open::{
     decode_cell, decode_cell_into, decode_records, find_updates, open, open_files, open_files_into,

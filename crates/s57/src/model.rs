@@ -243,6 +243,21 @@ pub struct CellInfo {
     pub coverage: Vec<Polygon>,
 }
 
+/// The cancellation of a cell (S-57 Edition 3.1, Appendix B.1, ENC Product Specification):
+/// an update file whose DSID EDTN is 0. The producer has withdrawn the cell (often because
+/// its area is now charted by new cells of another scheme) and an ECDIS deletes it; no update
+/// after it is applied.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Cancellation {
+    /// The update file that cancels the cell (e.g. `US4NY24M.001`).
+    pub file: PathBuf,
+    /// Its update number (DSID UPDN): the next in the cell's chain.
+    pub update: u32,
+    /// Its issue date (DSID ISDT, `YYYYMMDD`), empty when the file gives none.
+    pub issue_date: String,
+}
+
 /// How serious a [`Problem`] is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -10,8 +10,8 @@ use crate::codes::{AttributeCode, ObjectClass};
 use crate::decode::{decode_file, DecodedFile};
 use crate::error::{Error, Result};
 use crate::model::{
-    AttrValue, Attribute, CellInfo, Chart, Feature, FeatureRef, Geometry, Primitive, Problem,
-    Severity,
+    AttrValue, Attribute, Cancellation, CellInfo, Chart, Feature, FeatureRef, Geometry, Primitive,
+    Problem, Severity,
 };
 use crate::records::{BuildKeyHasher, CellRecords};
 use crate::update::Updater;
@@ -202,6 +202,10 @@ pub struct DecodedCell {
     pub updates: Vec<PathBuf>,
     /// Issue date (DSID ISDT) of the last update applied, empty when none.
     pub update_date: String,
+    /// The update that cancels the cell (DSID EDTN 0), if one does: the records are those
+    /// the updates before it left, the cancelling file is not in `updates`, and no update
+    /// after it is applied.
+    pub cancelled: Option<Cancellation>,
 }
 
 /// The decoded records of a cell with its updates applied, before geometry assembly; what
@@ -220,6 +224,22 @@ pub fn decode_records(
     let mut updater = Updater::new(&cell);
     let mut applied = Vec::new();
     for (i, (name, bytes)) in updates.iter().enumerate() {
+        if let Some(c) = &updater.cancelled {
+            problems.push(Problem::error(
+                *name,
+                "",
+                "",
+                format!(
+                    "the cell was cancelled by update {} ({}), so this later update is not applied",
+                    c.update,
+                    c.file
+                        .file_name()
+                        .unwrap_or(c.file.as_os_str())
+                        .to_string_lossy()
+                ),
+            ));
+            continue;
+        }
         let expected = updater.updn + 1;
         if let Some(n) = update_number(name) {
             if n > expected {
@@ -252,11 +272,13 @@ pub fn decode_records(
         }
     }
     let update_date = updater.update_date.clone();
+    let cancelled = updater.cancelled.take();
     updater.finish(&mut cell);
     Ok(DecodedCell {
         records: cell,
         updates: applied,
         update_date,
+        cancelled,
     })
 }
 
@@ -459,6 +481,7 @@ fn decode_one(base_name: &Path, base: &[u8], updates: &[(&Path, &[u8])]) -> Resu
         records: mut cell,
         updates: applied,
         update_date,
+        cancelled: _,
     } = decode_records(base_name, base, updates, &mut problems)?;
     // Geometry needs only the vector records: the feature records are consumed, so their
     // attribute text moves into the chart rather than being copied.
@@ -605,6 +628,8 @@ pub(crate) struct CellSummaryParts {
     pub info: CellInfo,
     /// The polygons of M_COVR features with CATCOV = 2.
     pub no_data: Vec<crate::model::Polygon>,
+    /// The update that cancels the cell, if one does.
+    pub cancelled: Option<Cancellation>,
 }
 
 /// The [`CellInfo`] that [`decode_cell`] gives, and the no-data coverage, decoding the
@@ -623,6 +648,7 @@ pub(crate) fn summarise_cell(
         records: cell,
         updates: applied,
         update_date,
+        cancelled,
     } = decode_records(base_name, base, updates, problems)?;
     let mut issues = Vec::new();
     let (mut coverage, mut no_data) = (Vec::new(), Vec::new());
@@ -650,7 +676,11 @@ pub(crate) fn summarise_cell(
         }
     }
     let info = cell_info(&cell, base_name, applied, update_date, coverage);
-    Ok(CellSummaryParts { info, no_data })
+    Ok(CellSummaryParts {
+        info,
+        no_data,
+        cancelled,
+    })
 }
 
 /// The bounding box of every coordinate of the cell's vector records, in degrees.

@@ -9,12 +9,18 @@
 //! (wrong RVER, missing or already existing target, an index out of range, a count that does
 //! not match) is reported as a [`Problem`] naming file, record and field, and that record's
 //! change is skipped whole; the other records still apply.
+//!
+//! An update whose DSID EDTN is 0 cancels the cell (S-57 Edition 3.1, Appendix B.1, ENC
+//! Product Specification): the producer has withdrawn it and an ECDIS deletes it. It is
+//! reported as a warning on the file's DSID EDTN (an error when the file also carries records,
+//! which a cancellation must not; they are not applied), kept as a [`Cancellation`], and no
+//! later update is applied. The records stay as the updates before it left them.
 
 use std::collections::HashMap;
 use std::path::Path;
 
 use crate::decode::{Control, DecodedFeature, DecodedFile, DecodedVector};
-use crate::model::{Problem, Severity};
+use crate::model::{Cancellation, Problem, Severity};
 use crate::records::{BuildKeyHasher, CellRecords, FeatureRecord, VectorRecord};
 
 /// The ATVL that deletes an attribute in an update.
@@ -29,6 +35,10 @@ pub(crate) struct Updater {
     pub updn: u32,
     /// Issue date of the last update applied.
     pub update_date: String,
+    /// The cell name for messages (the base's DSID DSNM without extension).
+    name: String,
+    /// The update that cancelled the cell, once one has.
+    pub cancelled: Option<Cancellation>,
     /// Feature RCID → index into `CellRecords::features`.
     index: HashMap<u32, usize, BuildKeyHasher>,
     /// False for features deleted by an update (removed from the list by [`Updater::finish`]).
@@ -53,17 +63,26 @@ impl Updater {
         for (i, f) in cell.features.iter().enumerate() {
             index.insert(f.rcid, i);
         }
+        let dsnm = cell.dsid.dsnm.trim();
+        let name = Path::new(dsnm)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or(dsnm)
+            .to_owned();
         Updater {
             edition: cell.dsid.edtn.trim().to_owned(),
             updn: cell.dsid.updn.trim().parse().unwrap_or(0),
             update_date: String::new(),
+            name,
+            cancelled: None,
             index,
             alive: vec![true; cell.features.len()],
         }
     }
 
     /// Applies one decoded update file. Returns false (after reporting why) when the file is
-    /// not the next one of the chain and nothing of it was applied.
+    /// not the next one of the chain and nothing of it was applied, or when it cancels the cell
+    /// ([`Updater::cancelled`] is then set; the caller applies no later update).
     pub fn apply(
         &mut self,
         cell: &mut CellRecords,
@@ -91,6 +110,10 @@ impl Updater {
                     update.dsid.updn
                 ),
             );
+            return false;
+        }
+        if update.dsid.edtn.trim() == "0" {
+            self.cancel(file, expected, &update, problems);
             return false;
         }
         if update.dsid.edtn.trim() != self.edition {
@@ -145,6 +168,52 @@ impl Updater {
             cell.dsid.uadt = update.dsid.uadt.trim().to_owned();
         }
         true
+    }
+
+    /// Records the cancellation of the cell by `update` (EDTN 0), number `updn` of the chain.
+    fn cancel(
+        &mut self,
+        file: &Path,
+        updn: u32,
+        update: &DecodedFile,
+        problems: &mut Vec<Problem>,
+    ) {
+        let issue_date = update.dsid.isdt.trim().to_owned();
+        let name = if self.name.is_empty() {
+            file.file_stem().and_then(|s| s.to_str()).unwrap_or("")
+        } else {
+            &self.name
+        };
+        let issued = match issue_date.as_bytes() {
+            [] => "no issue date".to_owned(),
+            d if d.len() == 8 && d.iter().all(u8::is_ascii_digit) => format!(
+                "issued {}-{}-{}",
+                &issue_date[..4],
+                &issue_date[4..6],
+                &issue_date[6..]
+            ),
+            _ => format!("issued {issue_date}"),
+        };
+        let withdrawn = format!(
+            "the cell {name} is cancelled by this update (EDTN 0, {issued}): its data is withdrawn and an ECDIS deletes it"
+        );
+        let (vectors, features) = (update.vectors.len(), update.features.len());
+        let (severity, message) = if vectors + features == 0 {
+            (Severity::Warning, withdrawn)
+        } else {
+            (
+                Severity::Error,
+                format!(
+                    "edition is \"0\": {withdrawn}; but the file also carries {vectors} vector and {features} feature record(s), which a cancellation must not, and they are not applied"
+                ),
+            )
+        };
+        problems.push(Problem::new(severity, file, "DSID", "EDTN", message));
+        self.cancelled = Some(Cancellation {
+            file: file.to_path_buf(),
+            update: updn,
+            issue_date,
+        });
     }
 
     fn apply_feature(&mut self, cell: &mut CellRecords, f: DecodedFeature) -> Result<(), Edit> {
@@ -809,6 +878,99 @@ pub(crate) mod tests {
             errors(&c)[0].starts_with("TEST.001: the update file cannot be decoded"),
             "{:?}",
             errors(&c)
+        );
+    }
+
+    fn records(updates: &[(&str, Vec<u8>)]) -> (crate::DecodedCell, Vec<Problem>) {
+        let refs: Vec<(&std::path::Path, &[u8])> = updates
+            .iter()
+            .map(|(n, b)| (std::path::Path::new(*n), b.as_slice()))
+            .collect();
+        let mut problems = Vec::new();
+        let cell = crate::decode_records(
+            std::path::Path::new("TEST.000"),
+            &base(),
+            &refs,
+            &mut problems,
+        )
+        .unwrap();
+        (cell, problems)
+    }
+
+    #[test]
+    fn edition_zero_cancels_the_cell_and_later_updates_are_not_applied() {
+        let renamed = |updn| {
+            let mut u = s57_file();
+            header(&mut u, updn, "2", "20250201");
+            wreck(&mut u, 10, 2, 3, None, &[(116, "Renamed")], &[]);
+            u.build()
+        };
+        let mut cancel = s57_file();
+        header(&mut cancel, 2, "0", "20250301");
+        let cancel = cancel.build();
+        let (cell, problems) = records(&[
+            ("TEST.001", renamed(1)),
+            ("TEST.002", cancel.clone()),
+            ("TEST.003", renamed(3)),
+        ]);
+        assert_eq!(
+            cell.cancelled,
+            Some(Cancellation {
+                file: "TEST.002".into(),
+                update: 2,
+                issue_date: "20250301".into(),
+            })
+        );
+        // The records as update 1 left them; the cancellation is not an applied update.
+        assert_eq!(cell.updates, [std::path::PathBuf::from("TEST.001")]);
+        assert_eq!(cell.update_date, "20250201");
+        assert_eq!(cell.records.features.len(), 2);
+        let shown: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        assert_eq!(
+            shown,
+            [
+                "TEST.002, DSID, field EDTN: the cell TEST is cancelled by this update (EDTN 0, issued 2025-03-01): its data is withdrawn and an ECDIS deletes it",
+                "TEST.003: the cell was cancelled by update 2 (TEST.002), so this later update is not applied",
+            ]
+        );
+        assert_eq!(
+            problems.iter().map(|p| p.severity).collect::<Vec<_>>(),
+            [Severity::Warning, Severity::Error]
+        );
+        // The chart keeps the cell's features, with the same problems.
+        let c = chart(&[("TEST.001", renamed(1)), ("TEST.002", cancel)]);
+        assert_eq!(c.features.len(), 2);
+        assert_eq!(c.cells[0].update, 1);
+        assert!(errors(&c).is_empty(), "{:?}", errors(&c));
+        // Without an issue date, the message says so.
+        let mut undated = s57_file();
+        header(&mut undated, 1, " 0 ", "        ");
+        let (cell, problems) = records(&[("TEST.001", undated.build())]);
+        assert_eq!(cell.cancelled.unwrap().issue_date, "");
+        assert!(problems[0].message.contains("(EDTN 0, no issue date)"));
+    }
+
+    #[test]
+    fn a_cancellation_carrying_records_is_an_error_and_its_records_are_not_applied() {
+        let mut u = s57_file();
+        header(&mut u, 1, "0", "20250301");
+        node(&mut u, 3, 1, 1, Some((-76.3, 38.7)));
+        wreck(&mut u, 12, 1, 1, Some(3), &[(179, "9")], &[]);
+        let (cell, problems) = records(&[("TEST.001", u.build())]);
+        assert_eq!(cell.cancelled.map(|c| c.update), Some(1));
+        assert_eq!(cell.records.features.len(), 2);
+        assert!(!cell.records.vectors.contains_key(&(RCNM_ISOLATED_NODE, 3)));
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        let p = &problems[0];
+        assert_eq!(
+            (p.severity, p.record.as_str(), p.field.as_str()),
+            (Severity::Error, "DSID", "EDTN")
+        );
+        assert!(
+            p.message
+                .contains("the cell TEST is cancelled by this update")
+                && p.message.contains("1 vector and 1 feature record(s)"),
+            "{p}"
         );
     }
 

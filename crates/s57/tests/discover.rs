@@ -260,3 +260,80 @@ fn great_lakes_summaries_equal_full_decodes() {
     assert_eq!(all.features, merged.features);
     assert!(is_subsequence(found.problems(), &all.problems));
 }
+
+/// Five 1:80,000 cells of the Great Lakes set are cancelled by an update whose DSID EDTN is 0
+/// (NOAA re-schemed them into 1:90,000 cells such as US4NY2GH and US4NY2GI, as README.TXT and
+/// CATALOG.031 say): each summary says so, typed, and the problem is a warning on that file's
+/// DSID EDTN. `load` still gives the cell's data as the updates before it left it.
+#[test]
+fn great_lakes_cancellations_are_typed_warnings() {
+    let root = data("noaa-great-lakes/ENC_ROOT");
+    let options = OpenOptions::default();
+    let found = discover(&[&root], &options).unwrap();
+    let mut cancelled = Vec::new();
+    for source in found.cells() {
+        let summary = summarise(source, &options).unwrap();
+        let edtn: Vec<&Problem> = summary
+            .problems
+            .iter()
+            .filter(|p| p.field == "EDTN")
+            .collect();
+        let Some(c) = &summary.cancelled else {
+            assert!(edtn.is_empty(), "{}: {edtn:?}", source.name);
+            continue;
+        };
+        let file = c.file.file_name().unwrap().to_string_lossy().into_owned();
+        assert_eq!(file, format!("{}.{:03}", source.name, c.update));
+        assert_eq!(source.updates.last(), Some(&c.file), "the last update");
+        assert_eq!(c.issue_date.len(), 8, "{c:?}");
+        // The cell as the updates before the cancellation left it.
+        assert_eq!(summary.info.update, c.update - 1, "{}", source.name);
+        assert_eq!(summary.info.updates.len() as u32, c.update - 1);
+        assert_eq!(edtn.len(), 1, "{}: {edtn:?}", source.name);
+        let p = edtn[0];
+        assert_eq!(
+            (p.severity, p.file.as_path(), p.record.as_str()),
+            (Severity::Warning, c.file.as_path(), "DSID")
+        );
+        let issued = format!(
+            "{}-{}-{}",
+            &c.issue_date[..4],
+            &c.issue_date[4..6],
+            &c.issue_date[6..]
+        );
+        assert_eq!(
+            p.message,
+            format!(
+                "the cell {} is cancelled by this update (EDTN 0, issued {issued}): its data is withdrawn and an ECDIS deletes it",
+                source.name
+            )
+        );
+        assert!(
+            summary
+                .problems
+                .iter()
+                .all(|p| p.severity < Severity::Error),
+            "{}: {:?}",
+            source.name,
+            summary.problems
+        );
+        let chart = load(source, &options).unwrap();
+        assert_eq!(chart.cells, std::slice::from_ref(&summary.info));
+        assert!(!chart.features.is_empty());
+        assert!(chart.problems.contains(p));
+        cancelled.push((source.name.clone(), c.update));
+    }
+    let names = |v: &[(&str, u32)]| -> Vec<(String, u32)> {
+        v.iter().map(|(n, u)| ((*n).to_owned(), *u)).collect()
+    };
+    assert_eq!(
+        cancelled,
+        names(&[
+            ("US4NY20M", 2),
+            ("US4NY22M", 1),
+            ("US4NY23M", 1),
+            ("US4NY24M", 1),
+            ("US4NY26M", 3),
+        ])
+    );
+}
