@@ -16,7 +16,8 @@ use encroute_s57::CellSummary;
 use serde::{Deserialize, Serialize};
 
 /// Bumped whenever the layout of the cache or of a summary changes: older files are ignored.
-const FORMAT: u32 = 1;
+/// 2: summaries say whether an update cancelled the cell.
+const FORMAT: u32 = 2;
 
 /// Where the index cache lives.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]

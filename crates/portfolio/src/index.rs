@@ -8,11 +8,13 @@ use rayon::prelude::*;
 
 use crate::cache::{Cache, Entry, Stamp};
 use crate::error::Error;
-use crate::portfolio::{IndexedCell, PortfolioOptions};
+use crate::portfolio::{CancelledCell, IndexedCell, PortfolioOptions};
 
 /// What [`build`] found.
 pub(crate) struct Built {
     pub cells: Vec<IndexedCell>,
+    /// The cells an update cancelled (DSID EDTN 0), left out of `cells`.
+    pub cancelled: Vec<CancelledCell>,
     pub problems: Vec<Problem>,
     pub cached: usize,
     pub summarised: usize,
@@ -39,6 +41,7 @@ pub(crate) fn build(roots: &[PathBuf], options: &PortfolioOptions) -> Result<Bui
         .collect();
     let summarised = indexed.iter().filter(|c| !c.from_cache).count();
     let mut cells = Vec::with_capacity(indexed.len());
+    let mut cancelled = Vec::new();
     let mut entries = Vec::with_capacity(indexed.len());
     let mut first_error = None;
     let mut cached = 0;
@@ -51,7 +54,12 @@ pub(crate) fn build(roots: &[PathBuf], options: &PortfolioOptions) -> Result<Bui
                     stamps: c.stamps,
                     summary: summary.clone(),
                 });
-                cells.push(IndexedCell::new(c.source, summary));
+                let cancellation = summary.cancelled.clone();
+                let cell = IndexedCell::new(c.source, summary);
+                match cancellation {
+                    Some(cancellation) => cancelled.push(CancelledCell { cell, cancellation }),
+                    None => cells.push(cell),
+                }
             }
             Err(e) => {
                 problems.push(Problem {
@@ -68,6 +76,13 @@ pub(crate) fn build(roots: &[PathBuf], options: &PortfolioOptions) -> Result<Bui
     if cells.is_empty() {
         return Err(match first_error {
             Some(e) => Error::Chart(e),
+            None if !cancelled.is_empty() => Error::Empty {
+                path: roots.first().cloned().unwrap_or_default(),
+                reason: format!(
+                    "every cell found ({}) is cancelled by an update from its producer (DSID EDTN 0)",
+                    cancelled.len()
+                ),
+            },
             None => Error::Empty {
                 path: roots.first().cloned().unwrap_or_default(),
                 reason: problems
@@ -88,6 +103,7 @@ pub(crate) fn build(roots: &[PathBuf], options: &PortfolioOptions) -> Result<Bui
     }
     Ok(Built {
         cells,
+        cancelled,
         problems,
         cached,
         summarised,

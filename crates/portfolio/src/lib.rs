@@ -11,6 +11,12 @@
 //! 1 coverage holds it), and [`Portfolio::charts`] decodes cells in parallel and keeps them
 //! for the next route.
 //!
+//! Cancelled cells are left out: a cell that its producer cancelled (an update whose DSID
+//! EDTN is 0, S-57 Appendix B.1; an ECDIS deletes it, as when NOAA re-schemes its cells) is
+//! not in [`Portfolio::cells`], so it is never selected, governing or decoded; it is listed in
+//! [`Portfolio::cancelled`] with the update that cancelled it, counted in
+//! [`IndexStats::cancelled`], and warned of in [`Portfolio::problems`].
+//!
 //! ```
 //! use encroute_portfolio::{CacheLocation, Portfolio, PortfolioOptions};
 //!
@@ -32,5 +38,5 @@ mod resolution;
 pub use cache::{CacheLocation, Stamp};
 pub use coverage::polygon_contains;
 pub use error::Error;
-pub use portfolio::{IndexStats, IndexedCell, Portfolio, PortfolioOptions};
+pub use portfolio::{CancelledCell, IndexStats, IndexedCell, Portfolio, PortfolioOptions};
 pub use resolution::{cell_size_for_scale, DETAIL_M_PER_SCALE, MAX_CELL_M, MIN_CELL_M};

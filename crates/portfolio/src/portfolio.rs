@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use encroute_s57::{BBox, CellInfo, CellSource, Chart, LonLat, OpenOptions, Polygon, Problem};
+use encroute_s57::{
+    BBox, Cancellation, CellInfo, CellSource, Chart, LonLat, OpenOptions, Polygon, Problem,
+};
 use rayon::prelude::*;
 
 use crate::cache::CacheLocation;
@@ -71,6 +73,17 @@ impl IndexedCell {
     }
 }
 
+/// A cell that an update cancelled (DSID EDTN 0, S-57 Appendix B.1): its producer has
+/// withdrawn it, often because new cells of another scheme chart its area, and an ECDIS
+/// deletes it. A [`Portfolio`] indexes it but never selects it or lets it govern a position.
+#[derive(Debug, Clone)]
+pub struct CancelledCell {
+    /// The cell as the updates before the cancellation left it.
+    pub cell: IndexedCell,
+    /// The update that cancelled it.
+    pub cancellation: Cancellation,
+}
+
 /// How the index was made.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct IndexStats {
@@ -78,11 +91,16 @@ pub struct IndexStats {
     pub cached: usize,
     /// Cells summarised from their files.
     pub summarised: usize,
+    /// Cells found cancelled (counted in `cached` or `summarised` too), left out of
+    /// [`Portfolio::cells`]: see [`Portfolio::cancelled`].
+    pub cancelled: usize,
     /// Wall time of discovery and indexing.
     pub elapsed: Duration,
 }
 
 /// Every cell under a set of paths, indexed; decoded cells are loaded on demand and kept.
+/// Cells cancelled by their producer are left out of [`cells`](Self::cells) and listed in
+/// [`cancelled`](Self::cancelled).
 ///
 /// ```
 /// use encroute_portfolio::{CacheLocation, Portfolio, PortfolioOptions};
@@ -91,7 +109,9 @@ pub struct IndexStats {
 /// let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa-great-lakes/ENC_ROOT");
 /// let options = PortfolioOptions { cache: CacheLocation::Off, ..Default::default() };
 /// let portfolio = Portfolio::open(&[root], &options)?;
-/// assert_eq!(portfolio.cells().len(), 124);
+/// // 124 cells found, 5 of them cancelled by NOAA (re-schemed into 1:90,000 cells).
+/// assert_eq!(portfolio.cells().len(), 119);
+/// assert_eq!(portfolio.cancelled().len(), 5);
 /// // Off Rochester, NY: the largest-scale cell whose coverage holds the position decides it.
 /// let here = LonLat::new(-77.60, 43.27);
 /// let cell = &portfolio.cells()[portfolio.governing(here).unwrap()];
@@ -106,6 +126,7 @@ pub struct IndexStats {
 pub struct Portfolio {
     roots: Vec<PathBuf>,
     cells: Vec<IndexedCell>,
+    cancelled: Vec<CancelledCell>,
     problems: Vec<Problem>,
     options: OpenOptions,
     stats: IndexStats,
@@ -135,13 +156,15 @@ impl Portfolio {
         Ok(Portfolio {
             roots,
             cells: built.cells,
-            problems: built.problems,
-            options: options.open.clone(),
             stats: IndexStats {
                 cached: built.cached,
                 summarised: built.summarised,
+                cancelled: built.cancelled.len(),
                 elapsed: start.elapsed(),
             },
+            cancelled: built.cancelled,
+            problems: built.problems,
+            options: options.open.clone(),
             decoded: Mutex::new(vec![None; n]),
         })
     }
@@ -151,18 +174,27 @@ impl Portfolio {
         &self.roots
     }
 
-    /// Every cell indexed, in discovery order.
+    /// Every cell indexed and in force, in discovery order: the ids that
+    /// [`select`](Self::select), [`governing`](Self::governing) and [`charts`](Self::charts)
+    /// use. Cancelled cells are not here.
     pub fn cells(&self) -> &[IndexedCell] {
         &self.cells
     }
 
+    /// The cells an update cancelled (DSID EDTN 0), in discovery order: indexed, each with a
+    /// warning among the [`problems`](Self::problems), but never selected, governing or
+    /// decoded.
+    pub fn cancelled(&self) -> &[CancelledCell] {
+        &self.cancelled
+    }
+
     /// Problems of discovery and indexing (missing files, CRC mismatches, unreadable cells,
-    /// gaps in update chains, an unusable cache).
+    /// gaps in update chains, cancelled cells, an unusable cache).
     pub fn problems(&self) -> &[Problem] {
         &self.problems
     }
 
-    /// How the index was made (cells from the cache, cells summarised, time).
+    /// How the index was made (cells from the cache, cells summarised, cells cancelled, time).
     pub fn stats(&self) -> IndexStats {
         self.stats
     }
