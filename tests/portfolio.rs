@@ -140,7 +140,9 @@ fn a_directory_of_several_regions_just_works() {
 fn the_index_is_cached_and_noticed_when_stale() {
     let cache = tempfile::tempdir().unwrap();
     let first = json(&plan_ok(cache.path(), &["info", LAKES, "--json", "-q"]));
-    assert_eq!(first["cells"].as_array().unwrap().len(), 124);
+    // 124 cells, 5 of them cancelled by NOAA (an update with EDTN 0).
+    assert_eq!(first["cells"].as_array().unwrap().len(), 119);
+    assert_eq!(first["cancelled"].as_array().unwrap().len(), 5);
     assert_eq!(first["index"]["summarised"], 124);
     let bands: Vec<u64> = first["bands"]
         .as_array()
@@ -148,7 +150,7 @@ fn the_index_is_cached_and_noticed_when_stale() {
         .iter()
         .map(|b| b["cells"].as_u64().unwrap())
         .collect();
-    assert_eq!(bands, [31, 92, 1]);
+    assert_eq!(bands, [26, 92, 1]);
     let second = json(&plan_ok(cache.path(), &["info", LAKES, "--json", "-q"]));
     assert_eq!(second["index"]["cached"], 124);
     assert_eq!(second["index"]["summarised"], 0);

@@ -75,8 +75,15 @@ fn document(p: &Portfolio) -> Value {
     json!({
         "cells": p.cells().iter().map(cell_json).collect::<Vec<_>>(),
         "bands": bands.iter().map(|(b, n)| json!({ "band": b, "usage": usage_name(*b), "cells": n })).collect::<Vec<_>>(),
+        "cancelled": p.cancelled().iter().map(|c| json!({
+            "name": c.cell.info.name,
+            "path": c.cell.info.path.display().to_string(),
+            "by": c.cancellation.file.display().to_string(),
+            "update": c.cancellation.update,
+            "issue_date": c.cancellation.issue_date,
+        })).collect::<Vec<_>>(),
         "extent": p.extent().map(|b| b.to_array()),
-        "index": { "cached": stats.cached, "summarised": stats.summarised, "time_ms": stats.elapsed.as_secs_f64() * 1000.0 },
+        "index": { "cached": stats.cached, "summarised": stats.summarised, "cancelled": stats.cancelled, "time_ms": stats.elapsed.as_secs_f64() * 1000.0 },
         "problems": p.problems().iter().map(|q| json!({
             "severity": severity(q),
             "file": q.file.display().to_string(),
@@ -91,8 +98,9 @@ fn document(p: &Portfolio) -> Value {
 fn text(p: &Portfolio, max_problems: usize) -> String {
     let stats = p.stats();
     let mut s = format!(
-        "portfolio of {} cells, indexed in {} ({} from the cache)\n",
+        "portfolio of {} cells in force ({} cancelled), indexed in {} ({} from the cache)\n",
         thousands(p.cells().len()),
+        p.cancelled().len(),
         millis(stats.elapsed),
         stats.cached
     );
