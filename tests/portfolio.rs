@@ -158,6 +158,51 @@ fn the_index_is_cached_and_noticed_when_stale() {
 }
 
 #[test]
+fn a_changed_or_new_file_is_indexed_again() {
+    let cache = tempfile::tempdir().unwrap();
+    let root = tempfile::tempdir().unwrap();
+    for cell in ["US5AK5SI", "US5AK5SJ"] {
+        let dir = root.path().join(cell);
+        std::fs::create_dir(&dir).unwrap();
+        let name = format!("{cell}.000");
+        std::fs::copy(
+            repo(&format!("tests/data/noaa/{cell}/{name}")),
+            dir.join(&name),
+        )
+        .unwrap();
+    }
+    let dir = root.path().to_str().unwrap();
+    let index = |args: &[&str]| json(&plan_ok(cache.path(), args))["index"].clone();
+    assert_eq!(index(&["info", dir, "--json", "-q"])["summarised"], 2);
+    assert_eq!(index(&["info", dir, "--json", "-q"])["cached"], 2);
+    // A new modification time on one cell: that cell alone is read again.
+    let file = std::fs::File::options()
+        .write(true)
+        .open(root.path().join("US5AK5SI/US5AK5SI.000"))
+        .unwrap();
+    file.set_modified(std::time::SystemTime::now() + std::time::Duration::from_secs(5))
+        .unwrap();
+    let again = index(&["info", dir, "--json", "-q"]);
+    assert_eq!(
+        (again["cached"].as_u64(), again["summarised"].as_u64()),
+        (Some(1), Some(1))
+    );
+    // A new cell is indexed, the others come from the cache.
+    let qg = root.path().join("US5AK5QG");
+    std::fs::create_dir(&qg).unwrap();
+    std::fs::copy(
+        repo("tests/data/noaa/US5AK5QG/US5AK5QG.000"),
+        qg.join("US5AK5QG.000"),
+    )
+    .unwrap();
+    let more = index(&["info", dir, "--json", "-q"]);
+    assert_eq!(
+        (more["cached"].as_u64(), more["summarised"].as_u64()),
+        (Some(2), Some(1))
+    );
+}
+
+#[test]
 fn a_route_along_lake_ontario_from_harbour_to_harbour() {
     let env = portfolio(&[repo(LAKES)], vessel());
     // From Olcott harbour (US5NY25M, 1:10,000) to Sackets Harbor (US6NY27M, 1:5,000), over
@@ -218,4 +263,102 @@ fn windows_cost_within_one_percent_of_one_fine_grid() {
         single.metrics.distance_nm
     );
     assert!(ratio < 1.01, "ratio {ratio}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_directory_of_linked_regions_maryland_alaska_and_the_great_lakes() {
+    // Users keep downloads as folders of links: Maryland and Alaska cells, and a whole
+    // exchange set, 1,000 to 5,000 km apart, under one root.
+    let root = tempfile::tempdir().unwrap();
+    let link = |target: &str, name: &str| {
+        std::os::unix::fs::symlink(repo(target), root.path().join(name)).unwrap()
+    };
+    link("tests/data/noaa", "noaa");
+    link("tests/data/noaa-cells/US5MD1MC", "annapolis");
+    link(LAKES, "lakes");
+    let env = portfolio(&[root.path().to_path_buf()], vessel());
+    assert_eq!(env.portfolio().cells().len(), 4 + 1 + 119);
+    // In Maryland, into Annapolis harbour: two cells used.
+    let md = env
+        .plan(
+            LonLat::new(-76.400, 38.930),
+            LonLat::new(-76.4768, 38.9762),
+            &PlanOptions::default(),
+        )
+        .unwrap();
+    assert_eq!((md.cells_used, md.blocked_window()), (2, None));
+    // In Alaska, across the seam of the two Kachemak Bay cells.
+    let ak = env
+        .plan(
+            LonLat::new(-151.420, 59.585),
+            LonLat::new(-151.255, 59.610),
+            &PlanOptions::default(),
+        )
+        .unwrap();
+    assert_eq!(ak.blocked_window(), None);
+    assert!(ak.cells_used <= 3, "{}", ak.cells_used);
+    // Between two regions there is no water: outside every chart's coverage in between is not
+    // the question; the goal is simply unreachable.
+    let e = env
+        .plan(
+            LonLat::new(-76.400, 38.930),
+            LonLat::new(-151.420, 59.585),
+            &PlanOptions::default(),
+        )
+        .unwrap_err();
+    assert!(e.as_plan().is_some(), "{e}");
+    // A position off every chart names the charts' extent.
+    let e = env
+        .plan(
+            LonLat::new(-40.0, 30.0),
+            LonLat::new(-76.4768, 38.9762),
+            &PlanOptions::default(),
+        )
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("start 30.0000 N 40.0000 W lies outside every chart's coverage"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_coarse_level_that_disagrees_with_the_fine_one_still_gives_a_safe_route() {
+    // Coarse cells of about 450 m over the Annapolis approach: narrower than the harbour's
+    // channels and larger than its shoals. The optimistic coarse path crosses water the fine
+    // level blocks; the windows find the way around it.
+    let (from, to) = (LonLat::new(-76.400, 38.930), LonLat::new(-76.4768, 38.9762));
+    let paths = [repo(MD), repo(ANNAPOLIS)];
+    let build = |levels: (u64, u64)| {
+        Encroute::portfolio(paths.iter().cloned())
+            .options(PortfolioOptions {
+                cache: CacheLocation::Off,
+                ..Default::default()
+            })
+            .vessel(vessel())
+            .levels(levels.0, levels.1)
+            .build()
+            .unwrap()
+    };
+    let fine = build((1_500_000, 4_000_000))
+        .plan(from, to, &PlanOptions::default())
+        .unwrap();
+    assert_eq!(fine.legs.len(), 1, "one window holds the whole region");
+    let coarse = build((700, 400_000));
+    let route = coarse.plan(from, to, &PlanOptions::default()).unwrap();
+    let level = route.coarse.as_ref().expect("a coarse level");
+    assert!(level.cell_m > 300.0, "{}", level.cell_m);
+    assert!(route.legs.len() >= 2);
+    assert_eq!(route.blocked_window(), None);
+    // The disagreement is real: some coarse path cell centre is blocked at the fine level.
+    let grid = &fine.legs[0].grid;
+    let blocked = level.path.iter().filter(|&&p| {
+        grid.cell_of(p)
+            .and_then(|c| grid.index(c))
+            .is_some_and(|i| grid.is_blocked(i))
+    });
+    assert!(blocked.count() > 0);
+    let ratio = route.metrics.distance_nm / fine.metrics.distance_nm;
+    assert!((0.99..1.05).contains(&ratio), "ratio {ratio}");
 }

@@ -44,7 +44,7 @@ use encroute_portfolio::{Portfolio, PortfolioOptions};
 use encroute_s57::{BBox, LonLat};
 
 pub use coarse::COARSE_MAX_CELLS;
-pub use route::{PortfolioRoute, WindowReport};
+pub use route::{CoarseLevel, PortfolioRoute, WindowReport};
 pub use windows::{Leg, WINDOW_MAX_CELLS, WINDOW_MAX_KM};
 
 use crate::facade::Error;

@@ -11,7 +11,8 @@ use encroute_s57::{BBox, LonLat};
 
 use super::coarse::{self, Coarse};
 use super::windows::{
-    cell_size_for, cut, extent_cells, plan_leg, window_grid, Leg, Request, MIN_PAD_M, WINDOW_MAX_KM,
+    cell_size_for, cut, extent_cells, finest_at, plan_leg, window_grid, Leg, Request, Window,
+    MIN_PAD_M, WINDOW_MAX_KM,
 };
 use crate::facade::Error;
 
@@ -32,6 +33,17 @@ pub struct WindowReport {
     pub waypoints: usize,
 }
 
+/// The coarse level a route was guided by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoarseLevel {
+    /// Its cell size, metres (approximate for a grid in degrees).
+    pub cell_m: f64,
+    /// Its cells.
+    pub cells: usize,
+    /// The centres of the coarse path's cells: the corridor the windows were cut along.
+    pub path: Vec<LonLat>,
+}
+
 /// A route across a portfolio: waypoints, metrics, and the windows it was planned in.
 #[derive(Debug)]
 pub struct PortfolioRoute {
@@ -44,8 +56,8 @@ pub struct PortfolioRoute {
     pub metrics: Metrics,
     /// The windows, start to goal, each with its grid and its part of the route.
     pub legs: Vec<Leg>,
-    /// The coarse level's cell size (metres) and cells, when there was one.
-    pub coarse: Option<(f64, usize)>,
+    /// The coarse level, when the region needed one.
+    pub coarse: Option<CoarseLevel>,
     /// Endpoints moved because of [`PlanOptions::snap`].
     pub snaps: Vec<Snap>,
     /// Distinct chart cells decoded for the route's grids.
@@ -145,39 +157,50 @@ pub(super) fn plan_in(
     let finest = cell_size_for(req, region);
     let (cells, w_km) = extent_cells(region, finest);
     if cells <= req.window_cells && w_km <= WINDOW_MAX_KM {
-        return single(req, region, from, to);
+        return single(req, region, finest, from, to);
     }
     let corridor = match coarse::search(req, region, finest, from, to)? {
         Coarse::Found(c) => c,
         Coarse::Apart => return Ok(Attempt::Failed(no_path(from, to))),
     };
     let pad = MIN_PAD_M.max(3.0 * corridor.cell_m);
-    let cuts = cut(req, &corridor.points, pad);
+    let windows = cut(req, &corridor.points, pad);
     let mut chain = Chain::new(req, from, to);
-    for (k, &(a, b)) in cuts.iter().enumerate() {
-        let goal = match cuts.get(k + 1) {
-            Some(&(next_a, _)) => corridor.points[(next_a + b) / 2],
-            None => to,
-        };
-        let next_box = cuts
-            .get(k + 1)
-            .map(|&(na, nb)| run_box(&corridor.points[na..=nb], pad));
-        let here = run_box(&corridor.points[a..=b], pad);
-        if let Some(failed) = chain.window(here, next_box, goal, k + 1 == cuts.len())? {
+    for (k, w) in windows.iter().enumerate() {
+        let next = windows.get(k + 1);
+        let goal = next.map_or(to, |n| corridor.points[(n.first + w.last) / 2]);
+        chain.target = goal;
+        if let Some(failed) = chain.window(w, next)? {
             return Ok(Attempt::Failed(failed));
         }
     }
     let mut route = chain.finish();
-    route.coarse = Some((corridor.cell_m, corridor.cells));
+    route.coarse = Some(CoarseLevel {
+        cell_m: corridor.cell_m,
+        cells: corridor.cells,
+        path: corridor.points,
+    });
     route.at_edge = corridor.at_edge;
     route.metrics.nodes_traversed += corridor.expanded;
     Ok(Attempt::Done(Box::new(route)))
 }
 
-/// The whole region in one window: an exact search at its resolution.
-fn single(req: &Request<'_>, region: &BBox, from: LonLat, to: LonLat) -> Result<Attempt, Error> {
+/// The whole region in one window: an exact search at its finest resolution.
+fn single(
+    req: &Request<'_>,
+    region: &BBox,
+    cell_m: f64,
+    from: LonLat,
+    to: LonLat,
+) -> Result<Attempt, Error> {
+    let window = Window {
+        first: 0,
+        last: 0,
+        bbox: *region,
+        cell_m,
+    };
     let mut chain = Chain::new(req, from, to);
-    if let Some(failed) = chain.window(*region, None, to, true)? {
+    if let Some(failed) = chain.window(&window, None)? {
         return Ok(Attempt::Failed(failed));
     }
     let mut route = chain.finish();
@@ -186,11 +209,6 @@ fn single(req: &Request<'_>, region: &BBox, from: LonLat, to: LonLat) -> Result<
         .first()
         .is_some_and(|l| l.path.iter().any(|&i| near_edge(&l.grid, i as usize)));
     Ok(Attempt::Done(Box::new(route)))
-}
-
-/// The padded box of a run of coarse points.
-fn run_box(run: &[LonLat], pad: f64) -> BBox {
-    BBox::of_points(run).unwrap_or_default().grow_m(pad)
 }
 
 fn near_edge(grid: &NavGrid, i: usize) -> bool {
@@ -205,26 +223,31 @@ fn no_path(from: LonLat, to: LonLat) -> Error {
     })
 }
 
+/// How many times a window is planned again at a finer cell size when its path enters charts
+/// that call for one.
+const MAX_REFINE: usize = 3;
+
 /// The windows planned so far and where the next one starts.
 struct Chain<'r, 'a> {
     req: &'r Request<'a>,
     start: LonLat,
+    /// Where the window being planned ends: the route's goal, or a coarse point in the
+    /// overlap with the next window.
+    target: LonLat,
     goal: LonLat,
     legs: Vec<Leg>,
     snaps: Vec<Snap>,
     charts: std::collections::BTreeSet<usize>,
     /// The grid of the next window, built for the last joint.
-    pending: Option<(BBox, Built)>,
+    pending: Option<(Window, NavGrid, usize)>,
 }
-
-/// A window's grid, its cell size and how many chart cells it was built from.
-type Built = (NavGrid, f64, usize);
 
 impl<'r, 'a> Chain<'r, 'a> {
     fn new(req: &'r Request<'a>, from: LonLat, goal: LonLat) -> Self {
         Self {
             req,
             start: from,
+            target: goal,
             goal,
             legs: Vec::new(),
             snaps: Vec::new(),
@@ -233,71 +256,98 @@ impl<'r, 'a> Chain<'r, 'a> {
         }
     }
 
-    /// Plans the next window over `here` towards `goal` (the route's goal when `last`),
-    /// padding it twice and four times as wide when its search fails. `Ok(Some(e))`: no route
-    /// in this window.
-    fn window(
-        &mut self,
-        here: BBox,
-        next_box: Option<BBox>,
-        goal: LonLat,
-        last: bool,
-    ) -> Result<Option<Error>, Error> {
-        let next = match next_box {
-            Some(b) => Some((b, window_grid(self.req, &b)?)),
+    /// Plans the next window `here` towards its target, padding it twice and four times as
+    /// wide when its search fails. `Ok(Some(e))`: no route in this window.
+    fn window(&mut self, here: &Window, next: Option<&Window>) -> Result<Option<Error>, Error> {
+        let next_grid = match next {
+            Some(n) => Some((*n, window_grid(self.req, &n.bbox, n.cell_m)?)),
             None => None,
         };
-        let mut built = self
-            .pending
-            .take()
-            .filter(|(b, _)| *b == here)
-            .map(|(_, g)| g);
         let mut failure = None;
-        for widen in [1.0, 2.0, 4.0] {
-            let region = if widen == 1.0 {
-                here
-            } else {
-                here.grow_m(MIN_PAD_M.max(here.height() * 111_320.0 / 4.0) * widen)
-            };
-            let (grid, cell_m, charts) = match built.take() {
-                Some(g) => g,
-                None => window_grid(self.req, &region)?,
-            };
-            self.charts.extend(self.req.portfolio.select(&region));
-            if self.legs.is_empty() {
-                self.start = self.resolve(&grid, Endpoint::Start, self.start)?;
+        for widen in [0.0, 2.0, 4.0] {
+            let mut w = *here;
+            if widen > 0.0 {
+                w.bbox = here
+                    .bbox
+                    .grow_m(MIN_PAD_M.max(here.bbox.height() * 111_320.0 / 4.0) * widen);
             }
-            let goal = if last {
-                self.goal = self.resolve(&grid, Endpoint::Goal, self.goal)?;
-                self.goal
-            } else {
-                goal
-            };
-            let options = PlanOptions {
-                snap: Some(f64::MAX),
-                ..*self.req.options
-            };
-            let next_grid = next.as_ref().map(|(_, (g, _, _))| g);
-            match plan_leg(
-                grid,
-                cell_m,
-                charts,
-                (self.start, goal),
-                &options,
-                next_grid,
-            ) {
+            match self.leg(&w, next_grid.as_ref().map(|(_, (g, _))| g))? {
                 Ok(leg) => {
                     if let Some(&end) = leg.path.last() {
                         self.start = leg.grid.center_of(leg.grid.cell(end as usize));
                     }
                     self.legs.push(leg);
-                    self.pending = next;
+                    self.pending = next_grid.map(|(n, (g, c))| (n, g, c));
                     return Ok(None);
                 }
                 Err(e) => failure = Some(e),
             }
         }
         Ok(failure)
+    }
+
+    /// Plans window `w`, again at a finer cell size while its path enters charts that call for
+    /// one. `Ok(Err(e))`: no route in this window.
+    fn leg(&mut self, w: &Window, next: Option<&NavGrid>) -> Result<Result<Leg, Error>, Error> {
+        let mut cell_m = w.cell_m;
+        let mut refine = 0;
+        loop {
+            let (grid, charts) = self.grid_for(w, cell_m)?;
+            self.charts.extend(self.req.portfolio.select(&w.bbox));
+            let Some((start, goal)) = self.endpoints(&grid, next.is_none())? else {
+                return Ok(Err(no_path(self.start, self.target)));
+            };
+            let options = PlanOptions {
+                snap: Some(f64::MAX),
+                ..*self.req.options
+            };
+            let leg = match plan_leg(grid, cell_m, charts, (start, goal), &options, next) {
+                Ok(leg) => leg,
+                Err(e) => return Ok(Err(e)),
+            };
+            let needed = finest_at(self.req, path_points(&leg));
+            refine += 1;
+            if needed >= cell_m || refine > MAX_REFINE {
+                return Ok(Ok(leg));
+            }
+            cell_m = needed;
+        }
+    }
+
+    /// The grid of `w` at `cell_m`: the one built for the last joint when it is that window's.
+    fn grid_for(&mut self, w: &Window, cell_m: f64) -> Result<(NavGrid, usize), Error> {
+        if let Some((pw, grid, charts)) = self.pending.take() {
+            if pw.bbox == w.bbox && pw.cell_m == cell_m {
+                return Ok((grid, charts));
+            }
+        }
+        window_grid(self.req, &w.bbox, cell_m)
+    }
+
+    /// Start and goal of the window on `grid`: the route's own endpoints resolved (snapped
+    /// as the caller allows, else an error), a joint that must lie in a free cell (`None`
+    /// when it does not: the window is planned again wider).
+    fn endpoints(&mut self, grid: &NavGrid, last: bool) -> Result<Option<(LonLat, LonLat)>, Error> {
+        let start = if self.legs.is_empty() {
+            self.start = self.resolve(grid, Endpoint::Start, self.start)?;
+            self.start
+        } else {
+            let free = grid
+                .cell_of(self.start)
+                .and_then(|c| grid.index(c))
+                .is_some_and(|i| !grid.is_blocked(i));
+            if !free {
+                return Ok(None);
+            }
+            self.start
+        };
+        let goal = if last {
+            self.goal = self.resolve(grid, Endpoint::Goal, self.goal)?;
+            self.goal
+        } else {
+            self.target
+        };
+        Ok(Some((start, goal)))
     }
 
     /// `p` when its cell in `grid` is free; else the nearest free water when the caller's
@@ -356,6 +406,16 @@ impl<'r, 'a> Chain<'r, 'a> {
             at_edge: false,
         }
     }
+}
+
+/// Every fourth cell centre of a window's path, and its last.
+fn path_points(leg: &Leg) -> impl Iterator<Item = LonLat> + '_ {
+    let n = leg.path.len();
+    leg.path
+        .iter()
+        .enumerate()
+        .filter(move |&(k, _)| k % 4 == 0 || k + 1 == n)
+        .map(|(_, &i)| leg.grid.center_of(leg.grid.cell(i as usize)))
 }
 
 /// The whole route's metrics from its windows'.

@@ -82,40 +82,87 @@ pub fn extent_cells(region: &BBox, cell_m: f64) -> (u64, f64) {
     (cells, w_km)
 }
 
-/// Cuts the coarse path (positions) into windows: `(first, last)` index pairs, overlapping.
-pub fn cut(req: &Request<'_>, points: &[LonLat], pad_m: f64) -> Vec<(usize, usize)> {
+/// One window: a run of coarse points, the padded box around it and its cell size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Index of the run's first coarse point.
+    pub first: usize,
+    /// Index of the run's last coarse point.
+    pub last: usize,
+    /// The padded box of the run.
+    pub bbox: BBox,
+    /// The cell size, metres.
+    pub cell_m: f64,
+}
+
+/// The cell size the chart governing `p` calls for (the caller's when fixed), `None` outside
+/// every coverage.
+pub fn cell_size_at(req: &Request<'_>, p: LonLat) -> Option<f64> {
+    if let Some(m) = req.fixed_cell_m {
+        return Some(m);
+    }
+    let cell = req.portfolio.governing(p)?;
+    Some(cell_size_for_scale(req.portfolio.cells()[cell].info.scale))
+}
+
+/// The finest cell size the charts governing any of `points` call for.
+pub fn finest_at(req: &Request<'_>, points: impl IntoIterator<Item = LonLat>) -> f64 {
+    points
+        .into_iter()
+        .filter_map(|p| cell_size_at(req, p))
+        .fold(encroute_portfolio::MAX_CELL_M, f64::min)
+}
+
+/// Cuts the coarse path into overlapping windows: each run of points as long as its padded box
+/// at the finest cell size its points' governing charts call for stays within the window
+/// limits; the next run starts a quarter of the run back.
+pub fn cut(req: &Request<'_>, points: &[LonLat], pad_m: f64) -> Vec<Window> {
+    let sizes: Vec<f64> = points
+        .iter()
+        .map(|&p| cell_size_at(req, p).unwrap_or(encroute_portfolio::MAX_CELL_M))
+        .collect();
     let mut windows = Vec::new();
     let mut a = 0;
-    while a + 1 < points.len() {
-        let mut b = a + 1;
-        while b + 1 < points.len() && fits(req, &points[a..=b + 1], pad_m) {
-            b += 1;
+    loop {
+        let w = grow_run(req, points, &sizes, a, pad_m);
+        let last = w.last;
+        windows.push(w);
+        if last + 1 >= points.len() {
+            return windows;
         }
-        windows.push((a, b));
-        if b + 1 >= points.len() {
+        a = (last - (last - a) / 4).max(a + 1);
+    }
+}
+
+/// The longest run from `a` that fits one window (at least two points when there are).
+fn grow_run(req: &Request<'_>, points: &[LonLat], sizes: &[f64], a: usize, pad: f64) -> Window {
+    let window = |b: usize, bbox: BBox, cell_m: f64| Window {
+        first: a,
+        last: b,
+        bbox: bbox.grow_m(pad),
+        cell_m,
+    };
+    let mut bbox = BBox::around(points[a]);
+    let mut cell_m = sizes[a];
+    let mut b = a;
+    while b + 1 < points.len() {
+        let next_box = bbox.union(&BBox::around(points[b + 1]));
+        let next_cell = cell_m.min(sizes[b + 1]);
+        let (cells, w_km) = extent_cells(&next_box.grow_m(pad), next_cell);
+        if b > a && (cells > req.window_cells || w_km > WINDOW_MAX_KM) {
             break;
         }
-        a = (b - (b - a) / 4).max(a + 1);
+        (bbox, cell_m, b) = (next_box, next_cell, b + 1);
     }
-    if windows.is_empty() {
-        windows.push((0, points.len().saturating_sub(1)));
-    }
-    windows
+    window(b, bbox, cell_m)
 }
 
-/// True when the padded box of `run` fits one window at the resolution it calls for.
-fn fits(req: &Request<'_>, run: &[LonLat], pad_m: f64) -> bool {
-    let Some(b) = BBox::of_points(run) else {
-        return false;
-    };
-    let b = b.grow_m(pad_m);
-    let (cells, w_km) = extent_cells(&b, cell_size_for(req, &b));
-    cells <= req.window_cells && w_km <= WINDOW_MAX_KM
-}
-
-/// The conservative grid of a window over `region`.
-pub fn window_grid(req: &Request<'_>, region: &BBox) -> Result<(NavGrid, f64, usize), Error> {
-    let cell_m = cell_size_for(req, region);
+/// The conservative grid of `region` at `cell_m`, and how many chart cells it was built from.
+pub fn window_grid(
+    req: &Request<'_>,
+    region: &BBox,
+    cell_m: f64,
+) -> Result<(NavGrid, usize), Error> {
     let ids = req.portfolio.select(region);
     let charts = req.portfolio.charts(&ids)?;
     let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
@@ -123,7 +170,7 @@ pub fn window_grid(req: &Request<'_>, region: &BBox) -> Result<(NavGrid, f64, us
         .with_bbox(region.south, region.west, region.north, region.east)
         .with_memory_limit(req.memory_limit);
     let grid = encroute_grid::build_charts(&refs, req.vessel, &spec)?;
-    Ok((grid, cell_m, refs.len()))
+    Ok((grid, refs.len()))
 }
 
 /// Plans one window from `start` to `goal` and cuts its path at the first cell (from the end)

@@ -95,7 +95,14 @@ fn summary(route: &PortfolioRoute, elapsed: std::time::Duration) -> String {
         .collect();
     let coarse = route
         .coarse
-        .map(|(m, n)| format!("a {m:.0} m coarse level of {} cells, ", thousands(n)))
+        .as_ref()
+        .map(|c| {
+            format!(
+                "a {:.0} m coarse level of {} cells, ",
+                c.cell_m,
+                thousands(c.cells)
+            )
+        })
         .unwrap_or_default();
     format!(
         "planned in {} on {} chart cells: {coarse}{} window(s) at {}",
@@ -198,7 +205,7 @@ fn route_json(
         json!({
             "cells_indexed": env.portfolio().cells().len(),
             "cells_used": route.cells_used,
-            "coarse": route.coarse.map(|(m, n)| json!({ "cell_m": m, "cells": n })),
+            "coarse": route.coarse.as_ref().map(|c| json!({ "cell_m": c.cell_m, "cells": c.cells })),
             "windows": windows,
             "time_ms": route.elapsed.as_secs_f64() * 1000.0,
         }),
