@@ -345,7 +345,7 @@ fn a_coarse_level_that_disagrees_with_the_fine_one_still_gives_a_safe_route() {
         .plan(from, to, &PlanOptions::default())
         .unwrap();
     assert_eq!(fine.legs.len(), 1, "one window holds the whole region");
-    let coarse = build((700, 400_000));
+    let coarse = build((700, 2_000_000));
     let route = coarse.plan(from, to, &PlanOptions::default()).unwrap();
     let level = route.coarse.as_ref().expect("a coarse level");
     assert!(level.cell_m > 300.0, "{}", level.cell_m);

@@ -78,15 +78,22 @@ pub fn search(
     let (Some(s), Some(g)) = (free_cell(&grid, from), free_cell(&grid, to)) else {
         return Ok(Coarse::Apart);
     };
-    let Some(found) = Planner::new(&grid).search(Algorithm::AStar, s, g, false) else {
+    // Any-angle: the corridor follows the straight legs a vessel would sail, not a grid
+    // path's staircase, so the windows' joints on it cost (almost) no length.
+    let Some(found) = Planner::new(&grid).search(Algorithm::ThetaStar, s, g, false) else {
         return Ok(Coarse::Apart);
     };
-    let points = found
+    let corners: Vec<LonLat> = found
         .cells
         .iter()
         .map(|&i| grid.center_of(grid.cell(i as usize)))
         .collect();
-    let at_edge = found.cells.iter().any(|&i| near_edge(&grid, i as usize, 2));
+    let points = densify(&corners, cell_m);
+    let at_edge = points.iter().any(|&p| {
+        grid.cell_of(p)
+            .and_then(|c| grid.index(c))
+            .is_some_and(|i| near_edge(&grid, i, 2))
+    });
     Ok(Coarse::Found(Corridor {
         points,
         cell_m,
@@ -94,6 +101,26 @@ pub fn search(
         expanded: found.expanded,
         at_edge,
     }))
+}
+
+/// The polyline `corners` with points inserted so that consecutive points are at most about
+/// `step_m` apart (linear in longitude and latitude: legs are a few hundred km at most).
+fn densify(corners: &[LonLat], step_m: f64) -> Vec<LonLat> {
+    let mut out = Vec::with_capacity(corners.len());
+    for w in corners.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let d = encroute_planner::metrics::geodesic_length_m(&[a, b]);
+        let n = (d / step_m.max(1.0)).ceil().max(1.0) as usize;
+        for k in 0..n {
+            let t = k as f64 / n as f64;
+            out.push(LonLat::new(
+                a.lon + t * (b.lon - a.lon),
+                a.lat + t * (b.lat - a.lat),
+            ));
+        }
+    }
+    out.extend(corners.last());
+    out
 }
 
 /// The flat index of the free cell holding `p` (the optimistic grid's own cell, or a free

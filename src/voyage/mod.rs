@@ -10,23 +10,29 @@
 //!    [`Error::OutsideCoverage`] with the portfolio's extent).
 //! 2. **Region.** The box of the endpoints, padded by a third of their distance (at least
 //!    3 km), clipped to the portfolio's extent. Only the cells whose coverage meets it are
-//!    decoded (in parallel, kept for the next route).
-//! 3. **Coarse level** ([`coarse`]): an optimistic grid over the region, coarse enough for
-//!    1.5 M cells, searched once. No coarse path, or a path along the region's edge: the
-//!    region doubles its padding and the coarse level is built again, until the region is
-//!    the whole portfolio; only then is the goal unreachable.
-//! 4. **Fine level** ([`windows`]): the coarse path is cut into overlapping windows, each
-//!    planned with the caller's algorithm on a conservative grid at the resolution its
-//!    largest-scale chart calls for (harbour cells fine, overview cells coarse; or the size the
-//!    caller fixed), joined at points free in both windows' grids. A window whose fine search
-//!    fails (the optimistic coarse level offered a passage the fine level closes) is padded
-//!    twice and four times as wide and planned again; if it still fails the region grows as
-//!    in step 3.
+//!    decoded (in parallel, kept for the next route). When the whole region fits one window
+//!    at the finest cell size its charts call for, it is planned in that one window: an
+//!    exact search, the same as a single grid.
+//! 3. **Coarse level** (`coarse.rs`): otherwise an optimistic grid over the region, coarse
+//!    enough for [`COARSE_MAX_CELLS`], searched once with the any-angle search, so the
+//!    corridor follows straight legs rather than a grid path's staircase. No coarse path, or a
+//!    path along the region's edge: the region doubles its padding and the coarse level is
+//!    built again, until the region is the whole portfolio; only then is the goal
+//!    unreachable.
+//! 4. **Fine level** (`windows.rs`): the coarse path is cut into overlapping windows (the
+//!    path's box padded by 2 km or six coarse cells), each planned with the caller's algorithm
+//!    on a conservative grid at the cell size that the charts governing its part of the path
+//!    call for ([`cell_size_for_scale`](encroute_portfolio::cell_size_for_scale): harbour cells
+//!    fine, overview cells coarse; or the size the caller fixed). When a window's path enters
+//!    a chart that calls for a finer size, the window is planned again at that size. Windows
+//!    are joined at points free in both windows' grids. A window whose fine search fails (the
+//!    optimistic coarse level offered a passage the fine level closes) is padded twice and
+//!    four times as wide and planned again; if it still fails the region grows as in step 3.
 //!
 //! Safety is decided only by the fine level: every leg lies in free cells of a conservative
 //! grid at the resolution of the charts it crosses, with the vessel's clearance, exactly as a
 //! single-grid route does. Memory and time grow with the route's length (a window holds at
-//! most [`windows::WINDOW_MAX_CELLS`] cells by default, and the route keeps each window's grid
+//! most [`WINDOW_MAX_CELLS`] cells by default, and the route keeps each window's grid
 //! for checking and drawing), not with the area of its bounding box; each window has its own
 //! local projection, so routes of any length work.
 

@@ -163,13 +163,12 @@ pub(super) fn plan_in(
         Coarse::Found(c) => c,
         Coarse::Apart => return Ok(Attempt::Failed(no_path(from, to))),
     };
-    let pad = MIN_PAD_M.max(3.0 * corridor.cell_m);
+    let pad = MIN_PAD_M.max(6.0 * corridor.cell_m);
     let windows = cut(req, &corridor.points, pad);
     let mut chain = Chain::new(req, from, to);
     for (k, w) in windows.iter().enumerate() {
         let next = windows.get(k + 1);
-        let goal = next.map_or(to, |n| corridor.points[(n.first + w.last) / 2]);
-        chain.target = goal;
+        chain.targets = next.map_or_else(Vec::new, |n| overlap(&corridor.points, n.first, w.last));
         if let Some(failed) = chain.window(w, next)? {
             return Ok(Attempt::Failed(failed));
         }
@@ -211,6 +210,23 @@ fn single(
     Ok(Attempt::Done(Box::new(route)))
 }
 
+/// The coarse points `first..=last` (the overlap of two windows), the middle one first, then
+/// outwards.
+fn overlap(points: &[LonLat], first: usize, last: usize) -> Vec<LonLat> {
+    let (first, last) = (first.min(last), last.min(points.len().saturating_sub(1)));
+    let mid = (first + last) / 2;
+    let mut order: Vec<usize> = (first..=last).collect();
+    order.sort_by_key(|&i| i.abs_diff(mid));
+    order.into_iter().map(|i| points[i]).collect()
+}
+
+/// True when `p` lies in a free cell of `grid`.
+fn free_at(grid: &NavGrid, p: LonLat) -> bool {
+    grid.cell_of(p)
+        .and_then(|c| grid.index(c))
+        .is_some_and(|i| !grid.is_blocked(i))
+}
+
 fn near_edge(grid: &NavGrid, i: usize) -> bool {
     let c = grid.cell(i);
     c.row < 2 || c.col < 2 || c.row + 2 >= grid.height() || c.col + 2 >= grid.width()
@@ -231,9 +247,9 @@ const MAX_REFINE: usize = 3;
 struct Chain<'r, 'a> {
     req: &'r Request<'a>,
     start: LonLat,
-    /// Where the window being planned ends: the route's goal, or a coarse point in the
-    /// overlap with the next window.
-    target: LonLat,
+    /// Where the window being planned may end: coarse points of its overlap with the next
+    /// window, the middle first (empty for the last window, which ends at the goal).
+    targets: Vec<LonLat>,
     goal: LonLat,
     legs: Vec<Leg>,
     snaps: Vec<Snap>,
@@ -247,7 +263,7 @@ impl<'r, 'a> Chain<'r, 'a> {
         Self {
             req,
             start: from,
-            target: goal,
+            targets: Vec::new(),
             goal,
             legs: Vec::new(),
             snaps: Vec::new(),
@@ -294,8 +310,8 @@ impl<'r, 'a> Chain<'r, 'a> {
         loop {
             let (grid, charts) = self.grid_for(w, cell_m)?;
             self.charts.extend(self.req.portfolio.select(&w.bbox));
-            let Some((start, goal)) = self.endpoints(&grid, next.is_none())? else {
-                return Ok(Err(no_path(self.start, self.target)));
+            let Some((start, goal)) = self.endpoints(&grid, next)? else {
+                return Ok(Err(no_path(self.start, self.goal)));
             };
             let options = PlanOptions {
                 snap: Some(f64::MAX),
@@ -326,26 +342,34 @@ impl<'r, 'a> Chain<'r, 'a> {
 
     /// Start and goal of the window on `grid`: the route's own endpoints resolved (snapped
     /// as the caller allows, else an error), a joint that must lie in a free cell (`None`
-    /// when it does not: the window is planned again wider).
-    fn endpoints(&mut self, grid: &NavGrid, last: bool) -> Result<Option<(LonLat, LonLat)>, Error> {
+    /// when it does not: the window is planned again wider), and as the goal of a window
+    /// before the last the first overlap point free in both `grid` and `next`.
+    fn endpoints(
+        &mut self,
+        grid: &NavGrid,
+        next: Option<&NavGrid>,
+    ) -> Result<Option<(LonLat, LonLat)>, Error> {
         let start = if self.legs.is_empty() {
             self.start = self.resolve(grid, Endpoint::Start, self.start)?;
             self.start
         } else {
-            let free = grid
-                .cell_of(self.start)
-                .and_then(|c| grid.index(c))
-                .is_some_and(|i| !grid.is_blocked(i));
-            if !free {
+            if !free_at(grid, self.start) {
                 return Ok(None);
             }
             self.start
         };
-        let goal = if last {
-            self.goal = self.resolve(grid, Endpoint::Goal, self.goal)?;
-            self.goal
-        } else {
-            self.target
+        let goal = match next {
+            None => {
+                self.goal = self.resolve(grid, Endpoint::Goal, self.goal)?;
+                self.goal
+            }
+            Some(next) => {
+                let both = |&&p: &&LonLat| free_at(grid, p) && free_at(next, p);
+                match self.targets.iter().find(both).or(self.targets.first()) {
+                    Some(&t) => t,
+                    None => return Ok(None),
+                }
+            }
         };
         Ok(Some((start, goal)))
     }

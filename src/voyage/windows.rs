@@ -3,18 +3,21 @@
 //!
 //! A window is the box of a run of coarse-path points, padded. Its cell size is the rule of
 //! [`cell_size_for_scale`](encroute_portfolio::cell_size_for_scale) for the largest-scale cell
-//! whose coverage meets the box (or the size the caller fixed), so a window that touches a
-//! harbour cell is planned at harbour resolution. A window is closed when it would pass
-//! [`WINDOW_MAX_CELLS`] cells (by default) or [`WINDOW_MAX_KM`] of width; the next one starts a quarter of
-//! the run back, so consecutive windows overlap.
+//! governing any point of the run (or the size the caller fixed), so a run through a harbour
+//! cell is planned at harbour resolution; after planning, the cells governing the window's
+//! path are checked the same way, and the window is planned again finer if one of them calls
+//! for it. A window is closed when it would pass the window cell limit
+//! ([`WINDOW_MAX_CELLS`] by default) or [`WINDOW_MAX_KM`] of width; the next one starts a
+//! quarter of the run back, so consecutive windows overlap.
 //!
-//! **Joints.** Window *k* is searched from its start to the coarse point in the middle of the
-//! overlap with window *k + 1*; walking that path back from its end, the first cell whose
-//! centre `J` lies in a free cell of window *k + 1*'s grid is the joint. The route of window
-//! *k* ends at `J`; window *k + 1* starts in the cell holding `J`, whose closed square is free
-//! in its own grid, so the short leg from `J` to that cell's centre touches no danger of
-//! either grid. Every leg of the final route thus lies in free cells of the grid of the
-//! window it belongs to, a conservative grid at that window's resolution.
+//! **Joints.** Window *k* is searched from its start to the point of its overlap with window
+//! *k + 1* nearest the overlap's middle that is free in both windows' grids; walking that
+//! path back from its end, the first cell whose centre `J` lies in a free cell of window
+//! *k + 1*'s grid is the joint. The route of window *k* ends at `J`; window *k + 1* starts in
+//! the cell holding `J`, whose closed square is free in its own grid, so the short leg from
+//! `J` to that cell's centre touches no danger of either grid. Every leg of the final route
+//! thus lies in free cells of the grid of the window it belongs to, a conservative grid at
+//! that window's resolution.
 
 use encroute_grid::{GridSpec, NavGrid, VesselProfile};
 use encroute_planner::{measure, smooth, Metrics, PlanError, PlanOptions, Planner};
@@ -28,7 +31,7 @@ pub const WINDOW_MAX_CELLS: u64 = 4_000_000;
 /// The widest a window may be, km (well inside a local projection's 0.1 % zone).
 pub const WINDOW_MAX_KM: f64 = 400.0;
 /// The least padding around a window's run of coarse points, metres.
-pub const MIN_PAD_M: f64 = 1_000.0;
+pub const MIN_PAD_M: f64 = 2_000.0;
 
 /// One window's plan: the grid it was planned on and the part of the route inside it.
 #[derive(Debug)]
