@@ -38,6 +38,33 @@
 //! print!("{table}");
 //! # Ok::<(), encroute::Error>(())
 //! ```
+//!
+//! # A whole portfolio
+//!
+//! [`Encroute::portfolio`] indexes a directory of cells (an `ENC_ROOT`, catalogues, folders
+//! of cells of several regions) and plans between any two positions in it, decoding only the
+//! cells the route needs and following each chart's resolution ([`voyage`] has the method):
+//!
+//! ```
+//! use encroute::grid::VesselProfile;
+//! use encroute::planner::PlanOptions;
+//! use encroute::portfolio::{CacheLocation, PortfolioOptions};
+//! use encroute::s57::LonLat;
+//! use encroute::Encroute;
+//!
+//! // Maryland and Alaska cells side by side: the route picks the two Kachemak Bay cells.
+//! let noaa = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/noaa");
+//! let options = PortfolioOptions { cache: CacheLocation::Off, ..Default::default() };
+//! let env = Encroute::portfolio([noaa]).options(options).vessel(VesselProfile::new(2.0)).build()?;
+//! let route = env.plan(LonLat::new(-151.420, 59.585), LonLat::new(-151.255, 59.610),
+//!                      &PlanOptions::default())?;
+//! assert_eq!(route.blocked_window(), None);
+//! assert!(route.cells_used <= 3);
+//! // Harbour cells of 1:20,000 or so: planned on cells of 0.5 mm at that scale.
+//! println!("{:.2} NM on {:?} m cells", route.metrics.distance_nm,
+//!          route.legs.iter().map(|l| l.cell_m).collect::<Vec<_>>());
+//! # Ok::<(), encroute::Error>(())
+//! ```
 #![deny(missing_docs)]
 
 pub use encroute_grid as grid;
