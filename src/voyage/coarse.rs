@@ -72,7 +72,8 @@ pub fn search(
     .with_bbox(region.south, region.west, region.north, region.east)
     .with_memory_limit(req.memory_limit);
     let ids = req.portfolio.select(region);
-    let charts = req.portfolio.charts(&ids)?;
+    (req.progress)(super::Progress::Coarse);
+    let charts = req.charts(&ids)?;
     let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
     let grid = encroute_grid::build_optimistic(&refs, req.vessel, &spec)?;
     let (Some(s), Some(g)) = (free_cell(&grid, from), free_cell(&grid, to)) else {

@@ -51,7 +51,7 @@ use encroute_s57::{BBox, LonLat};
 
 pub use coarse::COARSE_MAX_CELLS;
 pub use route::{CoarseLevel, PortfolioRoute, WindowReport};
-pub use windows::{Leg, WINDOW_MAX_CELLS, WINDOW_MAX_KM};
+pub use windows::{Leg, Progress, WINDOW_MAX_CELLS, WINDOW_MAX_KM};
 
 use crate::facade::Error;
 use windows::Request;
@@ -171,6 +171,21 @@ impl PortfolioEnvironment {
         to: LonLat,
         options: &PlanOptions,
     ) -> Result<PortfolioRoute, Error> {
+        self.plan_with(from, to, options, &|_| {})
+    }
+
+    /// As [`plan`](Self::plan), telling `progress` what it is doing (cells decoding, the
+    /// coarse level, each window), for a progress display.
+    ///
+    /// # Errors
+    /// As [`plan`](Self::plan).
+    pub fn plan_with(
+        &self,
+        from: LonLat,
+        to: LonLat,
+        options: &PlanOptions,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> Result<PortfolioRoute, Error> {
         let start = Instant::now();
         let extent = self.covered(Endpoint::Start, from)?;
         self.covered(Endpoint::Goal, to)?;
@@ -182,6 +197,7 @@ impl PortfolioEnvironment {
             memory_limit: self.memory_limit,
             coarse_cells: self.levels.0,
             window_cells: self.levels.1,
+            progress,
         };
         let span = BBox::of_points(&[from, to]).unwrap_or(BBox::around(from));
         let distance_m = encroute_planner::metrics::geodesic_length_m(&[from, to]);

@@ -14,6 +14,7 @@ use super::windows::{
     cell_size_for, cut, extent_cells, finest_at, plan_leg, window_grid, Leg, Request, Window,
     MIN_PAD_M, WINDOW_MAX_KM,
 };
+use super::Progress;
 use crate::facade::Error;
 
 /// What one window of the route was planned on.
@@ -308,6 +309,10 @@ impl<'r, 'a> Chain<'r, 'a> {
         let mut cell_m = w.cell_m;
         let mut refine = 0;
         loop {
+            (self.req.progress)(Progress::Window {
+                index: self.legs.len() + 1,
+                cell_m,
+            });
             let (grid, charts) = self.grid_for(w, cell_m)?;
             self.charts.extend(self.req.portfolio.select(&w.bbox));
             let Some((start, goal)) = self.endpoints(&grid, next)? else {

@@ -62,6 +62,37 @@ pub struct Request<'a> {
     pub window_cells: u64,
     /// The most cells the coarse grid may have.
     pub coarse_cells: u64,
+    /// Told what is being done.
+    pub progress: &'a (dyn Fn(Progress) + Sync),
+}
+
+/// What a portfolio route is doing, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Progress {
+    /// `done` of `total` chart cells decoded for the next grid.
+    Decoding {
+        /// Cells decoded so far.
+        done: usize,
+        /// Cells this grid needs that were not decoded before.
+        total: usize,
+    },
+    /// Building and searching the coarse level.
+    Coarse,
+    /// Planning window `index` (from 1) at `cell_m` metres.
+    Window {
+        /// Which window, from 1.
+        index: usize,
+        /// Its cell size, metres.
+        cell_m: f64,
+    },
+}
+
+impl Request<'_> {
+    /// The decoded charts of `ids`, reporting progress while cells decode.
+    pub fn charts(&self, ids: &[usize]) -> Result<Vec<std::sync::Arc<encroute_s57::Chart>>, Error> {
+        let report = |done, total| (self.progress)(Progress::Decoding { done, total });
+        Ok(self.portfolio.charts_with(ids, &report)?)
+    }
 }
 
 /// The cell size a box calls for: the rule for the largest-scale cell meeting it.
@@ -167,7 +198,7 @@ pub fn window_grid(
     cell_m: f64,
 ) -> Result<(NavGrid, usize), Error> {
     let ids = req.portfolio.select(region);
-    let charts = req.portfolio.charts(&ids)?;
+    let charts = req.charts(&ids)?;
     let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
     let spec = GridSpec::metres(cell_m)
         .with_bbox(region.south, region.west, region.north, region.east)

@@ -57,6 +57,15 @@ impl Context {
 /// A running spinner (or nothing when progress is off); cleared when dropped.
 pub struct Spinner(Option<ProgressBar>);
 
+impl Spinner {
+    /// Shows `message` beside the spinner from now on.
+    pub fn say(&self, message: impl Into<String>) {
+        if let Some(bar) = &self.0 {
+            bar.set_message(message.into());
+        }
+    }
+}
+
 impl Drop for Spinner {
     fn drop(&mut self) {
         if let Some(bar) = self.0.take() {

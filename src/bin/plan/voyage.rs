@@ -9,7 +9,7 @@ use encroute::export::{geojson, gpx, rtz, RouteMeta};
 use encroute::output::AtomicFiles;
 use encroute::planner::Route;
 use encroute::portfolio::PortfolioOptions;
-use encroute::voyage::PortfolioRoute;
+use encroute::voyage::{PortfolioRoute, Progress};
 use encroute::{Encroute, Error, PortfolioEnvironment};
 use serde_json::{json, Value};
 
@@ -61,11 +61,21 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let (from, to) = (args.endpoints.from, args.endpoints.to);
     let start = Instant::now();
     let route = {
-        let _spinner = ctx.spinner(format!(
-            "planning ({}), decoding the cells it needs",
-            options.algorithm
-        ));
-        env.plan(from, to, &options).map_err(failure)?
+        let spinner = ctx.spinner(format!("planning ({})", options.algorithm));
+        let report = |p: Progress| {
+            spinner.say(match p {
+                Progress::Decoding { done, total } => {
+                    format!("decoding chart cells, {done} of {total}")
+                }
+                Progress::Coarse => "searching the coarse level".to_string(),
+                Progress::Window { index, cell_m } => format!(
+                    "planning window {index} on {cell_m} m cells ({})",
+                    options.algorithm
+                ),
+            })
+        };
+        env.plan_with(from, to, &options, &report)
+            .map_err(failure)?
     };
     ctx.note(summary(&route, start.elapsed()));
     let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)));
