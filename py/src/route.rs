@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use encroute::export::{self, geojson, gpx, mcap, png, rtz, RouteMeta};
 use encroute::grid::{dangers, NavGrid, VesselProfile};
-use encroute::planner::{self, Algorithm, Metrics};
-use encroute::s57;
+use encroute::planner::{self, Algorithm, Metrics, Snap};
+use encroute::s57::{self, LonLat};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -40,30 +40,47 @@ pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<
     Ok(d)
 }
 
-/// A planned route: waypoints, metrics and exports.
-#[pyclass(module = "encroute", frozen)]
-pub(crate) struct Route {
-    route: Arc<planner::Route>,
-    grid: Arc<NavGrid>,
-    chart: Option<Arc<s57::Chart>>,
-    vessel: Option<VesselProfile>,
+/// The snaps of a route as a list of dicts: `which`, `from`, `to` (`(lat, lon)`),
+/// `distance_m` and `direction`.
+pub(crate) fn snaps_list<'py>(py: Python<'py>, snaps: &[Snap]) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for s in snaps {
+        let d = PyDict::new(py);
+        d.set_item("which", s.which.to_string())?;
+        d.set_item("from", (s.from.lat, s.from.lon))?;
+        d.set_item("to", (s.to.lat, s.to.lon))?;
+        d.set_item("distance_m", s.distance_m)?;
+        d.set_item("direction", s.direction.to_string())?;
+        out.append(d)?;
+    }
+    Ok(out)
 }
 
-impl Route {
-    pub(crate) fn new(
-        route: planner::Route,
-        grid: Arc<NavGrid>,
-        chart: Option<Arc<s57::Chart>>,
-        vessel: Option<VesselProfile>,
-    ) -> Self {
-        Self {
-            route: Arc::new(route),
-            grid,
-            chart,
-            vessel,
-        }
+/// The waypoints as a GeoJSON LineString mapping (lon, lat), for shapely.
+pub(crate) fn line_interface<'py>(
+    py: Python<'py>,
+    waypoints: &[LonLat],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let mut coords: Vec<(f64, f64)> = waypoints.iter().map(|p| (p.lon, p.lat)).collect();
+    if let [only] = coords.as_slice() {
+        let only = *only;
+        coords.push(only);
     }
+    d.set_item("type", "LineString")?;
+    d.set_item("coordinates", coords)?;
+    Ok(d)
+}
 
+/// The exports of a route, shared by [`Route`] and
+/// [`PortfolioRoute`](crate::portfolio::PortfolioRoute): the text formats need only the route
+/// and the vessel; MCAP and PNG also a grid and a chart to draw on.
+pub(crate) struct Exports {
+    pub(crate) route: Arc<planner::Route>,
+    pub(crate) vessel: Option<VesselProfile>,
+}
+
+impl Exports {
     /// Runs `write` into a buffer with the GIL released and returns the text.
     fn text<F>(&self, py: Python<'_>, write: F) -> PyResult<String>
     where
@@ -77,6 +94,118 @@ impl Route {
         })?;
         String::from_utf8(bytes)
             .map_err(|e| Error::Internal(format!("a writer produced invalid UTF-8: {e}")).into())
+    }
+
+    /// GeoJSON (RFC 7946), as `plan route --out` writes it.
+    pub(crate) fn geojson(&self, py: Python<'_>, name: &str) -> PyResult<String> {
+        let meta = RouteMeta::new(name);
+        self.text(py, move |r, out| geojson::write_route(out, r, &meta))
+    }
+
+    /// GPX 1.1, as `plan route --gpx` writes it.
+    pub(crate) fn gpx(&self, py: Python<'_>, name: &str) -> PyResult<String> {
+        let meta = RouteMeta::new(name);
+        self.text(py, move |r, out| gpx::write_gpx(out, r, &meta))
+    }
+
+    /// RTZ 1.0, as `plan route --rtz` writes it (cross-track distance: the hazard clearance
+    /// unless `xtd_m` is given).
+    pub(crate) fn rtz(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        xtd_m: Option<f64>,
+        turn_radius_m: Option<f64>,
+        vessel_name: Option<String>,
+    ) -> PyResult<String> {
+        let clearance = self.vessel.as_ref().map_or(0.0, |v| v.clearance);
+        let mut options = rtz::RtzOptions::new(xtd_m.unwrap_or(clearance));
+        if let Some(t) = turn_radius_m {
+            options.turn_radius_m = t;
+        }
+        options.vessel_name = vessel_name;
+        let name = name.to_owned();
+        self.text(py, move |r, out| rtz::write_rtz(out, r, &name, &options))
+    }
+
+    /// Writes an MCAP file: `grid`, the route on it, `chart`'s dangers for the vessel.
+    pub(crate) fn mcap(
+        &self,
+        py: Python<'_>,
+        grid: Arc<NavGrid>,
+        chart: Arc<s57::Chart>,
+        path: PathBuf,
+        name: &str,
+    ) -> PyResult<()> {
+        let route = Arc::clone(&self.route);
+        let vessel = self.vessel.clone().unwrap_or_default();
+        let meta = RouteMeta::new(name);
+        detached(py, move || {
+            let dangers = dangers(&chart, &vessel);
+            let scene = mcap::McapScene {
+                grid: &grid,
+                route: &route,
+                chart: &chart,
+                dangers: &dangers,
+                meta: &meta,
+            };
+            Ok(mcap::write_mcap_file(&path, &scene)?)
+        })?;
+        Ok(())
+    }
+
+    /// Writes a PNG picture of `chart`, `grid` and the route on it.
+    pub(crate) fn png(
+        &self,
+        py: Python<'_>,
+        grid: Arc<NavGrid>,
+        chart: Arc<s57::Chart>,
+        path: PathBuf,
+        name: &str,
+        size: u32,
+    ) -> PyResult<()> {
+        let route = Arc::clone(&self.route);
+        let meta = RouteMeta::new(name);
+        detached(py, move || {
+            let scene = png::PngScene {
+                chart: &chart,
+                grid: &grid,
+                route: &route,
+                meta: &meta,
+            };
+            let options = png::PngOptions { map_side: size };
+            Ok(png::write_png_file(&path, &scene, &options)?)
+        })?;
+        Ok(())
+    }
+}
+
+/// A planned route: waypoints, metrics and exports.
+#[pyclass(module = "encroute", frozen)]
+pub(crate) struct Route {
+    route: Arc<planner::Route>,
+    grid: Arc<NavGrid>,
+    chart: Option<Arc<s57::Chart>>,
+    exports: Exports,
+}
+
+impl Route {
+    pub(crate) fn new(
+        route: planner::Route,
+        grid: Arc<NavGrid>,
+        chart: Option<Arc<s57::Chart>>,
+        vessel: Option<VesselProfile>,
+    ) -> Self {
+        let route = Arc::new(route);
+        Self {
+            exports: Exports {
+                route: Arc::clone(&route),
+                vessel,
+            },
+            route,
+            grid,
+            chart,
+        }
     }
 
     fn chart_or_empty(&self) -> Arc<s57::Chart> {
@@ -136,50 +265,25 @@ impl Route {
     /// `to` (`(lat, lon)`), `distance_m` and `direction`.
     #[getter]
     fn snaps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let out = PyList::empty(py);
-        for s in &self.route.snaps {
-            let d = PyDict::new(py);
-            d.set_item("which", s.which.to_string())?;
-            d.set_item("from", (s.from.lat, s.from.lon))?;
-            d.set_item("to", (s.to.lat, s.to.lon))?;
-            d.set_item("distance_m", s.distance_m)?;
-            d.set_item("direction", s.direction.to_string())?;
-            out.append(d)?;
-        }
-        Ok(out)
+        snaps_list(py, &self.route.snaps)
     }
 
     /// The route as a GeoJSON LineString mapping (lon, lat), for shapely.
     #[getter]
     fn __geo_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        let mut coords: Vec<(f64, f64)> = self
-            .route
-            .waypoints
-            .iter()
-            .map(|p| (p.lon, p.lat))
-            .collect();
-        if let [only] = coords.as_slice() {
-            let only = *only;
-            coords.push(only);
-        }
-        d.set_item("type", "LineString")?;
-        d.set_item("coordinates", coords)?;
-        Ok(d)
+        line_interface(py, &self.route.waypoints)
     }
 
     /// The route as GeoJSON (RFC 7946): a FeatureCollection with the line and the waypoints.
     #[pyo3(signature = (name = "encroute route"))]
     fn to_geojson(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        let meta = RouteMeta::new(name);
-        self.text(py, move |r, out| geojson::write_route(out, r, &meta))
+        self.exports.geojson(py, name)
     }
 
     /// The route as GPX 1.1 (a `rte` with one `rtept` per waypoint).
     #[pyo3(signature = (name = "encroute route"))]
     fn to_gpx(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        let meta = RouteMeta::new(name);
-        self.text(py, move |r, out| gpx::write_gpx(out, r, &meta))
+        self.exports.gpx(py, name)
     }
 
     /// The route as RTZ 1.0 for ECDIS (IEC 61174). `xtd_m` (cross-track distance) defaults to
@@ -193,61 +297,25 @@ impl Route {
         turn_radius_m: Option<f64>,
         vessel_name: Option<String>,
     ) -> PyResult<String> {
-        let clearance = self.vessel.as_ref().map_or(0.0, |v| v.clearance);
-        let mut options = rtz::RtzOptions::new(xtd_m.unwrap_or(clearance));
-        if let Some(t) = turn_radius_m {
-            options.turn_radius_m = t;
-        }
-        options.vessel_name = vessel_name;
-        let name = name.to_owned();
-        self.text(py, move |r, out| rtz::write_rtz(out, r, &name, &options))
+        self.exports
+            .rtz(py, name, xtd_m, turn_radius_m, vessel_name)
     }
 
     /// Writes an MCAP file for Foxglove: the grid, the route, the dangers and the waypoints.
     #[pyo3(signature = (path, name = "encroute route"))]
     fn write_mcap(&self, py: Python<'_>, path: PathBuf, name: &str) -> PyResult<()> {
-        let (route, grid, chart) = (
-            Arc::clone(&self.route),
-            Arc::clone(&self.grid),
-            self.chart_or_empty(),
-        );
-        let vessel = self.vessel.clone().unwrap_or_default();
-        let meta = RouteMeta::new(name);
-        detached(py, move || {
-            let dangers = dangers(&chart, &vessel);
-            let scene = mcap::McapScene {
-                grid: &grid,
-                route: &route,
-                chart: &chart,
-                dangers: &dangers,
-                meta: &meta,
-            };
-            Ok(mcap::write_mcap_file(&path, &scene)?)
-        })?;
-        Ok(())
+        let grid = Arc::clone(&self.grid);
+        self.exports
+            .mcap(py, grid, self.chart_or_empty(), path, name)
     }
 
     /// Writes a PNG picture of the chart, the grid and the route (`size`: the map's longer
     /// side in pixels).
     #[pyo3(signature = (path, name = "encroute route", *, size = 1400))]
     fn to_png(&self, py: Python<'_>, path: PathBuf, name: &str, size: u32) -> PyResult<()> {
-        let (route, grid, chart) = (
-            Arc::clone(&self.route),
-            Arc::clone(&self.grid),
-            self.chart_or_empty(),
-        );
-        let meta = RouteMeta::new(name);
-        detached(py, move || {
-            let scene = png::PngScene {
-                chart: &chart,
-                grid: &grid,
-                route: &route,
-                meta: &meta,
-            };
-            let options = png::PngOptions { map_side: size };
-            Ok(png::write_png_file(&path, &scene, &options)?)
-        })?;
-        Ok(())
+        let grid = Arc::clone(&self.grid);
+        self.exports
+            .png(py, grid, self.chart_or_empty(), path, name, size)
     }
 
     /// The name a chartplotter shows for waypoint `index` (0-based), e.g. `"WP001"`.
