@@ -20,6 +20,7 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 mod chart;
 mod convert;
 mod grid;
+mod portfolio;
 mod route;
 
 /// Everything a binding can fail with, each mapped to one Python exception class.
@@ -31,6 +32,11 @@ pub(crate) enum Error {
     Grid(Box<GridError>),
     /// Planning failed (`EndpointError`, `NoRouteError`, `OptionError` or `GridError`).
     Plan(Box<PlanError>),
+    /// A portfolio could not be opened or one of its cells decoded (`ChartError`).
+    Portfolio(Box<encroute::portfolio::Error>),
+    /// An endpoint lies outside every chart's coverage (`EndpointError`): the facade's
+    /// sentence.
+    OutsideCoverage(String),
     /// An output file could not be written (`ExportError`).
     Output(Box<OutputError>),
     /// A writer refused the route or failed in memory (`ExportError`).
@@ -56,6 +62,30 @@ impl From<GridError> for Error {
 impl From<PlanError> for Error {
     fn from(e: PlanError) -> Self {
         Error::Plan(Box::new(e))
+    }
+}
+
+impl From<encroute::portfolio::Error> for Error {
+    fn from(e: encroute::portfolio::Error) -> Self {
+        match e {
+            encroute::portfolio::Error::Chart(c) => Error::Chart(Box::new(c)),
+            other => Error::Portfolio(Box::new(other)),
+        }
+    }
+}
+
+/// The facade's error by stage: each to the variant of that stage.
+impl From<encroute::Error> for Error {
+    fn from(e: encroute::Error) -> Self {
+        match e {
+            encroute::Error::Chart(c) => Error::Chart(Box::new(c)),
+            encroute::Error::Grid(g) => Error::Grid(Box::new(g)),
+            encroute::Error::Plan(p) => Error::Plan(p),
+            encroute::Error::Portfolio(p) => Error::from(p),
+            e @ encroute::Error::OutsideCoverage { .. } => Error::OutsideCoverage(e.to_string()),
+            e @ encroute::Error::NoCharts => Error::Option(e.to_string()),
+            other => Error::Internal(one_line(&other)),
+        }
     }
 }
 
@@ -104,6 +134,9 @@ impl From<Error> for PyErr {
                 };
                 (kind, one_line(p.as_ref()))
             }
+            // As `plan info DIR` and `plan route DIR` print them.
+            Error::Portfolio(e) => (Kind::Chart, e.to_string()),
+            Error::OutsideCoverage(m) => (Kind::Endpoint, m.clone()),
             Error::Output(e) => (Kind::Export, one_line(e.as_ref())),
             Error::Export(e) => (Kind::Export, one_line(e)),
             Error::Option(m) => (Kind::Option, m.clone()),
@@ -163,7 +196,8 @@ const EXCEPTIONS: [(Kind, &str, &[Base], &str); 8] = [
         Kind::Endpoint,
         "EndpointError",
         &[Base::Kind(Kind::NoRoute)],
-        "An endpoint lies outside the grid or on a non-navigable cell (a NoRouteError).",
+        "An endpoint lies outside the grid or the charts' coverage, or on a non-navigable cell \
+         (a NoRouteError).",
     ),
     (
         Kind::Option,
@@ -277,6 +311,8 @@ fn _encroute(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::Vessel>()?;
     m.add_class::<grid::Grid>()?;
     m.add_class::<route::Route>()?;
+    m.add_class::<portfolio::Portfolio>()?;
+    m.add_class::<portfolio::PortfolioRoute>()?;
     m.add("ALGORITHMS", route::algorithm_names())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

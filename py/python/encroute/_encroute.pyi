@@ -2,7 +2,7 @@
 
 import os
 from collections.abc import Iterator, Sequence
-from typing import Any, Final, Optional, Union, final
+from typing import Any, Final, Literal, Optional, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -26,6 +26,8 @@ __all__ = [
     "InternalError",
     "NoRouteError",
     "OptionError",
+    "Portfolio",
+    "PortfolioRoute",
     "Problem",
     "Route",
     "Vessel",
@@ -48,7 +50,7 @@ class NoRouteError(EncrouteError):
     """No route joins the endpoints."""
 
 class EndpointError(NoRouteError):
-    """An endpoint lies outside the grid or on a non-navigable cell."""
+    """An endpoint lies outside the grid or the charts' coverage, or on a non-navigable cell."""
 
 class OptionError(EncrouteError, ValueError):
     """An argument has a value that cannot be used."""
@@ -287,4 +289,83 @@ class Route:
     def to_png(self, path: _Path, name: str = "encroute route", *, size: int = 1400) -> None: ...
     @staticmethod
     def waypoint_name(index: int) -> str: ...
+    def __len__(self) -> int: ...
+
+@final
+class Portfolio:
+    """An ENC portfolio: every cell under the paths given, indexed once (cached on disk),
+    decoded only when a route needs it and kept for the next."""
+
+    @staticmethod
+    def open(
+        paths: Union[_Path, Sequence[_Path]], *, cache_dir: Union[_Path, Literal[False], None] = None
+    ) -> Portfolio: ...
+    @property
+    def paths(self) -> list[str]: ...
+    @property
+    def cells(self) -> list[dict[str, Any]]: ...
+    @property
+    def cancelled(self) -> list[dict[str, Any]]: ...
+    @property
+    def problems(self) -> list[str]: ...
+    @property
+    def extent(self) -> Optional[_Bbox]: ...
+    @property
+    def stats(self) -> dict[str, Any]: ...
+    @property
+    def decoded(self) -> int: ...
+    def governing(self, position: _LatLon) -> Optional[str]: ...
+    def plan(
+        self,
+        start: _LatLon,
+        goal: _LatLon,
+        vessel: Vessel,
+        algorithm: str = "improved-astar",
+        *,
+        weights: Optional[bool] = None,
+        smooth: bool = True,
+        snap: Optional[float] = None,
+        cell: Optional[float] = None,
+    ) -> PortfolioRoute: ...
+    def __len__(self) -> int: ...
+
+@final
+class PortfolioRoute:
+    """A route across a portfolio: waypoints, metrics, its windows and the exports of
+    `plan route`."""
+
+    @property
+    def waypoints(self) -> list[_LatLon]: ...
+    @property
+    def metrics(self) -> dict[str, Any]: ...
+    @property
+    def algorithm(self) -> str: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def windows(self) -> list[dict[str, Any]]: ...
+    @property
+    def coarse(self) -> Optional[dict[str, Any]]: ...
+    @property
+    def cells_used(self) -> int: ...
+    @property
+    def time_ms(self) -> float: ...
+    @property
+    def snaps(self) -> list[dict[str, Any]]: ...
+    @property
+    def blocked_window(self) -> Optional[int]: ...
+    @property
+    def __geo_interface__(self) -> dict[str, Any]: ...
+    def to_geojson(self, name: str = "encroute route") -> str: ...
+    def to_gpx(self, name: str = "encroute route") -> str: ...
+    def to_rtz(
+        self,
+        name: str = "encroute route",
+        *,
+        xtd_m: Optional[float] = None,
+        turn_radius_m: Optional[float] = None,
+        vessel_name: Optional[str] = None,
+    ) -> str: ...
+    def write_mcap(self, path: _Path, name: str = "encroute route") -> None: ...
+    def to_png(self, path: _Path, name: str = "encroute route", *, size: int = 1400) -> None: ...
     def __len__(self) -> int: ...
