@@ -362,3 +362,33 @@ fn a_coarse_level_that_disagrees_with_the_fine_one_still_gives_a_safe_route() {
     let ratio = route.metrics.distance_nm / fine.metrics.distance_nm;
     assert!((0.99..1.05).contains(&ratio), "ratio {ratio}");
 }
+
+#[test]
+fn routes_longer_than_a_projection_zone_across_the_west_coast_overview() {
+    // US1WC01M (band 1, 1:3,500,000) charts the whole West Coast: 600+ NM west across 13° of
+    // longitude and north along the coast, each window in its own projection.
+    let env = portfolio(&[repo("tests/data/noaa-cells/US1WC01M")], vessel());
+    for (from, to) in [
+        (LonLat::new(-123.20, 37.70), LonLat::new(-136.5, 40.0)),
+        (LonLat::new(-123.20, 37.70), LonLat::new(-125.20, 47.70)),
+    ] {
+        let route = env.plan(from, to, &PlanOptions::default()).unwrap();
+        assert_eq!(route.blocked_window(), None);
+        let direct = geodesic_nm(from, to);
+        let d = route.metrics.distance_nm;
+        assert!(
+            direct > 600.0 && d >= direct && d < direct * 1.02,
+            "{d} NM against {direct}"
+        );
+        // 1:3,500,000 calls for 1,750 m: clamped to 500 m; the coarse level is in degrees.
+        assert!(route.legs.iter().all(|l| l.cell_m == 500.0));
+        assert!(route.coarse.is_some());
+        for l in &route.legs {
+            let (w_m, _) = l.grid.cell_size_m();
+            assert!(
+                (w_m - 500.0).abs() < 1.0,
+                "a metric window of 500 m cells: {w_m}"
+            );
+        }
+    }
+}

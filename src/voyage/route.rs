@@ -284,9 +284,11 @@ impl<'r, 'a> Chain<'r, 'a> {
         for widen in [0.0, 2.0, 4.0] {
             let mut w = *here;
             if widen > 0.0 {
-                w.bbox = here
-                    .bbox
-                    .grow_m(MIN_PAD_M.max(here.bbox.height() * 111_320.0 / 4.0) * widen);
+                let side = here.bbox.height().min(here.bbox.width()) * 111_320.0;
+                w.bbox = here.bbox.grow_m(MIN_PAD_M.max(side / 4.0) * widen);
+                if extent_cells(&w.bbox, w.cell_m).1 > WINDOW_MAX_KM {
+                    break;
+                }
             }
             match self.leg(&w, next_grid.as_ref().map(|(_, (g, _))| g))? {
                 Ok(leg) => {
