@@ -481,10 +481,11 @@ impl PortfolioRoute {
     fn coarse<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.route
             .coarse
-            .map(|(m, n)| {
+            .as_ref()
+            .map(|c| {
                 let d = PyDict::new(py);
-                d.set_item("cell_m", m)?;
-                d.set_item("cells", n)?;
+                d.set_item("cell_m", c.cell_m)?;
+                d.set_item("cells", c.cells)?;
                 Ok(d)
             })
             .transpose()
