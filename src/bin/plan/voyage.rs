@@ -32,8 +32,8 @@ pub fn open(args: &RouteArgs, ctx: &Context) -> Result<PortfolioEnvironment, Fai
     };
     let stats = env.portfolio().stats();
     ctx.note(format!(
-        "indexed {} chart cells in {} ({} from the cache)",
-        thousands(env.portfolio().cells().len()),
+        "indexed {} in {} ({} from the cache)",
+        cells(env.portfolio().cells().len()),
         millis(stats.elapsed),
         stats.cached
     ));
@@ -96,6 +96,14 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     Ok(())
 }
 
+/// "1 chart cell", "27 chart cells".
+fn cells(n: usize) -> String {
+    match n {
+        1 => "1 chart cell".to_string(),
+        n => format!("{} chart cells", thousands(n)),
+    }
+}
+
 /// One line: cells used, the levels and windows.
 fn summary(route: &PortfolioRoute, elapsed: std::time::Duration) -> String {
     let sizes: Vec<String> = route
@@ -115,10 +123,14 @@ fn summary(route: &PortfolioRoute, elapsed: std::time::Duration) -> String {
         })
         .unwrap_or_default();
     format!(
-        "planned in {} on {} chart cells: {coarse}{} window(s) at {}",
+        "planned in {} on {}: {coarse}{} at {}",
         millis(elapsed),
-        route.cells_used,
-        route.legs.len(),
+        cells(route.cells_used),
+        if route.legs.len() == 1 {
+            "1 window".to_string()
+        } else {
+            format!("{} windows", route.legs.len())
+        },
         sizes.join(", ")
     )
 }
