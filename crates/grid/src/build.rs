@@ -1,11 +1,14 @@
 //! From charts and a vessel to a finished [`NavGrid`].
 //!
-//! 1. [`dangers_of`](crate::dangers::dangers_of) lists what is dangerous for the vessel on
-//!    every chart given (the table in `dangers.rs`), each danger knowing its chart.
+//! 1. A [`DangerSet`] per chart lists what is dangerous for the vessel on it (the table in
+//!    `dangers.rs`), each danger with its longitude/latitude box; [`build_classified`] takes
+//!    sets the caller keeps, [`build_charts`] classifies them for the one build. Only the
+//!    dangers whose box may meet the grid (`reach.rs`: exact, two cells and the clearance
+//!    of margin) go on, in the order of [`dangers_of`](crate::dangers::dangers_of).
 //! 2. The chart cells of all charts are put in scale groups, one per distinct compilation
 //!    scale (0 = largest scale). The region and cell size give the frame ([`GridSpec`]); the
 //!    memory the build needs is estimated and checked before anything is allocated.
-//! 3. The coverage of every chart cell is rasterised (`coverage.rs`): a grid cell is covered
+//! 3. The coverage of every chart cell (those polygons that may meet the grid) is rasterised (`coverage.rs`): a grid cell is covered
 //!    when the union of all coverage polygons holds its whole closed square (so adjacent and
 //!    overlapping cells are seamless), and `coarsest` is the coarsest scale group governing
 //!    some part of it (a point is governed by the finest group whose coverage holds it).
@@ -27,19 +30,22 @@
 //! no step 6.
 
 mod apply;
+mod reach;
 mod runs;
 mod sources;
 
 use encroute_s57::Chart;
+use rayon::prelude::*;
 
 use crate::coverage;
-use crate::dangers::dangers_of;
+use crate::danger_set::DangerSet;
 use crate::error::GridError;
 use crate::navgrid::NavGrid;
 use crate::region::GridSpec;
 use crate::vessel::VesselProfile;
+use reach::Reach;
 use runs::Mode;
-use sources::Job;
+use sources::{pick, Job};
 
 /// Builds the navigability grid of `vessel` on `chart` over the region and cell size of
 /// `spec`. The work runs on rayon's global thread pool. The same as [`build_charts`] with
@@ -76,13 +82,77 @@ pub fn build_charts(
     vessel: &VesselProfile,
     spec: &GridSpec,
 ) -> Result<NavGrid, GridError> {
+    conservative(charts, None, vessel, spec, true)
+}
+
+/// [`build_charts`] on dangers classified beforehand: one [`DangerSet`] per chart, each
+/// classified from that chart for a vessel that classifies as `vessel` does (it may differ in
+/// hazard clearance). The grid is the one [`build_charts`] gives on the same charts — same
+/// blocked cells, same reason in every cell — but a set is classified once and serves many
+/// builds (keep it in an `Arc` per chart cell and vessel), and a build looks only at the
+/// dangers whose box may meet its grid, so a small window over a large chart costs little
+/// more than its own cells.
+///
+/// The grid's reason list holds only the reasons of dangers that may meet the grid (and
+/// "outside the charts' coverage", and the clearance's "within … m of" variants), in the same
+/// order as [`build_charts`] gives them.
+///
+/// # Errors
+/// As [`build`], and [`GridError::InvalidInput`] when a set was classified for a vessel that
+/// classifies otherwise ([`DangerSet::fits`]), from a chart with another number of features,
+/// or names a feature of another class than the chart's.
+pub fn build_classified(
+    charts: &[(&Chart, &DangerSet)],
+    vessel: &VesselProfile,
+    spec: &GridSpec,
+) -> Result<NavGrid, GridError> {
+    let (refs, sets): (Vec<&Chart>, Vec<&DangerSet>) = charts.iter().copied().unzip();
+    conservative(&refs, Some(&sets), vessel, spec, true)
+}
+
+/// The dangers of `sets`, or of the charts classified now (after the cheap checks of
+/// [`Job::new`], so a bad request fails before any classification).
+fn classified(
+    charts: &[&Chart],
+    sets: Option<&[&DangerSet]>,
+    vessel: &VesselProfile,
+) -> Option<Vec<DangerSet>> {
+    match sets {
+        Some(_) => None,
+        None => Some(
+            charts
+                .par_iter()
+                .map(|c| DangerSet::of_chart(c, vessel))
+                .collect(),
+        ),
+    }
+}
+
+/// [`build_classified`] (or [`build_charts`] when `sets` is `None`); `filter` = false
+/// rasterises every danger and coverage polygon, as the tests' reference.
+pub(crate) fn conservative(
+    charts: &[&Chart],
+    sets: Option<&[&DangerSet]>,
+    vessel: &VesselProfile,
+    spec: &GridSpec,
+    filter: bool,
+) -> Result<NavGrid, GridError> {
     let job = Job::new(charts, vessel, spec, vessel.clearance > 0.0)?;
+    let reach = if filter {
+        Reach::new(&job.lay, vessel.clearance)
+    } else {
+        Reach::All
+    };
+    let owned = classified(charts, sets, vessel);
+    let own_refs: Vec<&DangerSet> = owned.iter().flatten().collect();
+    let sets = sets.unwrap_or(&own_refs);
+    let dangers = pick(charts, sets, vessel, &reach)?;
     let (w, h) = job.size();
-    let coarsest = coverage::coarsest(&job.cover_polygons(), w, h);
-    let dangers = dangers_of(charts, vessel);
+    let coarsest = coverage::coarsest(&job.cover_polygons(&reach), w, h);
     let (mut reasons, outside) = sources::reasons(charts, &dangers);
     let runs = runs::rasterise(&job, &dangers, Mode::Conservative);
     drop(dangers);
+    drop(owned);
     let mut cells = apply::cells(&runs, &coarsest, w, outside);
     drop(runs);
     drop(coarsest);
@@ -120,13 +190,198 @@ pub fn build_optimistic(
     vessel: &VesselProfile,
     spec: &GridSpec,
 ) -> Result<NavGrid, GridError> {
+    optimistic(charts, None, vessel, spec, true)
+}
+
+/// [`build_optimistic`] on dangers classified beforehand, one [`DangerSet`] per chart (as
+/// [`build_classified`]): the same grid, looking only at the dangers and coverage polygons
+/// whose box may meet it.
+///
+/// # Errors
+/// As [`build_classified`].
+pub fn build_optimistic_classified(
+    charts: &[(&Chart, &DangerSet)],
+    vessel: &VesselProfile,
+    spec: &GridSpec,
+) -> Result<NavGrid, GridError> {
+    let (refs, sets): (Vec<&Chart>, Vec<&DangerSet>) = charts.iter().copied().unzip();
+    optimistic(&refs, Some(&sets), vessel, spec, true)
+}
+
+/// [`build_optimistic_classified`] (or [`build_optimistic`] when `sets` is `None`); `filter`
+/// as in [`conservative`].
+pub(crate) fn optimistic(
+    charts: &[&Chart],
+    sets: Option<&[&DangerSet]>,
+    vessel: &VesselProfile,
+    spec: &GridSpec,
+    filter: bool,
+) -> Result<NavGrid, GridError> {
     let job = Job::new(charts, vessel, spec, false)?;
+    let reach = if filter {
+        Reach::new(&job.lay, 0.0)
+    } else {
+        Reach::All
+    };
+    let owned = classified(charts, sets, vessel);
+    let own_refs: Vec<&DangerSet> = owned.iter().flatten().collect();
+    let sets = sets.unwrap_or(&own_refs);
+    let dangers = pick(charts, sets, vessel, &reach)?;
     let (w, h) = job.size();
-    let finest = coverage::finest_touching(&job.cover_polygons(), w, h);
-    let dangers = dangers_of(charts, vessel);
+    let finest = coverage::finest_touching(&job.cover_polygons(&reach), w, h);
     let (reasons, outside) = sources::reasons(charts, &dangers);
     let runs = runs::rasterise(&job, &dangers, Mode::Optimistic);
     drop(dangers);
+    drop(owned);
     let cells = apply::cells(&runs, &finest, w, outside);
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::OnceLock;
+
+    use super::*;
+    use crate::region::GridSpec;
+
+    fn open(rel: &str) -> Chart {
+        let path = format!("{}/../../tests/data/noaa/{rel}", env!("CARGO_MANIFEST_DIR"));
+        // cannot fail: the charts are part of the repository.
+        encroute_s57::open(path).expect("chart decodes")
+    }
+
+    fn chesapeake() -> &'static Chart {
+        static C: OnceLock<Chart> = OnceLock::new();
+        C.get_or_init(|| open("US4MD81M/US4MD81M.000"))
+    }
+
+    fn alaska() -> &'static [Chart; 2] {
+        static C: OnceLock<[Chart; 2]> = OnceLock::new();
+        C.get_or_init(|| [open("US5AK5SI/US5AK5SI.000"), open("US5AK5SJ/US5AK5SJ.000")])
+    }
+
+    /// `[west, south, east, north]` of the charts' cells.
+    fn extent(charts: &[&Chart]) -> [f64; 4] {
+        charts
+            .iter()
+            .flat_map(|c| &c.cells)
+            .filter_map(|c| c.bbox)
+            .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, b| {
+                [
+                    a[0].min(b[0]),
+                    a[1].min(b[1]),
+                    a[2].max(b[2]),
+                    a[3].max(b[3]),
+                ]
+            })
+    }
+
+    /// Boxes of `size` degrees at fractions of the extent, the last near its west edge.
+    fn boxes(e: [f64; 4], size: f64) -> Vec<[f64; 4]> {
+        [
+            (0.5, 0.5),
+            (0.23, 0.71),
+            (0.8, 0.3),
+            (0.37, 0.12),
+            (0.6, 0.6),
+            (0.45, 0.8),
+            (0.02, 0.5),
+        ]
+        .iter()
+        .map(|&(fx, fy)| {
+            let w = e[0] + fx * (e[2] - e[0]) - size / 2.0;
+            let s = e[1] + fy * (e[3] - e[1]) - size / 2.0;
+            [w, s, w + size, s + size]
+        })
+        .collect()
+    }
+
+    fn same_cells(a: &NavGrid, b: &NavGrid, what: &str) {
+        assert_eq!((a.width(), a.height()), (b.width(), b.height()), "{what}");
+        assert_eq!(a.frame(), b.frame(), "{what}");
+        for i in 0..a.len() {
+            assert_eq!(a.is_blocked(i), b.is_blocked(i), "{what}: cell {i}");
+            assert_eq!(a.reason(i), b.reason(i), "{what}: cell {i}");
+            assert_eq!(
+                a.blocked_neighbours(i),
+                b.blocked_neighbours(i),
+                "{what}: cell {i}"
+            );
+        }
+    }
+
+    /// Every small box, with and without clearance, in metres and degrees: the filtered
+    /// build equals the one that rasterises every danger and coverage polygon.
+    fn filter_changes_nothing(charts: &[&Chart], size: f64) {
+        let (mut left_out, mut built, mut mixed) = (0, 0, 0);
+        for clearance in [0.0, 30.0] {
+            let vessel = VesselProfile::new(2.0)
+                .with_ukc(0.5)
+                .with_clearance(clearance);
+            let sets: Vec<DangerSet> = charts
+                .iter()
+                .map(|c| DangerSet::of_chart(c, &vessel))
+                .collect();
+            let sets: Vec<&DangerSet> = sets.iter().collect();
+            for b in boxes(extent(charts), size) {
+                for cell in [GridSpec::metres(10.0), GridSpec::degrees(0.0001)] {
+                    let spec = cell.with_bbox(b[1], b[0], b[3], b[2]);
+                    let what = format!("{b:?} {spec:?} clearance {clearance}");
+                    let Ok(all) = conservative(charts, Some(&sets), &vessel, &spec, false) else {
+                        continue;
+                    };
+                    let some = conservative(charts, Some(&sets), &vessel, &spec, true).unwrap();
+                    same_cells(&some, &all, &what);
+                    mixed +=
+                        usize::from(some.blocked_count() > 0 && some.blocked_count() < some.len());
+                    built += 1;
+                    left_out += all.reasons().len() - some.reasons().len();
+                    let all = optimistic(charts, Some(&sets), &vessel, &spec, false).unwrap();
+                    let some = optimistic(charts, Some(&sets), &vessel, &spec, true).unwrap();
+                    same_cells(&some, &all, &format!("optimistic {what}"));
+                }
+            }
+        }
+        assert!(built >= 24, "{built} builds");
+        assert!(
+            mixed >= 12,
+            "{mixed} boxes with both free and blocked cells"
+        );
+        assert!(left_out > 0);
+    }
+
+    #[test]
+    fn leaving_out_far_dangers_changes_no_cell_on_us4md81m() {
+        filter_changes_nothing(&[chesapeake()], 0.02);
+    }
+
+    #[test]
+    fn leaving_out_far_dangers_changes_no_cell_on_the_alaska_pair() {
+        let [a, b] = alaska();
+        filter_changes_nothing(&[a, b], 0.03);
+    }
+
+    #[test]
+    fn a_2_km_window_visits_few_of_the_dangers() {
+        let chart = chesapeake();
+        let vessel = VesselProfile::new(2.0).with_ukc(0.5).with_clearance(30.0);
+        let set = DangerSet::of_chart(chart, &vessel);
+        let e = extent(&[chart]);
+        let (lon, lat) = ((e[0] + e[2]) / 2.0, (e[1] + e[3]) / 2.0);
+        let spec =
+            GridSpec::metres(10.0).with_bbox(lat - 0.009, lon - 0.0115, lat + 0.009, lon + 0.0115);
+        let charts = [chart];
+        let job = Job::new(&charts, &vessel, &spec, true).unwrap();
+        let reach = Reach::new(&job.lay, vessel.clearance);
+        let picked = pick(&charts, &[&set], &vessel, &reach).unwrap();
+        let all = pick(&charts, &[&set], &vessel, &Reach::All).unwrap();
+        assert_eq!(all.len(), set.len());
+        assert!(
+            picked.len() * 20 < all.len(),
+            "{} of {} dangers visited",
+            picked.len(),
+            all.len()
+        );
+        assert!(!picked.is_empty());
+    }
 }

@@ -14,6 +14,11 @@
 //! never loses a passage a finer level has: a cell is blocked there only when no point of its
 //! closed square can be navigable.
 //!
+//! [`build_classified`] and [`build_optimistic_classified`] build the same grids from a
+//! [`DangerSet`] per chart, classified once ([`DangerSet::of_chart`]) and kept by the caller
+//! for many builds (the windows of a voyage); every build looks only at the dangers whose
+//! longitude/latitude box may meet its grid.
+//!
 //! ```
 //! use encroute_grid::{build, GridSpec, VesselProfile};
 //! use encroute_s57::{CellInfo, Chart, Feature, Geometry, LonLat, ObjectClass, Polygon, Primitive};
@@ -58,6 +63,7 @@
 mod build;
 mod clearance;
 mod coverage;
+pub mod danger_set;
 pub mod dangers;
 pub mod error;
 pub mod navgrid;
@@ -66,7 +72,10 @@ mod raster;
 pub mod region;
 pub mod vessel;
 
-pub use build::{build, build_charts, build_optimistic};
+pub use build::{
+    build, build_charts, build_classified, build_optimistic, build_optimistic_classified,
+};
+pub use danger_set::{ClassifiedDanger, DangerSet};
 pub use dangers::{
     dangers, dangers_of, ChartDanger, Danger, DangerRule, DangerShape, DANGER_TABLE,
 };

@@ -3,8 +3,8 @@
 use encroute_s57::{Geometry, LonLat};
 use rayon::prelude::*;
 
-use super::sources::{project, project_polygon, Job};
-use crate::dangers::{ChartDanger, DangerShape};
+use super::sources::{project, project_polygon, Job, Picked};
+use crate::dangers::DangerShape;
 use crate::navgrid::Frame;
 use crate::raster;
 
@@ -45,18 +45,13 @@ pub(super) enum Mode {
 }
 
 /// The runs of every danger; danger `k` blocks for reason `k + 1`.
-pub(super) fn rasterise(job: &Job<'_>, dangers: &[ChartDanger<'_>], mode: Mode) -> Runs {
+pub(super) fn rasterise(job: &Job<'_>, dangers: &[Picked<'_>], mode: Mode) -> Runs {
     let (w, h) = job.size();
     let mut runs: Vec<Run> = dangers
         .par_iter()
         .enumerate()
         .flat_map_iter(|(k, d)| {
-            let cell = job
-                .charts
-                .get(d.chart)
-                .and_then(|c| c.features.get(d.danger.feature))
-                .map_or(usize::MAX, |f| f.cell);
-            let group = job.group(d.chart, cell);
+            let group = job.group_of(d.chart, d.feature);
             let mut out = Vec::new();
             let mut emit = |row, c0, c1| {
                 out.push(Run {
@@ -68,8 +63,8 @@ pub(super) fn rasterise(job: &Job<'_>, dangers: &[ChartDanger<'_>], mode: Mode) 
                 })
             };
             match mode {
-                Mode::Conservative => touching(job.frame(), w, h, &d.danger.shape, &mut emit),
-                Mode::Optimistic => inside(job.frame(), w, h, &d.danger.shape, &mut emit),
+                Mode::Conservative => touching(job.frame(), w, h, &d.shape, &mut emit),
+                Mode::Optimistic => inside(job.frame(), w, h, &d.shape, &mut emit),
             }
             out
         })

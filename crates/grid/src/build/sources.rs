@@ -1,10 +1,12 @@
 //! What a build starts from: the charts' cells in scale groups, their coverage in grid
 //! coordinates, the frame, and one block reason per danger.
 
-use encroute_s57::{Chart, LonLat, ObjectClass, Polygon};
+use encroute_s57::{Chart, Feature, LonLat, ObjectClass, Polygon};
 
+use super::reach::Reach;
 use crate::coverage::{CoverPolygon, OUTSIDE};
-use crate::dangers::ChartDanger;
+use crate::danger_set::{wrong_feature, DangerSet};
+use crate::dangers::{DangerShape, DANGER_TABLE};
 use crate::error::GridError;
 use crate::navgrid::{BlockReason, Frame};
 use crate::raster::Pt;
@@ -58,18 +60,30 @@ impl<'a> Job<'a> {
             .unwrap_or(0)
     }
 
-    /// Every coverage polygon of every chart cell, in grid coordinates, with its group.
-    pub fn cover_polygons(&self) -> Vec<CoverPolygon> {
+    /// Every coverage polygon of every chart cell that may touch the grid (`reach`), in grid
+    /// coordinates, with its group. A polygon that cannot touch the grid decides nothing in
+    /// it (see `reach.rs`), so leaving it out changes no cell.
+    pub fn cover_polygons(&self, reach: &Reach) -> Vec<CoverPolygon> {
         let mut out = Vec::new();
         for (k, chart) in self.charts.iter().enumerate() {
             for (i, cell) in chart.cells.iter().enumerate() {
-                out.extend(cell.coverage.iter().map(|p| CoverPolygon {
-                    group: self.group(k, i),
-                    rings: project_polygon(self.frame(), p),
-                }));
+                out.extend(
+                    cell.coverage
+                        .iter()
+                        .filter(|p| reach.meets(polygon_bbox(p).as_ref()))
+                        .map(|p| CoverPolygon {
+                            group: self.group(k, i),
+                            rings: project_polygon(self.frame(), p),
+                        }),
+                );
             }
         }
         out
+    }
+
+    /// The scale group of a feature's chart cell.
+    pub fn group_of(&self, chart: usize, f: &Feature) -> u16 {
+        self.group(chart, f.cell)
     }
 }
 
@@ -126,6 +140,84 @@ fn coverage_extent(charts: &[&Chart]) -> Option<[f64; 4]> {
         })
 }
 
+/// `[west, south, east, north]` of a polygon's finite vertices.
+fn polygon_bbox(p: &Polygon) -> Option<[f64; 4]> {
+    std::iter::once(&p.exterior)
+        .chain(&p.holes)
+        .flatten()
+        .filter(|p| p.lon.is_finite() && p.lat.is_finite())
+        .fold(None, |acc: Option<[f64; 4]>, q| {
+            Some(match acc {
+                None => [q.lon, q.lat, q.lon, q.lat],
+                Some([w, s, e, n]) => [w.min(q.lon), s.min(q.lat), e.max(q.lon), n.max(q.lat)],
+            })
+        })
+}
+
+/// One danger of a build, as rasterised: its chart, feature, shape, table row and why.
+pub(super) struct Picked<'a> {
+    /// Index of the chart in the build's slice.
+    pub chart: usize,
+    /// The feature.
+    pub feature: &'a Feature,
+    /// Where it is.
+    pub shape: DangerShape<'a>,
+    /// Row of the danger table (precedence).
+    pub rank: usize,
+    /// Why it is dangerous.
+    pub why: &'a str,
+}
+
+/// The dangers of the sets (one per chart) that may touch the grid (`reach`), in order of
+/// precedence: table row, then chart, then the set's order — the order of
+/// [`dangers_of`](crate::dangers_of) with the unreachable ones left out. Checks each set
+/// against its chart and the vessel.
+pub(super) fn pick<'a>(
+    charts: &[&'a Chart],
+    sets: &[&'a DangerSet],
+    vessel: &VesselProfile,
+    reach: &Reach,
+) -> Result<Vec<Picked<'a>>, GridError> {
+    if charts.len() != sets.len() {
+        return Err(GridError::InvalidInput {
+            message: format!(
+                "{} charts but {} danger sets: one set per chart",
+                charts.len(),
+                sets.len()
+            ),
+        });
+    }
+    let mut out = Vec::new();
+    for (k, (&chart, &set)) in charts.iter().zip(sets).enumerate() {
+        set.check(k, chart, vessel)?;
+        for d in set.dangers() {
+            if !reach.meets(d.bbox.as_ref()) {
+                continue;
+            }
+            let class = DANGER_TABLE.get(d.rank).map(|r| r.class);
+            let feature = chart
+                .features
+                .get(d.feature)
+                .filter(|f| Some(f.objl) == class)
+                .ok_or_else(|| wrong_feature(k, d))?;
+            let shape = match d.point {
+                Some(p) => DangerShape::Point(p),
+                None => DangerShape::Geometry(&feature.geometry),
+            };
+            out.push(Picked {
+                chart: k,
+                feature,
+                shape,
+                rank: d.rank,
+                why: &d.why,
+            });
+        }
+    }
+    // Stable: within one table row, chart order then each set's order are kept.
+    out.sort_by_key(|d| d.rank);
+    Ok(out)
+}
+
 /// Positions in continuous grid coordinates, non-finite ones left out.
 pub(super) fn project(frame: &Frame, pts: &[LonLat]) -> Vec<Pt> {
     pts.iter()
@@ -147,22 +239,18 @@ pub(super) fn project_polygon(frame: &Frame, p: &Polygon) -> Vec<Vec<Pt>> {
 
 /// One block reason per danger, in the dangers' order, then the reason "outside the charts'
 /// coverage"; returns the reasons and the 1-based index of that last one.
-pub(super) fn reasons(charts: &[&Chart], dangers: &[ChartDanger<'_>]) -> (Vec<BlockReason>, u32) {
+pub(super) fn reasons(charts: &[&Chart], dangers: &[Picked<'_>]) -> (Vec<BlockReason>, u32) {
     let mut reasons: Vec<BlockReason> = dangers
         .iter()
-        .map(|d| {
-            let chart = charts.get(d.chart);
-            let f = chart.and_then(|c| c.features.get(d.danger.feature));
-            BlockReason {
-                class: f.map_or(ObjectClass::M_COVR, |f| f.objl),
-                rcid: f.map_or(0, |f| f.rcid),
-                cell_name: chart
-                    .zip(f)
-                    .and_then(|(c, f)| c.cells.get(f.cell))
-                    .map(|c| c.name.clone())
-                    .unwrap_or_default(),
-                why: d.danger.why.clone(),
-            }
+        .map(|d| BlockReason {
+            class: d.feature.objl,
+            rcid: d.feature.rcid,
+            cell_name: charts
+                .get(d.chart)
+                .and_then(|c| c.cells.get(d.feature.cell))
+                .map(|c| c.name.clone())
+                .unwrap_or_default(),
+            why: d.why.to_string(),
         })
         .collect();
     reasons.push(BlockReason {

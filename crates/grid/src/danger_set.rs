@@ -1,0 +1,226 @@
+//! The dangers of one chart for one vessel, classified once and kept for many builds.
+//!
+//! A route across a portfolio builds many small grids (windows) over the same chart cells:
+//! classifying every feature again for each build, and projecting every vertex of every
+//! danger into each grid's frame, is most of the work of a small build. A [`DangerSet`] holds
+//! what the classification decided — for each danger its feature, its table row, why it is
+//! dangerous and its longitude/latitude bounding box — so that a build
+//! ([`build_classified`](crate::build_classified),
+//! [`build_optimistic_classified`](crate::build_optimistic_classified)) only has to look at
+//! the dangers whose box meets its grid.
+//!
+//! # Contract
+//!
+//! A set is valid only with the chart it was classified from (the same decoded [`Chart`],
+//! unchanged) and with a vessel that classifies the same way: the same safety depth
+//! (draft + under-keel clearance), [`VesselProfile::unknown_depth_dangerous`], air draft and
+//! restricted-area policy. The hazard clearance does not enter the classification, so one set
+//! serves vessels that differ only in clearance. A build checks the vessel (and that the chart
+//! has as many features as when the set was made, and that each danger's feature still has
+//! its class) and refuses a mismatch with [`GridError::InvalidInput`]; it cannot tell two
+//! different charts of the same shape apart, so a cache keyed by chart cell (and edition /
+//! update) is the caller's to keep.
+//!
+//! ```
+//! use std::sync::Arc;
+//! use encroute_grid::{build_classified, DangerSet, GridSpec, VesselProfile};
+//! # use encroute_s57::{CellInfo, Chart, LonLat, Polygon};
+//! # let square = |w: f64, s: f64, e: f64, n: f64| {
+//! #     let ring = [(w, s), (e, s), (e, n), (w, n), (w, s)];
+//! #     Polygon { exterior: ring.iter().map(|&(x, y)| LonLat::new(x, y)).collect(), holes: vec![] }
+//! # };
+//! # let cell = CellInfo {
+//! #     name: "XX5DEMO1".into(), path: "XX5DEMO1.000".into(), updates: vec![], edition: 1,
+//! #     update: 0, issue_date: String::new(), update_date: String::new(), intended_usage: 5,
+//! #     scale: 20_000, comf: 10_000_000, somf: 10, bbox: Some([-76.4, 38.6, -76.3, 38.7]),
+//! #     coverage: vec![square(-76.4, 38.6, -76.3, 38.7)],
+//! # };
+//! # let chart = Chart { cells: vec![cell], features: vec![], problems: vec![] };
+//! let vessel = VesselProfile::new(2.0);
+//! // Classified once per chart cell and vessel, e.g. kept in a cache…
+//! let set = Arc::new(DangerSet::of_chart(&chart, &vessel));
+//! // …and used by every window over that cell.
+//! for west in [-76.39, -76.37, -76.35] {
+//!     let spec = GridSpec::metres(20.0).with_bbox(38.62, west, 38.64, west + 0.02);
+//!     let grid = build_classified(&[(&chart, &*set)], &vessel, &spec)?;
+//!     assert!(grid.len() > 0);
+//! }
+//! // Another safety depth classifies otherwise: refused.
+//! let deeper = VesselProfile::new(5.0);
+//! assert!(build_classified(&[(&chart, &*set)], &deeper, &GridSpec::metres(50.0)).is_err());
+//! # Ok::<(), encroute_grid::GridError>(())
+//! ```
+
+use encroute_s57::{Chart, Geometry, LonLat};
+
+use crate::dangers::{dangers, DangerShape, DANGER_TABLE};
+use crate::error::GridError;
+use crate::vessel::{RestrictedAreas, VesselProfile};
+
+/// One classified danger of a [`DangerSet`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassifiedDanger {
+    /// Index of the feature in [`Chart::features`].
+    pub feature: usize,
+    /// `Some` for one sounding of a SOUNDG feature (the danger is that point); `None` when the
+    /// danger is the feature's whole geometry.
+    pub point: Option<LonLat>,
+    /// Row of [`DANGER_TABLE`] that made it dangerous (lower = takes precedence).
+    pub rank: usize,
+    /// Why it is dangerous (as [`Danger::why`](crate::Danger)).
+    pub why: String,
+    /// `[west, south, east, north]` of every finite vertex of the danger, degrees (a point's
+    /// box is the point); `None` when it has none, so it can block no cell.
+    pub bbox: Option<[f64; 4]>,
+}
+
+/// What of a vessel the classification depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Classification {
+    safety_depth: f64,
+    unknown_depth_dangerous: bool,
+    air_draft: Option<f64>,
+    restricted: RestrictedAreas,
+}
+
+impl Classification {
+    fn of(v: &VesselProfile) -> Self {
+        Self {
+            safety_depth: v.safety_depth(),
+            unknown_depth_dangerous: v.unknown_depth_dangerous,
+            air_draft: v.air_draft,
+            restricted: v.restricted,
+        }
+    }
+}
+
+/// The dangers of one chart for one vessel (see the [module](self) for the contract).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DangerSet {
+    classification: Classification,
+    features: usize,
+    dangers: Vec<ClassifiedDanger>,
+}
+
+impl DangerSet {
+    /// Classifies every feature of `chart` for `vessel` ([`dangers`]: the same dangers, in
+    /// the same order) and computes each danger's bounding box. Runs on rayon's pool.
+    pub fn of_chart(chart: &Chart, vessel: &VesselProfile) -> Self {
+        let dangers = dangers(chart, vessel)
+            .into_iter()
+            .map(|d| {
+                let (point, bbox) = match d.shape {
+                    DangerShape::Point(p) => (Some(p), bbox_of(std::iter::once(p))),
+                    DangerShape::Geometry(g) => (None, geometry_bbox(g)),
+                };
+                ClassifiedDanger {
+                    feature: d.feature,
+                    point,
+                    rank: d.rank,
+                    why: d.why,
+                    bbox,
+                }
+            })
+            .collect();
+        Self {
+            classification: Classification::of(vessel),
+            features: chart.features.len(),
+            dangers,
+        }
+    }
+
+    /// The dangers, in order of precedence (table row, then feature order).
+    pub fn dangers(&self) -> &[ClassifiedDanger] {
+        &self.dangers
+    }
+
+    /// Number of dangers.
+    pub fn len(&self) -> usize {
+        self.dangers.len()
+    }
+
+    /// Whether the chart holds no danger for the vessel.
+    pub fn is_empty(&self) -> bool {
+        self.dangers.is_empty()
+    }
+
+    /// Whether `vessel` classifies the chart's features as the vessel this set was made for
+    /// did (same safety depth, unknown-depth rule, air draft and restricted-area policy).
+    pub fn fits(&self, vessel: &VesselProfile) -> bool {
+        self.classification == Classification::of(vessel)
+    }
+
+    /// Checks the set against the chart and vessel of a build.
+    pub(crate) fn check(
+        &self,
+        chart_index: usize,
+        chart: &Chart,
+        vessel: &VesselProfile,
+    ) -> Result<(), GridError> {
+        if !self.fits(vessel) {
+            let c = self.classification;
+            return Err(GridError::InvalidInput {
+                message: format!(
+                    "the danger set of chart {chart_index} was classified for another vessel (safety depth {} m, unknown depth dangerous {}, air draft {:?}, restricted areas {:?}; this vessel: safety depth {} m, {}, {:?}, {:?}): classify it again for this vessel",
+                    c.safety_depth,
+                    c.unknown_depth_dangerous,
+                    c.air_draft,
+                    c.restricted,
+                    vessel.safety_depth(),
+                    vessel.unknown_depth_dangerous,
+                    vessel.air_draft,
+                    vessel.restricted
+                ),
+            });
+        }
+        if self.features != chart.features.len() {
+            return Err(GridError::InvalidInput {
+                message: format!(
+                    "the danger set of chart {chart_index} was classified from a chart of {} features, not this one of {}",
+                    self.features,
+                    chart.features.len()
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The error of a danger whose feature is not the one it was classified from.
+pub(crate) fn wrong_feature(chart_index: usize, d: &ClassifiedDanger) -> GridError {
+    let class = DANGER_TABLE.get(d.rank).map(|r| r.class);
+    GridError::InvalidInput {
+        message: format!(
+            "the danger set of chart {chart_index} names feature {} as {class:?}, which that chart's feature is not: the set was classified from another chart",
+            d.feature
+        ),
+    }
+}
+
+/// The box of the finite positions among `pts`.
+fn bbox_of(pts: impl Iterator<Item = LonLat>) -> Option<[f64; 4]> {
+    pts.filter(|p| p.lon.is_finite() && p.lat.is_finite())
+        .fold(None, |acc, p| {
+            Some(match acc {
+                None => [p.lon, p.lat, p.lon, p.lat],
+                Some([w, s, e, n]) => [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
+            })
+        })
+}
+
+/// The box of every vertex of a geometry (holes included).
+pub(crate) fn geometry_bbox(g: &Geometry) -> Option<[f64; 4]> {
+    match g {
+        Geometry::None => None,
+        Geometry::Point(p) => bbox_of(std::iter::once(*p)),
+        Geometry::Soundings(s) => bbox_of(s.iter().map(|s| LonLat::new(s.lon, s.lat))),
+        Geometry::Line(chains) => bbox_of(chains.iter().flatten().copied()),
+        Geometry::Area(polys) => bbox_of(
+            polys
+                .iter()
+                .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
+                .flatten()
+                .copied(),
+        ),
+    }
+}
