@@ -11,7 +11,10 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
-use encroute_grid::{build, dangers, DangerShape, GridSpec, NavGrid, VesselProfile};
+use encroute_grid::{
+    build, build_charts, build_classified, dangers, DangerSet, DangerShape, GridSpec, NavGrid,
+    VesselProfile,
+};
 use encroute_s57::{Chart, Geometry, LonLat};
 
 const SIZES: [f64; 4] = [200.0, 100.0, 50.0, 25.0];
@@ -50,6 +53,37 @@ fn bench_grid(c: &mut Criterion) {
             b.iter(|| finished(&chart, s))
         });
     }
+    group.finish();
+}
+
+/// A window of a voyage: 10 m cells over a 0.05° box in the middle of US4MD81M, built from
+/// the chart (classifying every feature and projecting every danger) and from a danger set
+/// classified once (only the dangers whose box meets the window).
+fn bench_window(c: &mut Criterion) {
+    let chart = chart();
+    let vessel = vessel();
+    // cannot fail: the chart has cells with a box.
+    let b = chart.cells[0].bbox.expect("US4MD81M has a box");
+    let (lon, lat) = ((b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0);
+    let spec = GridSpec::metres(10.0).with_bbox(lat - 0.025, lon - 0.025, lat + 0.025, lon + 0.025);
+    let set = DangerSet::of_chart(&chart, &vessel);
+    // cannot fail: the box lies inside the chart's coverage (asserted equal before timing).
+    let expected = build_charts(&[&chart], &vessel, &spec).expect("window builds");
+    let got = build_classified(&[(&chart, &set)], &vessel, &spec).expect("window builds");
+    assert_eq!(got, expected);
+    let mut group = c.benchmark_group("us4md81m_window_10m_0.05deg");
+    group.sample_size(20);
+    group.measurement_time(Duration::from_secs(6));
+    group.throughput(Throughput::Elements(expected.len() as u64));
+    group.bench_function("build_charts", |b| {
+        b.iter(|| build_charts(&[&chart], &vessel, &spec).expect("window builds"))
+    });
+    group.bench_function("build_classified_cached_set", |b| {
+        b.iter(|| build_classified(&[(&chart, &set)], &vessel, &spec).expect("window builds"))
+    });
+    group.bench_function("classify_only", |b| {
+        b.iter(|| DangerSet::of_chart(&chart, &vessel))
+    });
     group.finish();
 }
 
@@ -182,7 +216,7 @@ fn compare_with_gdal() {
     }
 }
 
-criterion_group!(benches, bench_grid);
+criterion_group!(benches, bench_window, bench_grid);
 
 fn main() {
     benches();
