@@ -12,7 +12,7 @@ use encroute_grid::{CellSize, GridSpec, NavGrid};
 use encroute_planner::{Algorithm, Planner};
 use encroute_s57::{BBox, LonLat};
 
-use super::windows::{extent_cells, Request};
+use super::windows::{extent_cells, pairs, Request};
 use crate::facade::Error;
 
 /// The most cells the coarse grid may have, by default.
@@ -73,9 +73,8 @@ pub fn search(
     .with_memory_limit(req.memory_limit);
     let ids = req.portfolio.select(region);
     (req.progress)(super::Progress::Coarse);
-    let charts = req.charts(&ids)?;
-    let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
-    let grid = encroute_grid::build_optimistic(&refs, req.vessel, &spec)?;
+    let classified = req.classified(&ids)?;
+    let grid = encroute_grid::build_optimistic_classified(&pairs(&classified), req.vessel, &spec)?;
     let (Some(s), Some(g)) = (free_cell(&grid, from), free_cell(&grid, to)) else {
         return Ok(Coarse::Apart);
     };

@@ -120,6 +120,7 @@ impl PortfolioBuilder {
         let portfolio = Portfolio::open(&self.paths, &self.options)?;
         Ok(PortfolioEnvironment {
             portfolio,
+            dangers: Default::default(),
             vessel: self.vessel,
             cell_m: self.cell_m,
             memory_limit: self.memory_limit,
@@ -132,6 +133,8 @@ impl PortfolioBuilder {
 #[derive(Debug)]
 pub struct PortfolioEnvironment {
     portfolio: Portfolio,
+    /// The dangers of each decoded cell for `vessel`, classified once.
+    dangers: windows::DangerCache,
     vessel: VesselProfile,
     cell_m: Option<f64>,
     memory_limit: u64,
@@ -154,6 +157,8 @@ impl PortfolioEnvironment {
 
     /// Another vessel for the next routes (the index and decoded cells are kept).
     pub fn set_vessel(&mut self, vessel: VesselProfile) {
+        let dangers = self.dangers.get_mut().unwrap_or_else(|e| e.into_inner());
+        dangers.retain(|_, set| set.fits(&vessel));
         self.vessel = vessel;
     }
 
@@ -198,6 +203,7 @@ impl PortfolioEnvironment {
             coarse_cells: self.levels.0,
             window_cells: self.levels.1,
             progress,
+            dangers: &self.dangers,
         };
         let span = BBox::of_points(&[from, to]).unwrap_or(BBox::around(from));
         let distance_m = encroute_planner::metrics::geodesic_length_m(&[from, to]);

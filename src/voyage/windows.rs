@@ -19,10 +19,15 @@
 //! thus lies in free cells of the grid of the window it belongs to, a conservative grid at
 //! that window's resolution.
 
-use encroute_grid::{GridSpec, NavGrid, VesselProfile};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use encroute_grid::{DangerSet, GridSpec, NavGrid, VesselProfile};
 use encroute_planner::{measure, smooth, Metrics, PlanError, PlanOptions, Planner};
 use encroute_portfolio::{cell_size_for_scale, Portfolio};
+use encroute_s57::Chart;
 use encroute_s57::{BBox, LonLat};
+use rayon::prelude::*;
 
 use crate::facade::Error;
 
@@ -64,7 +69,15 @@ pub struct Request<'a> {
     pub coarse_cells: u64,
     /// Told what is being done.
     pub progress: &'a (dyn Fn(Progress) + Sync),
+    /// The dangers of each decoded cell for the vessel, classified once.
+    pub dangers: &'a DangerCache,
 }
+
+/// The danger set of each chart cell (by portfolio index) for one vessel.
+pub type DangerCache = Mutex<HashMap<usize, Arc<DangerSet>>>;
+
+/// A decoded cell and its dangers for the vessel.
+pub type Classified = (Arc<Chart>, Arc<DangerSet>);
 
 /// What a portfolio route is doing, for a progress display.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,11 +101,40 @@ pub enum Progress {
 }
 
 impl Request<'_> {
-    /// The decoded charts of `ids`, reporting progress while cells decode.
-    pub fn charts(&self, ids: &[usize]) -> Result<Vec<std::sync::Arc<encroute_s57::Chart>>, Error> {
+    /// The decoded charts of `ids` with their dangers for the vessel: cells decoded (with
+    /// progress) and classified (in parallel) once, then kept.
+    pub fn classified(&self, ids: &[usize]) -> Result<Vec<Classified>, Error> {
         let report = |done, total| (self.progress)(Progress::Decoding { done, total });
-        Ok(self.portfolio.charts_with(ids, &report)?)
+        let charts = self.portfolio.charts_with(ids, &report)?;
+        let lock = || self.dangers.lock().unwrap_or_else(|e| e.into_inner());
+        let missing: Vec<(usize, &Arc<Chart>)> = {
+            let known = lock();
+            ids.iter()
+                .zip(&charts)
+                .filter(|(i, _)| !known.contains_key(i))
+                .map(|(&i, c)| (i, c))
+                .collect()
+        };
+        let fresh: Vec<(usize, Arc<DangerSet>)> = missing
+            .par_iter()
+            .map(|&(i, c)| (i, Arc::new(DangerSet::of_chart(c, self.vessel))))
+            .collect();
+        let mut known = lock();
+        known.extend(fresh);
+        Ok(ids
+            .iter()
+            .zip(charts)
+            .filter_map(|(i, c)| Some((c, Arc::clone(known.get(i)?))))
+            .collect())
     }
+}
+
+/// The `(chart, dangers)` pairs a classified build takes.
+pub fn pairs(classified: &[Classified]) -> Vec<(&Chart, &DangerSet)> {
+    classified
+        .iter()
+        .map(|(c, d)| (c.as_ref(), d.as_ref()))
+        .collect()
 }
 
 /// The cell size a box calls for: the rule for the largest-scale cell meeting it.
@@ -198,13 +240,12 @@ pub fn window_grid(
     cell_m: f64,
 ) -> Result<(NavGrid, usize), Error> {
     let ids = req.portfolio.select(region);
-    let charts = req.charts(&ids)?;
-    let refs: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
+    let classified = req.classified(&ids)?;
     let spec = GridSpec::metres(cell_m)
         .with_bbox(region.south, region.west, region.north, region.east)
         .with_memory_limit(req.memory_limit);
-    let grid = encroute_grid::build_charts(&refs, req.vessel, &spec)?;
-    Ok((grid, refs.len()))
+    let grid = encroute_grid::build_classified(&pairs(&classified), req.vessel, &spec)?;
+    Ok((grid, classified.len()))
 }
 
 /// Plans one window from `start` to `goal` and cuts its path at the first cell (from the end)
