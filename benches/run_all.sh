@@ -25,6 +25,14 @@ fi
 cargo bench -p encroute-s57 --bench decode
 ENCROUTE_BENCH_GDAL=1 cargo bench -p encroute-grid --bench grid | tee "$RESULTS/grid-bench.txt"
 cargo bench -p encroute-planner --bench plan 2>&1 | tee "$RESULTS/plan-bench.txt"
+# Portfolio: the Great Lakes index cold and warm, routes of growing length, windows against one
+# grid (docs/BENCHMARKS.md, "Portfolio"); each route in its own process for its peak memory.
+cargo build --release --example portfolio_routes
+"$CARGO_TARGET_DIR/release/examples/portfolio_routes" index | tee "$RESULTS/portfolio.txt"
+for k in 0 1 2 3 4 5; do
+    "$CARGO_TARGET_DIR/release/examples/portfolio_routes" route "$k" | tee -a "$RESULTS/portfolio.txt"
+done
+"$CARGO_TARGET_DIR/release/examples/portfolio_routes" single 45 | tee -a "$RESULTS/portfolio.txt"
 
 # shellcheck disable=SC2086
 "$PY" benches/peers/peers.py --plan "$CARGO_TARGET_DIR/release/plan" ${PEERS_ARGS:-}

@@ -5,6 +5,7 @@
 //! ```sh
 //! cargo run --release --example portfolio_routes -- index        # index cold, then warm
 //! cargo run --release --example portfolio_routes -- route 2      # route 2 alone (peak memory)
+//!                                                                 # 0–3 Lake Ontario, 4–5 West Coast
 //! cargo run --release --example portfolio_routes -- single 45    # windows vs one grid at 45 m
 //! ```
 
@@ -32,6 +33,20 @@ const GOALS: [(&str, LonLat); 4] = [
     ("Oswego harbour", LonLat::new(-76.5120, 43.4620)),
     ("Sackets Harbor", LonLat::new(-76.1205, 43.9508)),
 ];
+
+/// Off San Francisco, on the West Coast overview cell US1WC01M (band 1, 1:3,500,000).
+const OFF_SAN_FRANCISCO: LonLat = LonLat::new(-123.20, 37.70);
+
+/// Goals along and off the West Coast: about 200 NM north, and 600+ NM west.
+const COAST: [(&str, LonLat); 2] = [
+    ("coast, 200 NM north", LonLat::new(-124.60, 40.90)),
+    ("ocean, 640 NM west", LonLat::new(-136.50, 40.00)),
+];
+
+const WEST_COAST: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/data/noaa-cells/US1WC01M"
+);
 
 fn vessel() -> VesselProfile {
     VesselProfile::new(2.5).with_ukc(0.5)
@@ -87,12 +102,18 @@ fn index() {
 }
 
 fn route(k: usize) {
-    let (name, goal) = GOALS[k.min(GOALS.len() - 1)];
-    let env = environment(CacheLocation::Default, None);
+    let (root, from, (name, goal)) = match k.checked_sub(GOALS.len()) {
+        None => (LAKES, OLCOTT, GOALS[k]),
+        Some(c) => (WEST_COAST, OFF_SAN_FRANCISCO, COAST[c.min(COAST.len() - 1)]),
+    };
+    let env = Encroute::portfolio([root])
+        .vessel(vessel())
+        .build()
+        .expect("the charts open");
     for run in ["cold", "warm"] {
         let t = Instant::now();
         let r = env
-            .plan(OLCOTT, goal, &PlanOptions::default())
+            .plan(from, goal, &PlanOptions::default())
             .expect("a route");
         let cells: usize = r.legs.iter().map(|l| l.grid.len()).sum();
         let sizes: Vec<String> = r.legs.iter().map(|l| format!("{}", l.cell_m)).collect();
@@ -171,7 +192,7 @@ fn main() {
         (Some("single"), Some(cell)) => single(cell),
         _ => {
             index();
-            for k in 0..GOALS.len() {
+            for k in 0..GOALS.len() + COAST.len() {
                 route(k);
             }
             single(45.0);
