@@ -10,7 +10,7 @@ use crate::error::{Error, FieldTag, FormatErrorKind, Result};
 use crate::iso8211::{
     Field, FieldDesc, Format, Reader, Record, Value, FIELD_TERMINATOR, UNIT_TERMINATOR,
 };
-use crate::model::{Problem, Severity};
+use crate::model::Problem;
 use crate::records::{
     DatasetId, DatasetParams, FeaturePointer, FeatureRecord, SpatialPointer, VectorKey,
     VectorPointer, VectorRecord,
@@ -375,14 +375,8 @@ fn coords<const N: usize>(field: &Field<'_, '_>, out: &mut Vec<[i32; N]>) -> Res
         let data = field.data();
         let chunks = data.chunks_exact(4 * N);
         if !chunks.remainder().is_empty() {
-            return Err(Error::format(
-                field.offset() + data.len() - chunks.remainder().len(),
-                FormatErrorKind::UnexpectedEof {
-                    needed: 4 * N,
-                    available: chunks.remainder().len(),
-                },
-            )
-            .with_field(FieldTag::new(field.tag())));
+            let pos = data.len() - chunks.remainder().len();
+            return Err(short_group(field, pos, 4 * N));
         }
         out.reserve(data.len() / (4 * N));
         for c in chunks {
@@ -421,50 +415,75 @@ fn coords<const N: usize>(field: &Field<'_, '_>, out: &mut Vec<[i32; N]>) -> Res
     Ok(())
 }
 
-fn vector_pointers(field: &Field<'_, '_>, out: &mut Vec<VectorPointer>) -> Result<()> {
+/// Pointer groups `*NAME!…` read by label: the record name, then the one-byte subfields
+/// `labels` in order, each 255 when the DDR does not describe it or the group leaves it empty.
+fn pointers<const K: usize, T>(
+    field: &Field<'_, '_>,
+    labels: [&str; K],
+    make: impl Fn(VectorKey, [u8; K]) -> T,
+    out: &mut Vec<T>,
+) -> Result<()> {
     let d = field.desc();
-    let i = |l| d.index_of(l);
-    let (name_i, ornt, usag, topi, mask) = (i("NAME"), i("ORNT"), i("USAG"), i("TOPI"), i("MASK"));
-    let name_i = name_i.ok_or_else(|| missing(field, "NAME subfield"))?;
+    let name_i = d
+        .index_of("NAME")
+        .ok_or_else(|| missing(field, "NAME subfield"))?;
+    let idx = labels.map(|l| d.index_of(l));
     for g in field.groups() {
         let g = g?;
-        let get = |ix: Option<usize>| -> Result<u8> {
-            Ok(match ix {
-                Some(ix) => u8_of(uint_at(g.value(ix)?, 255)),
-                None => 255,
-            })
-        };
-        out.push(VectorPointer {
-            target: name(g.value(name_i)?, field)?,
-            ornt: get(ornt)?,
-            usag: get(usag)?,
-            topi: get(topi)?,
-            mask: get(mask)?,
-        });
+        let target = name(g.value(name_i)?, field)?;
+        let mut bytes = [255; K];
+        for (slot, ix) in bytes.iter_mut().zip(idx) {
+            if let Some(ix) = ix {
+                *slot = u8_of(uint_at(g.value(ix)?, 255));
+            }
+        }
+        out.push(make(target, bytes));
     }
     Ok(())
 }
 
-fn spatial_pointers(field: &Field<'_, '_>, out: &mut Vec<SpatialPointer>) -> Result<()> {
-    let d = field.desc();
-    let i = |l| d.index_of(l);
-    let (name_i, ornt, usag, mask) = (i("NAME"), i("ORNT"), i("USAG"), i("MASK"));
-    let name_i = name_i.ok_or_else(|| missing(field, "NAME subfield"))?;
-    for g in field.groups() {
-        let g = g?;
-        let get = |ix: Option<usize>| -> Result<u8> {
-            Ok(match ix {
-                Some(ix) => u8_of(uint_at(g.value(ix)?, 255)),
-                None => 255,
-            })
-        };
-        out.push(SpatialPointer {
-            target: name(g.value(name_i)?, field)?,
-            ornt: get(ornt)?,
-            usag: get(usag)?,
-            mask: get(mask)?,
-        });
+/// VRPT `*NAME!ORNT!USAG!TOPI!MASK`: from its bytes when `fast` (the S-57 layout), else by label.
+fn vector_pointers(field: &Field<'_, '_>, fast: bool, out: &mut Vec<VectorPointer>) -> Result<()> {
+    let make = |target, [ornt, usag, topi, mask]: [u8; 4]| VectorPointer {
+        target,
+        ornt,
+        usag,
+        topi,
+        mask,
+    };
+    if !fast {
+        return pointers(field, ["ORNT", "USAG", "TOPI", "MASK"], make, out);
     }
+    let groups = groups_of::<9>(field)?;
+    out.reserve(groups.len());
+    out.extend(
+        groups.map(|[rcnm, i0, i1, i2, i3, ornt, usag, topi, mask]| {
+            make((rcnm, le32([i0, i1, i2, i3])), [ornt, usag, topi, mask])
+        }),
+    );
+    Ok(())
+}
+
+/// FSPT `*NAME!ORNT!USAG!MASK`: from its bytes when `fast` (the S-57 layout), else by label.
+fn spatial_pointers(
+    field: &Field<'_, '_>,
+    fast: bool,
+    out: &mut Vec<SpatialPointer>,
+) -> Result<()> {
+    let make = |target, [ornt, usag, mask]: [u8; 3]| SpatialPointer {
+        target,
+        ornt,
+        usag,
+        mask,
+    };
+    if !fast {
+        return pointers(field, ["ORNT", "USAG", "MASK"], make, out);
+    }
+    let groups = groups_of::<8>(field)?;
+    out.reserve(groups.len());
+    out.extend(groups.map(|[rcnm, i0, i1, i2, i3, ornt, usag, mask]| {
+        make((rcnm, le32([i0, i1, i2, i3])), [ornt, usag, mask])
+    }));
     Ok(())
 }
 
@@ -541,204 +560,221 @@ fn record(
     Ok(kind)
 }
 
-/// Decodes one field into the record being built; `Ok(false)` when S-57 does not allow the
-/// field where it stands (it is then left out, and the record kept).
+/// Decodes one field into the record being built, routing it by the kind of record it
+/// belongs to; `Ok(false)` when S-57 does not allow the field where it stands (it is then
+/// left out, and the record kept). A record identifier field (DSID/DSSI/DSPM, VRID, FRID)
+/// is read wherever it stands; any other field only within a vector or feature record.
 fn one_field(
     field: &Field<'_, '_>,
     kind: &mut Kind,
     file: &mut DecodedFile,
     levels: &mut Levels,
 ) -> Result<bool> {
-    let field = *field;
-    {
-        let tag = field.tag();
-        match (tag, &mut *kind) {
-            (b"0001", _) => {}
-            (b"DSID", _) => {
-                let d = &mut file.dsid;
-                d.rcid = u32_of(uint(&field, "RCID")?);
-                d.expp = u8_of(uint(&field, "EXPP")?);
-                d.intu = u8_of(uint(&field, "INTU")?);
-                d.dsnm = string(&field, "DSNM")?;
-                d.edtn = string(&field, "EDTN")?;
-                d.updn = string(&field, "UPDN")?;
-                d.uadt = string(&field, "UADT")?;
-                d.isdt = string(&field, "ISDT")?;
-                d.sted = string(&field, "STED")?;
-                d.prsp = u8_of(uint(&field, "PRSP")?);
-                d.agen = u16_of(uint(&field, "AGEN")?);
-                d.comt = string(&field, "COMT")?;
-                *kind = Kind::Dataset;
-            }
-            (b"DSSI", _) => {
-                let d = &mut file.dsid;
-                d.dstr = u8_of(uint(&field, "DSTR")?);
-                d.aall = u8_of(uint(&field, "AALL")?);
-                d.nall = u8_of(uint(&field, "NALL")?);
-                d.nomr = u32_of(uint(&field, "NOMR")?);
-                d.nocr = u32_of(uint(&field, "NOCR")?);
-                d.nogr = u32_of(uint(&field, "NOGR")?);
-                d.nolr = u32_of(uint(&field, "NOLR")?);
-                d.noin = u32_of(uint(&field, "NOIN")?);
-                d.nocn = u32_of(uint(&field, "NOCN")?);
-                d.noed = u32_of(uint(&field, "NOED")?);
-                d.nofa = u32_of(uint(&field, "NOFA")?);
-                levels.attf = LexicalLevel::from_code(d.aall);
-                levels.natf = LexicalLevel::from_code(d.nall);
-                *kind = Kind::Dataset;
-            }
-            (b"DSPM", _) => {
-                let def = DatasetParams::default();
-                let or = |v: u64, d: u32| if v == 0 { d } else { u32_of(v) };
-                *kind = Kind::Params(DatasetParams {
-                    hdat: u8_of(uint(&field, "HDAT")?),
-                    vdat: u8_of(uint(&field, "VDAT")?),
-                    sdat: u8_of(uint(&field, "SDAT")?),
-                    cscl: u32_of(uint(&field, "CSCL")?),
-                    duni: u8_of(uint(&field, "DUNI")?),
-                    huni: u8_of(uint(&field, "HUNI")?),
-                    puni: u8_of(uint(&field, "PUNI")?),
-                    coun: u8_of(uint(&field, "COUN")?),
-                    comf: or(uint(&field, "COMF")?, def.comf),
-                    somf: or(uint(&field, "SOMF")?, def.somf),
-                });
-            }
-            (b"VRID", _) if levels.layouts.vrid && prefix::<8>(&field).is_some() => {
-                let [rcnm, i0, i1, i2, i3, v0, v1, ruin] = prefix::<8>(&field).unwrap_or_default();
-                *kind = Kind::Vector(DecodedVector::new(
-                    VectorRecord {
-                        rcnm,
-                        rcid: le32([i0, i1, i2, i3]),
-                        rver: le16([v0, v1]),
-                        ..VectorRecord::default()
-                    },
-                    ruin,
-                ));
-            }
-            (b"VRID", _) => {
-                *kind = Kind::Vector(DecodedVector::new(
-                    VectorRecord {
-                        rcnm: u8_of(uint(&field, "RCNM")?),
-                        rcid: u32_of(uint(&field, "RCID")?),
-                        rver: u16_of(uint(&field, "RVER")?),
-                        ..VectorRecord::default()
-                    },
-                    u8_of(uint(&field, "RUIN")?),
-                ));
-            }
-            (b"FRID", _) if levels.layouts.frid && prefix::<12>(&field).is_some() => {
-                let [_rcnm, i0, i1, i2, i3, prim, grup, o0, o1, v0, v1, ruin] =
-                    prefix::<12>(&field).unwrap_or_default();
-                *kind = Kind::Feature(DecodedFeature::new(
-                    FeatureRecord {
-                        rcid: le32([i0, i1, i2, i3]),
-                        prim,
-                        grup,
-                        objl: le16([o0, o1]),
-                        rver: le16([v0, v1]),
-                        ..FeatureRecord::default()
-                    },
-                    ruin,
-                ));
-            }
-            (b"FRID", _) => {
-                *kind = Kind::Feature(DecodedFeature::new(
-                    FeatureRecord {
-                        rcid: u32_of(uint(&field, "RCID")?),
-                        prim: u8_of(uint(&field, "PRIM")?),
-                        grup: u8_of(uint(&field, "GRUP")?),
-                        objl: u16_of(uint(&field, "OBJL")?),
-                        rver: u16_of(uint(&field, "RVER")?),
-                        ..FeatureRecord::default()
-                    },
-                    u8_of(uint(&field, "RUIN")?),
-                ));
-            }
-            (b"ATTV", Kind::Vector(v)) => {
-                v.has_attv = true;
-                if levels.layouts.attv {
-                    attributes_fast(&field, LexicalLevel::Latin1, &mut v.record.attributes)?;
-                } else {
-                    attributes(&field, LexicalLevel::Latin1, &mut v.record.attributes)?;
-                }
-            }
-            (b"VRPC", Kind::Vector(v)) => v.vrpc = Some(control(&field, "VPUI", "VPIX", "NVPT")?),
-            (b"VRPT", Kind::Vector(v)) => {
-                v.has_vrpt = true;
-                if levels.layouts.vrpt {
-                    let groups = groups_of::<9>(&field)?;
-                    v.record.pointers.reserve(groups.len());
-                    v.record.pointers.extend(groups.map(
-                        |[rcnm, i0, i1, i2, i3, ornt, usag, topi, mask]| VectorPointer {
-                            target: (rcnm, le32([i0, i1, i2, i3])),
-                            ornt,
-                            usag,
-                            topi,
-                            mask,
-                        },
-                    ));
-                } else {
-                    vector_pointers(&field, &mut v.record.pointers)?;
-                }
-            }
-            (b"SGCC", Kind::Vector(v)) => v.sgcc = Some(control(&field, "CCUI", "CCIX", "CCNC")?),
-            (b"SG2D", Kind::Vector(v)) => {
-                v.has_sg2d = true;
-                coords::<2>(&field, &mut v.record.coords)?;
-            }
-            (b"SG3D", Kind::Vector(v)) => {
-                v.has_sg3d = true;
-                coords::<3>(&field, &mut v.record.coords3d)?;
-            }
-            (b"FOID", Kind::Feature(f)) if levels.layouts.foid && prefix::<8>(&field).is_some() => {
-                let [a0, a1, f0, f1, f2, f3, s0, s1] = prefix::<8>(&field).unwrap_or_default();
-                f.record.agen = le16([a0, a1]);
-                f.record.fidn = le32([f0, f1, f2, f3]);
-                f.record.fids = le16([s0, s1]);
-            }
-            (b"FOID", Kind::Feature(f)) => {
-                f.record.agen = u16_of(uint(&field, "AGEN")?);
-                f.record.fidn = u32_of(uint(&field, "FIDN")?);
-                f.record.fids = u16_of(uint(&field, "FIDS")?);
-            }
-            (b"ATTF", Kind::Feature(f)) => {
-                f.has_attf = true;
-                if levels.layouts.attf {
-                    attributes_fast(&field, levels.attf, &mut f.record.attf)?;
-                } else {
-                    attributes(&field, levels.attf, &mut f.record.attf)?;
-                }
-            }
-            (b"NATF", Kind::Feature(f)) => {
-                f.has_natf = true;
-                if levels.layouts.natf {
-                    attributes_fast(&field, levels.natf, &mut f.record.natf)?;
-                } else {
-                    attributes(&field, levels.natf, &mut f.record.natf)?;
-                }
-            }
-            (b"FFPC", Kind::Feature(f)) => f.ffpc = Some(control(&field, "FFUI", "FFIX", "NFPT")?),
-            (b"FFPT", Kind::Feature(f)) => feature_pointers(&field, &mut f.record.ffpt)?,
-            (b"FSPC", Kind::Feature(f)) => f.fspc = Some(control(&field, "FSUI", "FSIX", "NSPT")?),
-            (b"FSPT", Kind::Feature(f)) if levels.layouts.fspt => {
-                let groups = groups_of::<8>(&field)?;
-                f.record.fspt.reserve(groups.len());
-                f.record
-                    .fspt
-                    .extend(groups.map(|[rcnm, i0, i1, i2, i3, ornt, usag, mask]| {
-                        SpatialPointer {
-                            target: (rcnm, le32([i0, i1, i2, i3])),
-                            ornt,
-                            usag,
-                            mask,
-                        }
-                    }));
-            }
-            (b"FSPT", Kind::Feature(f)) => spatial_pointers(&field, &mut f.record.fspt)?,
-            _ => return Ok(false),
-        }
+    match (field.tag(), kind) {
+        (b"0001", _) => {}
+        (b"DSID" | b"DSSI" | b"DSPM", kind) => dataset_field(field, kind, file, levels)?,
+        (b"VRID", kind) => *kind = Kind::Vector(vrid(field, &levels.layouts)?),
+        (b"FRID", kind) => *kind = Kind::Feature(frid(field, &levels.layouts)?),
+        (_, Kind::Vector(v)) => return vector_field(field, v, &levels.layouts),
+        (_, Kind::Feature(f)) => return feature_field(field, f, levels),
+        _ => return Ok(false),
     }
     Ok(true)
+}
+
+/// A data set record field: DSID or DSSI (into the file's [`DatasetId`]) or DSPM.
+fn dataset_field(
+    field: &Field<'_, '_>,
+    kind: &mut Kind,
+    file: &mut DecodedFile,
+    levels: &mut Levels,
+) -> Result<()> {
+    *kind = match field.tag() {
+        b"DSID" => dsid(field, &mut file.dsid).map(|()| Kind::Dataset)?,
+        b"DSSI" => dssi(field, &mut file.dsid, levels).map(|()| Kind::Dataset)?,
+        _ => Kind::Params(dspm(field)?),
+    };
+    Ok(())
+}
+
+/// DSID, the data set identification field.
+fn dsid(field: &Field<'_, '_>, d: &mut DatasetId) -> Result<()> {
+    d.rcid = u32_of(uint(field, "RCID")?);
+    d.expp = u8_of(uint(field, "EXPP")?);
+    d.intu = u8_of(uint(field, "INTU")?);
+    d.dsnm = string(field, "DSNM")?;
+    d.edtn = string(field, "EDTN")?;
+    d.updn = string(field, "UPDN")?;
+    d.uadt = string(field, "UADT")?;
+    d.isdt = string(field, "ISDT")?;
+    d.sted = string(field, "STED")?;
+    d.prsp = u8_of(uint(field, "PRSP")?);
+    d.agen = u16_of(uint(field, "AGEN")?);
+    d.comt = string(field, "COMT")?;
+    Ok(())
+}
+
+/// DSSI, the data set structure information field; its lexical levels (AALL, NALL) are
+/// those of the file's ATTF and NATF text from here on.
+fn dssi(field: &Field<'_, '_>, d: &mut DatasetId, levels: &mut Levels) -> Result<()> {
+    d.dstr = u8_of(uint(field, "DSTR")?);
+    d.aall = u8_of(uint(field, "AALL")?);
+    d.nall = u8_of(uint(field, "NALL")?);
+    d.nomr = u32_of(uint(field, "NOMR")?);
+    d.nocr = u32_of(uint(field, "NOCR")?);
+    d.nogr = u32_of(uint(field, "NOGR")?);
+    d.nolr = u32_of(uint(field, "NOLR")?);
+    d.noin = u32_of(uint(field, "NOIN")?);
+    d.nocn = u32_of(uint(field, "NOCN")?);
+    d.noed = u32_of(uint(field, "NOED")?);
+    d.nofa = u32_of(uint(field, "NOFA")?);
+    levels.attf = LexicalLevel::from_code(d.aall);
+    levels.natf = LexicalLevel::from_code(d.nall);
+    Ok(())
+}
+
+/// DSPM, the data set parameter field; COMF and SOMF of 0 (or absent) keep their defaults.
+fn dspm(field: &Field<'_, '_>) -> Result<DatasetParams> {
+    let def = DatasetParams::default();
+    let or = |v: u64, d: u32| if v == 0 { d } else { u32_of(v) };
+    Ok(DatasetParams {
+        hdat: u8_of(uint(field, "HDAT")?),
+        vdat: u8_of(uint(field, "VDAT")?),
+        sdat: u8_of(uint(field, "SDAT")?),
+        cscl: u32_of(uint(field, "CSCL")?),
+        duni: u8_of(uint(field, "DUNI")?),
+        huni: u8_of(uint(field, "HUNI")?),
+        puni: u8_of(uint(field, "PUNI")?),
+        coun: u8_of(uint(field, "COUN")?),
+        comf: or(uint(field, "COMF")?, def.comf),
+        somf: or(uint(field, "SOMF")?, def.somf),
+    })
+}
+
+/// VRID, the vector record identifier: a new vector record.
+fn vrid(field: &Field<'_, '_>, layouts: &Layouts) -> Result<DecodedVector> {
+    if let (true, Some([rcnm, i0, i1, i2, i3, v0, v1, ruin])) = (layouts.vrid, prefix(field)) {
+        let record = VectorRecord {
+            rcnm,
+            rcid: le32([i0, i1, i2, i3]),
+            rver: le16([v0, v1]),
+            ..VectorRecord::default()
+        };
+        return Ok(DecodedVector::new(record, ruin));
+    }
+    let record = VectorRecord {
+        rcnm: u8_of(uint(field, "RCNM")?),
+        rcid: u32_of(uint(field, "RCID")?),
+        rver: u16_of(uint(field, "RVER")?),
+        ..VectorRecord::default()
+    };
+    Ok(DecodedVector::new(record, u8_of(uint(field, "RUIN")?)))
+}
+
+/// A field of a vector record after its VRID: ATTV, VRPC, VRPT, SGCC, SG2D or SG3D;
+/// `Ok(false)` for any other.
+fn vector_field(field: &Field<'_, '_>, v: &mut DecodedVector, layouts: &Layouts) -> Result<bool> {
+    let r = &mut v.record;
+    match field.tag() {
+        b"ATTV" => {
+            v.has_attv = true;
+            let level = LexicalLevel::Latin1;
+            attribute_field(field, layouts.attv, level, &mut r.attributes)?;
+        }
+        b"VRPC" => v.vrpc = Some(control(field, "VPUI", "VPIX", "NVPT")?),
+        b"VRPT" => {
+            v.has_vrpt = true;
+            vector_pointers(field, layouts.vrpt, &mut r.pointers)?;
+        }
+        b"SGCC" => v.sgcc = Some(control(field, "CCUI", "CCIX", "CCNC")?),
+        b"SG2D" => {
+            v.has_sg2d = true;
+            coords::<2>(field, &mut r.coords)?;
+        }
+        b"SG3D" => {
+            v.has_sg3d = true;
+            coords::<3>(field, &mut r.coords3d)?;
+        }
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+/// FRID, the feature record identifier: a new feature record.
+fn frid(field: &Field<'_, '_>, layouts: &Layouts) -> Result<DecodedFeature> {
+    if let (true, Some(b)) = (layouts.frid, prefix::<12>(field)) {
+        let [_rcnm, i0, i1, i2, i3, prim, grup, o0, o1, v0, v1, ruin] = b;
+        let record = FeatureRecord {
+            rcid: le32([i0, i1, i2, i3]),
+            prim,
+            grup,
+            objl: le16([o0, o1]),
+            rver: le16([v0, v1]),
+            ..FeatureRecord::default()
+        };
+        return Ok(DecodedFeature::new(record, ruin));
+    }
+    let record = FeatureRecord {
+        rcid: u32_of(uint(field, "RCID")?),
+        prim: u8_of(uint(field, "PRIM")?),
+        grup: u8_of(uint(field, "GRUP")?),
+        objl: u16_of(uint(field, "OBJL")?),
+        rver: u16_of(uint(field, "RVER")?),
+        ..FeatureRecord::default()
+    };
+    Ok(DecodedFeature::new(record, u8_of(uint(field, "RUIN")?)))
+}
+
+/// FOID, the feature object identifier (AGEN, FIDN, FIDS).
+fn foid(field: &Field<'_, '_>, fast: bool, r: &mut FeatureRecord) -> Result<()> {
+    if let (true, Some([a0, a1, f0, f1, f2, f3, s0, s1])) = (fast, prefix(field)) {
+        r.agen = le16([a0, a1]);
+        r.fidn = le32([f0, f1, f2, f3]);
+        r.fids = le16([s0, s1]);
+    } else {
+        r.agen = u16_of(uint(field, "AGEN")?);
+        r.fidn = u32_of(uint(field, "FIDN")?);
+        r.fids = u16_of(uint(field, "FIDS")?);
+    }
+    Ok(())
+}
+
+/// A field of a feature record after its FRID: FOID, ATTF, NATF, FFPC, FFPT, FSPC or FSPT;
+/// `Ok(false)` for any other.
+fn feature_field(field: &Field<'_, '_>, f: &mut DecodedFeature, levels: &Levels) -> Result<bool> {
+    let (r, layouts) = (&mut f.record, &levels.layouts);
+    match field.tag() {
+        b"FOID" => foid(field, layouts.foid, r)?,
+        b"ATTF" => {
+            f.has_attf = true;
+            attribute_field(field, layouts.attf, levels.attf, &mut r.attf)?;
+        }
+        b"NATF" => {
+            f.has_natf = true;
+            attribute_field(field, layouts.natf, levels.natf, &mut r.natf)?;
+        }
+        b"FFPC" => f.ffpc = Some(control(field, "FFUI", "FFIX", "NFPT")?),
+        b"FFPT" => feature_pointers(field, &mut r.ffpt)?,
+        b"FSPC" => f.fspc = Some(control(field, "FSUI", "FSIX", "NSPT")?),
+        b"FSPT" => spatial_pointers(field, layouts.fspt, &mut r.fspt)?,
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+/// An attribute field (ATTF, NATF, ATTV): from its bytes when `fast` (the S-57 layout
+/// `*ATTL!ATVL` `(b12,A)`), else by label.
+fn attribute_field(
+    field: &Field<'_, '_>,
+    fast: bool,
+    level: LexicalLevel,
+    out: &mut Vec<(u16, String)>,
+) -> Result<()> {
+    if fast {
+        attributes_fast(field, level, out)
+    } else {
+        attributes(field, level, out)
+    }
 }
 
 fn rcid_of(kind: &Kind) -> Option<u32> {
@@ -798,16 +834,15 @@ pub(crate) fn decode_file(
             } => (*field, *rcid, *record),
             _ => (None, None, None),
         };
-        problems.push(Problem {
-            severity: Severity::Error,
-            file: path.to_path_buf(),
-            record: record
+        problems.push(Problem::error(
+            path,
+            record
                 .or(index)
                 .map(|i| record_name(i, rcid))
                 .unwrap_or_default(),
-            field: field.map(|f| f.to_string()).unwrap_or_default(),
-            message: format!("the record is skipped: {e}"),
-        });
+            field.map(|f| f.to_string()).unwrap_or_default(),
+            format!("the record is skipped: {e}"),
+        ));
     };
     while let Some(rec) = records.next() {
         let rec = match rec {
@@ -852,25 +887,23 @@ pub(crate) fn decode_file(
                 }
                 other => format!("cannot be read ({other}, at byte {offset}); it was skipped"),
             };
-            problems.push(Problem {
-                severity: Severity::Error,
-                file: path.to_path_buf(),
-                record: name(),
-                field: tag.to_string(),
-                message: format!("field {tag} {why}"),
-            });
+            problems.push(Problem::error(
+                path,
+                name(),
+                tag.to_string(),
+                format!("field {tag} {why}"),
+            ));
         }
         for tag in &skipped {
-            problems.push(Problem {
-                severity: Severity::Warning,
-                file: path.to_path_buf(),
-                record: name(),
-                field: tag.to_string(),
-                message: format!(
+            problems.push(Problem::warning(
+                path,
+                name(),
+                tag.to_string(),
+                format!(
                     "field {tag} is not one S-57 allows in this record (or before its record \
                      identifier field); its data was skipped"
                 ),
-            });
+            ));
         }
         match kind {
             Kind::Dataset => seen_dsid = true,
@@ -885,13 +918,12 @@ pub(crate) fn decode_file(
             Kind::Params(p) => file.dspm = Some(p),
             Kind::Vector(v) => file.vectors.push(v),
             Kind::Feature(f) => file.features.push(f),
-            Kind::None => problems.push(Problem {
-                severity: Severity::Warning,
-                file: path.to_path_buf(),
-                record: format!("record {}", rec.index()),
-                field: String::new(),
-                message: "the record holds no S-57 record identifier field and is ignored".into(),
-            }),
+            Kind::None => problems.push(Problem::warning(
+                path,
+                format!("record {}", rec.index()),
+                "",
+                "the record holds no S-57 record identifier field and is ignored",
+            )),
         }
     }
     if !seen_dsid {
@@ -908,6 +940,7 @@ pub(crate) fn decode_file(
 mod tests {
     use super::*;
     use crate::iso8211::write::{FieldData, FileBuilder};
+    use crate::model::Severity;
 
     /// A base file: DSID, then an isolated node whose ARCC field the DDR does not describe
     /// (as in the IHO test cell AA500004), then a node with an ATTF field, which S-57 does
