@@ -12,7 +12,7 @@ use encroute_grid::{CellSize, GridSpec, NavGrid};
 use encroute_planner::{Algorithm, Planner};
 use encroute_s57::{BBox, LonLat};
 
-use super::windows::{extent_cells, pairs, Request};
+use super::windows::{extent_cells, index_at, near_edge, pairs, Request};
 use crate::facade::Error;
 
 /// The most cells the coarse grid may have, by default.
@@ -89,11 +89,9 @@ pub fn search(
         .map(|&i| grid.center_of(grid.cell(i as usize)))
         .collect();
     let points = densify(&corners, cell_m);
-    let at_edge = points.iter().any(|&p| {
-        grid.cell_of(p)
-            .and_then(|c| grid.index(c))
-            .is_some_and(|i| near_edge(&grid, i, 2))
-    });
+    let at_edge = points
+        .iter()
+        .any(|&p| index_at(&grid, p).is_some_and(|i| near_edge(&grid, i, 2)));
     Ok(Coarse::Found(Corridor {
         points,
         cell_m,
@@ -142,9 +140,4 @@ fn free_cell(grid: &NavGrid, p: LonLat) -> Option<usize> {
         }
     }
     best
-}
-
-fn near_edge(grid: &NavGrid, i: usize, k: u32) -> bool {
-    let c = grid.cell(i);
-    c.row < k || c.col < k || c.row + k >= grid.height() || c.col + k >= grid.width()
 }

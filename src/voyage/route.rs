@@ -11,8 +11,8 @@ use encroute_s57::{BBox, LonLat};
 
 use super::coarse::{self, Coarse};
 use super::windows::{
-    cell_size_for, cut, extent_cells, finest_at, plan_leg, window_grid, Leg, Request, Window,
-    MIN_PAD_M, WINDOW_MAX_KM,
+    cell_size_for, cut, extent_cells, finest_at, free_at, index_at, near_edge, plan_leg,
+    window_grid, Leg, Request, Window, MIN_PAD_M, WINDOW_MAX_KM,
 };
 use super::Progress;
 use crate::facade::Error;
@@ -207,7 +207,7 @@ fn single(
     route.at_edge = route
         .legs
         .first()
-        .is_some_and(|l| l.path.iter().any(|&i| near_edge(&l.grid, i as usize)));
+        .is_some_and(|l| l.path.iter().any(|&i| near_edge(&l.grid, i as usize, 2)));
     Ok(Attempt::Done(Box::new(route)))
 }
 
@@ -219,18 +219,6 @@ fn overlap(points: &[LonLat], first: usize, last: usize) -> Vec<LonLat> {
     let mut order: Vec<usize> = (first..=last).collect();
     order.sort_by_key(|&i| i.abs_diff(mid));
     order.into_iter().map(|i| points[i]).collect()
-}
-
-/// True when `p` lies in a free cell of `grid`.
-fn free_at(grid: &NavGrid, p: LonLat) -> bool {
-    grid.cell_of(p)
-        .and_then(|c| grid.index(c))
-        .is_some_and(|i| !grid.is_blocked(i))
-}
-
-fn near_edge(grid: &NavGrid, i: usize) -> bool {
-    let c = grid.cell(i);
-    c.row < 2 || c.col < 2 || c.row + 2 >= grid.height() || c.col + 2 >= grid.width()
 }
 
 fn no_path(from: LonLat, to: LonLat) -> Error {
@@ -384,7 +372,7 @@ impl<'r, 'a> Chain<'r, 'a> {
     /// `p` when its cell in `grid` is free; else the nearest free water when the caller's
     /// snap allows it (recorded), else the planner's "lies on …" error.
     fn resolve(&mut self, grid: &NavGrid, which: Endpoint, p: LonLat) -> Result<LonLat, Error> {
-        let Some(i) = grid.cell_of(p).and_then(|c| grid.index(c)) else {
+        let Some(i) = index_at(grid, p) else {
             return Err(Error::from(PlanError::OutsideGrid { which, at: p }));
         };
         if !grid.is_blocked(i) {

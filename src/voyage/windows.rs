@@ -269,12 +269,7 @@ pub fn plan_leg(
         .filter_map(|&c| grid.index(c).map(|i| i as u32))
         .collect();
     if let Some(next) = next {
-        let free_in_next = |i: u32| {
-            let p = grid.center_of(grid.cell(i as usize));
-            next.cell_of(p)
-                .and_then(|c| next.index(c))
-                .is_some_and(|k| !next.is_blocked(k))
-        };
+        let free_in_next = |i: u32| free_at(next, grid.center_of(grid.cell(i as usize)));
         let Some(cut) = path.iter().rposition(|&i| free_in_next(i)) else {
             return Err(Error::from(PlanError::NoPath { start, goal }));
         };
@@ -300,4 +295,20 @@ pub fn plan_leg(
         waypoints,
         metrics,
     })
+}
+
+/// The flat index of the cell of `grid` holding `p`, `None` outside it.
+pub fn index_at(grid: &NavGrid, p: LonLat) -> Option<usize> {
+    grid.cell_of(p).and_then(|c| grid.index(c))
+}
+
+/// True when `p` lies in a free cell of `grid`.
+pub fn free_at(grid: &NavGrid, p: LonLat) -> bool {
+    index_at(grid, p).is_some_and(|i| !grid.is_blocked(i))
+}
+
+/// True when cell `i` lies within `k` cells of the grid's edge.
+pub fn near_edge(grid: &NavGrid, i: usize, k: u32) -> bool {
+    let c = grid.cell(i);
+    c.row < k || c.col < k || c.row + k >= grid.height() || c.col + k >= grid.width()
 }

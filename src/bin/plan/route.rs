@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use encroute::coords::{format_dm, position_arg};
 use encroute::export::{geojson, gpx, mcap, png, rtz, waypoint_name, RouteMeta};
 use encroute::facade::{covers_charts, Environment};
-use encroute::grid::{Frame, GridError};
+use encroute::grid::{Frame, GridError, NavGrid, VesselProfile};
 use encroute::output::AtomicFiles;
 use encroute::planner::{Algorithm, PlanError, PlanOptions, Position, Route};
 use encroute::s57::LonLat;
@@ -343,7 +343,11 @@ pub fn finite(v: f64) -> Value {
 
 /// The grid in JSON: shape and cell size.
 pub fn grid_json(env: &Environment) -> Value {
-    let g = env.grid();
+    grid_json_of(env.grid(), env.vessel())
+}
+
+/// A grid built for `vessel` in JSON: shape, cell size, blocked cells, safety depth, clearance.
+pub fn grid_json_of(g: &NavGrid, vessel: &VesselProfile) -> Value {
     let (w, h) = g.cell_size_m();
     let frame = match *g.frame() {
         Frame::Degrees { dlon, dlat, .. } => json!({ "degrees": [dlon, dlat] }),
@@ -355,8 +359,8 @@ pub fn grid_json(env: &Environment) -> Value {
         "cell": frame,
         "cell_size_m": [w, h],
         "blocked_cells": g.blocked_count(),
-        "safety_depth_m": env.vessel().safety_depth(),
-        "clearance_m": env.vessel().clearance,
+        "safety_depth_m": vessel.safety_depth(),
+        "clearance_m": vessel.clearance,
     })
 }
 

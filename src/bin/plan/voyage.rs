@@ -16,7 +16,7 @@ use serde_json::{json, Value};
 use crate::common::{millis, thousands, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::route::{
-    grid_failure, metrics_json, planner_failure, route_name, route_text, snaps_json,
+    grid_failure, grid_json_of, metrics_json, planner_failure, route_name, route_text, snaps_json,
     waypoints_json, RouteArgs,
 };
 
@@ -208,19 +208,7 @@ fn route_json(
         })
         .collect();
     if let Some(first) = route.legs.first() {
-        let g = &first.grid;
-        doc.insert(
-            "grid".into(),
-            json!({
-                "width": g.width(),
-                "height": g.height(),
-                "cell": { "metres": first.cell_m },
-                "cell_size_m": [g.cell_size_m().0, g.cell_size_m().1],
-                "blocked_cells": g.blocked_count(),
-                "safety_depth_m": env.vessel().safety_depth(),
-                "clearance_m": env.vessel().clearance,
-            }),
-        );
+        doc.insert("grid".into(), grid_json_of(&first.grid, env.vessel()));
     }
     doc.insert(
         "portfolio".into(),
