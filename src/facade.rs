@@ -42,13 +42,14 @@
 //! # Ok::<(), encroute::Error>(())
 //! ```
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use encroute_grid::{CellSize, Danger, GridError, GridSpec, NavGrid, Region, VesselProfile};
-use encroute_planner::{Algorithm, PlanError, PlanOptions, Planner, Route};
+use encroute_planner::{PlanError, PlanOptions, Planner, Route};
 use encroute_s57::{Chart, LonLat, OpenOptions};
+
+pub use crate::comparison::Comparison;
 
 /// Everything that can go wrong on the way from charts to a route, by stage.
 #[derive(Debug, thiserror::Error)]
@@ -377,20 +378,7 @@ impl Environment {
         to: LonLat,
         snap: Option<f64>,
     ) -> Result<Comparison, Error> {
-        let mut planner = self.planner();
-        let mut rows = Vec::with_capacity(2 * Algorithm::ALL.len());
-        for algorithm in Algorithm::ALL {
-            for smooth in [false, true] {
-                let options = PlanOptions {
-                    algorithm,
-                    weights: algorithm.default_weights(),
-                    smooth,
-                    snap,
-                };
-                rows.push(planner.plan(from, to, &options)?);
-            }
-        }
-        Ok(Comparison { rows })
+        Comparison::plan(&self.grid, from, to, &Comparison::table1(snap))
     }
 
     /// The index of the first leg of `route` (0 = from waypoint 0 to waypoint 1) whose straight
@@ -412,91 +400,6 @@ impl Environment {
             [Some(a), Some(b)] => !encroute_planner::line_of_sight(grid, *a, *b),
             _ => true,
         })
-    }
-}
-
-/// The paper's Table 1 for one pair of endpoints: one route per algorithm and smoothing.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Comparison {
-    /// The routes, in the order of [`Algorithm::ALL`], each without then with smoothing.
-    pub rows: Vec<Route>,
-}
-
-impl Comparison {
-    /// The route of `algorithm` with or without smoothing.
-    pub fn get(&self, algorithm: Algorithm, smooth: bool) -> Option<&Route> {
-        self.rows
-            .iter()
-            .find(|r| r.options.algorithm == algorithm && r.options.smooth == smooth)
-    }
-}
-
-/// The column headings of [`Comparison`]'s table.
-const HEADINGS: [&str; 10] = [
-    "algorithm",
-    "weights",
-    "smoothed",
-    "distance NM",
-    "route nodes",
-    "nodes traversed",
-    "potential hazards",
-    "turns",
-    "min clearance m",
-    "time ms",
-];
-
-impl fmt::Display for Comparison {
-    /// An aligned text table: one row per route, the paper's columns (sailing distance, route
-    /// nodes, nodes traversed, potential hazards, turns) and the minimum clearance and search
-    /// time.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let on_off = |b: bool| if b { "on" } else { "off" }.to_string();
-        let rows: Vec<[String; 10]> = self
-            .rows
-            .iter()
-            .map(|r| {
-                let m = &r.metrics;
-                [
-                    r.options.algorithm.name().to_string(),
-                    on_off(r.options.weights),
-                    on_off(r.options.smooth),
-                    format!("{:.3}", m.distance_nm),
-                    m.route_nodes.to_string(),
-                    m.nodes_traversed.to_string(),
-                    m.potential_hazards.to_string(),
-                    m.turns.to_string(),
-                    if m.min_clearance_m.is_finite() {
-                        format!("{:.0}", m.min_clearance_m)
-                    } else {
-                        "-".to_string()
-                    },
-                    format!("{:.1}", m.search_time.as_secs_f64() * 1000.0),
-                ]
-            })
-            .collect();
-        let mut widths = HEADINGS.map(str::len);
-        for row in &rows {
-            for (w, cell) in widths.iter_mut().zip(row) {
-                *w = (*w).max(cell.chars().count());
-            }
-        }
-        let line = |f: &mut fmt::Formatter<'_>, cells: &[&str]| -> fmt::Result {
-            for (i, (cell, w)) in cells.iter().zip(widths).enumerate() {
-                // Text columns left-aligned, numbers right-aligned.
-                match i {
-                    0 => write!(f, "{cell:<w$}")?,
-                    1 | 2 => write!(f, "  {cell:<w$}")?,
-                    _ => write!(f, "  {cell:>w$}")?,
-                }
-            }
-            writeln!(f)
-        };
-        line(f, &HEADINGS)?;
-        for row in &rows {
-            let cells: Vec<&str> = row.iter().map(String::as_str).collect();
-            line(f, &cells)?;
-        }
-        Ok(())
     }
 }
 

@@ -77,12 +77,15 @@ pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, T
 pub use voyage::{PortfolioEnvironment, PortfolioRoute};
 
 pub mod chart_error;
+pub mod comparison;
 pub mod coords;
 pub mod export;
 pub mod facade;
+pub mod fault;
 pub mod features_geojson;
 pub mod grid_export;
 pub mod grid_png;
 pub mod npy;
 pub mod output;
+pub mod report;
 pub mod voyage;

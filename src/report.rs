@@ -1,0 +1,184 @@
+//! The route report: one description of a planned route, with one set of names, for every
+//! front end.
+//!
+//! `plan route --json`, the properties of the GeoJSON route file and the Python `metrics`
+//! dicts all come from [`RouteReport`], so a field has the same name and meaning wherever a
+//! user meets it (the README's changelog lists the names this replaced). The paper's Table 1
+//! is planned once, by [`Comparison::plan`], for the command line, the demo and Python.
+//!
+//! ```
+//! use encroute::grid::{CellSize, VesselProfile};
+//! use encroute::planner::PlanOptions;
+//! use encroute::report::RouteReport;
+//! use encroute::s57::LonLat;
+//! use encroute::Encroute;
+//!
+//! let bay = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/noaa/US4MD81M/US4MD81M.000");
+//! let env = Encroute::builder()
+//!     .chart(bay)
+//!     .vessel(VesselProfile::new(2.5).with_ukc(0.5))
+//!     .cell(CellSize::Degrees(0.005))
+//!     .build()?;
+//! let route = env.plan(
+//!     LonLat::new(-76.370, 38.990),
+//!     LonLat::new(-76.349, 38.410),
+//!     &PlanOptions::default(),
+//! )?;
+//! let report = RouteReport::of(&route);
+//! assert_eq!(report.algorithm, "improved-astar");
+//! assert_eq!(report.waypoints.len(), report.route_nodes);
+//! let json = report.to_map();
+//! assert!(json.contains_key("time_ms") && json.contains_key("cost"));
+//! # Ok::<(), encroute::Error>(())
+//! ```
+
+use encroute_planner::{Route, Snap};
+use encroute_s57::LonLat;
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+use crate::export::waypoint_name;
+
+/// A position as the reports write it: `{"lat": …, "lon": …}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LatLon {
+    /// Latitude, degrees north.
+    pub lat: f64,
+    /// Longitude, degrees east.
+    pub lon: f64,
+}
+
+impl From<LonLat> for LatLon {
+    fn from(p: LonLat) -> Self {
+        Self {
+            lat: p.lat,
+            lon: p.lon,
+        }
+    }
+}
+
+/// An endpoint moved to navigable water ([`PlanOptions::snap`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SnapReport {
+    /// `"start"` or `"goal"`.
+    pub which: String,
+    /// The position asked for.
+    pub from: LatLon,
+    /// Where it was moved.
+    pub to: LatLon,
+    /// How far, metres.
+    pub distance_m: f64,
+    /// In which direction, on an 8-point compass (`"north-east"`).
+    pub direction: String,
+}
+
+impl From<&Snap> for SnapReport {
+    fn from(s: &Snap) -> Self {
+        Self {
+            which: s.which.to_string(),
+            from: s.from.into(),
+            to: s.to.into(),
+            distance_m: s.distance_m,
+            direction: s.direction.to_string(),
+        }
+    }
+}
+
+/// A waypoint of the route: its name (`WP001`, … as every export names it) and position.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WaypointReport {
+    /// The waypoint's name.
+    pub name: String,
+    /// Latitude, degrees north.
+    pub lat: f64,
+    /// Longitude, degrees east.
+    pub lon: f64,
+}
+
+/// What a planned route is: how it was planned, the paper's metrics, and its waypoints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RouteReport {
+    /// The search algorithm's name (`"improved-astar"`, …).
+    pub algorithm: &'static str,
+    /// Whether the safety weights (the paper's eq. 1) were on.
+    pub weights: bool,
+    /// Whether the path was smoothed into few waypoints.
+    pub smoothed: bool,
+    /// Sailing distance along the waypoints, geodesic on WGS-84, nautical miles.
+    pub distance_nm: f64,
+    /// Waypoints (the paper's "route nodes").
+    pub route_nodes: usize,
+    /// Cells the search expanded (the paper's "nodes traversed").
+    pub nodes_traversed: usize,
+    /// Blocked cells next to a cell the legs touch (the paper's "potential hazards").
+    pub potential_hazards: usize,
+    /// Heading changes above the turn threshold (the paper's "route turn times").
+    pub turns: usize,
+    /// Sum of the heading changes, degrees.
+    pub total_turn_deg: f64,
+    /// Smallest distance from the route to a blocked cell of the grid, metres; `None` when
+    /// the grid has no blocked cell.
+    pub min_clearance_m: Option<f64>,
+    /// The search objective of the path: metres, weighted when the search was.
+    pub cost: Option<f64>,
+    /// Wall-clock time of the search, milliseconds.
+    pub time_ms: f64,
+    /// Endpoints moved to navigable water.
+    pub snaps: Vec<SnapReport>,
+    /// The waypoints, in order.
+    pub waypoints: Vec<WaypointReport>,
+}
+
+impl RouteReport {
+    /// The report of `route`.
+    pub fn of(route: &Route) -> Self {
+        let m = &route.metrics;
+        Self {
+            algorithm: route.options.algorithm.name(),
+            weights: route.options.weights,
+            smoothed: route.options.smooth,
+            distance_nm: m.distance_nm,
+            route_nodes: m.route_nodes,
+            nodes_traversed: m.nodes_traversed,
+            potential_hazards: m.potential_hazards,
+            turns: m.turns,
+            total_turn_deg: m.total_turn_deg,
+            min_clearance_m: finite(m.min_clearance_m),
+            cost: finite(route.cost),
+            time_ms: m.search_time.as_secs_f64() * 1000.0,
+            snaps: route.snaps.iter().map(SnapReport::from).collect(),
+            waypoints: route
+                .waypoints
+                .iter()
+                .enumerate()
+                .map(|(i, p)| WaypointReport {
+                    name: waypoint_name(i),
+                    lat: p.lat,
+                    lon: p.lon,
+                })
+                .collect(),
+        }
+    }
+
+    /// The report as a JSON object (keys in sorted order, as `plan route --json` prints them).
+    pub fn to_map(&self) -> Map<String, Value> {
+        match serde_json::to_value(self) {
+            Ok(Value::Object(map)) => map,
+            // A struct of numbers, strings and lists always serialises to an object.
+            _ => Map::new(),
+        }
+    }
+
+    /// The metrics alone: the report without `snaps` and `waypoints`.
+    pub fn metrics_map(&self) -> Map<String, Value> {
+        let mut map = self.to_map();
+        map.remove("snaps");
+        map.remove("waypoints");
+        map
+    }
+}
+
+/// `Some(x)` when `x` is finite: JSON has no infinity.
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
