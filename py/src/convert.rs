@@ -1,9 +1,10 @@
 //! Conversions of chart values to Python objects: attribute values, GeoJSON-like geometry
-//! mappings (`__geo_interface__`) and WKB.
+//! mappings (`__geo_interface__`), WKB, and the facade's JSON reports.
 
 use encroute::s57::{AttrValue, Feature, Geometry, LonLat, Polygon};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
+use serde_json::Value;
 
 /// The attribute value as Python: `int` for enumerations and integers, `list[int]` for lists,
 /// `float`, `str`, and `None` for an attribute present without a value.
@@ -218,4 +219,33 @@ impl Wkb {
         self.points(&p.exterior);
         p.holes.iter().for_each(|h| self.points(h));
     }
+}
+
+/// A JSON value of the facade's reports as Python: `None`, `bool`, `int`, `float`, `str`,
+/// `list` and `dict`, so Python sees the same keys and values as `plan … --json`.
+pub(crate) fn json_value<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_pyobject(py)?.into_any(),
+            (None, Some(i)) => i.into_pyobject(py)?.into_any(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(json_value(py, item)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(map) => {
+            let d = PyDict::new(py);
+            for (key, value) in map {
+                d.set_item(key, json_value(py, value)?)?;
+            }
+            d.into_any()
+        }
+    })
 }

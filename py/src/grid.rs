@@ -15,6 +15,7 @@ use pyo3::types::{PyBytes, PyDict};
 
 use crate::route::{algorithm, metrics_dict, Route};
 use crate::{detached, Error};
+use encroute::comparison::Comparison;
 
 /// A vessel: draft, clearances and the rules it sails by. Lengths in metres.
 #[pyclass(module = "encroute", frozen, eq, from_py_object)]
@@ -579,32 +580,21 @@ impl Grid {
                 .map(|n| algorithm(n))
                 .collect::<Result<_, _>>()?,
         };
-        let grid = Arc::clone(&self.grid);
-        let routes = detached(py, move || {
-            let mut planner = Planner::new(&grid);
-            algorithms
-                .into_iter()
-                .map(|a| {
-                    let options = PlanOptions {
-                        snap,
-                        ..PlanOptions::new(a)
-                    };
-                    Ok(planner.plan(lonlat(start), lonlat(goal), &options)?)
-                })
-                .collect::<Result<Vec<_>, Error>>()
-        })?;
-        routes
-            .iter()
-            .map(|r| {
-                let d = PyDict::new(py);
-                d.set_item("algorithm", r.options.algorithm.name())?;
-                d.set_item("weights", r.options.weights)?;
-                d.set_item("smooth", r.options.smooth)?;
-                let m = metrics_dict(py, &r.metrics)?;
-                d.update(m.as_mapping())?;
-                d.set_item("cost", r.cost)?;
-                Ok(d)
+        let rows: Vec<PlanOptions> = algorithms
+            .into_iter()
+            .map(|a| PlanOptions {
+                snap,
+                ..PlanOptions::new(a)
             })
+            .collect();
+        let grid = Arc::clone(&self.grid);
+        let table = detached(py, move || {
+            Ok(Comparison::plan(&grid, lonlat(start), lonlat(goal), &rows)?)
+        })?;
+        table
+            .reports()
+            .iter()
+            .map(|report| metrics_dict(py, report))
             .collect()
     }
 

@@ -9,6 +9,7 @@ use std::any::Any;
 use std::fmt::Write as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use encroute::fault::{one_line, Classify, Fault};
 use encroute::grid::GridError;
 use encroute::output::OutputError;
 use encroute::planner::PlanError;
@@ -101,50 +102,26 @@ impl From<std::io::Error> for Error {
     }
 }
 
-/// One line as the `plan` command prints it: the error and its causes joined by ": " (a cause
-/// whose text the line already holds is left out), line breaks folded to spaces.
-fn one_line(error: &(dyn std::error::Error + 'static)) -> String {
-    let mut line = String::new();
-    let mut cause = Some(error);
-    while let Some(e) = cause {
-        let text = e.to_string();
-        if !line.contains(&text) {
-            if !line.is_empty() {
-                line.push_str(": ");
-            }
-            line.push_str(&text);
-        }
-        cause = e.source();
-    }
-    line.replace(['\n', '\r'], " ")
-}
-
 impl From<Error> for PyErr {
     fn from(e: Error) -> PyErr {
-        let (kind, message) = match &e {
+        let (fault, message) = match &e {
             // The command line's sentence: what is wrong with the path, and what to give.
-            Error::Chart(e) => (Kind::Chart, encroute::describe_chart_error(e)),
-            Error::Grid(e) => (Kind::Grid, one_line(e.as_ref())),
-            Error::Plan(p) => {
-                let kind = match p.as_ref() {
-                    PlanError::OutsideGrid { .. } | PlanError::Blocked { .. } => Kind::Endpoint,
-                    PlanError::NoPath { .. } => Kind::NoRoute,
-                    PlanError::InvalidOption { .. } => Kind::Option,
-                    _ => Kind::Grid,
-                };
-                (kind, one_line(p.as_ref()))
-            }
+            Error::Chart(e) => (e.fault(), encroute::describe_chart_error(e)),
+            // Arrays or options a grid refuses are GridErrors in Python, as they always were.
+            Error::Grid(e) => (Fault::Grid, one_line(e.as_ref())),
+            Error::Plan(p) => (p.fault(), one_line(p.as_ref())),
             // As `plan info DIR` and `plan route DIR` print them.
-            Error::Portfolio(e) => (Kind::Chart, e.to_string()),
-            Error::OutsideCoverage(m) => (Kind::Endpoint, m.clone()),
-            Error::Output(e) => (Kind::Export, one_line(e.as_ref())),
-            Error::Export(e) => (Kind::Export, one_line(e)),
-            Error::Option(m) => (Kind::Option, m.clone()),
+            Error::Portfolio(e) => (e.fault(), e.to_string()),
+            Error::OutsideCoverage(m) => (Fault::Endpoint, m.clone()),
+            Error::Output(e) => (e.fault(), one_line(e.as_ref())),
+            Error::Export(e) => (e.fault(), one_line(e)),
+            Error::Option(m) => (Fault::Option, m.clone()),
             Error::Internal(m) => (
-                Kind::Internal,
+                Fault::Internal,
                 format!("internal error (a bug in encroute, please report it): {m}"),
             ),
         };
+        let kind = Kind::of(fault);
         Python::attach(|py| match exception(py, kind) {
             Ok(ty) => PyErr::from_type(ty, message),
             Err(err) => err,
@@ -163,6 +140,22 @@ enum Kind {
     Option,
     Export,
     Internal,
+}
+
+impl Kind {
+    /// The class raised for a kind of failure (the facade's [`Fault`], which also gives the
+    /// command line's exit code).
+    fn of(fault: Fault) -> Self {
+        match fault {
+            Fault::Option => Kind::Option,
+            Fault::Chart => Kind::Chart,
+            Fault::Grid => Kind::Grid,
+            Fault::Endpoint => Kind::Endpoint,
+            Fault::NoRoute => Kind::NoRoute,
+            Fault::Output => Kind::Export,
+            _ => Kind::Internal,
+        }
+    }
 }
 
 /// Name, base classes and doc of each exception class.

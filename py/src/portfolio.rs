@@ -441,7 +441,7 @@ impl PortfolioRoute {
     /// clearance their minimum.
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        metrics_dict(py, &self.route.metrics)
+        metrics_dict(py, &self.route.report())
     }
 
     /// The algorithm's name.

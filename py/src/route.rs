@@ -5,11 +5,13 @@ use std::sync::Arc;
 
 use encroute::export::{self, geojson, gpx, mcap, png, rtz, RouteMeta};
 use encroute::grid::{dangers, NavGrid, VesselProfile};
-use encroute::planner::{self, Algorithm, Metrics, Snap};
+use encroute::planner::{self, Algorithm, Snap};
+use encroute::report::RouteReport;
 use encroute::s57::{self, LonLat};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::convert::json_value;
 use crate::{detached, Error};
 
 /// The algorithm named `name` (as `ALGORITHMS` lists them).
@@ -25,18 +27,16 @@ pub(crate) fn algorithm_names() -> Vec<&'static str> {
     Algorithm::ALL.iter().map(|a| a.name()).collect()
 }
 
-/// The metrics of the paper's Table 1 as a dict.
-pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+/// The metrics of a route as a dict: the keys of `plan route --json` (the facade's
+/// [`RouteReport`] without its snaps and waypoints).
+pub(crate) fn metrics_dict<'py>(
+    py: Python<'py>,
+    report: &RouteReport,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("distance_nm", m.distance_nm)?;
-    d.set_item("route_nodes", m.route_nodes)?;
-    d.set_item("nodes_traversed", m.nodes_traversed)?;
-    d.set_item("potential_hazards", m.potential_hazards)?;
-    d.set_item("turns", m.turns)?;
-    d.set_item("total_turn_deg", m.total_turn_deg)?;
-    d.set_item("min_clearance_m", m.min_clearance_m)?;
-    d.set_item("search_time_ms", m.search_time.as_secs_f64() * 1e3)?;
-    d.set_item("path_cost", m.path_cost)?;
+    for (key, value) in report.metrics_map() {
+        d.set_item(key, json_value(py, &value)?)?;
+    }
     Ok(d)
 }
 
@@ -230,7 +230,7 @@ impl Route {
     /// The metrics of the paper's Table 1 (distance in NM, nodes, hazards, turns, …).
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        metrics_dict(py, &self.route.metrics)
+        metrics_dict(py, &RouteReport::of(&self.route))
     }
 
     /// The algorithm's name.

@@ -106,8 +106,9 @@ def test_the_harbour_route_uses_harbour_cells(
     assert route.cells_used == 2 and annapolis.decoded == 2
     assert route.blocked_window is None
     m = route.metrics
-    assert set(m) == {"distance_nm", "route_nodes", "nodes_traversed", "potential_hazards", "turns",
-                      "total_turn_deg", "min_clearance_m", "search_time_ms", "path_cost"}
+    assert set(m) == {"algorithm", "weights", "smoothed", "distance_nm", "route_nodes",
+                      "nodes_traversed", "potential_hazards", "turns", "total_turn_deg",
+                      "min_clearance_m", "cost", "time_ms"}
     assert m["potential_hazards"] == 0 and m["route_nodes"] == len(route) == len(route.waypoints)
     assert 2.5 < m["distance_nm"] < 8
     (lat0, lon0), (lat1, lon1) = route.waypoints[0], route.waypoints[-1]

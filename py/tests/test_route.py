@@ -67,7 +67,7 @@ def test_route_waypoints_and_metrics(grid: encroute.Grid) -> None:
     assert m["distance_nm"] == pytest.approx(legs, rel=5e-3)
     assert 30 < m["distance_nm"] < 45
     assert m["nodes_traversed"] > len(route.path) > len(wps)
-    assert m["search_time_ms"] > 0 and m["path_cost"] == route.cost > 0
+    assert m["time_ms"] > 0 and m["cost"] == route.cost > 0
     assert route.waypoint_cells[0] == grid.cell_of(*START)
     unsmoothed = grid.plan(START, GOAL, smooth=False)
     assert len(unsmoothed) > len(route) and unsmoothed.cost == pytest.approx(route.cost)
@@ -84,7 +84,7 @@ def test_compare_is_table_1(grid_deg: encroute.Grid) -> None:
     assert by["astar"]["cost"] == pytest.approx(by["dijkstra"]["cost"])
     assert by["astar"]["nodes_traversed"] <= by["dijkstra"]["nodes_traversed"]
     keys = {"distance_nm", "route_nodes", "nodes_traversed", "potential_hazards", "turns",
-            "total_turn_deg", "min_clearance_m", "search_time_ms", "path_cost", "cost"}
+            "total_turn_deg", "min_clearance_m", "time_ms", "cost"}
     assert all(keys <= r.keys() for r in rows)
     # The improved A* returns the optimal weighted cost, as a weighted Dijkstra does.
     exact = grid_deg.plan(START, GOAL, "dijkstra", weights=True, smooth=True)

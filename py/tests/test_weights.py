@@ -86,7 +86,7 @@ def test_a_route_detours_around_a_costly_band() -> None:
         # Only cells of weight 1 are entered: the cost is the route's length in metres, which
         # is longer than the straight line but far cheaper than crossing the band.
         assert route.cost == pytest.approx(path_length_m(route.path), rel=1e-9)
-        assert route.metrics["path_cost"] == pytest.approx(route.cost, rel=1e-9)
+        assert route.metrics["cost"] == pytest.approx(route.cost, rel=1e-9)
         assert route.cost == pytest.approx(dijkstra(blocked, weights, (5, 2), (5, 37)), rel=1e-9)
         assert route.cost < path_cost(straight.path, weights) / 3
         assert route.metrics["distance_nm"] > 1.5 * straight.metrics["distance_nm"]

@@ -91,6 +91,12 @@ impl PortfolioRoute {
             .collect()
     }
 
+    /// The route's report (the keys of `plan route --json`): metrics over the whole route,
+    /// snaps and waypoints.
+    pub fn report(&self) -> crate::report::RouteReport {
+        crate::report::RouteReport::of(&self.to_route())
+    }
+
     /// The route as the single-grid exporters take it (GeoJSON, GPX, RTZ): waypoints, metrics,
     /// options and snaps. Its `path` and `waypoint_cells` are empty, since no single grid
     /// holds the route; [`PortfolioEnvironment::overview`](super::PortfolioEnvironment::overview)
