@@ -45,6 +45,7 @@ use crate::region::GridSpec;
 use crate::vessel::VesselProfile;
 use reach::Reach;
 use runs::Mode;
+pub use sources::scale_groups;
 use sources::{pick, Job};
 
 /// Builds the navigability grid of `vessel` on `chart` over the region and cell size of

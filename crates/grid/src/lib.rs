@@ -74,6 +74,7 @@ pub mod vessel;
 
 pub use build::{
     build, build_charts, build_classified, build_optimistic, build_optimistic_classified,
+    scale_groups,
 };
 pub use danger_set::{ClassifiedDanger, DangerSet};
 pub use dangers::{

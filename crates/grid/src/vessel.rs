@@ -81,7 +81,10 @@ impl VesselProfile {
     }
 
     /// Checks that every length is finite and not negative.
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    ///
+    /// # Errors
+    /// One sentence naming the first length that is negative or not finite.
+    pub fn validate(&self) -> Result<(), String> {
         let lengths = [
             ("draft", Some(self.draft)),
             ("under-keel clearance", Some(self.ukc)),

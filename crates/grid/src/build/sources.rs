@@ -95,8 +95,14 @@ fn scale_key(scale: u32) -> u32 {
     }
 }
 
-/// Group of every chart cell: the rank of its scale among the distinct scales, largest first.
-fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
+/// The scale group of every chart cell, `groups[chart][cell]`: the rank of its compilation
+/// scale among the distinct scales of all the charts, largest scale (smallest CSCL
+/// denominator) first as 0, an unknown scale (0) last. Cells of one scale share a group. This
+/// is the ranking by which the grid lets the largest-scale cell govern where cells overlap.
+///
+/// # Errors
+/// [`GridError::TooLarge`] for cells of 65,535 or more distinct scales.
+pub fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
     let mut scales: Vec<u32> = charts
         .iter()
         .flat_map(|c| &c.cells)
