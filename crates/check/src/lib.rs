@@ -9,7 +9,71 @@
 //! A [`Route`] is a list of [`Waypoint`]s; each waypoint after the first says how the leg
 //! arriving at it is sailed ([`LegGeometry`]) and how far the vessel may leave it on either
 //! side (its cross-track distances), as RTZ does.
+//!
+//! # What is checked
+//!
+//! [`check`] gives, for every leg ([`LegCheck`]):
+//! - every **danger** of the danger table for the vessel within the leg's corridor (port and
+//!   starboard half-widths may differ): its class, RCID, cell, why it is dangerous, the
+//!   geodesic distance (0 when the leg crosses it), the side it lies on and the closest points
+//!   on the danger and on the leg ([`DangerFinding`]);
+//! - the **governing cell** of each part of the leg (name, usage band, compilation scale,
+//!   edition, update, and the CATZOC of the M_QUAL polygons the part crosses in that cell), and
+//!   the parts **outside every chart's coverage** ([`CoveragePart`]);
+//!
+//! and for the route its **true clearance** ([`Clearance`]): the distance to the nearest danger
+//! wherever it is, searched outwards up to [`CLEARANCE_SEARCH_M`]. Dangers and parts outside
+//! the coverage are [`Severity::Danger`]; [`RouteCheck::is_clean`] says whether there are none.
+//!
+//! A danger lies in a leg's corridor when its closest point to the leg is within the
+//! half-width of the side it lies on; the corridor's ends are round (a danger just beyond a
+//! waypoint is measured from the waypoint).
+//!
+//! # Overlapping charts
+//!
+//! [`Overlap::BestScale`] (the default): each position is governed by the cell of largest
+//! scale whose coverage holds it (the grid's ranking, [`encroute_grid::scale_groups`]), and a
+//! danger counts only where no finer cell's coverage holds it. [`Overlap::Union`]: every
+//! danger counts everywhere. See [`governing`] for the rule.
+//!
+//! # Geometry
+//!
+//! Distances are geodesic on WGS-84 between the closest points found, which are within about
+//! 1.5 mm of the true closest pair for features within 2 km of the leg: see [`geometry`] for
+//! the shapes (loxodrome, orthodrome, chart edges straight in longitude/latitude) and the bound.
+//! The same measuring serves any table of features through [`RoutePath::near`].
+//!
+//! ```
+//! use encroute_check::{check, CheckOptions, Route};
+//! use encroute_grid::VesselProfile;
+//! use encroute_s57::LonLat;
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/noaa/US4MD81M/US4MD81M.000");
+//! let chart = encroute_s57::open(path)?;
+//! let route = Route::through([LonLat::new(-76.35, 38.70), LonLat::new(-76.37, 38.74)])?;
+//! let vessel = VesselProfile::new(2.0).with_ukc(0.5).with_clearance(50.0);
+//! let report = check(&[&chart], &route, &CheckOptions::new(vessel))?;
+//! for (leg, d) in report.dangers() {
+//!     println!("leg {}: {:?} {} of {} at {:.1} m: {}", leg + 1, d.class, d.rcid, d.cell, d.distance_m, d.why);
+//! }
+//! assert_eq!(report.legs[0].coverage[0].governing.as_ref().unwrap().name, "US4MD81M");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
 
+mod check;
+mod dangers;
+mod error;
+pub mod geometry;
+pub mod governing;
+mod near;
+mod report;
 mod route;
 
+pub use check::{check, CheckOptions, Overlap, CLEARANCE_SEARCH_M};
+pub use error::CheckError;
+pub use near::{Candidate, Hit, RoutePath, Shape, Side};
+pub use report::{
+    Clearance, CoveragePart, DangerFinding, GoverningCell, LegCheck, RouteCheck, Severity,
+};
 pub use route::{Leg, LegGeometry, Route, RouteError, Waypoint};

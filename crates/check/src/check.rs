@@ -1,0 +1,170 @@
+//! The route check: options, and the one function that runs it.
+
+use encroute_grid::VesselProfile;
+use encroute_s57::Chart;
+use rayon::prelude::*;
+
+use crate::dangers::{candidates, classify, DangerRef};
+use crate::error::CheckError;
+use crate::governing::Governing;
+use crate::near::{Candidate, Hit, RoutePath};
+use crate::report::{Clearance, LegCheck, RouteCheck};
+use crate::route::Route;
+
+/// How dangers of overlapping chart cells count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Overlap {
+    /// Where cells overlap, each position is governed by the cell of largest scale (as an
+    /// ECDIS displays them, and as the grid decides): a danger counts only where no finer
+    /// cell's coverage holds it.
+    #[default]
+    BestScale,
+    /// Every cell's dangers count everywhere (for unattended operation).
+    Union,
+}
+
+/// What a check is made for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckOptions {
+    /// The vessel: its safety depth, air draft and restricted-area policy decide what is
+    /// dangerous (the grid's danger table).
+    pub vessel: VesselProfile,
+    /// Half-width of a leg's corridor either side, metres, where the leg has no cross-track
+    /// distance of its own (the vessel's clearance by default).
+    pub corridor_m: f64,
+    /// How dangers of overlapping cells count.
+    pub overlap: Overlap,
+}
+
+/// The true clearance is searched for up to this distance from the route, metres (10 NM):
+/// beyond it [`RouteCheck::clearance`] is `None`.
+pub const CLEARANCE_SEARCH_M: f64 = 18_520.0;
+
+impl CheckOptions {
+    /// Options for `vessel`: its clearance as the default corridor, best-scale overlap.
+    pub fn new(vessel: VesselProfile) -> Self {
+        Self {
+            corridor_m: vessel.clearance,
+            vessel,
+            overlap: Overlap::BestScale,
+        }
+    }
+
+    /// The same options with another default corridor half-width, metres.
+    pub fn with_corridor(mut self, corridor_m: f64) -> Self {
+        self.corridor_m = corridor_m;
+        self
+    }
+
+    /// The same options with another overlap policy.
+    pub fn with_overlap(mut self, overlap: Overlap) -> Self {
+        self.overlap = overlap;
+        self
+    }
+
+    fn validate(&self) -> Result<(), CheckError> {
+        self.vessel
+            .validate()
+            .map_err(|message| CheckError::InvalidInput { message })?;
+        if !(self.corridor_m.is_finite() && self.corridor_m >= 0.0) {
+            return Err(CheckError::InvalidInput {
+                message: format!(
+                    "the corridor half-width must be a finite number of metres ≥ 0, not {}",
+                    self.corridor_m
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Checks a route against the charts' vector geometry: every danger of the danger table for
+/// the vessel within each leg's corridor (the leg's own cross-track distances, or
+/// [`CheckOptions::corridor_m`]), the cells governing each part of each leg (parts outside
+/// every coverage are dangers of their own), and the route's true clearance. Charts are
+/// usually one decoded cell each; every danger names its chart by its index in `charts`.
+/// Runs on rayon's pool.
+///
+/// # Errors
+/// - [`CheckError::InvalidInput`]: a negative or non-finite vessel length or corridor.
+/// - [`CheckError::AntimeridianLeg`], [`CheckError::PolarLeg`]: a leg the check cannot
+///   measure.
+/// - [`CheckError::TooLarge`]: cells of 65,535 or more distinct compilation scales.
+pub fn check(
+    charts: &[&Chart],
+    route: &Route,
+    options: &CheckOptions,
+) -> Result<RouteCheck, CheckError> {
+    options.validate()?;
+    let path = RoutePath::new(route)?;
+    let governing = Governing::new(charts)?;
+    let sets = classify(charts, &options.vessel);
+    let (cands, refs) = candidates(charts, &sets, &governing, options.overlap);
+    let widths: Vec<(f64, f64)> = route
+        .legs()
+        .map(|l| l.corridor_m(options.corridor_m))
+        .collect();
+    let reach = widths.iter().fold(0.0_f64, |m, &(p, s)| m.max(p).max(s));
+    let hits = path.near(&cands, reach);
+    let coverage: Vec<_> = path.legs.par_iter().map(|l| governing.parts(l)).collect();
+    let legs = route
+        .legs()
+        .zip(&hits)
+        .zip(coverage)
+        .zip(&path.legs)
+        .map(|(((leg, hits), coverage), lp)| {
+            let (port_m, starboard_m) = widths[leg.index];
+            LegCheck {
+                index: leg.index,
+                from: leg.from.position,
+                to: leg.to.position,
+                length_m: lp.length_m,
+                port_m,
+                starboard_m,
+                dangers: hits
+                    .iter()
+                    .filter(|h| h.within(port_m, starboard_m))
+                    .map(|h| refs[h.candidate].finding(h))
+                    .collect(),
+                coverage,
+            }
+        })
+        .collect();
+    let clearance = nearest(&path, &cands, &refs, &hits, reach);
+    Ok(RouteCheck {
+        overlap: options.overlap,
+        legs,
+        clearance,
+    })
+}
+
+/// The nearest danger: among the hits already found, else searched for farther and farther
+/// out, up to [`CLEARANCE_SEARCH_M`].
+fn nearest(
+    path: &RoutePath,
+    cands: &[Candidate<'_>],
+    refs: &[DangerRef<'_>],
+    hits: &[Vec<Hit>],
+    reach: f64,
+) -> Option<Clearance> {
+    let best = |hits: &[Vec<Hit>]| {
+        hits.iter()
+            .enumerate()
+            .flat_map(|(leg, h)| h.first().map(|h| (leg, *h)))
+            .min_by(|a, b| {
+                a.1.distance_m
+                    .total_cmp(&b.1.distance_m)
+                    .then(a.1.candidate.cmp(&b.1.candidate))
+            })
+    };
+    let mut found = best(hits);
+    let mut r = reach.max(100.0);
+    while found.is_none() && r < CLEARANCE_SEARCH_M {
+        r = (r * 4.0).min(CLEARANCE_SEARCH_M);
+        found = best(&path.near(cands, r));
+    }
+    found.map(|(leg, h)| Clearance {
+        leg,
+        danger: refs[h.candidate].finding(&h),
+    })
+}

@@ -1,0 +1,536 @@
+//! The geometry a check measures on: each leg cut into short pieces, each run of pieces with a
+//! local conformal projection of its own, and the plane primitives used inside it.
+//!
+//! # The shapes
+//!
+//! - A **loxodrome** leg is the rhumb line: the straight line between its waypoints in the
+//!   Mercator projection of the WGS-84 ellipsoid (isometric latitude ψ linear in longitude).
+//! - An **orthodrome** leg is the geodesic on the WGS-84 ellipsoid (geographiclib).
+//! - A **chart edge** is straight in longitude/latitude between its two vertices, as the
+//!   decoder delivers it and as GDAL, shapely and the grid builder take it.
+//!
+//! # The bound
+//!
+//! A leg is first cut into pieces of at most [`PIECE_M`] (100 m) and the pieces into *chunks*
+//! of at most [`CHUNK_PIECES`] (≤ 5 km), each with a transverse Mercator projection centred on
+//! the chunk ([`LocalProjection`]). Inside a chunk, every leg piece and every chart edge that
+//! is measured is bisected until its chord in the projection passes within [`SAGITTA_M`]
+//! (0.5 mm) of the curve's own midpoint; a curve of nearly constant curvature is farthest from
+//! its chord at the midpoint, so every chord stays within about 0.5 mm of its curve. (At 100 m a
+//! rhumb line or an edge straight in longitude/latitude is off its chord by well under 0.5 mm
+//! below 60° of latitude, so the bisection seldom runs.) The projection is conformal with
+//! point scale `k ≈ 1 + x²/(2R²)` at easting `x` from its central meridian: for a feature
+//! within 2 km of the leg, `x` ≤ 4.5 km and `k − 1` ≤ 2.5 · 10⁻⁷, so a distance of up to
+//! 2 km is measured in the plane within 0.5 mm of its length on the ellipsoid. So the pair of
+//! points the plane finds closest is within about 1.5 mm of the true closest pair's distance,
+//! and the distance **reported** is the geodesic distance (geographiclib's inverse) between
+//! the two points found, which lie on the leg and on the feature. Farther away the relative
+//! error of the choice stays below 10⁻⁶ (25 km), which only the true clearance search reaches.
+//! The tests check the reported distances against geographiclib's inverse and against a
+//! brute-force densified search.
+//!
+//! Legs are refused, not approximated, where this does not hold: a leg across the antimeridian
+//! (its longitudes more than 180° apart) and a leg reaching beyond ±[`MAX_LATITUDE`].
+
+use encroute_grid::LocalProjection;
+use encroute_s57::{LonLat, Polygon};
+use geographiclib_rs::{DirectGeodesic, Geodesic, InverseGeodesic};
+
+use crate::error::CheckError;
+use crate::route::{Leg, LegGeometry};
+
+/// A point of a projection's plane: metres east and north of its origin.
+pub(crate) type Xy = [f64; 2];
+
+/// Longest piece a leg is first cut into, metres.
+pub const PIECE_M: f64 = 100.0;
+/// Largest distance between a piece's chord and its curve at the midpoint, metres.
+pub const SAGITTA_M: f64 = 0.0005;
+/// Pieces of a leg in one chunk (one projection).
+pub const CHUNK_PIECES: usize = 50;
+/// Legs reaching beyond this latitude (degrees, north or south) are refused.
+pub const MAX_LATITUDE: f64 = 85.0;
+/// Deepest bisection of one piece (2¹² sub-pieces): far beyond what any curve below
+/// [`MAX_LATITUDE`] needs; it only bounds the work on nonsense input.
+const MAX_DEPTH: u32 = 12;
+
+/// One leg, cut into chunks of pieces.
+#[derive(Debug, Clone)]
+pub(crate) struct LegPath {
+    pub chunks: Vec<Chunk>,
+    /// Geodesic length of the leg along its pieces, metres.
+    pub length_m: f64,
+    /// `[west, south, east, north]` of the leg's points.
+    pub bbox: [f64; 4],
+}
+
+/// A run of consecutive pieces of a leg with the projection they are measured in.
+#[derive(Debug, Clone)]
+pub(crate) struct Chunk {
+    pub proj: LocalProjection,
+    /// The points of the leg (two or more), on the leg's curve.
+    pub ll: Vec<LonLat>,
+    /// The same points in the chunk's projection.
+    pub xy: Vec<Xy>,
+    /// Geodesic distance along the leg from its start to each point, metres.
+    pub along_m: Vec<f64>,
+    /// `[west, south, east, north]` of the points.
+    pub bbox: [f64; 4],
+}
+
+/// A point on a leg's curve at fraction `f` of the way (not of the length for loxodromes).
+#[derive(Debug, Clone, Copy)]
+enum Curve {
+    Rhumb {
+        from: LonLat,
+        dlat: f64,
+        dlon: f64,
+        psi0: f64,
+        dpsi: f64,
+    },
+    Geodesic {
+        from: LonLat,
+        azi: f64,
+        s: f64,
+    },
+}
+
+/// Isometric latitude on WGS-84, radians (for |lat| < 90°).
+fn isometric(lat: f64) -> f64 {
+    let e =
+        (encroute_grid::projection::WGS84_F * (2.0 - encroute_grid::projection::WGS84_F)).sqrt();
+    let s = lat.to_radians().sin();
+    s.atanh() - e * (e * s).atanh()
+}
+
+impl Curve {
+    fn at(&self, f: f64) -> LonLat {
+        match *self {
+            Curve::Rhumb {
+                from,
+                dlat,
+                dlon,
+                psi0,
+                dpsi,
+            } => {
+                let lat = from.lat + f * dlat;
+                let lon = if dpsi.abs() > 1e-12 {
+                    from.lon + dlon * (isometric(lat) - psi0) / dpsi
+                } else {
+                    from.lon + f * dlon
+                };
+                LonLat::new(lon, lat)
+            }
+            Curve::Geodesic { from, azi, s } => {
+                let (lat, lon): (f64, f64) =
+                    Geodesic::wgs84().direct(from.lat, from.lon, azi, f * s);
+                LonLat::new(lon, lat)
+            }
+        }
+    }
+}
+
+/// Geodesic distance between two positions, metres.
+pub(crate) fn geodesic_m(a: LonLat, b: LonLat) -> f64 {
+    Geodesic::wgs84().inverse(a.lat, a.lon, b.lat, b.lon)
+}
+
+fn bbox_of(pts: &[LonLat]) -> [f64; 4] {
+    pts.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |[w, s, e, n], p| [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
+    )
+}
+
+/// Distance of the chord midpoint from the curve's midpoint in the plane, metres.
+fn sagitta(proj: &LocalProjection, a: Xy, b: Xy, mid: LonLat) -> f64 {
+    let (x, y) = proj.forward(mid.lon, mid.lat);
+    let (cx, cy) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+    (x - cx).hypot(y - cy)
+}
+
+/// Appends the points after `fa` up to `fb` (both on `at`) so every chord is within
+/// [`SAGITTA_M`] of its curve's midpoint: `(fraction, position, plane point)`.
+fn refine(
+    proj: &LocalProjection,
+    at: &dyn Fn(f64) -> LonLat,
+    a: (f64, LonLat, Xy),
+    b: (f64, LonLat, Xy),
+    depth: u32,
+    out: &mut Vec<(f64, LonLat, Xy)>,
+) {
+    let fm = 0.5 * (a.0 + b.0);
+    let mid = at(fm);
+    if depth < MAX_DEPTH && sagitta(proj, a.2, b.2, mid) > SAGITTA_M {
+        let (x, y) = proj.forward(mid.lon, mid.lat);
+        let m = (fm, mid, [x, y]);
+        refine(proj, at, a, m, depth + 1, out);
+        refine(proj, at, m, b, depth + 1, out);
+    } else {
+        out.push(b);
+    }
+}
+
+impl LegPath {
+    /// Cuts a leg into chunks of pieces.
+    ///
+    /// # Errors
+    /// [`CheckError::AntimeridianLeg`] and [`CheckError::PolarLeg`], with the leg's 1-based
+    /// number.
+    pub fn new(leg: &Leg<'_>) -> Result<Self, CheckError> {
+        let (a, b) = (leg.from.position, leg.to.position);
+        let number = leg.index + 1;
+        if (b.lon - a.lon).abs() > 180.0 {
+            return Err(CheckError::AntimeridianLeg { leg: number });
+        }
+        let polar = |p: LonLat| p.lat.abs() > MAX_LATITUDE;
+        if polar(a) || polar(b) {
+            return Err(CheckError::PolarLeg { leg: number });
+        }
+        let g = Geodesic::wgs84();
+        let (s12, azi1, _azi2, _a12): (f64, f64, f64, f64) = g.inverse(a.lat, a.lon, b.lat, b.lon);
+        let curve = match leg.geometry() {
+            LegGeometry::Loxodrome => Curve::Rhumb {
+                from: a,
+                dlat: b.lat - a.lat,
+                dlon: b.lon - a.lon,
+                psi0: isometric(a.lat),
+                dpsi: isometric(b.lat) - isometric(a.lat),
+            },
+            LegGeometry::Orthodrome => Curve::Geodesic {
+                from: a,
+                azi: azi1,
+                s: s12,
+            },
+        };
+        // A rhumb line is at most a few per cent longer than the geodesic below 85°; the
+        // bisection takes care of what the first cut leaves.
+        let pieces = ((s12 / PIECE_M).ceil() as usize).clamp(1, 1 << 22);
+        let fractions: Vec<f64> = (0..=pieces).map(|i| i as f64 / pieces as f64).collect();
+        let at = |f: f64| {
+            if f >= 1.0 {
+                b
+            } else if f <= 0.0 {
+                a
+            } else {
+                curve.at(f)
+            }
+        };
+        let mut chunks = Vec::with_capacity(pieces.div_ceil(CHUNK_PIECES));
+        let mut along = 0.0;
+        for start in (0..pieces).step_by(CHUNK_PIECES) {
+            // Each chunk starts where the previous one ended.
+            let run = &fractions[start..=(start + CHUNK_PIECES).min(pieces)];
+            let centre = at(0.5 * (run[0] + run[run.len() - 1]));
+            let proj = LocalProjection::new(centre.lon, centre.lat);
+            let point = |f: f64| {
+                let p = at(f);
+                let (x, y) = proj.forward(p.lon, p.lat);
+                (f, p, [x, y])
+            };
+            let mut pts = vec![point(run[0])];
+            for w in run.windows(2) {
+                let start = *pts.last().unwrap_or(&point(w[0]));
+                refine(&proj, &at, start, point(w[1]), 0, &mut pts);
+            }
+            let ll: Vec<LonLat> = pts.iter().map(|p| p.1).collect();
+            if ll
+                .iter()
+                .any(|p| polar(*p) || !p.lon.is_finite() || !p.lat.is_finite())
+            {
+                return Err(CheckError::PolarLeg { leg: number });
+            }
+            let mut along_m = Vec::with_capacity(ll.len());
+            along_m.push(along);
+            for w in ll.windows(2) {
+                along += geodesic_m(w[0], w[1]);
+                along_m.push(along);
+            }
+            chunks.push(Chunk {
+                proj,
+                bbox: bbox_of(&ll),
+                xy: pts.iter().map(|p| p.2).collect(),
+                ll,
+                along_m,
+            });
+        }
+        let bbox = chunks.iter().map(|c| c.bbox).fold(
+            [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |[w, s, e, n], b| [w.min(b[0]), s.min(b[1]), e.max(b[2]), n.max(b[3])],
+        );
+        Ok(Self {
+            chunks,
+            length_m: along,
+            bbox,
+        })
+    }
+
+    /// Every point of the leg in order, each once.
+    pub fn points(&self) -> impl Iterator<Item = (LonLat, f64)> + '_ {
+        self.chunks.iter().enumerate().flat_map(|(k, c)| {
+            let skip = usize::from(k > 0);
+            c.ll.iter()
+                .copied()
+                .zip(c.along_m.iter().copied())
+                .skip(skip)
+        })
+    }
+}
+
+/// `bbox` grown by `m` metres on every side (in degrees, generously at its poleward edge).
+pub(crate) fn grow(bbox: [f64; 4], m: f64) -> [f64; 4] {
+    let lat = bbox[1].abs().max(bbox[3].abs()).min(MAX_LATITUDE + 1.0);
+    // 110.5 km per degree of latitude is less than the ellipsoid's shortest.
+    let dlat = m / 110_500.0;
+    let dlon = m / (110_500.0 * (lat + dlat).min(89.0).to_radians().cos());
+    [
+        bbox[0] - dlon,
+        bbox[1] - dlat,
+        bbox[2] + dlon,
+        bbox[3] + dlat,
+    ]
+}
+
+/// Whether two `[west, south, east, north]` boxes meet (closed).
+pub(crate) fn meets(a: &[f64; 4], b: &[f64; 4]) -> bool {
+    a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3]
+}
+
+/// The position at fraction `t` of the way from `a` to `b`, straight in longitude/latitude.
+pub(crate) fn lerp(a: LonLat, b: LonLat, t: f64) -> LonLat {
+    LonLat::new(a.lon + t * (b.lon - a.lon), a.lat + t * (b.lat - a.lat))
+}
+
+fn sub(a: Xy, b: Xy) -> Xy {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn dot(a: Xy, b: Xy) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+pub(crate) fn cross(a: Xy, b: Xy) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// The fraction along `a0 → a1` of the point closest to `p` (0 for a segment of no length).
+pub(crate) fn closest_on_segment(p: Xy, a0: Xy, a1: Xy) -> f64 {
+    let d = sub(a1, a0);
+    let len2 = dot(d, d);
+    if len2 > 0.0 {
+        (dot(sub(p, a0), d) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Where two segments meet, as fractions along each, when they meet at one point (or
+/// overlap: then the first common point along `a`).
+pub(crate) fn intersection(a0: Xy, a1: Xy, b0: Xy, b1: Xy) -> Option<(f64, f64)> {
+    let r = sub(a1, a0);
+    let s = sub(b1, b0);
+    let den = cross(r, s);
+    let qp = sub(b0, a0);
+    if den != 0.0 {
+        let t = cross(qp, s) / den;
+        let u = cross(qp, r) / den;
+        return ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some((t, u));
+    }
+    if cross(qp, r) != 0.0 {
+        return None; // parallel, apart
+    }
+    // Collinear (or degenerate): the first point of `a` lying on `b`, if any.
+    let on_b = |p: Xy| {
+        let u = closest_on_segment(p, b0, b1);
+        let q = [b0[0] + u * s[0], b0[1] + u * s[1]];
+        (sub(p, q) == [0.0, 0.0]).then_some(u)
+    };
+    if let Some(u) = on_b(a0) {
+        return Some((0.0, u));
+    }
+    let r2 = dot(r, r);
+    [b0, b1]
+        .iter()
+        .map(|&q| {
+            (
+                if r2 > 0.0 {
+                    dot(sub(q, a0), r) / r2
+                } else {
+                    0.0
+                },
+                q,
+            )
+        })
+        .filter(|(t, q)| {
+            (0.0..=1.0).contains(t) && sub(*q, [a0[0] + t * r[0], a0[1] + t * r[1]]) == [0.0, 0.0]
+        })
+        .min_by(|x, y| x.0.total_cmp(&y.0))
+        .map(|(t, q)| (t, closest_on_segment(q, b0, b1)))
+}
+
+/// The closest points of two segments: (squared distance, fraction along `a`, along `b`).
+pub(crate) fn closest_segments(a0: Xy, a1: Xy, b0: Xy, b1: Xy) -> (f64, f64, f64) {
+    if let Some((t, u)) = intersection(a0, a1, b0, b1) {
+        return (0.0, t, u);
+    }
+    let at = |s0: Xy, s1: Xy, t: f64| [s0[0] + t * (s1[0] - s0[0]), s0[1] + t * (s1[1] - s0[1])];
+    let d2 = |p: Xy, q: Xy| dot(sub(p, q), sub(p, q));
+    let mut best = (f64::INFINITY, 0.0, 0.0);
+    for (p, t) in [(a0, 0.0), (a1, 1.0)] {
+        let u = closest_on_segment(p, b0, b1);
+        let d = d2(p, at(b0, b1, u));
+        if d < best.0 {
+            best = (d, t, u);
+        }
+    }
+    for (q, u) in [(b0, 0.0), (b1, 1.0)] {
+        let t = closest_on_segment(q, a0, a1);
+        let d = d2(q, at(a0, a1, t));
+        if d < best.0 {
+            best = (d, t, u);
+        }
+    }
+    best
+}
+
+/// Whether `p` lies inside the ring by the even-odd rule, straight edges in
+/// longitude/latitude (a ring of fewer than three positions holds nothing).
+fn ring_holds(ring: &[LonLat], p: LonLat) -> bool {
+    let n = ring.len();
+    if n < 3 {
+        return false;
+    }
+    let mut odd = false;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        if (a.lat > p.lat) != (b.lat > p.lat) {
+            let x = a.lon + (p.lat - a.lat) / (b.lat - a.lat) * (b.lon - a.lon);
+            if p.lon < x {
+                odd = !odd;
+            }
+        }
+    }
+    odd
+}
+
+/// Whether the polygon (its exterior less its holes) holds `p`.
+pub(crate) fn polygon_holds(poly: &Polygon, p: LonLat) -> bool {
+    ring_holds(&poly.exterior, p) && !poly.holes.iter().any(|h| ring_holds(h, p))
+}
+
+/// The fractions along `a → b` (straight in longitude/latitude) where it crosses an edge of
+/// one of the polygons' rings, in order, with 0 and 1.
+pub(crate) fn cuts<'p>(
+    a: LonLat,
+    b: LonLat,
+    polygons: impl Iterator<Item = &'p Polygon>,
+) -> Vec<f64> {
+    let bb = bbox_of(&[a, b]);
+    let mut ts = vec![0.0, 1.0];
+    let xy = |p: LonLat| [p.lon, p.lat];
+    for poly in polygons {
+        for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
+            for e in ring.windows(2) {
+                if !meets(&bb, &bbox_of(e)) {
+                    continue;
+                }
+                if let Some((t, _)) = intersection(xy(a), xy(b), xy(e[0]), xy(e[1])) {
+                    ts.push(t);
+                }
+            }
+        }
+    }
+    ts.sort_unstable_by(f64::total_cmp);
+    ts.dedup();
+    ts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::route::{Route, Waypoint};
+
+    fn leg_path(a: LonLat, b: LonLat, geometry: LegGeometry) -> LegPath {
+        let mut w = Waypoint::at(b);
+        w.leg = geometry;
+        let route = Route::new(None, vec![Waypoint::at(a), w]).unwrap();
+        let leg = route.legs().next().unwrap();
+        LegPath::new(&leg).unwrap()
+    }
+
+    #[test]
+    fn legs_are_cut_into_short_pieces_on_their_curve() {
+        let (a, b) = (LonLat::new(-76.4, 38.9), LonLat::new(-76.2, 39.0));
+        for geometry in [LegGeometry::Loxodrome, LegGeometry::Orthodrome] {
+            let p = leg_path(a, b, geometry);
+            let pts: Vec<_> = p.points().collect();
+            assert_eq!(pts[0].0, a);
+            assert_eq!(pts.last().unwrap().0, b);
+            assert!(pts.windows(2).all(|w| w[1].1 - w[0].1 <= PIECE_M * 1.01));
+            let direct = geodesic_m(a, b);
+            assert!(p.length_m >= direct - 1e-6 && p.length_m < direct * 1.0001);
+        }
+        // A loxodrome keeps its course: the isometric latitude is linear in longitude.
+        let p = leg_path(a, b, LegGeometry::Loxodrome);
+        let slope = (isometric(b.lat) - isometric(a.lat)) / (b.lon - a.lon);
+        for (q, _) in p.points() {
+            let want = isometric(a.lat) + slope * (q.lon - a.lon);
+            assert!((isometric(q.lat) - want).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn degenerate_legs_do_not_panic() {
+        let a = LonLat::new(10.0, 50.0);
+        let p = leg_path(a, a, LegGeometry::Loxodrome);
+        assert_eq!(p.length_m, 0.0);
+        let p = leg_path(a, a, LegGeometry::Orthodrome);
+        assert_eq!(p.length_m, 0.0);
+        let across = Route::through([LonLat::new(179.9, 0.0), LonLat::new(-179.9, 0.0)]).unwrap();
+        let leg = across.legs().next().unwrap();
+        assert!(matches!(
+            LegPath::new(&leg),
+            Err(CheckError::AntimeridianLeg { leg: 1 })
+        ));
+        let polar = Route::through([LonLat::new(0.0, 80.0), LonLat::new(1.0, 89.0)]).unwrap();
+        let leg = polar.legs().next().unwrap();
+        assert!(matches!(
+            LegPath::new(&leg),
+            Err(CheckError::PolarLeg { leg: 1 })
+        ));
+    }
+
+    #[test]
+    fn segments_meet_and_keep_apart() {
+        assert_eq!(
+            intersection([0.0, 0.0], [2.0, 0.0], [1.0, -1.0], [1.0, 1.0]),
+            Some((0.5, 0.5))
+        );
+        assert_eq!(
+            intersection([0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]),
+            None
+        );
+        assert_eq!(
+            intersection([0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [3.0, 0.0]),
+            Some((0.5, 0.0))
+        );
+        assert_eq!(
+            intersection([0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]),
+            Some((0.0, 0.0))
+        );
+        let (d2, t, u) = closest_segments([0.0, 0.0], [2.0, 0.0], [1.0, 1.0], [3.0, 3.0]);
+        assert_eq!((d2, t, u), (1.0, 0.5, 0.0));
+        let (d2, _, _) = closest_segments([0.0, 0.0], [0.0, 0.0], [3.0, 4.0], [3.0, 4.0]);
+        assert_eq!(d2, 25.0);
+    }
+}

@@ -1,0 +1,188 @@
+//! What a check finds: per leg its dangers and the cells governing it, and the route's true
+//! clearance, each finding with its severity.
+
+use encroute_s57::{LonLat, ObjectClass};
+
+use crate::near::Side;
+use crate::Overlap;
+
+/// How serious a finding is (IEC 61174 speaks of alarms, warnings and indications).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    /// Worth knowing (the governing chart of a part of the route).
+    Information,
+    /// To be looked at before sailing (areas with special conditions).
+    Warning,
+    /// Not to be sailed as it is: a danger in a leg's corridor or a leg outside every chart's
+    /// coverage.
+    Danger,
+}
+
+/// A danger of the danger table within a leg's corridor (or, for [`Clearance`], the nearest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DangerFinding {
+    /// Index of the chart in the slice given to [`check`](crate::check).
+    pub chart: usize,
+    /// Index of the feature in that chart's [`features`](encroute_s57::Chart::features).
+    pub feature: usize,
+    /// Its object class.
+    pub class: ObjectClass,
+    /// Its record identification number (FRID RCID).
+    pub rcid: u32,
+    /// The name of its chart cell.
+    pub cell: String,
+    /// Why it is dangerous for the vessel (the danger table's words, e.g. `"depth area DRVAL1
+    /// 0 m < safety depth 3 m"`).
+    pub why: String,
+    /// Geodesic distance from the leg, metres (0 when the leg crosses it).
+    pub distance_m: f64,
+    /// Whether the leg crosses it.
+    pub crossed: bool,
+    /// Which side of the leg it lies on.
+    pub side: Side,
+    /// The point of the danger closest to the leg (where the leg first meets it, if crossed).
+    pub on_danger: LonLat,
+    /// The point of the leg closest to the danger.
+    pub on_leg: LonLat,
+    /// Distance along the leg from its start to `on_leg`, metres.
+    pub along_m: f64,
+}
+
+impl DangerFinding {
+    /// Always [`Severity::Danger`].
+    pub fn severity(&self) -> Severity {
+        Severity::Danger
+    }
+}
+
+/// The cell that governs a part of a leg.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GoverningCell {
+    /// Index of the chart in the slice given to [`check`](crate::check).
+    pub chart: usize,
+    /// Index of the cell in that chart's [`cells`](encroute_s57::Chart::cells).
+    pub cell: usize,
+    /// The cell name.
+    pub name: String,
+    /// Its intended usage (navigational purpose, band): 1 overview … 6 berthing.
+    pub usage: u8,
+    /// Its compilation scale denominator (0 unknown).
+    pub scale: u32,
+    /// Its edition.
+    pub edition: u32,
+    /// The last update applied.
+    pub update: u32,
+    /// CATZOC of its M_QUAL polygons the part crosses, ascending (1 A1 … 5 D, 6 unassessed;
+    /// empty where the cell has no M_QUAL there or none with CATZOC).
+    pub catzoc: Vec<u32>,
+}
+
+/// A part of a leg governed by one cell, or by none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoveragePart {
+    /// Where it starts.
+    pub from: LonLat,
+    /// Where it ends.
+    pub to: LonLat,
+    /// Distance along the leg to `from`, metres.
+    pub from_m: f64,
+    /// Distance along the leg to `to`, metres.
+    pub to_m: f64,
+    /// The governing cell; `None`: outside every chart's coverage.
+    pub governing: Option<GoverningCell>,
+}
+
+impl CoveragePart {
+    /// [`Severity::Danger`] outside every coverage, else [`Severity::Information`].
+    pub fn severity(&self) -> Severity {
+        if self.governing.is_some() {
+            Severity::Information
+        } else {
+            Severity::Danger
+        }
+    }
+}
+
+/// The check of one leg.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegCheck {
+    /// 0-based number of the leg.
+    pub index: usize,
+    /// Its start.
+    pub from: LonLat,
+    /// Its end.
+    pub to: LonLat,
+    /// Its geodesic length along its geometry, metres.
+    pub length_m: f64,
+    /// The corridor to port, metres.
+    pub port_m: f64,
+    /// The corridor to starboard, metres.
+    pub starboard_m: f64,
+    /// Every danger within the corridor, nearest first.
+    pub dangers: Vec<DangerFinding>,
+    /// The leg in parts by governing cell, in order along it.
+    pub coverage: Vec<CoveragePart>,
+}
+
+impl LegCheck {
+    /// The parts of the leg outside every chart's coverage.
+    pub fn uncovered(&self) -> impl Iterator<Item = &CoveragePart> + '_ {
+        self.coverage.iter().filter(|p| p.governing.is_none())
+    }
+
+    /// Whether the leg has no danger in its corridor and no part outside the coverage.
+    pub fn is_clean(&self) -> bool {
+        self.dangers.is_empty() && self.uncovered().next().is_none()
+    }
+}
+
+/// The true clearance of a route: its nearest danger, wherever it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// 0-based number of the leg nearest to it.
+    pub leg: usize,
+    /// The danger, with its distance and closest points.
+    pub danger: DangerFinding,
+}
+
+impl Clearance {
+    /// Geodesic distance from the route to the nearest danger, metres.
+    pub fn distance_m(&self) -> f64 {
+        self.danger.distance_m
+    }
+}
+
+/// The check of a whole route.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RouteCheck {
+    /// The overlap policy it was made under.
+    pub overlap: Overlap,
+    /// Each leg's check, in order.
+    pub legs: Vec<LegCheck>,
+    /// The nearest danger to the route, `None` when there is none within
+    /// [`CLEARANCE_SEARCH_M`](crate::CLEARANCE_SEARCH_M).
+    pub clearance: Option<Clearance>,
+}
+
+impl RouteCheck {
+    /// Whether no leg has a danger in its corridor or a part outside the coverage.
+    pub fn is_clean(&self) -> bool {
+        self.legs.iter().all(LegCheck::is_clean)
+    }
+
+    /// The most serious finding: [`Severity::Danger`] unless the route is clean.
+    pub fn severity(&self) -> Severity {
+        if self.is_clean() {
+            Severity::Information
+        } else {
+            Severity::Danger
+        }
+    }
+
+    /// Every danger in a corridor, leg by leg.
+    pub fn dangers(&self) -> impl Iterator<Item = (usize, &DangerFinding)> + '_ {
+        self.legs
+            .iter()
+            .flat_map(|l| l.dangers.iter().map(move |d| (l.index, d)))
+    }
+}
