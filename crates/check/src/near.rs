@@ -476,3 +476,146 @@ fn area_mask_edges(polys: &[Polygon], mask: &[&Polygon], near: &[f64; 4], probe:
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(w: f64, s: f64, e: f64, n: f64) -> Polygon {
+        let ring = [(w, s), (e, s), (e, n), (w, n), (w, s)];
+        Polygon {
+            exterior: ring.iter().map(|&(x, y)| LonLat::new(x, y)).collect(),
+            holes: vec![],
+        }
+    }
+
+    fn path(pts: &[(f64, f64)]) -> RoutePath {
+        RoutePath::new(
+            &Route::through(pts.iter().map(|&(lon, lat)| LonLat::new(lon, lat))).unwrap(),
+        )
+        .unwrap()
+    }
+
+    fn bbox(g: &Geometry) -> Option<[f64; 4]> {
+        let pts: Vec<LonLat> = match g {
+            Geometry::Point(p) => vec![*p],
+            Geometry::Line(c) => c.iter().flatten().copied().collect(),
+            Geometry::Area(p) => p.iter().flat_map(|p| p.exterior.iter().copied()).collect(),
+            _ => vec![],
+        };
+        pts.iter().fold(None, |acc: Option<[f64; 4]>, p| {
+            Some(match acc {
+                None => [p.lon, p.lat, p.lon, p.lat],
+                Some([w, s, e, n]) => [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
+            })
+        })
+    }
+
+    fn candidate<'a>(g: &'a Geometry, mask: Vec<&'a Polygon>) -> Candidate<'a> {
+        Candidate {
+            shape: Shape::Geometry(g),
+            bbox: bbox(g),
+            mask,
+        }
+    }
+
+    #[test]
+    fn sides_distances_and_crossings() {
+        // A leg north along 10° E; an island 0.001° west, a point east, an area it crosses.
+        let p = path(&[(10.0, 50.0), (10.0, 50.01)]);
+        let west = Geometry::Area(vec![square(9.998, 50.004, 9.999, 50.006)]);
+        let east = Geometry::Point(LonLat::new(10.0005, 50.005));
+        let across = Geometry::Area(vec![square(9.9, 50.008, 10.1, 50.02)]);
+        let line = Geometry::Line(vec![vec![
+            LonLat::new(9.99, 50.002),
+            LonLat::new(10.01, 50.002),
+        ]]);
+        let cands = [
+            candidate(&west, vec![]),
+            candidate(&east, vec![]),
+            candidate(&across, vec![]),
+            candidate(&line, vec![]),
+        ];
+        let hits = &p.near(&cands, 200.0)[0];
+        assert_eq!(hits.len(), 4);
+        let by = |i: usize| hits.iter().find(|h| h.candidate == i).unwrap();
+        assert_eq!(by(0).side, Side::Port);
+        assert!(
+            (by(0).distance_m - 71.7).abs() < 0.1,
+            "{}",
+            by(0).distance_m
+        );
+        assert_eq!(by(1).side, Side::Starboard);
+        assert!((by(1).distance_m - by(0).distance_m / 2.0).abs() < 0.01);
+        assert!(by(2).crossed && by(2).distance_m == 0.0);
+        assert!(
+            (by(2).on_leg.lat - 50.008).abs() < 1e-9,
+            "{:?}",
+            by(2).on_leg
+        );
+        assert!(by(3).crossed && (by(3).on_leg.lat - 50.002).abs() < 1e-9);
+        assert!(by(1).within(0.0, 40.0) && !by(1).within(100.0, 30.0));
+        // Out of reach: nothing.
+        assert!(p.near(&cands[..2], 20.0)[0].is_empty());
+    }
+
+    #[test]
+    fn a_mask_takes_away_what_it_covers() {
+        let p = path(&[(10.0, 50.0), (10.0, 50.01)]);
+        let area = Geometry::Area(vec![square(9.99, 50.004, 10.01, 50.006)]);
+        // The mask covers the area where the leg crosses it, leaving its two ends 0.005° away.
+        let mask = square(9.995, 50.0, 10.005, 50.01);
+        let hits = &p.near(&[candidate(&area, vec![&mask])], 1000.0)[0];
+        assert_eq!(hits.len(), 1);
+        assert!(!hits[0].crossed);
+        // 0.005° of longitude at 50° N is about 358 m.
+        assert!(
+            (hits[0].distance_m - 358.4).abs() < 0.5,
+            "{}",
+            hits[0].distance_m
+        );
+        assert!(
+            (hits[0].on_feature.lon.abs() - 9.995).abs() < 1e-9
+                || (hits[0].on_feature.lon - 10.005).abs() < 1e-9
+        );
+        // A point under the mask is gone; an area the mask cuts is measured to the mask's edge.
+        let under = Geometry::Point(LonLat::new(10.001, 50.005));
+        assert!(p.near(&[candidate(&under, vec![&mask])], 1000.0)[0].is_empty());
+        let big = Geometry::Area(vec![square(9.9, 50.02, 10.1, 50.03)]);
+        let part = square(9.9, 50.015, 10.1, 50.025);
+        let hits = &p.near(&[candidate(&big, vec![&part])], 2000.0)[0];
+        // What is left starts at 50.025° N: 0.015° of latitude north of the leg's end.
+        assert!(
+            (hits[0].on_feature.lat - 50.025).abs() < 1e-9,
+            "{:?}",
+            hits[0]
+        );
+        let want = geodesic_m(LonLat::new(10.0, 50.01), LonLat::new(10.0, 50.025));
+        assert!(
+            (hits[0].distance_m - want).abs() < 1e-6,
+            "{}",
+            hits[0].distance_m
+        );
+        assert_eq!(hits[0].side, Side::Ahead);
+    }
+
+    #[test]
+    fn degenerate_geometry_does_not_panic() {
+        let p = path(&[(10.0, 50.0), (10.0, 50.0)]);
+        let empty = Geometry::Area(vec![Polygon::default()]);
+        let repeated = Geometry::Line(vec![vec![LonLat::new(10.0, 50.0); 3], vec![]]);
+        let nan = Geometry::Point(LonLat::new(f64::NAN, 50.0));
+        let cands = [
+            candidate(&empty, vec![]),
+            candidate(&repeated, vec![]),
+            Candidate {
+                shape: Shape::Geometry(&nan),
+                bbox: Some([9.0, 49.0, 11.0, 51.0]),
+                mask: vec![],
+            },
+        ];
+        let hits = &p.near(&cands, 100.0)[0];
+        assert_eq!(hits.len(), 1);
+        assert!(hits[0].crossed && hits[0].candidate == 1);
+    }
+}
