@@ -34,7 +34,9 @@
 //! [`Overlap::BestScale`] (the default): each position is governed by the cell of largest
 //! scale whose coverage holds it (the grid's ranking, [`encroute_grid::scale_groups`]), and a
 //! danger counts only where no finer cell's coverage holds it. [`Overlap::Union`]: every
-//! danger counts everywhere. See [`governing`] for the rule.
+//! danger counts everywhere. See [`governing`] for the rule. [`unmatched_dangers`] lists the
+//! point dangers of smaller-scale cells that best scale leaves out and the larger-scale cell
+//! does not chart nearby, for the user to review.
 //!
 //! # Geometry
 //!
@@ -69,6 +71,7 @@ pub mod governing;
 mod near;
 mod report;
 mod route;
+mod unmatched;
 
 pub use check::{check, CheckOptions, Overlap, CLEARANCE_SEARCH_M};
 pub use error::CheckError;
@@ -77,3 +80,4 @@ pub use report::{
     Clearance, CoveragePart, DangerFinding, GoverningCell, LegCheck, RouteCheck, Severity,
 };
 pub use route::{Leg, LegGeometry, Route, RouteError, Waypoint};
+pub use unmatched::{unmatched_dangers, UnmatchedDanger};

@@ -325,3 +325,72 @@ fn a_leg_outside_every_chart_is_a_danger() {
     );
     assert!(!r.is_clean());
 }
+
+#[test]
+fn point_dangers_of_the_band_4_cell_unmatched_under_the_harbour_cell() {
+    let charts = [us4(), us5()];
+    let found = encroute_check::unmatched_dangers(&charts, &vessel(), 100.0).unwrap();
+    assert!(!found.is_empty());
+    let sets: Vec<_> = charts
+        .iter()
+        .map(|c| encroute_grid::DangerSet::of_chart(c, &vessel()))
+        .collect();
+    // The harbour cell's point dangers, by class, for an independent look.
+    let harbour_points = |class: ObjectClass| -> Vec<LonLat> {
+        sets[1]
+            .dangers()
+            .iter()
+            .filter(|d| us5().features[d.feature].objl == class)
+            .filter_map(|d| match (d.point, &us5().features[d.feature].geometry) {
+                (Some(p), _) => Some(p),
+                (None, Geometry::Point(p)) => Some(*p),
+                _ => None,
+            })
+            .collect()
+    };
+    for u in &found {
+        assert_eq!(
+            (u.chart, u.cell.as_str(), u.under.as_str()),
+            (0, "US4MD81M", "US5MD1MC")
+        );
+        // Inside the harbour cell's coverage box.
+        assert!(
+            (-76.5..=-76.425).contains(&u.position.lon)
+                && (38.925..=39.0).contains(&u.position.lat)
+        );
+        let nearest = harbour_points(u.class)
+            .iter()
+            .map(|&q| geodesic(u.position, q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest > 100.0,
+            "{u:?}: a harbour {:?} is {nearest} m away",
+            u.class
+        );
+    }
+    // A pile and one shallow sounding (0.3 m) of the band-4 cell.
+    let what: Vec<_> = found
+        .iter()
+        .map(|u| (u.class, u.rcid, u.why.as_str()))
+        .collect();
+    assert_eq!(
+        what,
+        [
+            (ObjectClass::PILPNT, 7437, "pile"),
+            (
+                ObjectClass::SOUNDG,
+                7839,
+                "sounding 0.3 m < safety depth 3 m"
+            )
+        ],
+        "{found:#?}"
+    );
+    // Farther than any two points of the harbour cell, everything has a match but what the
+    // harbour cell has no danger of the same class for at all.
+    let all = encroute_check::unmatched_dangers(&charts, &vessel(), 20_000.0).unwrap();
+    assert!(all.iter().all(|u| harbour_points(u.class).is_empty()
+        && sets[1]
+            .dangers()
+            .iter()
+            .all(|d| us5().features[d.feature].objl != u.class)));
+}
