@@ -24,8 +24,9 @@
 //! 2 km is measured in the plane within 0.5 mm of its length on the ellipsoid. So the pair of
 //! points the plane finds closest is within about 1.5 mm of the true closest pair's distance,
 //! and the distance **reported** is the geodesic distance (geographiclib's inverse) between
-//! the two points found, which lie on the leg and on the feature. Farther away the relative
-//! error of the choice stays below 10⁻⁶ (25 km), which only the true clearance search reaches.
+//! the two points found, which lie on the leg and on the feature. Farther away, within the
+//! true clearance search ([`CLEARANCE_SEARCH_M`](crate::CLEARANCE_SEARCH_M), 18.52 km), the
+//! relative error of the choice stays below 10⁻⁵.
 //! The tests check the reported distances against geographiclib's inverse and against a
 //! brute-force densified search.
 //!
@@ -52,7 +53,7 @@ pub const CHUNK_PIECES: usize = 50;
 pub const MAX_LATITUDE: f64 = 85.0;
 /// Deepest bisection of one piece (2¹² sub-pieces): far beyond what any curve below
 /// [`MAX_LATITUDE`] needs; it only bounds the work on nonsense input.
-const MAX_DEPTH: u32 = 12;
+pub(crate) const MAX_DEPTH: u32 = 12;
 
 /// One leg, cut into chunks of pieces.
 #[derive(Debug, Clone)]
@@ -235,7 +236,7 @@ impl LegPath {
             };
             let mut pts = vec![point(run[0])];
             for w in run.windows(2) {
-                let start = *pts.last().unwrap_or(&point(w[0]));
+                let start = pts.last().copied().unwrap_or_else(|| point(w[0]));
                 refine(&proj, &at, start, point(w[1]), 0, &mut pts);
             }
             let ll: Vec<LonLat> = pts.iter().map(|p| p.1).collect();
@@ -487,6 +488,21 @@ mod tests {
             let want = isometric(a.lat) + slope * (q.lon - a.lon);
             assert!((isometric(q.lat) - want).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn an_orthodrome_is_the_geodesic_and_a_loxodrome_is_not() {
+        // 300 km from Lisbon to the west-north-west: the two differ by far more than the bound.
+        let (a, b) = (LonLat::new(-9.14, 38.71), LonLat::new(-12.5, 40.0));
+        let direct = geodesic_m(a, b);
+        let gap = |geometry| {
+            let p = leg_path(a, b, geometry);
+            p.points()
+                .map(|(q, _)| geodesic_m(a, q) + geodesic_m(q, b) - direct)
+                .fold(0.0_f64, f64::max)
+        };
+        assert!(gap(LegGeometry::Orthodrome) < 1e-6);
+        assert!(gap(LegGeometry::Loxodrome) > 1.0);
     }
 
     #[test]

@@ -20,7 +20,7 @@ use rayon::prelude::*;
 use crate::error::CheckError;
 use crate::geometry::{
     closest_on_segment, closest_segments, cross, cuts, geodesic_m, grow, lerp, meets,
-    polygon_holds, Chunk, LegPath, Xy, SAGITTA_M,
+    polygon_holds, Chunk, LegPath, Xy, MAX_DEPTH, SAGITTA_M,
 };
 use crate::route::Route;
 
@@ -43,6 +43,39 @@ pub struct Candidate<'a> {
     pub bbox: Option<[f64; 4]>,
     /// Polygons inside which it does not count (closed: their boundary too).
     pub mask: Vec<&'a Polygon>,
+}
+
+impl<'a> Candidate<'a> {
+    /// A candidate of this shape, its box computed from its finite vertices, with no mask.
+    pub fn new(shape: Shape<'a>) -> Self {
+        let mut pts: Vec<LonLat> = Vec::new();
+        match shape {
+            Shape::Point(p) => pts.push(p),
+            Shape::Geometry(Geometry::Point(p)) => pts.push(*p),
+            Shape::Geometry(Geometry::Soundings(s)) => {
+                pts.extend(s.iter().map(|s| LonLat::new(s.lon, s.lat)))
+            }
+            Shape::Geometry(Geometry::Line(chains)) => pts.extend(chains.iter().flatten()),
+            Shape::Geometry(Geometry::Area(polys)) => {
+                pts.extend(polys.iter().flat_map(rings).flatten())
+            }
+            Shape::Geometry(Geometry::None) => {}
+        }
+        let bbox = pts
+            .iter()
+            .filter(|p| p.lon.is_finite() && p.lat.is_finite())
+            .fold(None, |acc: Option<[f64; 4]>, p| {
+                Some(match acc {
+                    None => [p.lon, p.lat, p.lon, p.lat],
+                    Some([w, s, e, n]) => [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
+                })
+            });
+        Self {
+            shape,
+            bbox,
+            mask: Vec::new(),
+        }
+    }
 }
 
 /// Which side of a leg a feature lies on, looking along the leg.
@@ -265,7 +298,7 @@ impl Probe<'_> {
             let m = fwd(0.5 * (s.0 + e.0));
             let mid = [0.5 * (s.2[0] + e.2[0]), 0.5 * (s.2[1] + e.2[1])];
             let sag = (m.2[0] - mid[0]).hypot(m.2[1] - mid[1]);
-            if depth < 12 && sag > SAGITTA_M {
+            if depth < MAX_DEPTH && sag > SAGITTA_M {
                 // Second half last, so the first half is taken next: points stay in order.
                 stack.push((m, e, depth + 1));
                 stack.push((s, m, depth + 1));
@@ -348,9 +381,10 @@ fn edge_box(a: LonLat, b: LonLat) -> [f64; 4] {
 fn measure(leg: &LegPath, c: &Candidate<'_>, reach_m: f64) -> Option<Hit> {
     let bbox = c.bbox?;
     let mut best: Option<Best> = None;
-    // The plane distance of a geodesic distance d is at most d·(1 + 10⁻⁶) within reach of
-    // any chunk (see the module doc of `geometry`): a little slack keeps the edge cases.
-    let reach = reach_m * (1.0 + 1e-6) + 0.01;
+    // The plane distance of a geodesic distance d is at most d·(1 + 10⁻⁵) within the
+    // clearance search of any chunk (see the module doc of `geometry`): the slack keeps what
+    // the plane puts just beyond the reach; the geodesic distance decides in the end.
+    let reach = reach_m * (1.0 + 1e-5) + 0.01;
     let points: Vec<LonLat> = match c.shape {
         Shape::Point(p) => vec![p],
         Shape::Geometry(Geometry::Point(p)) => vec![*p],
@@ -496,26 +530,10 @@ mod tests {
         .unwrap()
     }
 
-    fn bbox(g: &Geometry) -> Option<[f64; 4]> {
-        let pts: Vec<LonLat> = match g {
-            Geometry::Point(p) => vec![*p],
-            Geometry::Line(c) => c.iter().flatten().copied().collect(),
-            Geometry::Area(p) => p.iter().flat_map(|p| p.exterior.iter().copied()).collect(),
-            _ => vec![],
-        };
-        pts.iter().fold(None, |acc: Option<[f64; 4]>, p| {
-            Some(match acc {
-                None => [p.lon, p.lat, p.lon, p.lat],
-                Some([w, s, e, n]) => [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
-            })
-        })
-    }
-
     fn candidate<'a>(g: &'a Geometry, mask: Vec<&'a Polygon>) -> Candidate<'a> {
         Candidate {
-            shape: Shape::Geometry(g),
-            bbox: bbox(g),
             mask,
+            ..Candidate::new(Shape::Geometry(g))
         }
     }
 
