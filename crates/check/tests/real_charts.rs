@@ -4,7 +4,9 @@
 
 use std::sync::OnceLock;
 
-use encroute_check::{check, CheckOptions, DangerFinding, Overlap, Route, RouteCheck, Side};
+use encroute_check::{
+    check, CheckOptions, DangerFinding, Overlap, Route, RouteCheck, Side, Waypoint,
+};
 use encroute_grid::VesselProfile;
 use encroute_s57::{Chart, Geometry, LonLat, ObjectClass};
 use geographiclib_rs::{Geodesic, InverseGeodesic};
@@ -146,6 +148,21 @@ fn a_route_past_a_wreck_of_unknown_depth_finds_it_inside_the_clearance() {
     let r = check(&[us4()], &route(&pts), &narrow).unwrap();
     assert!(r.is_clean());
     assert_eq!(r.clearance.unwrap().danger.rcid, 3754);
+    // The leg's own cross-track distances (as RTZ gives them) decide, side by side: the
+    // wreck lies 19.2 m to port, so 15 m to port misses it however wide starboard is, and
+    // 25 m to port finds it.
+    let with_xtd = |port: f64, starboard: f64| {
+        let mut to = Waypoint::at(LonLat::new(-76.395619, 38.654102));
+        to.xtd_port_m = Some(port);
+        to.xtd_starboard_m = Some(starboard);
+        let from = Waypoint::at(LonLat::new(-76.395619, 38.644102));
+        let route = Route::new(None, vec![from, to]).unwrap();
+        check(&[us4()], &route, &CheckOptions::new(vessel())).unwrap()
+    };
+    assert!(with_xtd(15.0, 100.0).is_clean());
+    let r = with_xtd(25.0, 5.0);
+    assert_eq!(r.legs[0].dangers.len(), 1);
+    assert_eq!((r.legs[0].port_m, r.legs[0].starboard_m), (25.0, 5.0));
 }
 
 #[test]
