@@ -56,10 +56,18 @@
 //! # Ok::<(), encroute_grid::GridError>(())
 //! ```
 //!
+//! [`areas`] is the table of areas for which special conditions exist, beside the danger
+//! table: traffic separation schemes, restricted and military practice areas, caution, cable
+//! and pipeline areas, anchorages, marine farms, … — for each S-57 class what it means to a
+//! mariner. [`special_areas`] lists and describes them on a chart (class, RESTRN values with
+//! their names, categories, ORIENT, INFORM/TXTDSC, names), and [`lane_heading`] classifies a
+//! course against a traffic lane's direction (along, across, against: COLREG Rule 10).
+//!
 //! Exports: [`NavGrid::blocked_mask`], [`NavGrid::weights`], [`NavGrid::neighbour_counts`] and
 //! [`NavGrid::geo_transform`] give what a PNG or NumPy writer needs.
 #![deny(missing_docs)]
 
+pub mod areas;
 mod build;
 mod clearance;
 mod coverage;
@@ -72,6 +80,10 @@ mod raster;
 pub mod region;
 pub mod vessel;
 
+pub use areas::{
+    lane_heading, special_area, special_areas, AreaKind, AreaRule, LaneHeading, Restriction,
+    SpecialArea, AREA_TABLE,
+};
 pub use build::{
     build, build_charts, build_classified, build_optimistic, build_optimistic_classified,
 };
