@@ -8,7 +8,9 @@
 //! [`special_area`] describes one feature of a class of the table, [`special_areas`] every such
 //! feature of a chart. Every class code, attribute code and value name below is taken from the
 //! S-57 Edition 3.1 object catalogue (IHO S-57 Appendix A), which the decoder embeds
-//! (`encroute_s57::catalogue`) and the tests check these tables against.
+//! (`encroute_s57::catalogue`) and the tests check these tables against; the few values added
+//! to S-57 after that catalogue (RESTRN 16–27, CATREA 27 and 28) are listed apart
+//! ([`RESTRN_AFTER_EDITION_3_1`], [`CATREA_AFTER_EDITION_3_1`]).
 //!
 //! | class | kind | what it means to a mariner |
 //! |---|---|---|
