@@ -22,27 +22,15 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-// The subcommands live in `src/bin/plan/` (a directory, so Cargo does not take each file for a
-// binary of its own).
-#[path = "plan/common.rs"]
 mod common;
-#[path = "plan/compare.rs"]
 mod compare;
-#[path = "plan/demo.rs"]
 mod demo;
-#[path = "plan/failure.rs"]
 mod failure;
-#[path = "plan/features.rs"]
 mod features;
-#[path = "plan/grid.rs"]
 mod grid;
-#[path = "plan/info.rs"]
 mod info;
-#[path = "plan/portfolio_info.rs"]
 mod portfolio_info;
-#[path = "plan/route.rs"]
 mod route;
-#[path = "plan/voyage.rs"]
 mod voyage;
 
 use common::Context;

@@ -71,10 +71,17 @@ fn chart() -> Result<PathBuf, Failure> {
                 "the demo chart {DEMO_CHART} was not found under the current directory, the \
                  executable's directory or {}; run plan from a clone of the repository, or plan \
                  on your own charts with plan route",
-                env!("CARGO_MANIFEST_DIR")
+                repository().display()
             ),
         )
     })
+}
+
+/// The repository this binary was built from (two levels above this package), where
+/// `find_demo_chart` looks last.
+fn repository() -> &'static Path {
+    let package = Path::new(env!("CARGO_MANIFEST_DIR"));
+    package.ancestors().nth(2).unwrap_or(package)
 }
 
 /// Table 1 on `env` for the demo's endpoints.

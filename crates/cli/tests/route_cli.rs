@@ -12,7 +12,7 @@ use encroute::s57::LonLat;
 use encroute::Encroute;
 use serde_json::Value;
 
-use common::{fails, files_in, isolated_water, json, ok, plan_in, MD, SI, SJ};
+use common::{fails, files_in, isolated_water, json, ok, plan_in, workspace_root, MD, SI, SJ};
 
 const FROM: &str = "38.990,-76.370";
 const TO: &str = "38.410,-76.349";
@@ -277,7 +277,7 @@ fn a_route_across_the_two_adjacent_alaska_cells() {
     let d = doc["distance_nm"].as_f64().unwrap();
     assert!((5.0..6.0).contains(&d), "{d} NM");
     // Every leg stays in free cells of the same grid built by the library.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = workspace_root();
     let env = Encroute::builder()
         .charts([root.join(SI), root.join(SJ)])
         .vessel(VesselProfile::new(2.0).with_ukc(0.5))
@@ -503,7 +503,7 @@ fn bad_input_gives_one_sentence_its_exit_code_and_no_file() {
         "{line}"
     );
     assert!(line.contains("they cover 38.3"), "{line}");
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = workspace_root();
     let env = Encroute::builder()
         .chart(root.join(MD))
         .vessel(VesselProfile::new(2.5).with_ukc(0.5))
