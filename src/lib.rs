@@ -1,10 +1,11 @@
 //! encroute: safe global route planning for unmanned surface vehicles on S-57 charts.
 //!
 //! The facade over the workspace: the decoder ([`s57`]), the navigability grid ([`grid`]) and
-//! the planner ([`planner`]), plus the writers the `plan` command line uses: chart features
-//! as GeoJSON ([`features_geojson`]), grids as NumPy arrays ([`npy`], [`grid_export`]) and as
-//! PNG ([`grid_png`]), positions as mariners write them ([`coords`]), and output files that are
-//! never left half-written ([`output`]).
+//! the planner ([`planner`]), plus every writer in [`export`]: routes as GeoJSON, GPX, RTZ,
+//! MCAP and PNG, chart features as GeoJSON ([`export::features_geojson`]), grids as NumPy
+//! arrays ([`export::npy`], [`export::grid_npy`]) and as PNG ([`export::grid_png`]); positions
+//! as mariners write them ([`coords`]), and output files that are never left half-written
+//! ([`output`]).
 //!
 //! # From charts to a route
 //!
@@ -82,10 +83,6 @@ pub mod coords;
 pub mod export;
 pub mod facade;
 pub mod fault;
-pub mod features_geojson;
-pub mod grid_export;
-pub mod grid_png;
-pub mod npy;
 pub mod output;
 pub mod report;
 pub mod voyage;

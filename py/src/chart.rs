@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use encroute::features_geojson::write_feature_collection;
+use encroute::export::features_geojson::write_feature_collection;
 use encroute::grid::{build, GridSpec};
 use encroute::s57::{self, CellInfo, ObjectClass, OpenOptions, Polygon, Severity};
 use pyo3::prelude::*;

@@ -38,10 +38,14 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use encroute_s57::LonLat;
 
+pub mod features_geojson;
 mod font;
 pub mod geojson;
 pub mod gpx;
+pub mod grid_npy;
+pub mod grid_png;
 pub mod mcap;
+pub mod npy;
 pub mod png;
 pub mod rtz;
 

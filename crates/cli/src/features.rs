@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use encroute::features_geojson::write_feature_collection;
+use encroute::export::features_geojson::write_feature_collection;
 use encroute::output::write_atomic;
 use encroute::s57::{Chart, Feature, ObjectClass};
 

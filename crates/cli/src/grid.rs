@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use encroute::export::grid_npy::write_npy;
+use encroute::export::grid_png::{auto_scale, write_grid_png};
 use encroute::grid::{Frame, GridError, NavGrid};
-use encroute::grid_export::write_npy;
-use encroute::grid_png::{auto_scale, write_grid_png};
 use encroute::output::AtomicFiles;
 use serde_json::json;
 

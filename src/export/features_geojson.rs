@@ -14,7 +14,7 @@
 //! collection: the writer streams, and the caller's `Write` should be buffered.
 //!
 //! ```
-//! use encroute::features_geojson::write_feature_collection;
+//! use encroute::export::features_geojson::write_feature_collection;
 //! use encroute::s57::Chart;
 //!
 //! let chart = Chart::default();

@@ -9,7 +9,7 @@
 //! let frame = Frame::Degrees { west: 0.0, north: 1.0, dlon: 0.1, dlat: 0.1 };
 //! let grid = NavGrid::from_mask(frame, 3, 2, &[true, false, false, false, false, false]).unwrap();
 //! let mut png = Vec::new();
-//! encroute::grid_png::write_grid_png(&mut png, &grid, 2).unwrap();
+//! encroute::export::grid_png::write_grid_png(&mut png, &grid, 2).unwrap();
 //! assert_eq!(&png[1..4], b"PNG");
 //! ```
 

@@ -7,7 +7,7 @@
 //!
 //! ```
 //! let mut out = Vec::new();
-//! encroute::npy::write_u8_bool(&mut out, &[2, 3], &[0, 1, 0, 1, 1, 0]).unwrap();
+//! encroute::export::npy::write_u8_bool(&mut out, &[2, 3], &[0, 1, 0, 1, 1, 0]).unwrap();
 //! assert_eq!(&out[..6], b"\x93NUMPY");
 //! // A 128-byte header (padded to a multiple of 64), then one byte per value.
 //! assert_eq!(out.len(), 128 + 6);

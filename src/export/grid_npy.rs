@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use encroute_grid::{Frame, NavGrid};
 use serde_json::{json, Value};
 
-use crate::npy;
+use crate::export::npy;
 use crate::output::{AtomicFiles, OutputError};
 
 /// The three file names for `--npy PREFIX`: blocked mask, weights, sidecar.
