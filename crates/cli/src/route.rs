@@ -5,6 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
 use encroute::coords::{format_dm, position_arg};
 use encroute::export::{geojson, gpx, mcap, png, rtz, waypoint_name, RouteMeta};
@@ -44,8 +45,8 @@ pub struct RouteArgs {
     #[command(flatten)]
     pub grid: GridArgs,
     /// The search algorithm.
-    #[arg(long, value_enum, default_value_t = AlgorithmArg::ImprovedAstar)]
-    algorithm: AlgorithmArg,
+    #[arg(long, default_value_t = Algorithm::ImprovedAStar, value_parser = algorithm_parser())]
+    algorithm: Algorithm,
     /// Safety weights on or off (default: on for improved-astar and theta-star, off for
     /// dijkstra and astar).
     #[arg(long, value_enum, value_name = "on|off")]
@@ -93,28 +94,25 @@ pub struct EndpointArgs {
     pub to: LonLat,
 }
 
-/// `--algorithm` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AlgorithmArg {
-    /// The paper's improved A*: safety weights and pilot quantity.
-    ImprovedAstar,
-    /// A* with the Euclidean heuristic.
-    Astar,
-    /// Dijkstra's algorithm.
-    Dijkstra,
-    /// Theta*: any-angle search with integrated segment costs.
-    ThetaStar,
-}
+/// The `--algorithm` values in the order `--help` lists them, each with its help line; the
+/// names and their parsing are the planner's ([`Algorithm::name`], `Algorithm::from_str`).
+const ALGORITHMS: [(Algorithm, &str); 4] = [
+    (
+        Algorithm::ImprovedAStar,
+        "The paper's improved A*: safety weights and pilot quantity",
+    ),
+    (Algorithm::AStar, "A* with the Euclidean heuristic"),
+    (Algorithm::Dijkstra, "Dijkstra's algorithm"),
+    (
+        Algorithm::ThetaStar,
+        "Theta*: any-angle search with integrated segment costs",
+    ),
+];
 
-impl From<AlgorithmArg> for Algorithm {
-    fn from(a: AlgorithmArg) -> Self {
-        match a {
-            AlgorithmArg::ImprovedAstar => Algorithm::ImprovedAStar,
-            AlgorithmArg::Astar => Algorithm::AStar,
-            AlgorithmArg::Dijkstra => Algorithm::Dijkstra,
-            AlgorithmArg::ThetaStar => Algorithm::ThetaStar,
-        }
-    }
+/// Parses `--algorithm`: one of [`ALGORITHMS`]' names, exactly as written.
+fn algorithm_parser() -> impl TypedValueParser<Value = Algorithm> {
+    PossibleValuesParser::new(ALGORITHMS.map(|(a, help)| PossibleValue::new(a.name()).help(help)))
+        .try_map(|name| name.parse::<Algorithm>().map_err(|e| e.to_string()))
 }
 
 /// `--weights` values.
@@ -129,7 +127,7 @@ pub enum OnOff {
 impl RouteArgs {
     /// The planner options these arguments describe.
     pub fn options(&self) -> PlanOptions {
-        let algorithm = Algorithm::from(self.algorithm);
+        let algorithm = self.algorithm;
         PlanOptions {
             algorithm,
             weights: self
@@ -541,7 +539,19 @@ mod tests {
         let o = parse(&["--algorithm", "theta-star", "--snap", "200"]).unwrap();
         assert!(o.weights && o.snap == Some(200.0));
         assert!(parse(&["--algorithm", "bfs"]).is_err());
+        // Names are matched exactly, as clap matches value names.
+        assert!(parse(&["--algorithm", "Dijkstra"]).is_err());
         assert!(parse(&["--weights", "maybe"]).is_err());
         assert!(parse(&["--snap", "-3"]).is_err());
+    }
+
+    #[test]
+    fn the_algorithm_option_offers_every_algorithm_once() {
+        let mut listed: Vec<Algorithm> = ALGORITHMS.iter().map(|(a, _)| *a).collect();
+        let mut all = Algorithm::ALL.to_vec();
+        let key = |a: &Algorithm| a.name();
+        listed.sort_by_key(key);
+        all.sort_by_key(key);
+        assert_eq!(listed, all);
     }
 }
