@@ -128,11 +128,24 @@ pub fn write_feature<W: Write + ?Sized>(
         }
     }
     w.raw(b"},\"geometry\":")?;
-    write_geometry(&mut w, &feature.geometry)?;
+    geometry_json(&mut w, &feature.geometry)?;
     w.raw(b"}")
 }
 
-fn write_geometry<W: Write + ?Sized>(w: &mut Out<'_, W>, geometry: &Geometry) -> io::Result<()> {
+/// Writes `geometry` as an RFC 7946 GeoJSON geometry object, `null` for no geometry or an empty
+/// one: a point as `Point`, soundings as a `MultiPoint` of `[lon, lat, depth]`, lines as
+/// `LineString` (`MultiLineString` when the edges do not chain), areas as `Polygon`
+/// (`MultiPolygon`). Keys in the order `type`, `coordinates`; numbers in their shortest
+/// round-trip form (serde_json's), `null` when not finite. The one GeoJSON geometry writer:
+/// features here, dangers in [`crate::export::geojson::geometry`].
+///
+/// # Errors
+/// Any I/O error from `out`.
+pub fn write_geometry<W: Write + ?Sized>(out: &mut W, geometry: &Geometry) -> io::Result<()> {
+    geometry_json(&mut Out(out), geometry)
+}
+
+fn geometry_json<W: Write + ?Sized>(w: &mut Out<'_, W>, geometry: &Geometry) -> io::Result<()> {
     match geometry {
         Geometry::None => w.raw(b"null"),
         Geometry::Point(p) => {

@@ -19,9 +19,10 @@ use std::path::Path;
 
 use encroute_grid::{Danger, DangerShape};
 use encroute_planner::Route;
-use encroute_s57::{Chart, Geometry, LonLat, Polygon};
+use encroute_s57::{Chart, Geometry, LonLat};
 use serde_json::{json, Map, Value};
 
+use super::features_geojson::write_geometry;
 use super::{line_positions, waypoint_name, RouteMeta};
 use crate::output::{write_atomic, OutputError};
 
@@ -111,7 +112,7 @@ pub fn dangers_collection(chart: &Chart, dangers: &[Danger<'_>]) -> Value {
             let feature = chart.features.get(d.feature)?;
             let geometry = match d.shape {
                 DangerShape::Geometry(g) => geometry(g)?,
-                DangerShape::Point(p) => json!({ "type": "Point", "coordinates": position(p) }),
+                DangerShape::Point(p) => geometry(&Geometry::Point(p))?,
             };
             let cell = chart
                 .cells
@@ -132,45 +133,20 @@ pub fn dangers_collection(chart: &Chart, dangers: &[Danger<'_>]) -> Value {
     json!({ "type": "FeatureCollection", "features": features })
 }
 
-/// A chart geometry as a GeoJSON geometry value, or `None` for no geometry.
+/// A chart geometry as a GeoJSON geometry value, or `None` for no geometry or an empty one:
+/// what [`write_geometry`] writes (the chart features' writer), read back. Numbers keep their
+/// exact value (serde_json reads the shortest round-trip form back to the same `f64`).
 pub fn geometry(g: &Geometry) -> Option<Value> {
-    let v = match g {
-        Geometry::None => return None,
-        Geometry::Point(p) => json!({ "type": "Point", "coordinates": position(*p) }),
-        Geometry::Soundings(s) => json!({
-            "type": "MultiPoint",
-            "coordinates": s.iter().map(|s| json!([s.lon, s.lat, s.depth])).collect::<Vec<_>>(),
-        }),
-        Geometry::Line(chains) => match chains.as_slice() {
-            [one] => json!({ "type": "LineString", "coordinates": ring(one) }),
-            many => json!({
-                "type": "MultiLineString",
-                "coordinates": many.iter().map(|c| ring(c)).collect::<Vec<_>>(),
-            }),
-        },
-        Geometry::Area(polygons) => match polygons.as_slice() {
-            [one] => json!({ "type": "Polygon", "coordinates": polygon(one) }),
-            many => json!({
-                "type": "MultiPolygon",
-                "coordinates": many.iter().map(polygon).collect::<Vec<_>>(),
-            }),
-        },
-    };
-    Some(v)
+    let mut bytes = Vec::new();
+    // cannot fail: writing to a Vec, then reading back JSON we wrote.
+    write_geometry(&mut bytes, g).ok()?;
+    serde_json::from_slice::<Value>(&bytes)
+        .ok()
+        .filter(|v| !v.is_null())
 }
 
 fn position(p: LonLat) -> Value {
     json!([p.lon, p.lat])
-}
-
-fn ring(points: &[LonLat]) -> Vec<Value> {
-    points.iter().map(|&p| position(p)).collect()
-}
-
-fn polygon(p: &Polygon) -> Vec<Vec<Value>> {
-    std::iter::once(ring(&p.exterior))
-        .chain(p.holes.iter().map(|h| ring(h)))
-        .collect()
 }
 
 /// A number, or `null` when it is not finite (JSON has no infinity).
