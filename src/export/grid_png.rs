@@ -17,6 +17,8 @@ use std::io::{self, Write};
 
 use encroute_grid::NavGrid;
 
+use super::png_encode;
+
 /// Colour of blocked cells (land buff, as paper charts print land).
 pub const BLOCKED: [u8; 3] = [222, 200, 140];
 /// Colour of free cells with one blocked neighbour (light amber); more neighbours darken it
@@ -77,12 +79,14 @@ pub fn write_grid_png<W: Write>(out: W, grid: &NavGrid, scale: u32) -> io::Resul
             ))
         }
     };
-    let mut encoder = png::Encoder::new(out, pw, ph);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::Fast);
-    let mut writer = encoder.write_header().map_err(png_error)?;
-    let mut stream = writer.stream_writer().map_err(png_error)?;
+    let mut writer = png_encode::writer(
+        out,
+        pw,
+        ph,
+        png::ColorType::Rgb,
+        Some(png::Compression::Fast),
+    )?;
+    let mut stream = writer.stream_writer().map_err(png_encode::error)?;
     let mut row = vec![0u8; pw as usize * 3];
     for r in 0..h as usize {
         let base = r * w as usize;
@@ -96,14 +100,7 @@ pub fn write_grid_png<W: Write>(out: W, grid: &NavGrid, scale: u32) -> io::Resul
             stream.write_all(&row)?;
         }
     }
-    stream.finish().map_err(png_error)
-}
-
-fn png_error(e: png::EncodingError) -> io::Error {
-    match e {
-        png::EncodingError::IoError(e) => e,
-        other => io::Error::other(other.to_string()),
-    }
+    stream.finish().map_err(png_encode::error)
 }
 
 #[cfg(test)]

@@ -47,6 +47,7 @@ pub mod grid_png;
 pub mod mcap;
 pub mod npy;
 pub mod png;
+mod png_encode;
 pub mod rtz;
 
 /// What every export says about the route besides its geometry.

@@ -25,7 +25,7 @@ use tiny_skia::{
     PremultipliedColorU8, Rect, Stroke, StrokeDash, Transform,
 };
 
-use super::{font, invalid, RouteMeta};
+use super::{font, invalid, png_encode, RouteMeta};
 use crate::output::{write_atomic, OutputError};
 
 /// Colour of land (LNDARE), the buff of paper charts.
@@ -210,8 +210,12 @@ pub fn write_png<W: Write>(
     options: &PngOptions,
 ) -> io::Result<()> {
     let pm = render(scene, options)?;
-    let bytes = pm.encode_png().map_err(io::Error::other)?;
-    out.write_all(&bytes)
+    let (width, height) = (pm.width(), pm.height());
+    // RGBA with straight alpha, as PNG stores it (tiny-skia keeps it premultiplied).
+    let rgba = pm.take_demultiplied();
+    let mut writer = png_encode::writer(&mut out, width, height, ::png::ColorType::Rgba, None)?;
+    writer.write_image_data(&rgba).map_err(png_encode::error)?;
+    writer.finish().map_err(png_encode::error)
 }
 
 /// Draws the scene and writes it as PNG to `path` atomically.
