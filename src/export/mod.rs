@@ -1,10 +1,13 @@
-//! Route exports, each in a format that a reader we did not write accepts: GeoJSON
+//! Every writer, each in a format that a reader we did not write accepts. Routes: GeoJSON
 //! (RFC 7946, [`geojson`]), GPX 1.1 ([`gpx`]), RTZ 1.0 for ECDIS (IEC 61174, [`rtz`]), MCAP for
-//! Foxglove ([`mod@mcap`]) and a PNG picture of the chart with the route ([`mod@png`]).
+//! Foxglove ([`mod@mcap`]) and a PNG picture of the chart with the route ([`mod@png`]). Charts:
+//! their features as GeoJSON, streamed ([`features_geojson`], whose geometry writer the route
+//! exports' dangers use too). Grids: NumPy arrays with a JSON sidecar ([`grid_npy`], on the
+//! `.npy` format writer [`npy`]) and a PNG ([`grid_png`], encoded as the route picture is).
 //!
-//! Every writer writes to any [`std::io::Write`] and has a `*_file` twin that writes a file
-//! atomically through [`crate::output::write_atomic`] (a temporary file in the same directory,
-//! renamed when complete), so a route file is never left half-written.
+//! Every route writer writes to any [`std::io::Write`] and has a `*_file` twin that writes a
+//! file atomically through [`crate::output::write_atomic`] (a temporary file in the same
+//! directory, renamed when complete), so a route file is never left half-written.
 //!
 //! Positions are written as the planner computed them: in the XML formats with Rust's shortest
 //! decimal form that reads back to the same `f64` (never an exponent, as `xsd:decimal`
