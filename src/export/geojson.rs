@@ -2,12 +2,13 @@
 //! `LineString` through the waypoints (longitude, latitude), with the metrics as properties,
 //! followed by one `Point` Feature per waypoint.
 //!
-//! Properties of the route Feature: `kind` (`"route"`), `name`, `distance_nm`, `route_nodes`,
-//! `nodes_traversed`, `potential_hazards`, `turns`, `total_turn_deg`, `min_clearance_m`
-//! (`null` when the grid has no blocked cell: the clearance is unbounded), `cost` (the search
-//! objective, metres, weighted when the search was), `time_ms` (search time), `algorithm`,
-//! `weights`, `smoothed`, and `snaps` (endpoints moved to navigable water: which, from, to,
-//! distance in metres). Properties of a waypoint: `kind` (`"waypoint"`), `index` (0-based),
+//! Properties of the route Feature: `kind` (`"route"`), `name`, and the route's report
+//! ([`RouteReport`], the keys of `plan route --json`) without its waypoints: `distance_nm`,
+//! `route_nodes`, `nodes_traversed`, `potential_hazards`, `turns`, `total_turn_deg`,
+//! `min_clearance_m` (`null` when the grid has no blocked cell: the clearance is unbounded),
+//! `cost` (the search objective, metres, weighted when the search was), `time_ms` (search
+//! time), `algorithm`, `weights`, `smoothed`, and `snaps` (endpoints moved to navigable water:
+//! which, from and to as `{lat, lon}`, distance in metres, direction). Properties of a waypoint: `kind` (`"waypoint"`), `index` (0-based),
 //! `name` ([`waypoint_name`]).
 //!
 //! [`dangers_collection`] writes the dangers of a chart for one vessel the same way (one
@@ -22,6 +23,8 @@ use encroute_planner::Route;
 use encroute_s57::{Chart, Geometry, LonLat};
 use serde_json::{json, Map, Value};
 
+use crate::report::RouteReport;
+
 use super::features_geojson::write_geometry;
 use super::{line_positions, waypoint_name, RouteMeta};
 use crate::output::{write_atomic, OutputError};
@@ -33,36 +36,11 @@ use crate::output::{write_atomic, OutputError};
 /// not a WGS-84 position.
 pub fn route_collection(route: &Route, meta: &RouteMeta) -> io::Result<Value> {
     let line = line_positions(&route.waypoints)?;
-    let m = &route.metrics;
-    let snaps: Vec<Value> = route
-        .snaps
-        .iter()
-        .map(|s| {
-            json!({
-                "which": s.which.to_string(),
-                "from": position(s.from),
-                "to": position(s.to),
-                "distance_m": s.distance_m,
-            })
-        })
-        .collect();
-    let properties = json!({
-        "kind": "route",
-        "name": meta.name,
-        "distance_nm": m.distance_nm,
-        "route_nodes": m.route_nodes,
-        "nodes_traversed": m.nodes_traversed,
-        "potential_hazards": m.potential_hazards,
-        "turns": m.turns,
-        "total_turn_deg": m.total_turn_deg,
-        "min_clearance_m": finite(m.min_clearance_m),
-        "cost": finite(route.cost),
-        "time_ms": m.search_time.as_secs_f64() * 1000.0,
-        "algorithm": route.options.algorithm.name(),
-        "weights": route.options.weights,
-        "smoothed": route.options.smooth,
-        "snaps": snaps,
-    });
+    let report = RouteReport::of(route);
+    let mut properties = report.metrics_map();
+    properties.insert("snaps".into(), json!(report.snaps));
+    properties.insert("kind".into(), json!("route"));
+    properties.insert("name".into(), json!(meta.name));
     let mut features = Vec::with_capacity(route.waypoints.len() + 1);
     features.push(json!({
         "type": "Feature",
@@ -147,15 +125,6 @@ pub fn geometry(g: &Geometry) -> Option<Value> {
 
 fn position(p: LonLat) -> Value {
     json!([p.lon, p.lat])
-}
-
-/// A number, or `null` when it is not finite (JSON has no infinity).
-fn finite(x: f64) -> Value {
-    if x.is_finite() {
-        json!(x)
-    } else {
-        Value::Null
-    }
 }
 
 /// The properties object of the route Feature of a collection made by [`route_collection`].

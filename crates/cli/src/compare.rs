@@ -11,7 +11,9 @@ use serde_json::{json, Value};
 
 use crate::common::{metres, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
-use crate::route::{environment, grid_json, metrics_json, plan_failure, EndpointArgs};
+use encroute::report::RouteReport;
+
+use crate::route::{environment, grid_json, plan_failure, EndpointArgs};
 
 /// Options of `plan compare`.
 #[derive(Debug, Args)]
@@ -48,7 +50,7 @@ pub fn rows_json(table: &Comparison) -> Value {
     table
         .rows
         .iter()
-        .map(|r| Value::Object(metrics_json(r)))
+        .map(|r| Value::Object(RouteReport::of(r).metrics_map()))
         .collect()
 }
 

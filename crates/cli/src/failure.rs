@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use encroute::fault::{push_cause, Fault};
+
 /// The exit codes of `plan` (documented in `plan --help` and the README).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exit {
@@ -19,6 +21,20 @@ pub enum Exit {
     Route = 5,
     /// 6: an output file could not be written.
     Output = 6,
+}
+
+impl From<Fault> for Exit {
+    /// The exit code of a kind of failure ([`Fault::exit_code`] is the documented number).
+    fn from(fault: Fault) -> Self {
+        match fault {
+            Fault::Option => Exit::Usage,
+            Fault::Chart => Exit::Chart,
+            Fault::Grid => Exit::Grid,
+            Fault::Endpoint | Fault::NoRoute => Exit::Route,
+            Fault::Output => Exit::Output,
+            _ => Exit::Internal,
+        }
+    }
 }
 
 /// A failed subcommand: the exit code and the error with its causes.
@@ -60,19 +76,13 @@ impl Failure {
 }
 
 impl fmt::Display for Failure {
-    /// One line: the error and its causes joined by ": " (a cause whose text the line already
-    /// holds is left out), line breaks folded to spaces.
+    /// One line, as the library words every error ([`encroute::fault::one_line`]): the error
+    /// and its causes joined by ": " (a cause whose text the line already holds is left out),
+    /// line breaks folded to spaces.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut line = String::new();
         for cause in self.error.chain() {
-            let text = cause.to_string();
-            if line.contains(&text) {
-                continue;
-            }
-            if !line.is_empty() {
-                line.push_str(": ");
-            }
-            line.push_str(&text);
+            push_cause(&mut line, &cause.to_string());
         }
         f.write_str(&line.replace(['\n', '\r'], " "))
     }

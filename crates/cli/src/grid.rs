@@ -8,6 +8,7 @@ use std::time::Instant;
 use clap::Args;
 use encroute::export::grid_npy::write_npy;
 use encroute::export::grid_png::{auto_scale, write_grid_png};
+use encroute::fault::Classify;
 use encroute::grid::{Frame, GridError, NavGrid};
 use encroute::output::AtomicFiles;
 use serde_json::json;
@@ -58,10 +59,7 @@ fn risky_count(grid: &NavGrid) -> usize {
 }
 
 fn grid_exit(e: &GridError) -> Exit {
-    match e {
-        GridError::InvalidInput { .. } => Exit::Usage,
-        _ => Exit::Grid,
-    }
+    e.fault().into()
 }
 
 fn frame_text(grid: &NavGrid) -> String {

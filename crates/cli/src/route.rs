@@ -10,9 +10,11 @@ use clap::{Args, ValueEnum};
 use encroute::coords::{format_dm, position_arg};
 use encroute::export::{geojson, gpx, mcap, png, rtz, waypoint_name, RouteMeta};
 use encroute::facade::{covers_charts, Environment};
+use encroute::fault::Classify;
 use encroute::grid::{Frame, GridError, NavGrid, VesselProfile};
 use encroute::output::AtomicFiles;
 use encroute::planner::{Algorithm, PlanError, PlanOptions, Position, Route};
+use encroute::report::RouteReport;
 use encroute::s57::LonLat;
 use encroute::Error;
 use serde_json::{json, Value};
@@ -167,10 +169,7 @@ pub fn environment(
 }
 
 pub fn grid_failure(e: GridError) -> Failure {
-    let exit = match e {
-        GridError::InvalidInput { .. } => Exit::Usage,
-        _ => Exit::Grid,
-    };
+    let exit = e.fault().into();
     Failure::new(exit, anyhow::Error::new(e).context("cannot build the grid"))
 }
 
@@ -330,15 +329,6 @@ impl Outputs<'_> {
     }
 }
 
-/// A number for JSON, `null` when not finite.
-pub fn finite(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
-}
-
 /// The grid in JSON: shape and cell size.
 pub fn grid_json(env: &Environment) -> Value {
     grid_json_of(env.grid(), env.vessel())
@@ -362,61 +352,9 @@ pub fn grid_json_of(g: &NavGrid, vessel: &VesselProfile) -> Value {
     })
 }
 
-/// The metrics of a route in JSON (the names of `--json`).
-pub fn metrics_json(route: &Route) -> serde_json::Map<String, Value> {
-    let m = &route.metrics;
-    let fields = [
-        ("algorithm", json!(route.options.algorithm.name())),
-        ("weights", json!(route.options.weights)),
-        ("smoothed", json!(route.options.smooth)),
-        ("distance_nm", json!(m.distance_nm)),
-        ("route_nodes", json!(m.route_nodes)),
-        ("nodes_traversed", json!(m.nodes_traversed)),
-        ("potential_hazards", json!(m.potential_hazards)),
-        ("turns", json!(m.turns)),
-        ("total_turn_deg", json!(m.total_turn_deg)),
-        ("min_clearance_m", finite(m.min_clearance_m)),
-        ("cost", finite(route.cost)),
-        ("time_ms", json!(m.search_time.as_secs_f64() * 1000.0)),
-    ];
-    fields
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v))
-        .collect()
-}
-
-/// The snaps of a route in JSON.
-pub fn snaps_json(route: &Route) -> Value {
-    route
-        .snaps
-        .iter()
-        .map(|s| {
-            json!({
-                "which": s.which.to_string(),
-                "from": { "lat": s.from.lat, "lon": s.from.lon },
-                "to": { "lat": s.to.lat, "lon": s.to.lon },
-                "distance_m": s.distance_m,
-                "direction": s.direction.to_string(),
-            })
-        })
-        .collect()
-}
-
-/// The waypoints of a route in JSON: `[{name, lat, lon}]`.
-pub fn waypoints_json(route: &Route) -> Value {
-    route
-        .waypoints
-        .iter()
-        .enumerate()
-        .map(|(i, p)| json!({ "name": waypoint_name(i), "lat": p.lat, "lon": p.lon }))
-        .collect()
-}
-
 /// The route as `--json` prints it.
 fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
-    let mut doc = metrics_json(route);
-    doc.insert("snaps".into(), snaps_json(route));
-    doc.insert("waypoints".into(), waypoints_json(route));
+    let mut doc = RouteReport::of(route).to_map();
     doc.insert("grid".into(), grid_json(env));
     doc.insert(
         "files".into(),

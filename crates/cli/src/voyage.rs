@@ -6,9 +6,11 @@ use std::io::Write;
 use std::time::Instant;
 
 use encroute::export::{geojson, gpx, rtz, RouteMeta};
+use encroute::fault::Classify;
 use encroute::output::AtomicFiles;
 use encroute::planner::Route;
 use encroute::portfolio::PortfolioOptions;
+use encroute::report::RouteReport;
 use encroute::voyage::{PortfolioRoute, Progress};
 use encroute::{Encroute, Error, PortfolioEnvironment};
 use serde_json::{json, Value};
@@ -16,8 +18,7 @@ use serde_json::{json, Value};
 use crate::common::{millis, thousands, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::route::{
-    grid_failure, grid_json_of, metrics_json, planner_failure, route_name, route_text, snaps_json,
-    waypoints_json, RouteArgs,
+    grid_failure, grid_json_of, planner_failure, route_name, route_text, RouteArgs,
 };
 
 /// Opens the portfolio of the charts given, saying how the index was made.
@@ -44,13 +45,11 @@ pub fn open(args: &RouteArgs, ctx: &Context) -> Result<PortfolioEnvironment, Fai
 pub fn failure(e: Error) -> Failure {
     match e {
         Error::Plan(p) => planner_failure(*p, None),
-        Error::OutsideCoverage { .. } => Failure::msg(Exit::Route, e),
         Error::Grid(g) => grid_failure(g),
         Error::Portfolio(encroute::portfolio::Error::Chart(c)) | Error::Chart(c) => {
             Failure::msg(Exit::Chart, encroute::describe_chart_error(&c))
         }
-        Error::Portfolio(p) => Failure::msg(Exit::Chart, p),
-        other => Failure::new(Exit::Internal, other),
+        other => Failure::msg(other.fault().into(), other),
     }
 }
 
@@ -190,9 +189,7 @@ fn route_json(
     flat: &Route,
     files: &[std::path::PathBuf],
 ) -> Value {
-    let mut doc = metrics_json(flat);
-    doc.insert("snaps".into(), snaps_json(flat));
-    doc.insert("waypoints".into(), waypoints_json(flat));
+    let mut doc = RouteReport::of(flat).to_map();
     let windows: Vec<Value> = route
         .windows()
         .iter()
