@@ -313,7 +313,16 @@ fn endpoints_that_cannot_be_used_say_why() {
             nearest: Some(nearest),
             ..
         } => {
-            assert_eq!(reason.why, "land");
+            assert!(
+                matches!(
+                    reason.as_ref(),
+                    encroute::grid::BlockCause::Danger {
+                        class: encroute::s57::ObjectClass::LNDARE,
+                        ..
+                    }
+                ),
+                "{reason}"
+            );
             assert!(nearest.distance_m > 100.0);
         }
         other => panic!("expected a blocked start, got {other:?}"),

@@ -3,16 +3,20 @@
 use std::sync::Arc;
 
 use encroute::grid::{
-    BlockReason, Cell, Frame, GridError, LocalProjection, NavGrid, RestrictedAreas, VesselProfile,
+    BlockCause, Cell, Frame, GridError, LocalProjection, NavGrid, RestrictedAreas, ShapeKind,
+    TooLargeKind, VesselProfile,
 };
 use encroute::planner::{Algorithm, LonLat, PlanOptions, Planner};
-use encroute::s57::{self, ObjectClass};
+use encroute::s57;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyIndexError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict};
 
+use crate::grid_state::{
+    reason_from_sentence, reason_from_state, reason_state, ReasonState, SentenceState,
+};
 use crate::route::{algorithm, metrics_dict, Route};
 use crate::{detached, Error};
 use encroute::comparison::Comparison;
@@ -302,19 +306,20 @@ fn frame_from_state(kind: &str, v: &[f64]) -> Result<Frame, Error> {
     }
 }
 
-/// The version of [`GridState`] that this encroute writes and reads.
-const GRID_STATE_VERSION: u32 = 2;
+/// The version of [`GridState`] that this encroute writes; it also reads version 2.
+const GRID_STATE_VERSION: u32 = 3;
 
-/// The pickled form of a grid (version 2): version, frame, `(width, height)`, mask (one byte
-/// per cell), reason index per cell (`u32` little-endian, 0 = none), reasons, vessel, and
-/// the caller's own weights (`f32` little-endian per cell) or `None` for the paper's.
+/// The pickled form of a grid (version 3): version, frame, `(width, height)`, mask (one byte
+/// per cell), reason index per cell (`u32` little-endian, 0 = none), reasons (a list of
+/// [`ReasonState`]; version 2: of [`SentenceState`]), vessel, and the caller's own weights
+/// (`f32` little-endian per cell) or `None` for the paper's.
 type GridState = (
     u32,
     (String, Vec<f64>),
     (u32, u32),
     Py<PyBytes>,
     Py<PyBytes>,
-    Vec<(u16, u32, String, String)>,
+    Py<PyAny>,
     Option<Vessel>,
     Option<Py<PyBytes>>,
 );
@@ -350,17 +355,14 @@ impl Grid {
             .map_err(PyErr::from)?;
         if mask.ndim() != 2 {
             return Err(Error::from(GridError::Shape {
-                message: format!(
-                    "the blocked mask must be 2-D (rows × columns), not {}-D",
-                    mask.ndim()
-                ),
+                kind: ShapeKind::MaskDimensions { ndim: mask.ndim() },
             })
             .into());
         }
         let (h, w) = (mask.shape()[0], mask.shape()[1]);
         let (Ok(h32), Ok(w32)) = (u32::try_from(h), u32::try_from(w)) else {
             return Err(Error::from(GridError::TooLarge {
-                what: format!("a mask of {h} × {w} cells"),
+                kind: TooLargeKind::Mask { rows: h, cols: w },
             })
             .into());
         };
@@ -376,10 +378,10 @@ impl Grid {
                     .map_err(PyErr::from)?;
                 if a.shape() != [h, w] {
                     return Err(Error::from(GridError::Shape {
-                        message: format!(
-                            "the weights are {:?} but the mask is [{h}, {w}]",
-                            a.shape()
-                        ),
+                        kind: ShapeKind::WeightsShape {
+                            shape: a.shape().to_vec(),
+                            mask: [h, w],
+                        },
                     })
                     .into());
                 }
@@ -605,26 +607,16 @@ impl Grid {
         let this = slf.get();
         let g = &this.grid;
         let mask = g.blocked_mask();
-        let reasons = g.reasons();
-        let base = reasons.as_ptr() as usize;
-        let size = std::mem::size_of::<BlockReason>().max(1);
-        let mut reason_of = Vec::with_capacity(g.len() * 4);
-        for i in 0..g.len() {
-            // The reason is an element of `reasons`: its index from its address.
-            let k = g.reason(i).map_or(0, |r| {
-                let k = (r as *const BlockReason as usize).wrapping_sub(base) / size;
-                if k < reasons.len() {
-                    k as u32 + 1
-                } else {
-                    0
-                }
-            });
-            reason_of.extend_from_slice(&k.to_le_bytes());
-        }
-        let reasons: Vec<(u16, u32, String, String)> = reasons
+        let reason_of: Vec<u8> = g
+            .reason_indices()
             .iter()
-            .map(|r| (r.class.0, r.rcid, r.cell_name.clone(), r.why.clone()))
+            .flat_map(|k| k.to_le_bytes())
             .collect();
+        let reasons: Vec<ReasonState> = g
+            .reasons()
+            .iter()
+            .map(reason_state)
+            .collect::<Result<_, _>>()?;
         let custom = g.custom_weights().map(|w| {
             let bytes: Vec<u8> = w.iter().flat_map(|x| x.to_le_bytes()).collect();
             PyBytes::new(py, &bytes).unbind()
@@ -635,7 +627,7 @@ impl Grid {
             (g.width(), g.height()),
             PyBytes::new(py, &mask).unbind(),
             PyBytes::new(py, &reason_of).unbind(),
-            reasons,
+            reasons.into_pyobject(py)?.into_any().unbind(),
             this.vessel.clone().map(|profile| Vessel { profile }),
             custom,
         );
@@ -647,13 +639,28 @@ impl Grid {
     #[staticmethod]
     fn _restore(py: Python<'_>, state: GridState) -> PyResult<Self> {
         let (version, (kind, values), (w, h), mask, reason_of, reasons, vessel, custom) = state;
-        if version != GRID_STATE_VERSION {
-            return Err(Error::Option(format!(
-                "a pickled encroute.Grid of version {version}; this encroute reads version \
-                 {GRID_STATE_VERSION}"
-            ))
-            .into());
-        }
+        let reasons: Vec<BlockCause> = match version {
+            GRID_STATE_VERSION => reasons
+                .extract::<Vec<ReasonState>>(py)?
+                .into_iter()
+                .map(reason_from_state)
+                .collect::<Result<_, _>>()?,
+            2 => {
+                let air_draft = vessel.as_ref().and_then(|v| v.profile.air_draft);
+                reasons
+                    .extract::<Vec<SentenceState>>(py)?
+                    .into_iter()
+                    .map(|r| reason_from_sentence(r, air_draft))
+                    .collect::<Result<_, _>>()?
+            }
+            _ => {
+                return Err(Error::Option(format!(
+                    "a pickled encroute.Grid of version {version}; this encroute reads versions \
+                     2 and {GRID_STATE_VERSION}"
+                ))
+                .into())
+            }
+        };
         let custom: Option<Vec<f32>> = custom.map(|b| {
             b.as_bytes(py)
                 .chunks_exact(4)
@@ -666,15 +673,6 @@ impl Grid {
             .as_bytes(py)
             .chunks_exact(4)
             .map(|c| <[u8; 4]>::try_from(c).map_or(0, u32::from_le_bytes))
-            .collect();
-        let reasons: Vec<BlockReason> = reasons
-            .into_iter()
-            .map(|(class, rcid, cell_name, why)| BlockReason {
-                class: ObjectClass(class),
-                rcid,
-                cell_name,
-                why,
-            })
             .collect();
         let grid = detached(py, move || {
             let grid = NavGrid::from_parts(frame, w, h, &mask, Some(&reason_of), reasons)?;

@@ -21,6 +21,7 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 mod chart;
 mod convert;
 mod grid;
+mod grid_state;
 mod portfolio;
 mod route;
 

@@ -17,7 +17,7 @@ use crate::{detached, Error};
 /// The algorithm named `name` (as `ALGORITHMS` lists them).
 pub(crate) fn algorithm(name: &str) -> Result<Algorithm, Error> {
     name.parse::<Algorithm>().map_err(|e| match e {
-        planner::PlanError::InvalidOption { message } => Error::Option(message),
+        planner::PlanError::InvalidOption { kind } => Error::Option(kind.to_string()),
         other => Error::from(other),
     })
 }

@@ -89,6 +89,77 @@ def test_pickled_grid_plans_the_same(grid: encroute.Grid) -> None:
     assert a.waypoints == b.waypoints and a.metrics["distance_nm"] == b.metrics["distance_nm"]
 
 
+#: The reasons of a grid as version 2 pickled them (class, RCID, cell, sentence), one of every
+#: kind a build makes, and how the grid prints each.
+VERSION_2_REASONS = [
+    ((71, 5213, "US4MD81M", "land"), "land (LNDARE, RCID 5213 in US4MD81M)"),
+    (
+        (42, 17, "US4MD81M", "depth area DRVAL1 1.8 m < safety depth 3 m"),
+        "depth area DRVAL1 1.8 m < safety depth 3 m (DEPARE, RCID 17 in US4MD81M)",
+    ),
+    (
+        (129, 18, "US4MD81M", "sounding 2.9 m < safety depth 3 m"),
+        "sounding 2.9 m < safety depth 3 m (SOUNDG, RCID 18 in US4MD81M)",
+    ),
+    (
+        (86, 19, "US4MD81M", "obstruction of unknown depth (no VALSOU)"),
+        "obstruction of unknown depth (no VALSOU) (OBSTRN, RCID 19 in US4MD81M)",
+    ),
+    (
+        (159, 20, "US4MD81M", "non-dangerous wreck of unknown depth, taken as 20 m < safety depth 25 m"),
+        "non-dangerous wreck of unknown depth, taken as 20 m < safety depth 25 m (WRECKS, RCID 20 in US4MD81M)",
+    ),
+    ((153, 21, "", "rock awash (WATLEV 5)"), "rock awash (WATLEV 5) (UWTROC, RCID 21)"),
+    (
+        (11, 22, "US4MD81M", "bridge vertical clearance VERCLR 12 m < air draft 15 m"),
+        "bridge vertical clearance VERCLR 12 m < air draft 15 m (BRIDGE, RCID 22 in US4MD81M)",
+    ),
+    (
+        (21, 23, "US4MD81M", "overhead cable of unknown vertical clearance"),
+        "overhead cable of unknown vertical clearance (CBLOHD, RCID 23 in US4MD81M)",
+    ),
+    (
+        (112, 24, "US4MD81M", "restricted area: entry prohibited (RESTRN 7)"),
+        "restricted area: entry prohibited (RESTRN 7) (RESARE, RCID 24 in US4MD81M)",
+    ),
+    ((302, 0, "", "outside the charts' coverage"), "outside the charts' coverage"),
+    ((71, 5213, "US4MD81M", "within 50 m of land"), "within 50 m of land (LNDARE, RCID 5213 in US4MD81M)"),
+    ((302, 0, "", "within 50 m of outside the charts' coverage"), "within 50 m of outside the charts' coverage"),
+]
+
+
+def test_grids_pickled_by_version_2_still_load() -> None:
+    """A version 2 state written by hand: its sentences come back as the same reasons, and the
+    grid pickles again (version 3, typed reasons) to the same grid."""
+    n = len(VERSION_2_REASONS)
+    w, h = n + 2, 2
+    mask = np.zeros((h, w), dtype=bool)
+    mask[0, :n] = True
+    reason_of = np.zeros((h, w), dtype="<u4")
+    reason_of[0, :n] = np.arange(1, n + 1)
+    state = (
+        2,
+        ("metric", [-76.4, 38.9, 0.0, 0.0, 10.0]),
+        (w, h),
+        mask.astype(np.uint8).tobytes(),
+        reason_of.tobytes(),
+        [r for r, _ in VERSION_2_REASONS],
+        encroute.Vessel(2.0, ukc=1.0, clearance=50.0, air_draft=15.0),
+        None,
+    )
+    grid = encroute.Grid._restore(state)
+    assert [grid.reason(0, c) for c in range(n)] == [shown for _, shown in VERSION_2_REASONS]
+    assert grid.reason(0, n) is None and grid.reason(1, 0) is None
+    copy = pickle.loads(pickle.dumps(grid))
+    assert [copy.reason(0, c) for c in range(w)] == [grid.reason(0, c) for c in range(w)]
+    np.testing.assert_array_equal(copy.blocked, grid.blocked)
+    assert copy.__reduce__()[1][0][0] == 3
+    # A sentence this encroute does not know is refused, not guessed.
+    bad = state[:5] + ([(71, 1, "", "lava")],) + state[6:]
+    with pytest.raises(encroute.EncrouteError, match="lava"):
+        encroute.Grid._restore(bad)
+
+
 def island(h: int = 30, w: int = 40) -> np.ndarray:
     mask = np.zeros((h, w), dtype=bool)
     mask[10:20, 15:25] = True

@@ -123,7 +123,7 @@ pub fn dangers_collection(chart: &Chart, dangers: &[Danger<'_>]) -> Value {
                     "class": feature.objl.to_string(),
                     "rcid": feature.rcid,
                     "cell": cell,
-                    "why": d.why,
+                    "why": d.why.to_string(),
                 },
                 "geometry": geometry,
             }))

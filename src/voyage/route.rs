@@ -401,7 +401,7 @@ impl<'r, 'a> Chain<'r, 'a> {
         Err(Error::from(PlanError::Blocked {
             which,
             at: p,
-            reason: grid.reason(i).cloned(),
+            reason: grid.reason(i).cloned().map(Box::new),
             nearest: nearest.map(|(_, n)| n),
             snap,
         }))

@@ -56,7 +56,7 @@ use sources::{pick, Job};
 /// charts' coverage, or lies within the vessel's hazard clearance of such a cell. Where chart
 /// cells overlap, the dangers of the largest-scale cell rule inside its coverage; a danger
 /// applies wherever its own chart cell governs any part of a grid cell. Every blocked cell
-/// records a [`BlockReason`](crate::BlockReason).
+/// records a [`BlockCause`](crate::BlockCause).
 ///
 /// # Errors
 /// - [`GridError::InvalidInput`]: a negative or non-finite vessel length, cell size or box.

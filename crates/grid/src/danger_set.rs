@@ -53,8 +53,9 @@
 
 use encroute_s57::{Chart, Geometry, LonLat};
 
+use crate::cause::DangerCause;
 use crate::dangers::{dangers, DangerShape, DANGER_TABLE};
-use crate::error::GridError;
+use crate::error::{GridError, InputKind};
 use crate::vessel::{RestrictedAreas, VesselProfile};
 
 /// One classified danger of a [`DangerSet`].
@@ -68,23 +69,29 @@ pub struct ClassifiedDanger {
     /// Row of [`DANGER_TABLE`] that made it dangerous (lower = takes precedence).
     pub rank: usize,
     /// Why it is dangerous (as [`Danger::why`](crate::Danger)).
-    pub why: String,
+    pub why: DangerCause,
     /// `[west, south, east, north]` of every finite vertex of the danger, degrees (a point's
     /// box is the point); `None` when it has none, so it can block no cell.
     pub bbox: Option<[f64; 4]>,
 }
 
-/// What of a vessel the classification depends on.
+/// What of a vessel the classification depends on: two vessels with the same classify every
+/// feature the same way.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Classification {
-    safety_depth: f64,
-    unknown_depth_dangerous: bool,
-    air_draft: Option<f64>,
-    restricted: RestrictedAreas,
+pub struct Classification {
+    /// Draft + under-keel clearance, metres.
+    pub safety_depth: f64,
+    /// [`VesselProfile::unknown_depth_dangerous`].
+    pub unknown_depth_dangerous: bool,
+    /// [`VesselProfile::air_draft`], metres.
+    pub air_draft: Option<f64>,
+    /// [`VesselProfile::restricted`].
+    pub restricted: RestrictedAreas,
 }
 
 impl Classification {
-    fn of(v: &VesselProfile) -> Self {
+    /// What `v` classifies by.
+    pub fn of(v: &VesselProfile) -> Self {
         Self {
             safety_depth: v.safety_depth(),
             unknown_depth_dangerous: v.unknown_depth_dangerous,
@@ -158,28 +165,21 @@ impl DangerSet {
         vessel: &VesselProfile,
     ) -> Result<(), GridError> {
         if !self.fits(vessel) {
-            let c = self.classification;
             return Err(GridError::InvalidInput {
-                message: format!(
-                    "the danger set of chart {chart_index} was classified for another vessel (safety depth {} m, unknown depth dangerous {}, air draft {:?}, restricted areas {:?}; this vessel: safety depth {} m, {}, {:?}, {:?}): classify it again for this vessel",
-                    c.safety_depth,
-                    c.unknown_depth_dangerous,
-                    c.air_draft,
-                    c.restricted,
-                    vessel.safety_depth(),
-                    vessel.unknown_depth_dangerous,
-                    vessel.air_draft,
-                    vessel.restricted
-                ),
+                kind: InputKind::SetVessel {
+                    chart: chart_index,
+                    set: self.classification,
+                    vessel: Classification::of(vessel),
+                },
             });
         }
         if self.features != chart.features.len() {
             return Err(GridError::InvalidInput {
-                message: format!(
-                    "the danger set of chart {chart_index} was classified from a chart of {} features, not this one of {}",
-                    self.features,
-                    chart.features.len()
-                ),
+                kind: InputKind::SetFeatureCount {
+                    chart: chart_index,
+                    set: self.features,
+                    features: chart.features.len(),
+                },
             });
         }
         Ok(())
@@ -188,12 +188,12 @@ impl DangerSet {
 
 /// The error of a danger whose feature is not the one it was classified from.
 pub(crate) fn wrong_feature(chart_index: usize, d: &ClassifiedDanger) -> GridError {
-    let class = DANGER_TABLE.get(d.rank).map(|r| r.class);
     GridError::InvalidInput {
-        message: format!(
-            "the danger set of chart {chart_index} names feature {} as {class:?}, which that chart's feature is not: the set was classified from another chart",
-            d.feature
-        ),
+        kind: InputKind::SetFeature {
+            chart: chart_index,
+            feature: d.feature,
+            class: DANGER_TABLE.get(d.rank).map(|r| r.class),
+        },
     }
 }
 

@@ -27,10 +27,15 @@
 //!
 //! The order of the table is the order of precedence when several dangers block one cell: the
 //! reason recorded is the one highest in the table (land before a shallow depth area).
+//!
+//! Each [`Danger`] says why as a [`DangerCause`]: the test that failed and the values it
+//! compared (DRVAL1 1.8 m against a safety depth of 3 m, a clearance against the air draft,
+//! the RESTRN refused), printed as the sentence of the *why* column.
 
 use encroute_s57::{AttributeCode, Chart, Feature, Geometry, LonLat, ObjectClass};
 use rayon::prelude::*;
 
+use crate::cause::DangerCause;
 use crate::vessel::{RestrictedAreas, VesselProfile};
 
 /// Assumed depth over a non-dangerous wreck (CATWRK = 1) whose VALSOU is not given, metres.
@@ -61,7 +66,7 @@ pub struct DangerRule {
     pub class: ObjectClass,
     /// How it is judged.
     pub test: Test,
-    /// What it is, in a mariner's words (used in the reason text).
+    /// What it is, in a mariner's words ([`DangerCause::what`]).
     pub what: &'static str,
 }
 
@@ -116,8 +121,9 @@ pub struct Danger<'a> {
     pub shape: DangerShape<'a>,
     /// Row of [`DANGER_TABLE`] that made it dangerous (lower = takes precedence).
     pub rank: usize,
-    /// Why it is dangerous, e.g. `"depth area DRVAL1 1.8 m < safety depth 3 m"`.
-    pub why: String,
+    /// Why it is dangerous: the rule that applied and the values it compared (printed e.g.
+    /// `"depth area DRVAL1 1.8 m < safety depth 3 m"`).
+    pub why: DangerCause,
 }
 
 /// Every danger of the chart for this vessel, in order of precedence (table row, then feature
@@ -174,7 +180,7 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
         return Vec::new();
     };
     let sd = vessel.safety_depth();
-    let one = |why: String| {
+    let one = |why: DangerCause| {
         vec![Danger {
             feature: index,
             shape: DangerShape::Geometry(&f.geometry),
@@ -184,40 +190,48 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
     };
     let what = rule.what;
     match rule.test {
-        Test::Always => one(what.to_string()),
+        Test::Always => one(DangerCause::Always { what }),
         Test::DepthRange => match f.attr_f64(AttributeCode::DRVAL1) {
-            Some(d) if d < sd => one(format!("{what} DRVAL1 {d} m < safety depth {sd} m")),
+            Some(d) if d < sd => one(DangerCause::Shallow {
+                what,
+                attribute: AttributeCode::DRVAL1,
+                depth: d,
+                safety_depth: sd,
+            }),
             Some(_) => Vec::new(),
-            None if vessel.unknown_depth_dangerous => {
-                one(format!("{what} of unknown depth (no DRVAL1)"))
-            }
+            None if vessel.unknown_depth_dangerous => one(DangerCause::UnknownDepth {
+                what,
+                attribute: AttributeCode::DRVAL1,
+            }),
             None => Vec::new(),
         },
         Test::ValueOfSounding => {
             let watlev = f.attr_list(AttributeCode::WATLEV);
-            if let Some(&w) = watlev.iter().find(|w| matches!(w, 1 | 2 | 4 | 5)) {
-                let how = match w {
-                    1 => "partly above water at high water",
-                    2 => "always dry",
-                    4 => "covers and uncovers",
-                    _ => "awash",
-                };
-                return one(format!("{what} {how} (WATLEV {w})"));
+            if let Some(&watlev) = watlev.iter().find(|w| matches!(w, 1 | 2 | 4 | 5)) {
+                return one(DangerCause::WaterLevel { what, watlev });
             }
             let assumed = (f.objl == ObjectClass::WRECKS
                 && f.attr_list(AttributeCode::CATWRK) == [1])
             .then_some(NON_DANGEROUS_WRECK_DEPTH);
             match f.attr_f64(AttributeCode::VALSOU) {
-                Some(d) if d < sd => one(format!("{what} VALSOU {d} m < safety depth {sd} m")),
+                Some(d) if d < sd => one(DangerCause::Shallow {
+                    what,
+                    attribute: AttributeCode::VALSOU,
+                    depth: d,
+                    safety_depth: sd,
+                }),
                 Some(_) => Vec::new(),
                 None => match assumed {
-                    Some(d) if d < sd => one(format!(
-                        "non-dangerous {what} of unknown depth, taken as {d} m < safety depth {sd} m"
-                    )),
+                    Some(d) if d < sd => one(DangerCause::AssumedDepth {
+                        what,
+                        depth: d,
+                        safety_depth: sd,
+                    }),
                     Some(_) => Vec::new(),
-                    None if vessel.unknown_depth_dangerous => {
-                        one(format!("{what} of unknown depth (no VALSOU)"))
-                    }
+                    None if vessel.unknown_depth_dangerous => one(DangerCause::UnknownDepth {
+                        what,
+                        attribute: AttributeCode::VALSOU,
+                    }),
                     None => Vec::new(),
                 },
             }
@@ -230,7 +244,11 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
                     feature: index,
                     shape: DangerShape::Point(LonLat::new(s.lon, s.lat)),
                     rank,
-                    why: format!("{what} {} m < safety depth {sd} m", s.depth),
+                    why: DangerCause::Sounding {
+                        what,
+                        depth: s.depth,
+                        safety_depth: sd,
+                    },
                 })
                 .collect(),
             _ => Vec::new(),
@@ -248,11 +266,17 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
             .filter_map(|a| f.attr_f64(a).map(|v| (a, v)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
             match clearance {
-                Some((a, v)) if v < air => one(format!(
-                    "{what} vertical clearance {a} {v} m < air draft {air} m"
-                )),
+                Some((attribute, clearance)) if clearance < air => one(DangerCause::Overhead {
+                    what,
+                    attribute,
+                    clearance,
+                    air_draft: air,
+                }),
                 Some(_) => Vec::new(),
-                None => one(format!("{what} of unknown vertical clearance")),
+                None => one(DangerCause::UnknownClearance {
+                    what,
+                    air_draft: air,
+                }),
             }
         }
         Test::Restricted => {
@@ -263,14 +287,7 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
             };
             let restrn = f.attr_list(AttributeCode::RESTRN);
             match restrn.iter().find(|r| refused.contains(r)) {
-                Some(&r) => {
-                    let how = match r {
-                        7 => "entry prohibited",
-                        8 => "entry restricted",
-                        _ => "area to be avoided",
-                    };
-                    one(format!("{what}: {how} (RESTRN {r})"))
-                }
+                Some(&restrn) => one(DangerCause::Restricted { what, restrn }),
                 None => Vec::new(),
             }
         }
@@ -336,7 +353,10 @@ pub(crate) mod tests {
         let shallow = dep(Some(1.8));
         let d = classify(0, &shallow, &v);
         assert_eq!(d.len(), 1);
-        assert_eq!(d[0].why, "depth area DRVAL1 1.8 m < safety depth 3 m");
+        assert_eq!(
+            d[0].why.to_string(),
+            "depth area DRVAL1 1.8 m < safety depth 3 m"
+        );
         assert!(classify(0, &dep(Some(3.0)), &v).is_empty());
         assert_eq!(classify(0, &dep(None), &v).len(), 1);
         let mut trusting = v.clone();
@@ -354,7 +374,13 @@ pub(crate) mod tests {
         );
         assert!(classify(0, &rock, &v).is_empty());
         let awash = with(rock, AttributeCode::WATLEV, AttrValue::Enum(5));
-        assert_eq!(classify(0, &awash, &v)[0].why, "rock awash (WATLEV 5)");
+        assert_eq!(
+            classify(0, &awash, &v)[0].why,
+            DangerCause::WaterLevel {
+                what: "rock",
+                watlev: 5
+            }
+        );
 
         let wreck = with(
             feature(
@@ -407,7 +433,7 @@ pub(crate) mod tests {
         let mut strict = v.clone();
         strict.restricted = RestrictedAreas::AlsoEntryRestricted;
         assert_eq!(
-            classify(0, &resare, &strict)[0].why,
+            classify(0, &resare, &strict)[0].why.to_string(),
             "restricted area: entry restricted (RESTRN 8)"
         );
         let land = feature(ObjectClass::LNDARE, 7, Geometry::None);

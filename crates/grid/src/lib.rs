@@ -19,6 +19,13 @@
 //! for many builds (the windows of a voyage); every build looks only at the dangers whose
 //! longitude/latitude box may meet its grid.
 //!
+//! Why a cell is blocked is a value, not text: every blocked cell names a [`BlockCause`] — a
+//! danger feature (class, RCID, cell and the [`DangerCause`] of its table row: land, a depth
+//! below the safety depth, an unknown depth, a low clearance, a refused RESTRN…), the charts'
+//! edge, or the hazard clearance around one of them — whose `Display` is the sentence a
+//! mariner reads. The errors the caller causes carry typed kinds as well ([`ShapeKind`],
+//! [`TooLargeKind`], [`InputKind`]).
+//!
 //! ```
 //! use encroute_grid::{build, GridSpec, VesselProfile};
 //! use encroute_s57::{CellInfo, Chart, Feature, Geometry, LonLat, ObjectClass, Polygon, Primitive};
@@ -47,7 +54,7 @@
 //! let island_cell = grid.cell_of(LonLat::new(-76.35, 38.65)).unwrap();
 //! let i = grid.index(island_cell).unwrap();
 //! assert!(grid.is_blocked(i));
-//! assert_eq!(grid.reason(i).unwrap().why, "land");
+//! assert_eq!(grid.reason(i).unwrap().to_string(), "land (LNDARE, RCID 7 in XX5DEMO1)");
 //! // 2 km west of the island: open water, weight 1.
 //! let open = grid.index(grid.cell_of(LonLat::new(-76.38, 38.65)).unwrap()).unwrap();
 //! assert_eq!(grid.weight(open), 1.0);
@@ -61,6 +68,7 @@
 #![deny(missing_docs)]
 
 mod build;
+pub mod cause;
 mod clearance;
 mod coverage;
 pub mod danger_set;
@@ -75,12 +83,13 @@ pub mod vessel;
 pub use build::{
     build, build_charts, build_classified, build_optimistic, build_optimistic_classified,
 };
+pub use cause::{BlockCause, DangerCause};
 pub use danger_set::{ClassifiedDanger, DangerSet};
 pub use dangers::{
     dangers, dangers_of, ChartDanger, Danger, DangerRule, DangerShape, DANGER_TABLE,
 };
-pub use error::GridError;
-pub use navgrid::{safety_weight, BlockReason, Cell, Frame, NavGrid};
+pub use error::{GridArray, GridError, InputKind, ShapeKind, TooLargeKind, VesselLength};
+pub use navgrid::{safety_weight, Cell, Frame, NavGrid};
 pub use projection::LocalProjection;
 pub use region::{CellSize, GridSpec, Region};
 pub use vessel::{RestrictedAreas, VesselProfile};

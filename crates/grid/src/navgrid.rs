@@ -8,10 +8,11 @@
 //! demand, never stored — unless the caller replaced them with its own per-cell weights
 //! ([`NavGrid::with_weights`]), which are then kept beside the cells (4 more bytes per cell).
 
-use encroute_s57::{LonLat, ObjectClass};
+use encroute_s57::LonLat;
 use rayon::prelude::*;
 
-use crate::error::GridError;
+use crate::cause::BlockCause;
+use crate::error::{GridArray, GridError, InputKind, ShapeKind, TooLargeKind};
 use crate::projection::{metres_per_degree, LocalProjection};
 
 const BLOCKED_BIT: u32 = 1 << 31;
@@ -112,34 +113,6 @@ impl Frame {
     }
 }
 
-/// Why a cell is blocked: the chart feature that blocks it and a short explanation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BlockReason {
-    /// Object class of the danger, e.g. LNDARE.
-    pub class: ObjectClass,
-    /// Record id (FRID RCID) of the danger in its cell.
-    pub rcid: u32,
-    /// Name of the chart cell the danger comes from (empty for grids built from arrays).
-    pub cell_name: String,
-    /// What makes it dangerous, in a few words a mariner reads at a glance, e.g.
-    /// `"land"` or `"depth 1.8 m, less than the safety depth 3.0 m"`.
-    pub why: String,
-}
-
-impl std::fmt::Display for BlockReason {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if self.rcid == 0 && self.cell_name.is_empty() {
-            // A reason of the grid itself (e.g. outside the charts' coverage), not a feature.
-            return f.write_str(&self.why);
-        }
-        write!(f, "{} ({}, RCID {}", self.why, self.class, self.rcid)?;
-        if !self.cell_name.is_empty() {
-            write!(f, " in {}", self.cell_name)?;
-        }
-        f.write_str(")")
-    }
-}
-
 /// The paper's safety weight for a free cell with `n` blocked neighbours (eq. 1):
 /// `w = 1` for `n = 0`, `w = 1 + ½·2^(n−1)` for `n ≥ 1` (so 1.5, 2, 3, 5, 9, 17, 33, 65).
 #[inline]
@@ -157,7 +130,7 @@ pub struct NavGrid {
     width: u32,
     height: u32,
     cells: Vec<u32>,
-    reasons: Vec<BlockReason>,
+    reasons: Vec<BlockCause>,
     frame: Frame,
     cell_w_m: f64,
     cell_h_m: f64,
@@ -172,7 +145,8 @@ impl NavGrid {
     ///
     /// # Errors
     /// [`GridError::Shape`] when the arrays do not have `width × height` cells, or a reason
-    /// index points past `reasons`; [`GridError::TooLarge`] when there are more than
+    /// index points past `reasons`; [`GridError::InvalidInput`] when a free cell names a
+    /// reason (only blocked cells have one); [`GridError::TooLarge`] when there are more than
     /// [`MAX_REASONS`] reasons or the dimensions overflow.
     pub fn from_parts(
         frame: Frame,
@@ -180,43 +154,48 @@ impl NavGrid {
         height: u32,
         blocked: &[bool],
         reason_of: Option<&[u32]>,
-        reasons: Vec<BlockReason>,
+        reasons: Vec<BlockCause>,
     ) -> Result<Self, GridError> {
         let n = (width as usize)
             .checked_mul(height as usize)
             .ok_or(GridError::TooLarge {
-                what: format!("a grid of {width} × {height} cells"),
+                kind: TooLargeKind::Grid { width, height },
             })?;
+        let cells = |array, len| GridError::Shape {
+            kind: ShapeKind::Cells {
+                array,
+                len,
+                width,
+                height,
+            },
+        };
         if blocked.len() != n {
-            return Err(GridError::Shape {
-                message: format!(
-                    "the blocked mask has {} cells but the grid is {width} × {height} = {n}",
-                    blocked.len()
-                ),
-            });
+            return Err(cells(GridArray::Mask, blocked.len()));
         }
         if let Some(r) = reason_of {
             if r.len() != n {
+                return Err(cells(GridArray::ReasonIndices, r.len()));
+            }
+            if let Some(&index) = r.iter().find(|&&i| i as usize > reasons.len()) {
                 return Err(GridError::Shape {
-                    message: format!(
-                        "the reason array has {} cells but the grid has {n}",
-                        r.len()
-                    ),
+                    kind: ShapeKind::ReasonIndex {
+                        index,
+                        reasons: reasons.len(),
+                    },
                 });
             }
-            if let Some(bad) = r.iter().find(|&&i| i as usize > reasons.len()) {
-                return Err(GridError::Shape {
-                    message: format!(
-                        "a cell names reason {bad} but only {} reasons were given",
-                        reasons.len()
-                    ),
+            if let Some(i) = (0..n).find(|&i| r[i] != 0 && !blocked[i]) {
+                return Err(GridError::InvalidInput {
+                    kind: InputKind::ReasonOnFreeCell {
+                        row: (i / width as usize) as u32,
+                        col: (i % width as usize) as u32,
+                        reason: r[i],
+                    },
                 });
             }
         }
         if reasons.len() > MAX_REASONS {
-            return Err(GridError::TooLarge {
-                what: format!("{} distinct block reasons", reasons.len()),
-            });
+            return Err(too_many_reasons(reasons.len()));
         }
         let mut cells: Vec<u32> = (0..n)
             .into_par_iter()
@@ -249,20 +228,20 @@ impl NavGrid {
         width: u32,
         height: u32,
         mut cells: Vec<u32>,
-        reasons: Vec<BlockReason>,
+        reasons: Vec<BlockCause>,
     ) -> Result<Self, GridError> {
         if cells.len() != width as usize * height as usize {
             return Err(GridError::Shape {
-                message: format!(
-                    "{} cells given for a grid of {width} × {height}",
-                    cells.len()
-                ),
+                kind: ShapeKind::Cells {
+                    array: GridArray::ReasonCells,
+                    len: cells.len(),
+                    width,
+                    height,
+                },
             });
         }
         if reasons.len() > MAX_REASONS {
-            return Err(GridError::TooLarge {
-                what: format!("{} distinct block reasons", reasons.len()),
-            });
+            return Err(too_many_reasons(reasons.len()));
         }
         cells.par_iter_mut().for_each(|v| {
             if *v != 0 {
@@ -378,13 +357,12 @@ impl NavGrid {
     pub fn with_weights(mut self, mut weights: Vec<f32>) -> Result<Self, GridError> {
         if weights.len() != self.cells.len() {
             return Err(GridError::Shape {
-                message: format!(
-                    "{} weights were given for a grid of {} × {} = {} cells",
-                    weights.len(),
-                    self.width,
-                    self.height,
-                    self.cells.len()
-                ),
+                kind: ShapeKind::Cells {
+                    array: GridArray::Weights,
+                    len: weights.len(),
+                    width: self.width,
+                    height: self.height,
+                },
             });
         }
         let bad = self
@@ -395,10 +373,11 @@ impl NavGrid {
         if let Some(i) = bad {
             let cell = self.cell(i);
             return Err(GridError::InvalidInput {
-                message: format!(
-                    "the weight of the free cell at row {}, column {} is {}; every free cell needs a finite weight of at least 1",
-                    cell.row, cell.col, weights[i]
-                ),
+                kind: InputKind::Weight {
+                    row: cell.row,
+                    col: cell.col,
+                    weight: weights[i],
+                },
             });
         }
         let papers = self
@@ -432,14 +411,22 @@ impl NavGrid {
     }
 
     /// Why the cell at `index` is blocked, when known.
-    pub fn reason(&self, index: usize) -> Option<&BlockReason> {
+    pub fn reason(&self, index: usize) -> Option<&BlockCause> {
         let r = (*self.cells.get(index)? & REASON_MASK) as usize;
         r.checked_sub(1).and_then(|i| self.reasons.get(i))
     }
 
     /// All distinct block reasons.
-    pub fn reasons(&self) -> &[BlockReason] {
+    pub fn reasons(&self) -> &[BlockCause] {
         &self.reasons
+    }
+
+    /// The reason of every cell, row-major, as [`from_parts`](Self::from_parts) takes it back:
+    /// the index of the cell's reason in [`reasons`](Self::reasons) plus one, 0 for none.
+    /// `NavGrid::from_parts(frame, width, height, &mask, Some(&reason_indices), reasons)`
+    /// with the [`blocked_mask`](Self::blocked_mask) rebuilds the same grid.
+    pub fn reason_indices(&self) -> Vec<u32> {
+        self.cells.par_iter().map(|&c| c & REASON_MASK).collect()
     }
 
     /// The frame that maps cells to the earth.
@@ -538,6 +525,15 @@ impl NavGrid {
             .into_par_iter()
             .map(|i| self.weight(i))
             .collect()
+    }
+}
+
+fn too_many_reasons(count: usize) -> GridError {
+    GridError::TooLarge {
+        kind: TooLargeKind::Reasons {
+            count,
+            max: MAX_REASONS,
+        },
     }
 }
 
@@ -680,6 +676,85 @@ mod tests {
             g.with_weights(vec![1.0; 11]),
             Err(GridError::Shape { .. })
         ));
+    }
+
+    /// A grid with a reason of every kind, as a build makes them.
+    fn grid_with_every_cause() -> NavGrid {
+        use crate::cause::DangerCause;
+        use encroute_s57::{AttributeCode, ObjectClass};
+        let danger = |class, rcid, why| BlockCause::Danger {
+            class,
+            rcid,
+            cell_name: "US5MD1AA".into(),
+            why,
+        };
+        let land = danger(ObjectClass::LNDARE, 7, DangerCause::Always { what: "land" });
+        let reasons = vec![
+            land.clone(),
+            danger(
+                ObjectClass::DEPARE,
+                8,
+                DangerCause::Shallow {
+                    what: "depth area",
+                    attribute: AttributeCode::DRVAL1,
+                    depth: 1.8,
+                    safety_depth: 3.0,
+                },
+            ),
+            danger(
+                ObjectClass::BRIDGE,
+                9,
+                DangerCause::UnknownClearance {
+                    what: "bridge",
+                    air_draft: 15.0,
+                },
+            ),
+            BlockCause::OutsideCoverage,
+            BlockCause::Clearance {
+                metres: 25.0,
+                of: Box::new(land),
+            },
+            BlockCause::Clearance {
+                metres: 25.0,
+                of: Box::new(BlockCause::OutsideCoverage),
+            },
+        ];
+        let reason_of = [1, 2, 0, 3, 4, 0, 5, 6, 0, 0, 0, 1];
+        let mask: Vec<bool> = reason_of.iter().map(|&r| r != 0).collect();
+        NavGrid::from_parts(frame(), 4, 3, &mask, Some(&reason_of), reasons).unwrap()
+    }
+
+    #[test]
+    fn a_grid_rebuilds_from_its_reason_indices() {
+        let g = grid_with_every_cause();
+        assert_eq!(g.reason_indices(), [1, 2, 0, 3, 4, 0, 5, 6, 0, 0, 0, 1]);
+        assert_eq!(g.reason(4), Some(&BlockCause::OutsideCoverage));
+        assert_eq!(g.reason(2), None);
+        let mask: Vec<bool> = g.blocked_mask().iter().map(|&b| b != 0).collect();
+        let back = NavGrid::from_parts(
+            *g.frame(),
+            g.width(),
+            g.height(),
+            &mask,
+            Some(&g.reason_indices()),
+            g.reasons().to_vec(),
+        )
+        .unwrap();
+        assert_eq!(back, g);
+        // A reason on a free cell is refused, naming the cell.
+        let mut free = mask.clone();
+        free[6] = false;
+        let err = NavGrid::from_parts(
+            *g.frame(),
+            4,
+            3,
+            &free,
+            Some(&g.reason_indices()),
+            g.reasons().to_vec(),
+        )
+        .unwrap_err();
+        assert!(matches!(err, GridError::InvalidInput { .. }), "{err}");
+        assert!(err.to_string().contains("row 1, column 2"), "{err}");
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! What to grid: the region (the charts' coverage or a latitude/longitude box), the cell size
 //! (metres in a local transverse Mercator projection, or degrees) and a memory limit.
 
-use crate::error::GridError;
+use crate::error::{GridError, InputKind};
 use crate::navgrid::Frame;
 use crate::projection::{LocalProjection, MAX_HALF_WIDTH_M};
 
@@ -103,8 +103,8 @@ pub(crate) struct Layout {
     pub min_cell_m: (f64, f64),
 }
 
-fn invalid(message: String) -> GridError {
-    GridError::InvalidInput { message }
+fn invalid(kind: InputKind) -> GridError {
+    GridError::InvalidInput { kind }
 }
 
 /// Lays out the grid: checks the region, the overlap with `coverage`, the scale error and the
@@ -129,9 +129,12 @@ pub(crate) fn layout(
                 || south < -90.0
                 || north > 90.0
             {
-                return Err(invalid(format!(
-                    "the box S {south}, W {west}, N {north}, E {east} is not a region: it needs south < north within ±90° and west < east"
-                )));
+                return Err(invalid(InputKind::Region {
+                    south,
+                    west,
+                    north,
+                    east,
+                }));
             }
             if b[0] >= coverage[2]
                 || b[2] <= coverage[0]
@@ -150,9 +153,7 @@ pub(crate) fn layout(
     let (frame, wf, hf, max_scale, min_cell_m) = match spec.cell {
         CellSize::Degrees(d) => {
             if !(d.is_finite() && d > 0.0) {
-                return Err(invalid(format!(
-                    "the cell size must be a positive number of degrees, not {d}"
-                )));
+                return Err(invalid(InputKind::CellDegrees { size: d }));
             }
             let wf = ((east - west) / d).ceil().max(1.0);
             let hf = ((north - south) / d).ceil().max(1.0);
@@ -176,9 +177,7 @@ pub(crate) fn layout(
         }
         CellSize::Metres(size) => {
             if !(size.is_finite() && size > 0.0) {
-                return Err(invalid(format!(
-                    "the cell size must be a positive number of metres, not {size}"
-                )));
+                return Err(invalid(InputKind::CellMetres { size }));
             }
             let lon0 = (west + east) / 2.0;
             let lat0 = (south + north) / 2.0;

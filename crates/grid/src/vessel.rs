@@ -1,6 +1,8 @@
 //! The vessel a grid is built for: how deep it goes, how tall it is, how far it keeps from
 //! dangers and which restricted areas it respects.
 
+use crate::error::{InputKind, VesselLength};
+
 /// Which restricted areas (RESARE) block the vessel, by their RESTRN values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RestrictedAreas {
@@ -81,19 +83,17 @@ impl VesselProfile {
     }
 
     /// Checks that every length is finite and not negative.
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    pub(crate) fn validate(&self) -> Result<(), InputKind> {
         let lengths = [
-            ("draft", Some(self.draft)),
-            ("under-keel clearance", Some(self.ukc)),
-            ("hazard clearance", Some(self.clearance)),
-            ("air draft", self.air_draft),
+            (VesselLength::Draft, Some(self.draft)),
+            (VesselLength::UnderKeelClearance, Some(self.ukc)),
+            (VesselLength::HazardClearance, Some(self.clearance)),
+            (VesselLength::AirDraft, self.air_draft),
         ];
-        for (name, v) in lengths {
-            if let Some(v) = v {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(format!(
-                        "the {name} must be a finite number of metres ≥ 0, not {v}"
-                    ));
+        for (length, v) in lengths {
+            if let Some(value) = v {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(InputKind::VesselLength { length, value });
                 }
             }
         }

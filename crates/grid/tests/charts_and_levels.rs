@@ -32,8 +32,10 @@ fn separate_charts_give_the_grid_of_the_merged_chart() {
     for i in 0..together.len() {
         assert_eq!(separate.is_blocked(i), together.is_blocked(i), "cell {i}");
         assert_eq!(separate.reason(i), together.reason(i), "cell {i}");
-        if let Some(r) = together.reason(i) {
-            named.insert(r.cell_name.clone());
+        if let Some(encroute_grid::BlockCause::Danger { cell_name, .. }) =
+            together.reason(i).map(encroute_grid::BlockCause::origin)
+        {
+            named.insert(cell_name.clone());
         }
     }
     // Both cells' dangers block cells, each under its own name.
@@ -118,7 +120,13 @@ fn the_optimistic_level_keeps_a_channel_narrower_than_its_cells() {
     let i = coarse
         .index(coarse.cell_of(LonLat::new(-76.38, 38.65)).unwrap())
         .unwrap();
-    assert_eq!(coarse.reason(i).unwrap().why, "land");
+    assert!(matches!(
+        coarse.reason(i),
+        Some(encroute_grid::BlockCause::Danger {
+            class: ObjectClass::LNDARE,
+            ..
+        })
+    ));
     let conservative = build(&chart, &vessel, &spec).unwrap();
     let (a, b) = ends(&conservative);
     assert!(

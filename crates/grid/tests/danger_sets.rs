@@ -109,7 +109,12 @@ fn a_set_is_refused_with_another_vessel_or_chart() {
         assert!(!set.fits(&other));
         let err = build_classified(&[(&a, &set)], &other, &spec).unwrap_err();
         assert!(
-            matches!(&err, GridError::InvalidInput { message } if message.contains("another vessel")),
+            matches!(
+                &err,
+                GridError::InvalidInput {
+                    kind: encroute_grid::error::InputKind::SetVessel { .. }
+                }
+            ),
             "{err}"
         );
         let err = build_optimistic_classified(&[(&a, &set)], &other, &spec).unwrap_err();

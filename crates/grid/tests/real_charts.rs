@@ -357,7 +357,10 @@ fn a_deeper_draft_or_a_wider_clearance_never_frees_a_cell() {
                     wd[i],
                     "cell {r},{c} is 100 m from a danger but free with 250 m clearance"
                 );
-                assert!(wide.reason(i).unwrap().why.starts_with("within 250 m of "));
+                assert!(matches!(
+                    wide.reason(i),
+                    Some(encroute_grid::BlockCause::Clearance { metres, .. }) if *metres == 250.0
+                ));
             }
         }
     }
@@ -423,7 +426,10 @@ fn seam_profile(grid: &NavGrid, lon: f64, lat: f64) -> Vec<(usize, usize)> {
                 let i = grid.index(encroute_grid::Cell::new(r, c)).unwrap();
                 if grid.is_blocked(i) {
                     blocked += 1;
-                    if grid.reason(i).unwrap().class == encroute_s57::ObjectClass::M_COVR {
+                    if matches!(
+                        grid.reason(i).unwrap().origin(),
+                        encroute_grid::BlockCause::OutsideCoverage
+                    ) {
                         uncharted += 1;
                     }
                 }

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use encroute_grid::BlockReason;
+use encroute_grid::BlockCause;
 use encroute_s57::LonLat;
 
 /// Which end of a route.
@@ -119,14 +119,14 @@ pub enum PlanError {
         at: LonLat,
     },
     /// An endpoint lies in a non-navigable cell and was not snapped.
-    #[error("{}", blocked_message(*.which, *.at, .reason.as_ref(), .nearest.as_ref(), *.snap))]
+    #[error("{}", blocked_message(*.which, *.at, .reason.as_deref(), .nearest.as_ref(), *.snap))]
     Blocked {
         /// Which endpoint.
         which: Endpoint,
         /// The requested position.
         at: LonLat,
-        /// Why its cell is blocked, when the grid knows.
-        reason: Option<BlockReason>,
+        /// Why its cell is blocked, when the grid knows (boxed: the error stays small).
+        reason: Option<Box<BlockCause>>,
         /// The nearest navigable cell, when there is one.
         nearest: Option<NearestFree>,
         /// The snap distance that was allowed, if any (the nearest water is farther).
@@ -146,10 +146,10 @@ pub enum PlanError {
         goal: LonLat,
     },
     /// An option has a value that cannot be used.
-    #[error("invalid option: {message}")]
+    #[error("invalid option: {kind}")]
     InvalidOption {
-        /// What is wrong.
-        message: String,
+        /// Which option, and its value.
+        kind: OptionKind,
     },
     /// The grid has more cells than the search can index.
     #[error("the grid has {cells} cells, more than the planner can search ({max})")]
@@ -161,17 +161,50 @@ pub enum PlanError {
     },
 }
 
+/// An option of [`PlanOptions`](crate::PlanOptions) with a value that cannot be used
+/// ([`PlanError::InvalidOption`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum OptionKind {
+    /// An algorithm name that is not one of [`Algorithm::ALL`](crate::Algorithm::ALL).
+    Algorithm {
+        /// The name given.
+        name: String,
+    },
+    /// A snap distance that is negative or not finite, metres.
+    Snap {
+        /// The distance given.
+        metres: f64,
+    },
+}
+
+impl fmt::Display for OptionKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OptionKind::Algorithm { name } => write!(
+                f,
+                "unknown algorithm {name:?}; expected one of dijkstra, astar, improved-astar, \
+                 theta-star"
+            ),
+            OptionKind::Snap { metres } => write!(
+                f,
+                "the snap distance must be a non-negative number of metres, not {metres}"
+            ),
+        }
+    }
+}
+
 fn blocked_message(
     which: Endpoint,
     at: LonLat,
-    reason: Option<&BlockReason>,
+    reason: Option<&BlockCause>,
     nearest: Option<&NearestFree>,
     snap: Option<f64>,
 ) -> String {
     let mut s = format!("{which} {} lies ", Position(at));
     match reason {
         // "lies on land", but "lies outside the charts' coverage", "lies within 50 m of …".
-        Some(r) if r.why.starts_with("outside ") || r.why.starts_with("within ") => {
+        Some(r @ (BlockCause::OutsideCoverage | BlockCause::Clearance { .. })) => {
             s.push_str(&r.to_string())
         }
         Some(r) => s.push_str(&format!("on {r}")),
@@ -195,6 +228,7 @@ fn blocked_message(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use encroute_grid::DangerCause;
     use encroute_s57::ObjectClass;
 
     #[test]
@@ -202,12 +236,12 @@ mod tests {
         let e = PlanError::Blocked {
             which: Endpoint::Start,
             at: LonLat::new(-76.44, 38.9012),
-            reason: Some(BlockReason {
+            reason: Some(Box::new(BlockCause::Danger {
                 class: ObjectClass::LNDARE,
                 rcid: 5213,
                 cell_name: "US4MD81M".into(),
-                why: "land".into(),
-            }),
+                why: DangerCause::Always { what: "land" },
+            })),
             nearest: Some(NearestFree {
                 at: LonLat::new(-76.438, 38.899),
                 distance_m: 240.4,
@@ -226,28 +260,46 @@ mod tests {
     }
 
     #[test]
+    fn invalid_options_read_as_before() {
+        let e = |kind| PlanError::InvalidOption { kind }.to_string();
+        assert_eq!(
+            e(OptionKind::Algorithm { name: "bfs".into() }),
+            "invalid option: unknown algorithm \"bfs\"; expected one of dijkstra, astar, \
+             improved-astar, theta-star"
+        );
+        assert_eq!(
+            e(OptionKind::Snap { metres: -5.0 }),
+            "invalid option: the snap distance must be a non-negative number of metres, not -5"
+        );
+    }
+
+    #[test]
     fn coverage_and_clearance_reasons_read_without_on() {
-        let msg = |why: &str, rcid: u32, cell: &str| {
+        let msg = |reason: BlockCause| {
             PlanError::Blocked {
                 which: Endpoint::Goal,
                 at: LonLat::new(-76.0, 38.0),
-                reason: Some(BlockReason {
-                    class: ObjectClass::M_COVR,
-                    rcid,
-                    cell_name: cell.into(),
-                    why: why.into(),
-                }),
+                reason: Some(Box::new(reason)),
                 nearest: None,
                 snap: None,
             }
             .to_string()
         };
         assert_eq!(
-            msg("outside the charts' coverage", 0, ""),
+            msg(BlockCause::OutsideCoverage),
             "goal 38.0000 N 76.0000 W lies outside the charts' coverage; the grid has no \
              navigable water"
         );
-        assert!(msg("within 50 m of land", 7, "US4MD81M")
-            .starts_with("goal 38.0000 N 76.0000 W lies within 50 m of land (M_COVR, RCID 7"));
+        let land = BlockCause::Danger {
+            class: ObjectClass::LNDARE,
+            rcid: 7,
+            cell_name: "US4MD81M".into(),
+            why: DangerCause::Always { what: "land" },
+        };
+        assert!(msg(BlockCause::Clearance {
+            metres: 50.0,
+            of: Box::new(land)
+        })
+        .starts_with("goal 38.0000 N 76.0000 W lies within 50 m of land (LNDARE, RCID 7"));
     }
 }

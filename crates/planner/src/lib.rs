@@ -6,6 +6,11 @@
 //! diagonal moves never cut the corner of a blocked cell; the paper's line-of-sight smoothing
 //! made safe (it never adds a potential hazard); and the metrics of the paper's Table 1.
 //!
+//! An endpoint on a blocked cell is refused with [`PlanError::Blocked`], which carries the
+//! cell's typed [`BlockCause`](encroute_grid::BlockCause) (the danger feature and the rule it
+//! broke, the charts' edge, or the hazard clearance around either); a bad option is
+//! [`PlanError::InvalidOption`] with an [`OptionKind`] naming the option and its value.
+//!
 //! ```
 //! use encroute_grid::{Frame, NavGrid};
 //! use encroute_planner::{plan, Algorithm, PlanOptions};
@@ -51,7 +56,7 @@ pub mod theta_star;
 pub use astar::astar;
 pub use dijkstra::dijkstra;
 pub use encroute_s57::LonLat;
-pub use error::{Compass, Endpoint, NearestFree, PlanError, Position};
+pub use error::{Compass, Endpoint, NearestFree, OptionKind, PlanError, Position};
 pub use improved_astar::{improved_astar, improved_heuristic, pilot_quantity};
 pub use metrics::{measure, Metrics, METRES_PER_NM};
 pub use plan::{nearest_free, plan, Algorithm, PlanOptions, Planner, Route, Snap};

@@ -7,7 +7,7 @@ use std::time::Instant;
 use encroute_grid::{Cell, NavGrid};
 use encroute_s57::LonLat;
 
-use crate::error::{Compass, Endpoint, NearestFree, PlanError};
+use crate::error::{Compass, Endpoint, NearestFree, OptionKind, PlanError};
 use crate::metrics::{self, Metrics};
 use crate::search::{GridPath, SearchSpace, MAX_CELLS};
 use crate::{astar, dijkstra, improved_astar, smooth, theta_star};
@@ -65,10 +65,7 @@ impl FromStr for Algorithm {
             .into_iter()
             .find(|a| a.name().eq_ignore_ascii_case(s.trim()))
             .ok_or_else(|| PlanError::InvalidOption {
-                message: format!(
-                    "unknown algorithm {s:?}; expected one of dijkstra, astar, improved-astar, \
-                     theta-star"
-                ),
+                kind: OptionKind::Algorithm { name: s.to_owned() },
             })
     }
 }
@@ -213,9 +210,7 @@ impl<'g> Planner<'g> {
         if let Some(s) = options.snap {
             if !(s.is_finite() && s >= 0.0) {
                 return Err(PlanError::InvalidOption {
-                    message: format!(
-                        "the snap distance must be a non-negative number of metres, not {s}"
-                    ),
+                    kind: OptionKind::Snap { metres: s },
                 });
             }
         }
@@ -292,7 +287,7 @@ fn resolve(
     Err(PlanError::Blocked {
         which,
         at,
-        reason: grid.reason(index).cloned(),
+        reason: grid.reason(index).cloned().map(Box::new),
         nearest: nearest.map(|(_, n)| n),
         snap,
     })

@@ -259,8 +259,15 @@ fn endpoint_on_land_says_why_and_where_the_water_is() {
     let shore = (s.col..grid.width())
         .map(|c| encroute_grid::Cell::new(s.row, c))
         .find(|&c| {
-            grid.reason(grid.index(c).unwrap())
-                .is_some_and(|r| r.why == "land")
+            grid.reason(grid.index(c).unwrap()).is_some_and(|r| {
+                matches!(
+                    r,
+                    encroute_grid::BlockCause::Danger {
+                        class: encroute_s57::ObjectClass::LNDARE,
+                        ..
+                    }
+                )
+            })
         })
         .expect("land east of the start");
     let shore = grid.center_of(shore);

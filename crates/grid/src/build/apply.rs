@@ -3,9 +3,9 @@
 use rayon::prelude::*;
 
 use super::runs::Runs;
+use crate::cause::BlockCause;
 use crate::clearance;
 use crate::coverage::OUTSIDE;
-use crate::navgrid::BlockReason;
 use crate::region::Layout;
 use crate::vessel::VesselProfile;
 
@@ -38,10 +38,10 @@ pub(super) fn cells(runs: &Runs, groups: &[u16], w: u32, outside: u32) -> Vec<u3
 }
 
 /// Blocks every free cell within the vessel's hazard clearance of a blocked one, with a
-/// "within … m of" reason for each reason that keeps a cell clear.
+/// [`BlockCause::Clearance`] of each reason that keeps a cell clear.
 pub(super) fn dilate(
     cells: &mut [u32],
-    reasons: &mut Vec<BlockReason>,
+    reasons: &mut Vec<BlockCause>,
     vessel: &VesselProfile,
     lay: &Layout,
 ) {
@@ -60,11 +60,9 @@ pub(super) fn dilate(
     let mut variant = vec![0u32; reasons.len() + 1];
     for (k, &u) in used.iter().enumerate() {
         if u {
-            let base = &reasons[k - 1];
-            let why = format!("within {} m of {}", vessel.clearance, base.why);
-            let v = BlockReason {
-                why,
-                ..base.clone()
+            let v = BlockCause::Clearance {
+                metres: vessel.clearance,
+                of: Box::new(reasons[k - 1].clone()),
             };
             reasons.push(v);
             variant[k] = reasons.len() as u32;

@@ -1,14 +1,15 @@
 //! What a build starts from: the charts' cells in scale groups, their coverage in grid
 //! coordinates, the frame, and one block reason per danger.
 
-use encroute_s57::{Chart, Feature, LonLat, ObjectClass, Polygon};
+use encroute_s57::{Chart, Feature, LonLat, Polygon};
 
 use super::reach::Reach;
+use crate::cause::{BlockCause, DangerCause};
 use crate::coverage::{CoverPolygon, OUTSIDE};
 use crate::danger_set::{wrong_feature, DangerSet};
 use crate::dangers::{DangerShape, DANGER_TABLE};
-use crate::error::GridError;
-use crate::navgrid::{BlockReason, Frame};
+use crate::error::{GridError, InputKind, TooLargeKind};
+use crate::navgrid::Frame;
 use crate::raster::Pt;
 use crate::region::{layout, GridSpec, Layout};
 use crate::vessel::VesselProfile;
@@ -31,7 +32,7 @@ impl<'a> Job<'a> {
     ) -> Result<Self, GridError> {
         vessel
             .validate()
-            .map_err(|message| GridError::InvalidInput { message })?;
+            .map_err(|kind| GridError::InvalidInput { kind })?;
         let groups = scale_groups(charts)?;
         let extent = coverage_extent(charts).ok_or(GridError::NoCoverage)?;
         let lay = layout(spec, extent, clearance)?;
@@ -106,7 +107,10 @@ fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
     scales.dedup();
     if scales.len() >= usize::from(OUTSIDE) {
         return Err(GridError::TooLarge {
-            what: format!("charts of {} distinct scales", scales.len()),
+            kind: TooLargeKind::Scales {
+                count: scales.len(),
+                max: usize::from(OUTSIDE) - 1,
+            },
         });
     }
     let group = |s: u32| {
@@ -165,7 +169,7 @@ pub(super) struct Picked<'a> {
     /// Row of the danger table (precedence).
     pub rank: usize,
     /// Why it is dangerous.
-    pub why: &'a str,
+    pub why: &'a DangerCause,
 }
 
 /// The dangers of the sets (one per chart) that may touch the grid (`reach`), in order of
@@ -180,11 +184,10 @@ pub(super) fn pick<'a>(
 ) -> Result<Vec<Picked<'a>>, GridError> {
     if charts.len() != sets.len() {
         return Err(GridError::InvalidInput {
-            message: format!(
-                "{} charts but {} danger sets: one set per chart",
-                charts.len(),
-                sets.len()
-            ),
+            kind: InputKind::SetCount {
+                charts: charts.len(),
+                sets: sets.len(),
+            },
         });
     }
     let mut out = Vec::new();
@@ -239,10 +242,10 @@ pub(super) fn project_polygon(frame: &Frame, p: &Polygon) -> Vec<Vec<Pt>> {
 
 /// One block reason per danger, in the dangers' order, then the reason "outside the charts'
 /// coverage"; returns the reasons and the 1-based index of that last one.
-pub(super) fn reasons(charts: &[&Chart], dangers: &[Picked<'_>]) -> (Vec<BlockReason>, u32) {
-    let mut reasons: Vec<BlockReason> = dangers
+pub(super) fn reasons(charts: &[&Chart], dangers: &[Picked<'_>]) -> (Vec<BlockCause>, u32) {
+    let mut reasons: Vec<BlockCause> = dangers
         .iter()
-        .map(|d| BlockReason {
+        .map(|d| BlockCause::Danger {
             class: d.feature.objl,
             rcid: d.feature.rcid,
             cell_name: charts
@@ -250,15 +253,10 @@ pub(super) fn reasons(charts: &[&Chart], dangers: &[Picked<'_>]) -> (Vec<BlockRe
                 .and_then(|c| c.cells.get(d.feature.cell))
                 .map(|c| c.name.clone())
                 .unwrap_or_default(),
-            why: d.why.to_string(),
+            why: d.why.clone(),
         })
         .collect();
-    reasons.push(BlockReason {
-        class: ObjectClass::M_COVR,
-        rcid: 0,
-        cell_name: String::new(),
-        why: "outside the charts' coverage".to_string(),
-    });
+    reasons.push(BlockCause::OutsideCoverage);
     let outside = reasons.len() as u32;
     (reasons, outside)
 }

@@ -52,5 +52,5 @@ pub fn connected(grid: &NavGrid, a: Cell, b: Cell) -> bool {
 /// Does the reason of the cell say "outside the charts' coverage"?
 pub fn outside_coverage(grid: &NavGrid, index: usize) -> bool {
     grid.reason(index)
-        .is_some_and(|r| r.class == encroute_s57::ObjectClass::M_COVR)
+        .is_some_and(|r| matches!(r.origin(), encroute_grid::BlockCause::OutsideCoverage))
 }

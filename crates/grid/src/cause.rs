@@ -1,0 +1,442 @@
+//! Why a feature is a danger ([`DangerCause`]) and why a grid cell is blocked
+//! ([`BlockCause`]), as values: the rule of [`DANGER_TABLE`](crate::DANGER_TABLE) that applied
+//! and the numbers it compared, so that a caller can tell a shallow depth area from a low
+//! bridge without reading the sentence. Their `Display` is the sentence a mariner reads.
+//!
+//! ```
+//! use encroute_grid::{BlockCause, DangerCause};
+//! use encroute_s57::{AttributeCode, ObjectClass};
+//!
+//! let why = DangerCause::Shallow {
+//!     what: "depth area",
+//!     attribute: AttributeCode::DRVAL1,
+//!     depth: 1.8,
+//!     safety_depth: 3.0,
+//! };
+//! assert_eq!(why.to_string(), "depth area DRVAL1 1.8 m < safety depth 3 m");
+//! let cell = BlockCause::Danger {
+//!     class: ObjectClass::DEPARE,
+//!     rcid: 41,
+//!     cell_name: "US5MD1AA".into(),
+//!     why,
+//! };
+//! let near = BlockCause::Clearance { metres: 50.0, of: Box::new(cell) };
+//! assert_eq!(
+//!     near.to_string(),
+//!     "within 50 m of depth area DRVAL1 1.8 m < safety depth 3 m (DEPARE, RCID 41 in US5MD1AA)"
+//! );
+//! assert!(matches!(near.origin(), BlockCause::Danger { why: DangerCause::Shallow { .. }, .. }));
+//! ```
+
+use std::fmt;
+
+use encroute_s57::{AttributeCode, ObjectClass};
+
+/// Why one feature is dangerous for a vessel: the test of its row of
+/// [`DANGER_TABLE`](crate::DANGER_TABLE) that failed, with the values it compared. `what` is the
+/// row's name for the feature (e.g. `"depth area"`, [`DangerRule::what`](crate::DangerRule)).
+/// Depths and heights are metres.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum DangerCause {
+    /// Dangerous whatever its attributes (land, a shoreline construction, an unsurveyed area…):
+    /// `"land"`.
+    Always {
+        /// What it is.
+        what: &'static str,
+    },
+    /// A charted depth (DRVAL1 of a depth or dredged area, VALSOU of a rock, wreck or
+    /// obstruction) less than the safety depth: `"depth area DRVAL1 1.8 m < safety depth 3 m"`.
+    Shallow {
+        /// What it is.
+        what: &'static str,
+        /// The attribute that gives the depth (DRVAL1 or VALSOU).
+        attribute: AttributeCode,
+        /// The charted depth.
+        depth: f64,
+        /// The vessel's safety depth (draft + under-keel clearance).
+        safety_depth: f64,
+    },
+    /// One sounding of a SOUNDG feature shallower than the safety depth:
+    /// `"sounding 2.9 m < safety depth 3 m"`.
+    Sounding {
+        /// What it is.
+        what: &'static str,
+        /// The sounding.
+        depth: f64,
+        /// The vessel's safety depth.
+        safety_depth: f64,
+    },
+    /// The chart gives no depth and unknown depths count as dangerous
+    /// ([`VesselProfile::unknown_depth_dangerous`](crate::VesselProfile)):
+    /// `"wreck of unknown depth (no VALSOU)"`.
+    UnknownDepth {
+        /// What it is.
+        what: &'static str,
+        /// The attribute that is missing (DRVAL1 or VALSOU).
+        attribute: AttributeCode,
+    },
+    /// A non-dangerous wreck (CATWRK = 1) without VALSOU, taken as
+    /// [`NON_DANGEROUS_WRECK_DEPTH`](crate::dangers::NON_DANGEROUS_WRECK_DEPTH) deep, which is
+    /// less than the safety depth:
+    /// `"non-dangerous wreck of unknown depth, taken as 20 m < safety depth 25 m"`.
+    AssumedDepth {
+        /// What it is.
+        what: &'static str,
+        /// The depth assumed.
+        depth: f64,
+        /// The vessel's safety depth.
+        safety_depth: f64,
+    },
+    /// WATLEV says it dries, covers and uncovers or is awash (1, 2, 4, 5):
+    /// `"rock awash (WATLEV 5)"`.
+    WaterLevel {
+        /// What it is.
+        what: &'static str,
+        /// The WATLEV value.
+        watlev: u32,
+    },
+    /// The lowest vertical clearance (VERCLR, VERCCL or VERCSA) is less than the air draft:
+    /// `"bridge vertical clearance VERCLR 12 m < air draft 15 m"`.
+    Overhead {
+        /// What it is.
+        what: &'static str,
+        /// The attribute that gives the lowest clearance.
+        attribute: AttributeCode,
+        /// That clearance.
+        clearance: f64,
+        /// The vessel's air draft.
+        air_draft: f64,
+    },
+    /// An overhead feature with no vertical clearance given, for a vessel with an air draft:
+    /// `"overhead cable of unknown vertical clearance"`.
+    UnknownClearance {
+        /// What it is.
+        what: &'static str,
+        /// The vessel's air draft.
+        air_draft: f64,
+    },
+    /// A restricted area whose RESTRN the vessel's policy refuses (7, 8 or 14):
+    /// `"restricted area: entry prohibited (RESTRN 7)"`.
+    Restricted {
+        /// What it is.
+        what: &'static str,
+        /// The RESTRN value refused.
+        restrn: u32,
+    },
+}
+
+impl DangerCause {
+    /// What the feature is, in the table's words (e.g. `"depth area"`).
+    pub fn what(&self) -> &'static str {
+        match *self {
+            DangerCause::Always { what }
+            | DangerCause::Shallow { what, .. }
+            | DangerCause::Sounding { what, .. }
+            | DangerCause::UnknownDepth { what, .. }
+            | DangerCause::AssumedDepth { what, .. }
+            | DangerCause::WaterLevel { what, .. }
+            | DangerCause::Overhead { what, .. }
+            | DangerCause::UnknownClearance { what, .. }
+            | DangerCause::Restricted { what, .. } => what,
+        }
+    }
+}
+
+impl fmt::Display for DangerCause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            DangerCause::Always { what } => f.write_str(what),
+            DangerCause::Shallow {
+                what,
+                attribute,
+                depth,
+                safety_depth,
+            } => write!(
+                f,
+                "{what} {attribute} {depth} m < safety depth {safety_depth} m"
+            ),
+            DangerCause::Sounding {
+                what,
+                depth,
+                safety_depth,
+            } => write!(f, "{what} {depth} m < safety depth {safety_depth} m"),
+            DangerCause::UnknownDepth { what, attribute } => {
+                write!(f, "{what} of unknown depth (no {attribute})")
+            }
+            DangerCause::AssumedDepth {
+                what,
+                depth,
+                safety_depth,
+            } => write!(
+                f,
+                "non-dangerous {what} of unknown depth, taken as {depth} m < safety depth {safety_depth} m"
+            ),
+            DangerCause::WaterLevel { what, watlev } => {
+                let how = match watlev {
+                    1 => "partly above water at high water",
+                    2 => "always dry",
+                    4 => "covers and uncovers",
+                    5 => "awash",
+                    _ => "at a water level that blocks",
+                };
+                write!(f, "{what} {how} (WATLEV {watlev})")
+            }
+            DangerCause::Overhead {
+                what,
+                attribute,
+                clearance,
+                air_draft,
+            } => write!(
+                f,
+                "{what} vertical clearance {attribute} {clearance} m < air draft {air_draft} m"
+            ),
+            DangerCause::UnknownClearance { what, .. } => {
+                write!(f, "{what} of unknown vertical clearance")
+            }
+            DangerCause::Restricted { what, restrn } => {
+                let how = match restrn {
+                    7 => "entry prohibited",
+                    8 => "entry restricted",
+                    14 => "area to be avoided",
+                    _ => "refused",
+                };
+                write!(f, "{what}: {how} (RESTRN {restrn})")
+            }
+        }
+    }
+}
+
+/// Why a grid cell is blocked: a danger feature, the absence of chart coverage, or the
+/// vessel's hazard clearance around either. The cells of a [`NavGrid`](crate::NavGrid) name
+/// one of its [`reasons`](crate::NavGrid::reasons) each.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum BlockCause {
+    /// The cell touches a chart feature that is dangerous for the vessel:
+    /// `"land (LNDARE, RCID 5213 in US4MD81M)"`.
+    Danger {
+        /// Object class of the feature, e.g. LNDARE.
+        class: ObjectClass,
+        /// Record id (FRID RCID) of the feature in its cell.
+        rcid: u32,
+        /// Name of the chart cell the feature comes from (empty when unknown).
+        cell_name: String,
+        /// Why the feature is dangerous.
+        why: DangerCause,
+    },
+    /// The cell is not wholly inside the charts' data coverage (M_COVR, CATCOV = 1):
+    /// `"outside the charts' coverage"`.
+    OutsideCoverage,
+    /// The cell is free itself but lies within the vessel's hazard clearance of a cell blocked
+    /// for `of`: `"within 50 m of land (LNDARE, RCID 5213 in US4MD81M)"`.
+    Clearance {
+        /// The hazard clearance, metres.
+        metres: f64,
+        /// The cause of the nearest blocked cell it keeps clear of.
+        of: Box<BlockCause>,
+    },
+}
+
+impl BlockCause {
+    /// The cause itself, or for a clearance band the cause it keeps clear of (followed to the
+    /// end): a [`Danger`](Self::Danger) or [`OutsideCoverage`](Self::OutsideCoverage).
+    pub fn origin(&self) -> &BlockCause {
+        let mut c = self;
+        while let BlockCause::Clearance { of, .. } = c {
+            c = of;
+        }
+        c
+    }
+}
+
+impl fmt::Display for BlockCause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BlockCause::Danger {
+                class,
+                rcid,
+                cell_name,
+                why,
+            } => {
+                if *rcid == 0 && cell_name.is_empty() {
+                    // A feature known by neither record nor cell: its why alone.
+                    return write!(f, "{why}");
+                }
+                write!(f, "{why} ({class}, RCID {rcid}")?;
+                if !cell_name.is_empty() {
+                    write!(f, " in {cell_name}")?;
+                }
+                f.write_str(")")
+            }
+            BlockCause::OutsideCoverage => f.write_str("outside the charts' coverage"),
+            BlockCause::Clearance { metres, of } => write!(f, "within {metres} m of {of}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every sentence [`crate::dangers`] wrote as text before the causes were typed.
+    #[test]
+    fn danger_causes_read_as_the_sentences_of_the_table() {
+        let cases = [
+            (DangerCause::Always { what: "land" }, "land"),
+            (
+                DangerCause::Shallow {
+                    what: "depth area",
+                    attribute: AttributeCode::DRVAL1,
+                    depth: 1.8,
+                    safety_depth: 3.0,
+                },
+                "depth area DRVAL1 1.8 m < safety depth 3 m",
+            ),
+            (
+                DangerCause::Shallow {
+                    what: "obstruction",
+                    attribute: AttributeCode::VALSOU,
+                    depth: 0.5,
+                    safety_depth: 2.25,
+                },
+                "obstruction VALSOU 0.5 m < safety depth 2.25 m",
+            ),
+            (
+                DangerCause::Sounding {
+                    what: "sounding",
+                    depth: 2.9,
+                    safety_depth: 3.0,
+                },
+                "sounding 2.9 m < safety depth 3 m",
+            ),
+            (
+                DangerCause::UnknownDepth {
+                    what: "dredged area",
+                    attribute: AttributeCode::DRVAL1,
+                },
+                "dredged area of unknown depth (no DRVAL1)",
+            ),
+            (
+                DangerCause::UnknownDepth {
+                    what: "wreck",
+                    attribute: AttributeCode::VALSOU,
+                },
+                "wreck of unknown depth (no VALSOU)",
+            ),
+            (
+                DangerCause::AssumedDepth {
+                    what: "wreck",
+                    depth: 20.0,
+                    safety_depth: 25.0,
+                },
+                "non-dangerous wreck of unknown depth, taken as 20 m < safety depth 25 m",
+            ),
+            (
+                DangerCause::WaterLevel {
+                    what: "rock",
+                    watlev: 1,
+                },
+                "rock partly above water at high water (WATLEV 1)",
+            ),
+            (
+                DangerCause::WaterLevel {
+                    what: "wreck",
+                    watlev: 2,
+                },
+                "wreck always dry (WATLEV 2)",
+            ),
+            (
+                DangerCause::WaterLevel {
+                    what: "obstruction",
+                    watlev: 4,
+                },
+                "obstruction covers and uncovers (WATLEV 4)",
+            ),
+            (
+                DangerCause::WaterLevel {
+                    what: "rock",
+                    watlev: 5,
+                },
+                "rock awash (WATLEV 5)",
+            ),
+            (
+                DangerCause::Overhead {
+                    what: "bridge",
+                    attribute: AttributeCode::VERCLR,
+                    clearance: 12.0,
+                    air_draft: 15.0,
+                },
+                "bridge vertical clearance VERCLR 12 m < air draft 15 m",
+            ),
+            (
+                DangerCause::UnknownClearance {
+                    what: "overhead cable",
+                    air_draft: 15.0,
+                },
+                "overhead cable of unknown vertical clearance",
+            ),
+            (
+                DangerCause::Restricted {
+                    what: "restricted area",
+                    restrn: 7,
+                },
+                "restricted area: entry prohibited (RESTRN 7)",
+            ),
+            (
+                DangerCause::Restricted {
+                    what: "restricted area",
+                    restrn: 8,
+                },
+                "restricted area: entry restricted (RESTRN 8)",
+            ),
+            (
+                DangerCause::Restricted {
+                    what: "restricted area",
+                    restrn: 14,
+                },
+                "restricted area: area to be avoided (RESTRN 14)",
+            ),
+        ];
+        for (cause, sentence) in cases {
+            assert_eq!(cause.to_string(), sentence, "{cause:?}");
+        }
+    }
+
+    #[test]
+    fn block_causes_read_as_the_grids_sentences() {
+        let land = |rcid: u32, cell: &str| BlockCause::Danger {
+            class: ObjectClass::LNDARE,
+            rcid,
+            cell_name: cell.into(),
+            why: DangerCause::Always { what: "land" },
+        };
+        assert_eq!(
+            land(5213, "US4MD81M").to_string(),
+            "land (LNDARE, RCID 5213 in US4MD81M)"
+        );
+        assert_eq!(land(5213, "").to_string(), "land (LNDARE, RCID 5213)");
+        assert_eq!(land(0, "").to_string(), "land");
+        assert_eq!(
+            BlockCause::OutsideCoverage.to_string(),
+            "outside the charts' coverage"
+        );
+        let near = |of: BlockCause| BlockCause::Clearance {
+            metres: 12.5,
+            of: Box::new(of),
+        };
+        assert_eq!(
+            near(land(7, "US5MD1AA")).to_string(),
+            "within 12.5 m of land (LNDARE, RCID 7 in US5MD1AA)"
+        );
+        assert_eq!(
+            near(BlockCause::OutsideCoverage).to_string(),
+            "within 12.5 m of outside the charts' coverage"
+        );
+        assert_eq!(
+            near(near(BlockCause::OutsideCoverage)).origin(),
+            &BlockCause::OutsideCoverage
+        );
+        assert_eq!(land(7, "").origin(), &land(7, ""));
+    }
+}
