@@ -15,7 +15,7 @@
 //! assert_eq!(e.fault().exit_code(), 4);
 //! ```
 
-use encroute_grid::GridError;
+use encroute_grid::{GridError, InputKind};
 use encroute_planner::PlanError;
 
 use crate::output::OutputError;
@@ -72,9 +72,18 @@ impl Classify for encroute_s57::Error {
 }
 
 impl Classify for GridError {
+    /// A vessel, region or cell size that cannot make a grid is an option the user gave
+    /// ([`Fault::Option`]); arrays that do not fit, weights below 1 and everything else the
+    /// grid refuses is [`Fault::Grid`].
     fn fault(&self) -> Fault {
         match self {
-            GridError::InvalidInput { .. } => Fault::Option,
+            GridError::InvalidInput {
+                kind:
+                    InputKind::VesselLength { .. }
+                    | InputKind::Region { .. }
+                    | InputKind::CellDegrees { .. }
+                    | InputKind::CellMetres { .. },
+            } => Fault::Option,
             _ => Fault::Grid,
         }
     }

@@ -21,6 +21,7 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 mod chart;
 mod convert;
 mod grid;
+mod grid_state;
 mod portfolio;
 mod route;
 
@@ -107,8 +108,7 @@ impl From<Error> for PyErr {
         let (fault, message) = match &e {
             // The command line's sentence: what is wrong with the path, and what to give.
             Error::Chart(e) => (e.fault(), encroute::describe_chart_error(e)),
-            // Arrays or options a grid refuses are GridErrors in Python, as they always were.
-            Error::Grid(e) => (Fault::Grid, one_line(e.as_ref())),
+            Error::Grid(e) => (e.fault(), one_line(e.as_ref())),
             Error::Plan(p) => (p.fault(), one_line(p.as_ref())),
             // As `plan info DIR` and `plan route DIR` print them.
             Error::Portfolio(e) => (e.fault(), e.to_string()),

@@ -74,7 +74,7 @@ def test_grid_errors(chart: encroute.Chart, vessel: encroute.Vessel) -> None:
                                          "--bbox", "10,10,10.1,10.1").endswith(str(e.value))
     with pytest.raises(encroute.GridError, match="MiB"):
         chart.grid(vessel, cell=5, memory_limit=1 << 20)
-    with pytest.raises(encroute.GridError):
+    with pytest.raises(encroute.OptionError, match="cell size"):
         chart.grid(vessel, cell=0.0)
 
 

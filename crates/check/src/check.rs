@@ -5,7 +5,7 @@ use encroute_s57::Chart;
 use rayon::prelude::*;
 
 use crate::dangers::{candidates, classify, DangerRef};
-use crate::error::CheckError;
+use crate::error::{CheckError, CheckLength};
 use crate::governing::Governing;
 use crate::near::{Candidate, Hit, RoutePath};
 use crate::report::{Clearance, LegCheck, RouteCheck};
@@ -63,15 +63,11 @@ impl CheckOptions {
     }
 
     fn validate(&self) -> Result<(), CheckError> {
-        self.vessel
-            .validate()
-            .map_err(|message| CheckError::InvalidInput { message })?;
+        self.vessel.validate()?;
         if !(self.corridor_m.is_finite() && self.corridor_m >= 0.0) {
-            return Err(CheckError::InvalidInput {
-                message: format!(
-                    "the corridor half-width must be a finite number of metres ≥ 0, not {}",
-                    self.corridor_m
-                ),
+            return Err(CheckError::InvalidLength {
+                option: CheckLength::Corridor,
+                value: self.corridor_m,
             });
         }
         Ok(())
@@ -86,10 +82,11 @@ impl CheckOptions {
 /// Runs on rayon's pool.
 ///
 /// # Errors
-/// - [`CheckError::InvalidInput`]: a negative or non-finite vessel length or corridor.
+/// - [`CheckError::Vessel`], [`CheckError::InvalidLength`]: a negative or non-finite vessel
+///   length or corridor.
 /// - [`CheckError::AntimeridianLeg`], [`CheckError::PolarLeg`]: a leg the check cannot
 ///   measure.
-/// - [`CheckError::TooLarge`]: cells of 65,535 or more distinct compilation scales.
+/// - [`CheckError::TooManyScales`]: cells of 65,535 or more distinct compilation scales.
 pub fn check(
     charts: &[&Chart],
     route: &Route,

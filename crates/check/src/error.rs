@@ -16,16 +16,46 @@ pub enum CheckError {
         /// 1-based number of the leg.
         leg: usize,
     },
-    /// An option or the vessel is not usable (a negative or non-finite length).
-    #[error("{message}")]
-    InvalidInput {
-        /// One sentence saying what was wrong.
-        message: String,
+    /// The vessel is not usable (a negative or non-finite length).
+    #[error("{0}")]
+    Vessel(encroute_grid::InputKind),
+    /// An option of the check is a negative or non-finite length.
+    #[error("the {option} must be a finite number of metres ≥ 0, not {value}")]
+    InvalidLength {
+        /// Which option, in words (`"corridor half-width"`).
+        option: CheckLength,
+        /// The value given, metres.
+        value: f64,
     },
     /// The charts have too many distinct compilation scales to rank.
-    #[error("the charts have {what}, more than the check can rank")]
-    TooLarge {
-        /// What there is too much of.
-        what: String,
+    #[error("the charts have cells of {scales} or more distinct compilation scales, more than the check can rank")]
+    TooManyScales {
+        /// The number of scales the ranking holds at most.
+        scales: usize,
     },
+}
+
+/// The lengths a check takes besides the vessel's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum CheckLength {
+    /// The default corridor on either side of a leg without cross-track distances of its own.
+    Corridor,
+    /// How near a danger of the larger-scale cell must be to match one of a smaller-scale cell.
+    MatchDistance,
+}
+
+impl std::fmt::Display for CheckLength {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            CheckLength::Corridor => "corridor half-width",
+            CheckLength::MatchDistance => "distance to a matching danger",
+        })
+    }
+}
+
+impl From<encroute_grid::InputKind> for CheckError {
+    fn from(kind: encroute_grid::InputKind) -> Self {
+        CheckError::Vessel(kind)
+    }
 }

@@ -67,9 +67,10 @@ impl<'a> Governing<'a> {
     /// # Errors
     /// [`CheckError::TooLarge`] for cells of 65,535 or more distinct scales.
     pub fn new(charts: &'a [&'a Chart]) -> Result<Self, CheckError> {
-        let groups = encroute_grid::scale_groups(charts).map_err(|_| CheckError::TooLarge {
-            what: "cells of 65,535 or more distinct compilation scales".into(),
-        })?;
+        let groups =
+            encroute_grid::scale_groups(charts).map_err(|_| CheckError::TooManyScales {
+                scales: usize::from(u16::MAX),
+            })?;
         let mut covers = Vec::new();
         let mut qualities = Vec::new();
         for (k, chart) in charts.iter().enumerate() {

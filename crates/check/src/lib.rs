@@ -74,7 +74,7 @@ mod route;
 mod unmatched;
 
 pub use check::{check, CheckOptions, Overlap, CLEARANCE_SEARCH_M};
-pub use error::CheckError;
+pub use error::{CheckError, CheckLength};
 pub use near::{Candidate, Hit, RoutePath, Shape, Side};
 pub use report::{
     Clearance, CoveragePart, DangerFinding, GoverningCell, LegCheck, RouteCheck, Severity,

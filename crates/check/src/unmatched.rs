@@ -15,7 +15,7 @@ use encroute_s57::{Chart, Geometry, LonLat, ObjectClass};
 use rayon::prelude::*;
 
 use crate::dangers::classify;
-use crate::error::CheckError;
+use crate::error::{CheckError, CheckLength};
 use crate::geometry::LegPath;
 use crate::governing::Governing;
 use crate::near::{near_leg, Candidate, Shape};
@@ -48,21 +48,18 @@ pub struct UnmatchedDanger {
 /// (geodesic) of it. In chart, then danger-table order. Runs on rayon's pool.
 ///
 /// # Errors
-/// [`CheckError::InvalidInput`] for a bad vessel or a negative or non-finite distance;
-/// [`CheckError::TooLarge`] for cells of 65,535 or more distinct scales.
+/// [`CheckError::Vessel`] for a bad vessel, [`CheckError::InvalidLength`] for a negative or
+/// non-finite distance; [`CheckError::TooManyScales`] for cells of 65,535 or more distinct scales.
 pub fn unmatched_dangers(
     charts: &[&Chart],
     vessel: &VesselProfile,
     distance_m: f64,
 ) -> Result<Vec<UnmatchedDanger>, CheckError> {
-    vessel
-        .validate()
-        .map_err(|message| CheckError::InvalidInput { message })?;
+    vessel.validate()?;
     if !(distance_m.is_finite() && distance_m >= 0.0) {
-        return Err(CheckError::InvalidInput {
-            message: format!(
-                "the distance to a matching danger must be a finite number of metres ≥ 0, not {distance_m}"
-            ),
+        return Err(CheckError::InvalidLength {
+            option: CheckLength::MatchDistance,
+            value: distance_m,
         });
     }
     let governing = Governing::new(charts)?;
