@@ -486,13 +486,13 @@ impl Problem {
     /// The record, e.g. `"feature RCID 42"`, or empty.
     #[getter]
     fn record(&self) -> String {
-        self.inner.record.clone()
+        self.inner.record_name()
     }
 
     /// The field, e.g. `"FSPT"`, or empty.
     #[getter]
     fn field(&self) -> String {
-        self.inner.field.clone()
+        self.inner.field_name()
     }
 
     /// What was wrong, in one sentence.

@@ -137,8 +137,8 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
                 "list": chart.problems.iter().map(|p| json!({
                     "severity": match p.severity { Severity::Error => "error", Severity::Warning => "warning" },
                     "file": p.file.display().to_string(),
-                    "record": p.record,
-                    "field": p.field,
+                    "record": p.record_name(),
+                    "field": p.field_name(),
                     "message": p.message,
                 })).collect::<Vec<_>>(),
             },

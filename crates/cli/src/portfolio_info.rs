@@ -87,8 +87,8 @@ fn document(p: &Portfolio) -> Value {
         "problems": p.problems().iter().map(|q| json!({
             "severity": severity(q),
             "file": q.file.display().to_string(),
-            "record": q.record,
-            "field": q.field,
+            "record": q.record_name(),
+            "field": q.field_name(),
             "message": q.message,
         })).collect::<Vec<_>>(),
     })

@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 
 /// Bumped whenever the layout of the cache or of a summary changes: older files are ignored.
 /// 2: summaries say whether an update cancelled the cell.
-const FORMAT: u32 = 2;
+/// 3: problems name their record and field as typed values, not text.
+const FORMAT: u32 = 3;
 
 /// Where the index cache lives.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use encroute_s57::{CellSource, CellSummary, Problem, Severity};
+use encroute_s57::{CellSource, CellSummary, Problem};
 use rayon::prelude::*;
 
 use crate::cache::{Cache, Entry, Stamp};
@@ -62,13 +62,10 @@ pub(crate) fn build(roots: &[PathBuf], options: &PortfolioOptions) -> Result<Bui
                 }
             }
             Err(e) => {
-                problems.push(Problem {
-                    severity: Severity::Error,
-                    file: c.source.base.clone(),
-                    record: String::new(),
-                    field: String::new(),
-                    message: format!("the cell cannot be indexed: {e}"),
-                });
+                problems.push(Problem::error(
+                    c.source.base.clone(),
+                    format!("the cell cannot be indexed: {e}"),
+                ));
                 first_error.get_or_insert(e);
             }
         }
@@ -131,11 +128,5 @@ fn index_one(source: CellSource, cache: &Cache, options: &PortfolioOptions) -> I
 }
 
 fn cache_problem(cache: &Cache, message: String) -> Problem {
-    Problem {
-        severity: Severity::Warning,
-        file: cache.path().map(PathBuf::from).unwrap_or_default(),
-        record: String::new(),
-        field: String::new(),
-        message,
-    }
+    Problem::warning(cache.path().map(PathBuf::from).unwrap_or_default(), message)
 }

@@ -34,7 +34,7 @@ fn check(p: &Portfolio) {
         let warned = p.problems().iter().any(|q| {
             q.severity == Severity::Warning
                 && q.file == c.cancellation.file
-                && q.field == "EDTN"
+                && q.field_name() == "EDTN"
                 && q.message.contains("is cancelled by this update")
         });
         assert!(warned, "{}", c.cell.info.name);

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use crate::error::{Error, FieldTag, FormatErrorKind, Result};
+use crate::error::{Error, FieldTag, FormatErrorKind, RecordRef, Result};
 use crate::iso8211::{
     Field, FieldDesc, Format, Reader, Record, Value, FIELD_TERMINATOR, UNIT_TERMINATOR,
 };
@@ -785,14 +785,6 @@ fn rcid_of(kind: &Kind) -> Option<u32> {
     }
 }
 
-/// How a record is named in problems: its index in the file, and its RCID when known.
-fn record_name(index: u32, rcid: Option<u32>) -> String {
-    match rcid {
-        Some(r) => format!("record {index} (RCID {r})"),
-        None => format!("record {index}"),
-    }
-}
-
 /// Decodes every record of one S-57 file (base or update). What can be confined is reported
 /// in `problems` and decoding goes on: a field the DDR does not describe, that lies outside
 /// its record or that S-57 does not allow where it stands is left out of its record; a record
@@ -825,24 +817,17 @@ pub(crate) fn decode_file(
     let mut skipped = Vec::new();
     let mut records = reader.records();
     let skip_record = |problems: &mut Vec<Problem>, e: Error, index: Option<u32>| {
-        let (field, rcid, record) = match &e {
-            Error::Format {
-                field,
-                rcid,
-                record,
-                ..
-            } => (*field, *rcid, *record),
-            _ => (None, None, None),
+        // Named by its place in the file (the error's, else the caller's), with the RCID the
+        // error knows.
+        let (record, rcid) = match &e {
+            Error::Format { record, rcid, .. } => (*record, *rcid),
+            _ => (None, None),
         };
-        problems.push(Problem::error(
-            path,
-            record
-                .or(index)
-                .map(|i| record_name(i, rcid))
-                .unwrap_or_default(),
-            field.map(|f| f.to_string()).unwrap_or_default(),
-            format!("the record is skipped: {e}"),
-        ));
+        let mut p = Problem::of_error(path, &e, "the record is skipped");
+        p.record = record
+            .or(index)
+            .map(|index| RecordRef::Index { index, rcid });
+        problems.push(p);
     };
     while let Some(rec) = records.next() {
         let rec = match rec {
@@ -869,7 +854,10 @@ pub(crate) fn decode_file(
                 continue;
             }
         };
-        let name = || record_name(rec.index(), rcid_of(&kind));
+        let name = RecordRef::Index {
+            index: rec.index(),
+            rcid: rcid_of(&kind),
+        };
         for e in rec.skipped_fields() {
             let Error::Format {
                 field,
@@ -887,23 +875,24 @@ pub(crate) fn decode_file(
                 }
                 other => format!("cannot be read ({other}, at byte {offset}); it was skipped"),
             };
-            problems.push(Problem::error(
-                path,
-                name(),
-                tag.to_string(),
-                format!("field {tag} {why}"),
-            ));
+            problems.push(
+                Problem::error(path, format!("field {tag} {why}"))
+                    .at(name)
+                    .in_field(tag),
+            );
         }
         for tag in &skipped {
-            problems.push(Problem::warning(
-                path,
-                name(),
-                tag.to_string(),
-                format!(
-                    "field {tag} is not one S-57 allows in this record (or before its record \
-                     identifier field); its data was skipped"
-                ),
-            ));
+            problems.push(
+                Problem::warning(
+                    path,
+                    format!(
+                        "field {tag} is not one S-57 allows in this record (or before its record \
+                         identifier field); its data was skipped"
+                    ),
+                )
+                .at(name)
+                .in_field(*tag),
+            );
         }
         match kind {
             Kind::Dataset => seen_dsid = true,
@@ -918,12 +907,16 @@ pub(crate) fn decode_file(
             Kind::Params(p) => file.dspm = Some(p),
             Kind::Vector(v) => file.vectors.push(v),
             Kind::Feature(f) => file.features.push(f),
-            Kind::None => problems.push(Problem::warning(
-                path,
-                format!("record {}", rec.index()),
-                "",
-                "the record holds no S-57 record identifier field and is ignored",
-            )),
+            Kind::None => problems.push(
+                Problem::warning(
+                    path,
+                    "the record holds no S-57 record identifier field and is ignored",
+                )
+                .at(RecordRef::Index {
+                    index: rec.index(),
+                    rcid: None,
+                }),
+            ),
         }
     }
     if !seen_dsid {
@@ -1032,13 +1025,13 @@ mod tests {
             nodes,
             [(25, &[[-3, 4]][..]), (26, &[][..]), (27, &[[-5, 6]][..])]
         );
-        let rows: Vec<(&str, &str, &str, Severity)> = problems
+        let rows: Vec<(String, String, &str, Severity)> = problems
             .iter()
             .map(|p| {
                 assert_eq!(p.file, Path::new("AA500004.000"));
                 (
-                    p.record.as_str(),
-                    p.field.as_str(),
+                    p.record_name(),
+                    p.field_name(),
                     p.message.as_str(),
                     p.severity,
                 )
@@ -1048,14 +1041,14 @@ mod tests {
             rows,
             [
                 (
-                    "record 2 (RCID 25)",
-                    "ARCC",
+                    "record 2 (RCID 25)".to_owned(),
+                    "ARCC".to_owned(),
                     "field ARCC is not described in the file's DDR; its data was skipped",
                     Severity::Error
                 ),
                 (
-                    "record 3 (RCID 26)",
-                    "ATTF",
+                    "record 3 (RCID 26)".to_owned(),
+                    "ATTF".to_owned(),
                     "field ATTF is not one S-57 allows in this record (or before its record \
                      identifier field); its data was skipped",
                     Severity::Warning
@@ -1082,7 +1075,7 @@ mod tests {
         assert_eq!(rcids, [25, 27]);
         let skipped = problems
             .iter()
-            .find(|p| p.record == "record 3")
+            .find(|p| p.record_name() == "record 3")
             .expect("the broken record is reported");
         assert_eq!(skipped.severity, Severity::Error);
         assert!(

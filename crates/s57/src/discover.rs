@@ -39,10 +39,10 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, FieldTag, Result};
 use crate::exchange::{
-    cell_file_name, crc_problem, error_problem, is_base_cell, is_catalog, nothing_loaded,
-    CatalogEntry, ExchangeSet, CATALOG_FILE_NAME,
+    cell_file_name, crc_problem, is_base_cell, is_catalog, nothing_loaded, CatalogEntry,
+    ExchangeSet, CATALOG_FILE_NAME,
 };
 use crate::model::{Cancellation, CellInfo, Chart, Polygon, Problem};
 use crate::open::{
@@ -284,7 +284,11 @@ fn read_cell<'s>(
                 check(problems, path, entry, &bytes);
                 updates.push((path, bytes));
             }
-            Err(e) => problems.push(error_problem(path, &e, "the update file cannot be read")),
+            Err(e) => problems.push(Problem::of_error(
+                path,
+                &e,
+                "the update file cannot be read",
+            )),
         }
     }
     Ok((base, updates))
@@ -353,7 +357,7 @@ pub(crate) fn merge_into(
                     Err((e, before)) => {
                         chart.problems.extend(before);
                         if let Some(source) = d.cells.get(*cell) {
-                            chart.problems.push(error_problem(
+                            chart.problems.push(Problem::of_error(
                                 &source.base,
                                 &e,
                                 "the cell cannot be loaded",
@@ -372,7 +376,7 @@ pub(crate) fn merge_into(
                         Ok(bytes) => chart
                             .problems
                             .extend(crc_problem(catalog, entry, path, &bytes)),
-                        Err(e) => chart.problems.push(error_problem(
+                        Err(e) => chart.problems.push(Problem::of_error(
                             path,
                             &e,
                             "the file's CRC cannot be checked",
@@ -489,7 +493,7 @@ impl<'o> Discoverer<'o> {
             match find_updates(base) {
                 Ok(u) => u,
                 Err(e) => {
-                    self.problem(error_problem(
+                    self.problem(Problem::of_error(
                         base,
                         &e,
                         "the updates beside the cell cannot be listed",
@@ -517,16 +521,18 @@ impl<'o> Discoverer<'o> {
             };
             let Some(base) = &base_entry.path else {
                 if !cell.updates.is_empty() {
-                    self.problem(Problem::error(
-                        &set.catalog,
-                        base_entry.record(),
-                        "FILE",
-                        format!(
-                            "cell {} is not loaded: its base cell is missing, so its {} update file(s) cannot be applied",
-                            cell.name,
-                            cell.updates.len()
-                        ),
-                    ));
+                    self.problem(
+                        Problem::error(
+                            &set.catalog,
+                            format!(
+                                "cell {} is not loaded: its base cell is missing, so its {} update file(s) cannot be applied",
+                                cell.name,
+                                cell.updates.len()
+                            ),
+                        )
+                        .at(base_entry.record())
+                        .in_field(FieldTag(*b"FILE")),
+                    );
                 }
                 continue;
             };
@@ -586,7 +592,7 @@ impl<'o> Discoverer<'o> {
                     );
                     self.exchange_set(&set);
                 }
-                Err(e) => self.problem(error_problem(
+                Err(e) => self.problem(Problem::of_error(
                     catalog,
                     &e,
                     "the catalogue cannot be read; the cells beside it are opened by name",
@@ -596,8 +602,6 @@ impl<'o> Discoverer<'o> {
         if walk.catalogs.is_empty() {
             self.problem(Problem::warning(
                 dir,
-                "",
-                "",
                 format!(
                     "no {CATALOG_FILE_NAME} below this directory: its {} base cell(s) are opened by name, with the updates beside them and no CRC check",
                     walk.cells.len()
@@ -615,8 +619,6 @@ impl<'o> Discoverer<'o> {
             if !walk.catalogs.is_empty() {
                 self.problem(Problem::warning(
                     cell,
-                    "",
-                    "",
                     format!(
                         "the cell is not listed in any {CATALOG_FILE_NAME} found; it is opened by name with the updates beside it"
                     ),
@@ -682,7 +684,7 @@ impl Walk {
                         canon.display()
                     )
                 };
-                self.problems.push(Problem::warning(path, "", "", message));
+                self.problems.push(Problem::warning(path, message));
                 return;
             }
             self.visited.insert(canon);

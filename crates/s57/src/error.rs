@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 /// A field tag as it appears in an ISO 8211 directory (four ASCII characters in S-57, e.g.
 /// `SG2D`). Tags of other lengths are cut or padded with spaces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FieldTag(pub [u8; 4]);
 
 impl FieldTag {
@@ -34,6 +35,130 @@ impl fmt::Display for FieldTag {
                 '?'
             };
             write!(f, "{c}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The record of a file that a format [`Error`] or a [`crate::Problem`] is tied to, displayed
+/// as the messages name it (`record 12 (RCID 5)`, `feature RCID 42`, `DSPM`, …).
+///
+/// ```
+/// use encroute_s57::RecordRef;
+/// assert_eq!(RecordRef::at(Some(12), Some(5)).unwrap().to_string(), "record 12 (RCID 5)");
+/// assert_eq!(RecordRef::at(None, None), None);
+/// assert_eq!(RecordRef::vector(130, 7).to_string(), "vector edge RCID 7");
+/// assert_eq!(RecordRef::Feature { rcid: 42 }.to_string(), "feature RCID 42");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum RecordRef {
+    /// A record by its place in the file (0 is the data descriptive record) and its RCID when
+    /// known: `record 12 (RCID 5)`, `record 12`.
+    Index {
+        /// Index of the record in the file.
+        index: u32,
+        /// Its record identification number (RCID), when known.
+        rcid: Option<u32>,
+    },
+    /// A record known by its RCID only: `record RCID 5`.
+    Rcid {
+        /// Its record identification number.
+        rcid: u32,
+    },
+    /// The data set identification record: `DSID`.
+    Dsid,
+    /// The data set structure information of the DSID record (its DSSI field), as the
+    /// record-count checks name it: `DSSI`.
+    Dssi,
+    /// The data set parameter record: `DSPM`.
+    Dspm,
+    /// A feature record: `feature RCID 42`.
+    Feature {
+        /// Its record identification number.
+        rcid: u32,
+    },
+    /// A vector record: `vector edge RCID 7` by its record name (RCNM 110 isolated node, 120
+    /// connected node, 130 edge, 140 face), `vector record RCID 7` when the name is not given
+    /// or unknown, `vector record` when neither is given.
+    Vector {
+        /// Its record name (RCNM), when given.
+        rcnm: Option<u8>,
+        /// Its record identification number, when given.
+        rcid: Option<u32>,
+    },
+    /// A catalogue directory record of an exchange set: `CATD RCID 3`.
+    Catalogue {
+        /// Its record identification number.
+        rcid: u32,
+    },
+}
+
+impl RecordRef {
+    /// The record at `index` in the file and/or of RCID `rcid`, as a format [`Error`] knows it;
+    /// `None` when neither is known.
+    pub const fn at(index: Option<u32>, rcid: Option<u32>) -> Option<Self> {
+        match (index, rcid) {
+            (Some(index), rcid) => Some(RecordRef::Index { index, rcid }),
+            (None, Some(rcid)) => Some(RecordRef::Rcid { rcid }),
+            (None, None) => None,
+        }
+    }
+
+    /// The vector record of record name `rcnm` and RCID `rcid`.
+    pub const fn vector(rcnm: u8, rcid: u32) -> Self {
+        RecordRef::Vector {
+            rcnm: Some(rcnm),
+            rcid: Some(rcid),
+        }
+    }
+}
+
+impl fmt::Display for RecordRef {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            RecordRef::Index {
+                index,
+                rcid: Some(r),
+            } => write!(f, "record {index} (RCID {r})"),
+            RecordRef::Index { index, rcid: None } => write!(f, "record {index}"),
+            RecordRef::Rcid { rcid } => write!(f, "record RCID {rcid}"),
+            RecordRef::Dsid => f.write_str("DSID"),
+            RecordRef::Dssi => f.write_str("DSSI"),
+            RecordRef::Dspm => f.write_str("DSPM"),
+            RecordRef::Feature { rcid } => write!(f, "feature RCID {rcid}"),
+            RecordRef::Vector { rcnm, rcid } => {
+                let kind = match rcnm {
+                    Some(110) => "isolated node",
+                    Some(120) => "connected node",
+                    Some(130) => "edge",
+                    Some(140) => "face",
+                    _ => "record",
+                };
+                write!(f, "vector {kind}")?;
+                match rcid {
+                    Some(r) => write!(f, " RCID {r}"),
+                    None => Ok(()),
+                }
+            }
+            RecordRef::Catalogue { rcid } => write!(f, "CATD RCID {rcid}"),
+        }
+    }
+}
+
+/// Where in a file something was met, as the messages of [`Error::Format`] and
+/// [`crate::Problem`] both write it: `, record 12 (RCID 5), field SG2D`, each part left out
+/// when unknown.
+pub(crate) struct Place(pub Option<RecordRef>, pub Option<FieldTag>);
+
+impl fmt::Display for Place {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(r) = self.0 {
+            write!(f, ", {r}")?;
+        }
+        if let Some(t) = self.1 {
+            write!(f, ", field {t}")?;
         }
         Ok(())
     }
@@ -92,10 +217,9 @@ impl fmt::Display for FormatErrorKind {
 pub enum Error {
     /// The file's bytes are not valid ISO 8211 / S-57 at the position given.
     #[error(
-        "malformed data in {}{}{}, at byte {offset}: {kind}",
+        "malformed data in {}{}, at byte {offset}: {kind}",
         file_name(file),
-        record_part(*record, *rcid),
-        field_part(*field)
+        Place(RecordRef::at(*record, *rcid), *field)
     )]
     Format {
         /// The file (empty when decoding bytes that have no name).
@@ -162,20 +286,20 @@ fn file_name(path: &Path) -> String {
     }
 }
 
-fn record_part(record: Option<u32>, rcid: Option<u32>) -> String {
-    match (record, rcid) {
-        (Some(i), Some(r)) => format!(", record {i} (RCID {r})"),
-        (Some(i), None) => format!(", record {i}"),
-        (None, Some(r)) => format!(", record RCID {r}"),
-        (None, None) => String::new(),
-    }
-}
-
-fn field_part(field: Option<FieldTag>) -> String {
-    field.map_or_else(String::new, |f| format!(", field {f}"))
-}
-
 impl Error {
+    /// The record and field a format error names (`(None, None)` for other errors).
+    pub fn place(&self) -> (Option<RecordRef>, Option<FieldTag>) {
+        match self {
+            Error::Format {
+                record,
+                rcid,
+                field,
+                ..
+            } => (RecordRef::at(*record, *rcid), *field),
+            _ => (None, None),
+        }
+    }
+
     /// A format error at `offset` with no file, record or field yet; callers add them.
     #[cold]
     pub(crate) fn format(offset: usize, kind: FormatErrorKind) -> Self {
@@ -261,6 +385,69 @@ mod tests {
             e.to_string(),
             "malformed data in <bytes>, at byte 7: malformed record leader: record length is not a number"
         );
+    }
+
+    #[test]
+    fn records_read_as_the_messages_name_them() {
+        let names = [
+            (RecordRef::at(Some(3), None), "record 3"),
+            (RecordRef::at(None, Some(9)), "record RCID 9"),
+            (Some(RecordRef::Dsid), "DSID"),
+            (Some(RecordRef::Dssi), "DSSI"),
+            (Some(RecordRef::Dspm), "DSPM"),
+            (
+                Some(RecordRef::vector(110, 1)),
+                "vector isolated node RCID 1",
+            ),
+            (
+                Some(RecordRef::vector(120, 2)),
+                "vector connected node RCID 2",
+            ),
+            (Some(RecordRef::vector(140, 4)), "vector face RCID 4"),
+            (Some(RecordRef::vector(99, 5)), "vector record RCID 5"),
+            (
+                Some(RecordRef::Vector {
+                    rcnm: None,
+                    rcid: None,
+                }),
+                "vector record",
+            ),
+            (Some(RecordRef::Catalogue { rcid: 3 }), "CATD RCID 3"),
+        ];
+        for (record, name) in names {
+            assert_eq!(record.map(|r| r.to_string()).as_deref(), Some(name));
+        }
+    }
+
+    #[test]
+    fn a_problem_names_its_place_as_the_format_error_does() {
+        let e = Error::format(40, FormatErrorKind::BadValue("RUIN 9"))
+            .with_record(12)
+            .with_rcid(5)
+            .with_field(FieldTag(*b"FRID"))
+            .with_file(Path::new("US4MD81M.001"));
+        let p = crate::Problem::of_error("US4MD81M.001", &e, "the record is skipped");
+        assert_eq!(
+            p.to_string(),
+            "US4MD81M.001, record 12 (RCID 5), field FRID: the record is skipped: \
+             malformed data in US4MD81M.001, record 12 (RCID 5), field FRID, at byte 40: \
+             bad value: RUIN 9"
+        );
+        assert_eq!(
+            (p.record_name(), p.field_name()),
+            ("record 12 (RCID 5)".to_owned(), "FRID".to_owned())
+        );
+        let bare = crate::Problem::warning("CATALOG.031", "no CATD");
+        assert_eq!(bare.to_string(), "CATALOG.031: no CATD");
+        assert_eq!(
+            (bare.record_name(), bare.field_name()),
+            (String::new(), String::new())
+        );
+        let io = Error::InvalidInput {
+            path: "x".into(),
+            reason: "why".into(),
+        };
+        assert_eq!(crate::Problem::of_error("x", &io, "cannot").record, None);
     }
 
     #[test]

@@ -19,7 +19,7 @@ use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use crate::discover::{merge_into, open_discovered, Discoverer};
-use crate::error::{Error, FieldTag, Result};
+use crate::error::{Error, FieldTag, RecordRef, Result};
 use crate::iso8211::{Field, Reader, Value};
 use crate::model::{Chart, Problem, Severity};
 use crate::open::{find_updates, read_limited, OpenOptions};
@@ -91,8 +91,8 @@ impl CatalogEntry {
         cell_file_name(self.file_name())
     }
 
-    pub(crate) fn record(&self) -> String {
-        format!("CATD RCID {}", self.rcid)
+    pub(crate) fn record(&self) -> RecordRef {
+        RecordRef::Catalogue { rcid: self.rcid }
     }
 }
 
@@ -189,21 +189,17 @@ impl ExchangeSet {
         if let Some(name) = root_name.filter(|n| !n.eq_ignore_ascii_case(ROOT_DIR_NAME)) {
             problems.push(Problem::warning(
                 &catalog,
-                "",
-                "",
                 format!(
                     "the exchange set root directory is named {name:?}; S-57 names it {ROOT_DIR_NAME}"
                 ),
             ));
         }
-        let mut set_problem = |severity, entry: &CatalogEntry, field: &str, message: String| {
-            problems.push(Problem::new(
-                severity,
-                &catalog,
-                entry.record(),
-                field,
-                message,
-            ));
+        let mut set_problem = |severity, entry: &CatalogEntry, field: &[u8; 4], message: String| {
+            problems.push(
+                Problem::new(severity, &catalog, message)
+                    .at(entry.record())
+                    .in_field(FieldTag(*field)),
+            );
         };
         let canon_root = root.canonicalize().map_err(|source| Error::Io {
             path: root.clone(),
@@ -225,7 +221,7 @@ impl ExchangeSet {
                     set_problem(
                         severity,
                         entry,
-                        "FILE",
+                        b"FILE",
                         format!(
                             "the {what} {:?} listed in the catalogue is missing from the exchange set",
                             entry.file
@@ -235,7 +231,7 @@ impl ExchangeSet {
                 Err(reason) => set_problem(
                     Severity::Error,
                     entry,
-                    "FILE",
+                    b"FILE",
                     format!("the file name {:?} is rejected: {reason}", entry.file),
                 ),
             }
@@ -247,7 +243,7 @@ impl ExchangeSet {
                     set_problem(
                         Severity::Error,
                         first,
-                        "FILE",
+                        b"FILE",
                         format!(
                             "the catalogue lists update files of cell {} but not its base cell {}.000; the updates cannot be applied",
                             cell.name, cell.name
@@ -274,7 +270,7 @@ impl ExchangeSet {
                     set_problem(
                         Severity::Warning,
                         base,
-                        "FILE",
+                        b"FILE",
                         format!(
                             "{} is beside the cell but not listed in the catalogue; it is not applied",
                             found.display()
@@ -306,12 +302,11 @@ impl ExchangeSet {
             }
             match read_limited(path, options) {
                 Ok(bytes) => problems.extend(crc_problem(&self.catalog, entry, path, &bytes)),
-                Err(e) => problems.push(Problem::error(
-                    path,
-                    entry.record(),
-                    "CRCS",
-                    format!("the CRC cannot be checked: {e}"),
-                )),
+                Err(e) => problems.push(
+                    Problem::error(path, format!("the CRC cannot be checked: {e}"))
+                        .at(entry.record())
+                        .in_field(FieldTag(*b"CRCS")),
+                ),
             }
         }
         problems
@@ -350,15 +345,17 @@ pub(crate) fn crc_problem(
 ) -> Option<Problem> {
     let expected = entry.crc?;
     let actual = crc32fast::hash(bytes);
-    (actual != expected).then(|| Problem::error(
-        path,
-        entry.record(),
-        "CRCS",
-        format!(
-            "the file's CRC-32 is {actual:08X} but {} says {expected:08X}: the file is corrupt or was changed after the catalogue was made (it is loaded as it is)",
-            catalog.display()
-        ),
-    ))
+    (actual != expected).then(|| {
+        Problem::error(
+            path,
+            format!(
+                "the file's CRC-32 is {actual:08X} but {} says {expected:08X}: the file is corrupt or was changed after the catalogue was made (it is loaded as it is)",
+                catalog.display()
+            ),
+        )
+        .at(entry.record())
+        .in_field(FieldTag(*b"CRCS"))
+    })
 }
 
 /// Text of a catalogue subfield: ASCII (lexical level 0) as stored, bytes beyond ASCII taken
@@ -386,48 +383,46 @@ fn parse_catalog(
         .with_file(path));
     }
     let mut entries = Vec::new();
-    let mut problem = |severity, record: String, field: &str, message: String| {
-        problems.push(Problem::new(severity, path, record, field, message));
-    };
+    let mut problem = |p: Problem| problems.push(p);
     for rec in reader.records() {
         let rec = match rec {
             Ok(r) => r,
             Err(e) => {
-                problem(
-                    Severity::Error,
-                    String::new(),
-                    "",
+                problem(Problem::error(
+                    path,
                     format!(
                         "the catalogue's record structure is broken, so later records are not read: {}",
                         e.with_file(path)
                     ),
-                );
+                ));
                 break;
             }
         };
         let index = rec.index();
         let Some(catd) = rec.field(b"CATD") else {
             problem(
-                Severity::Warning,
-                format!("record {index}"),
-                "",
-                "the record has no CATD field and is ignored".into(),
+                Problem::warning(path, "the record has no CATD field and is ignored")
+                    .at(RecordRef::Index { index, rcid: None }),
             );
             continue;
         };
         let (entry, issues) = catd_entry(&catd);
         let record = entry
             .as_ref()
-            .map_or_else(|| format!("record {index}"), CatalogEntry::record);
+            .map_or(RecordRef::Index { index, rcid: None }, CatalogEntry::record);
         for (severity, field, message) in issues {
-            problem(severity, record.clone(), field, message);
+            problem(
+                Problem::new(severity, path, message)
+                    .at(record)
+                    .in_field(field),
+            );
         }
         entries.extend(entry);
     }
     Ok(entries)
 }
 
-type Issue = (Severity, &'static str, String);
+type Issue = (Severity, FieldTag, String);
 
 /// One CATD field as an entry (`None` when it names no file), with what was odd about it.
 fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
@@ -443,7 +438,7 @@ fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
             Err(e) => {
                 issues.push((
                     Severity::Warning,
-                    "CATD",
+                    FieldTag(*b"CATD"),
                     format!("the field ends early; the subfields after the last one read are taken as empty: {e}"),
                 ));
                 break;
@@ -461,7 +456,7 @@ fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
     if file.is_empty() {
         issues.push((
             Severity::Warning,
-            "FILE",
+            FieldTag(*b"FILE"),
             "the catalogue record names no file and is ignored".into(),
         ));
         return (None, issues);
@@ -470,14 +465,14 @@ fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
     if rcnm.trim() != "CD" {
         issues.push((
             Severity::Warning,
-            "RCNM",
+            FieldTag(*b"RCNM"),
             format!("RCNM is {rcnm:?}, not \"CD\""),
         ));
     }
     let rcid = get("RCID").and_then(|v| v.as_u64()).unwrap_or_else(|| {
         issues.push((
             Severity::Warning,
-            "RCID",
+            FieldTag(*b"RCID"),
             "RCID is missing or not a number; 0 is used".into(),
         ));
         0
@@ -506,7 +501,7 @@ fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
     } else {
         issues.push((
             Severity::Warning,
-            "CRCS",
+            FieldTag(*b"CRCS"),
             format!("CRCS {crcs:?} is not a CRC-32 in hexadecimal digits; the file's CRC is not checked"),
         ));
         None
@@ -641,28 +636,6 @@ pub(crate) fn nothing_loaded(path: &Path, problems: &[Problem]) -> Error {
         path: path.to_path_buf(),
         reason,
     }
-}
-
-/// A problem from an error that stopped a file from loading, keeping its record and field.
-pub(crate) fn error_problem(path: &Path, e: &Error, what: &str) -> Problem {
-    let (record, field) = match e {
-        Error::Format {
-            record,
-            rcid,
-            field,
-            ..
-        } => (
-            match (record, rcid) {
-                (Some(i), Some(r)) => format!("record {i} (RCID {r})"),
-                (Some(i), None) => format!("record {i}"),
-                (None, Some(r)) => format!("record RCID {r}"),
-                (None, None) => String::new(),
-            },
-            field.map(|f: FieldTag| f.to_string()).unwrap_or_default(),
-        ),
-        _ => (String::new(), String::new()),
-    };
-    Problem::error(path, record, field, format!("{what}: {e}"))
 }
 
 pub(crate) fn is_catalog(path: &Path) -> bool {
@@ -801,8 +774,11 @@ mod tests {
         assert_eq!(entries[2].crc, None);
         assert_eq!(problems.len(), 1, "{problems:?}");
         assert_eq!(
-            (problems[0].record.as_str(), problems[0].field.as_str()),
-            ("CATD RCID 3", "CRCS")
+            (problems[0].record, problems[0].field),
+            (
+                Some(RecordRef::Catalogue { rcid: 3 }),
+                Some(FieldTag(*b"CRCS"))
+            )
         );
     }
 
@@ -871,8 +847,8 @@ mod tests {
             let record = format!("CATD RCID {rcid}");
             problems
                 .iter()
-                .filter(|p| p.record == record)
-                .map(|p| (p.severity, p.field.clone()))
+                .filter(|p| p.record_name() == record)
+                .map(|p| (p.severity, p.field_name()))
                 .collect()
         };
         // The update is missing, and it has no base cell either.

@@ -104,7 +104,7 @@ pub use codes::{AttributeCode, ObjectClass};
 pub use discover::{
     discover, load, par_load, summarise, CellSource, CellSummary, Discovery, Listing,
 };
-pub use error::{Error, FieldTag, FormatErrorKind};
+pub use error::{Error, FieldTag, FormatErrorKind, RecordRef};
 pub use exchange::{open_any, CatalogEntry, CellFiles, ExchangeSet, Implementation};
 pub use model::{
     AttrValue, Attribute, Cancellation, CellInfo, Chart, Feature, FeatureRef, Geometry, LonLat,

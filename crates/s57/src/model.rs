@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use crate::bbox::BBox;
 use crate::codes::{AttributeCode, ObjectClass};
+use crate::error::{Error, FieldTag, Place, RecordRef};
 
 /// A WGS-84 position in decimal degrees, longitude first (GeoJSON order).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -270,6 +271,15 @@ pub enum Severity {
 }
 
 /// A problem met while decoding: where, and what was wrong. The rest of the chart still loads.
+///
+/// ```
+/// use encroute_s57::{FieldTag, Problem, RecordRef};
+/// let p = Problem::error("US4MD81M.000", "the ring does not close")
+///     .at(RecordRef::Feature { rcid: 42 })
+///     .in_field(FieldTag(*b"FSPT"));
+/// assert_eq!(p.to_string(), "US4MD81M.000, feature RCID 42, field FSPT: the ring does not close");
+/// assert_eq!((p.record_name(), p.field_name()), ("feature RCID 42".into(), "FSPT".into()));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Problem {
@@ -277,64 +287,88 @@ pub struct Problem {
     pub severity: Severity,
     /// The file it was met in.
     pub file: PathBuf,
-    /// The record, e.g. `feature RCID 42` or `vector edge RCID 7`, or empty when not tied to one.
-    pub record: String,
-    /// The field (e.g. `FSPT`), or empty.
-    pub field: String,
+    /// The record, or `None` when the problem is not tied to one.
+    pub record: Option<RecordRef>,
+    /// The field, or `None`.
+    pub field: Option<FieldTag>,
     /// One sentence saying what was wrong.
     pub message: String,
 }
 
 impl Problem {
-    /// A problem met in `file`, at `record` (e.g. `feature RCID 42`, or empty) and `field`
-    /// (e.g. `FSPT`, or empty); `message` is one sentence saying what was wrong.
-    pub fn new(
-        severity: Severity,
-        file: impl Into<PathBuf>,
-        record: impl Into<String>,
-        field: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Self {
+    /// A problem met in `file` and tied to no record or field yet ([`Problem::at`] and
+    /// [`Problem::in_field`] add them); `message` is one sentence saying what was wrong.
+    pub fn new(severity: Severity, file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         Problem {
             severity,
             file: file.into(),
-            record: record.into(),
-            field: field.into(),
+            record: None,
+            field: None,
             message: message.into(),
         }
     }
 
     /// A [`Severity::Error`] problem; see [`Problem::new`].
-    pub fn error(
-        file: impl Into<PathBuf>,
-        record: impl Into<String>,
-        field: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Self {
-        Self::new(Severity::Error, file, record, field, message)
+    pub fn error(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        Self::new(Severity::Error, file, message)
     }
 
     /// A [`Severity::Warning`] problem; see [`Problem::new`].
-    pub fn warning(
-        file: impl Into<PathBuf>,
-        record: impl Into<String>,
-        field: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Self {
-        Self::new(Severity::Warning, file, record, field, message)
+    pub fn warning(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        Self::new(Severity::Warning, file, message)
+    }
+
+    /// The [`Severity::Error`] problem of an error that stopped `file` (or a record of it)
+    /// from loading: the record and field of a format error, and the message
+    /// `{what}: {error}`.
+    pub fn of_error(file: impl Into<PathBuf>, error: &Error, what: &str) -> Self {
+        let (record, field) = error.place();
+        Problem {
+            record,
+            field,
+            ..Self::error(file, format!("{what}: {error}"))
+        }
+    }
+
+    /// The problem tied to `record`.
+    #[must_use]
+    pub fn at(self, record: RecordRef) -> Self {
+        Problem {
+            record: Some(record),
+            ..self
+        }
+    }
+
+    /// The problem tied to field `tag`.
+    #[must_use]
+    pub fn in_field(self, tag: FieldTag) -> Self {
+        Problem {
+            field: Some(tag),
+            ..self
+        }
+    }
+
+    /// The record as the messages name it (e.g. `feature RCID 42`), empty when there is none.
+    pub fn record_name(&self) -> String {
+        self.record.map(|r| r.to_string()).unwrap_or_default()
+    }
+
+    /// The field tag as text (e.g. `FSPT`), empty when there is none.
+    pub fn field_name(&self) -> String {
+        self.field.map(|t| t.to_string()).unwrap_or_default()
     }
 }
 
 impl std::fmt::Display for Problem {
+    /// `file, record, field TAG: message`, as a format [`Error`] names its place.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if !self.record.is_empty() {
-            write!(f, ", {}", self.record)?;
-        }
-        if !self.field.is_empty() {
-            write!(f, ", field {}", self.field)?;
-        }
-        write!(f, ": {}", self.message)
+        write!(
+            f,
+            "{}{}: {}",
+            self.file.display(),
+            Place(self.record, self.field),
+            self.message
+        )
     }
 }
 

@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 use crate::catalogue::{self, AttrType};
 use crate::codes::{AttributeCode, ObjectClass};
 use crate::decode::{decode_file, DecodedFile};
-use crate::error::{Error, Result};
+use crate::error::{Error, FieldTag, RecordRef, Result};
 use crate::model::{
     AttrValue, Attribute, Cancellation, CellInfo, Chart, Feature, FeatureRef, Geometry, Primitive,
     Problem, Severity,
@@ -227,8 +227,6 @@ pub fn decode_records(
         if let Some(c) = &updater.cancelled {
             problems.push(Problem::error(
                 *name,
-                "",
-                "",
                 format!(
                     "the cell was cancelled by update {} ({}), so this later update is not applied",
                     c.update,
@@ -245,8 +243,6 @@ pub fn decode_records(
             if n > expected {
                 problems.push(Problem::error(
                     *name,
-                    "",
-                    "",
                     format!(
                         "update {expected} is missing from the chain: this and the {} later update file(s) are not applied",
                         updates.len() - i - 1
@@ -260,8 +256,6 @@ pub fn decode_records(
             Err(e) => {
                 problems.push(Problem::error(
                     *name,
-                    "",
-                    "",
                     format!("the update file cannot be decoded, so it and later ones are not applied: {e}"),
                 ));
                 break;
@@ -289,8 +283,14 @@ fn update_number(name: &Path) -> Option<u32> {
 
 /// Moves a decoded base file into [`CellRecords`], reporting what does not fit a base cell.
 fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) -> CellRecords {
-    let mut warn = |severity, record: String, field: &str, message: String| {
-        problems.push(Problem::new(severity, file, record, field, message));
+    // `field` is a tag, or empty when the problem names none.
+    let mut warn = |severity, record, field: &[u8], message: String| {
+        let p = Problem::new(severity, file, message).at(record);
+        problems.push(if field.is_empty() {
+            p
+        } else {
+            p.in_field(FieldTag::new(field))
+        });
     };
     let dsid = decoded.dsid;
     let dspm = match decoded.dspm {
@@ -298,8 +298,8 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
         None => {
             warn(
                 Severity::Error,
-                "DSPM".into(),
-                "",
+                RecordRef::Dspm,
+                b"",
                 "the base cell has no DSPM record; S-57 defaults (COMF 10000000, SOMF 10) are used"
                     .into(),
             );
@@ -309,8 +309,8 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
     if dspm.hdat != 2 {
         warn(
             Severity::Warning,
-            "DSPM".into(),
-            "HDAT",
+            RecordRef::Dspm,
+            b"HDAT",
             format!(
                 "horizontal datum is {}, not WGS-84 (2); coordinates are used as they are",
                 dspm.hdat
@@ -320,8 +320,8 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
     if dspm.coun != 1 {
         warn(
             Severity::Warning,
-            "DSPM".into(),
-            "COUN",
+            RecordRef::Dspm,
+            b"COUN",
             format!(
                 "coordinate units are {}, not latitude/longitude (1)",
                 dspm.coun
@@ -345,16 +345,22 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
         if v.ruin != 1 {
             warn(
                 Severity::Warning,
-                format!("vector record RCID {}", r.rcid),
-                "VRID",
+                RecordRef::Vector {
+                    rcnm: None,
+                    rcid: Some(r.rcid),
+                },
+                b"VRID",
                 format!("RUIN is {} in a base cell (expected 1, insert)", v.ruin),
             );
         }
         if vectors.insert((r.rcnm, r.rcid), r).is_some() {
             warn(
                 Severity::Error,
-                "vector record".into(),
-                "VRID",
+                RecordRef::Vector {
+                    rcnm: None,
+                    rcid: None,
+                },
+                b"VRID",
                 "two vector records have the same name; the later one is kept".into(),
             );
         }
@@ -364,8 +370,10 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
         if f.ruin != 1 {
             warn(
                 Severity::Warning,
-                format!("feature RCID {}", f.record.rcid),
-                "FRID",
+                RecordRef::Feature {
+                    rcid: f.record.rcid,
+                },
+                b"FRID",
                 format!("RUIN is {} in a base cell (expected 1, insert)", f.ruin),
             );
         }
@@ -381,8 +389,8 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
         if said != found {
             warn(
                 Severity::Warning,
-                "DSSI".into(),
-                name,
+                RecordRef::Dssi,
+                name.as_bytes(),
                 format!("{name} says {said} records, the file holds {found}"),
             );
         }
@@ -391,8 +399,8 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
     if said_features as usize != features.len() {
         warn(
             Severity::Warning,
-            "DSSI".into(),
-            "NOGR",
+            RecordRef::Dssi,
+            b"NOGR",
             format!(
                 "NOMR+NOCR+NOGR+NOLR say {said_features} feature records, the file holds {}",
                 features.len()
@@ -469,11 +477,6 @@ pub fn decode_cell_into(
     Ok(index)
 }
 
-/// The feature-record problem naming `rcid`.
-fn feature_record(rcid: u32) -> String {
-    format!("feature RCID {rcid}")
-}
-
 /// Decodes a cell into a chart of its own (every [`Feature::cell`] is 0).
 fn decode_one(base_name: &Path, base: &[u8], updates: &[(&Path, &[u8])]) -> Result<Chart> {
     let mut problems = Vec::new();
@@ -498,16 +501,18 @@ fn decode_one(base_name: &Path, base: &[u8], updates: &[(&Path, &[u8])]) -> Resu
                 let value = match typed(code, &raw) {
                     Ok(v) => v,
                     Err(kind) => {
-                        problems.push(Problem::warning(
-                            base_name,
-                            feature_record(fr.rcid),
-                            if national { "NATF" } else { "ATTF" },
-                            format!(
-                                "attribute {} value {raw:?} is not {}; it is kept as text",
-                                AttributeCode(code),
-                                type_name(kind)
-                            ),
-                        ));
+                        problems.push(
+                            Problem::warning(
+                                base_name,
+                                format!(
+                                    "attribute {} value {raw:?} is not {}; it is kept as text",
+                                    AttributeCode(code),
+                                    type_name(kind)
+                                ),
+                            )
+                            .at(RecordRef::Feature { rcid: fr.rcid })
+                            .in_field(FieldTag(if national { *b"NATF" } else { *b"ATTF" })),
+                        );
                         AttrValue::Text(raw.clone())
                     }
                 };
@@ -571,13 +576,11 @@ fn assemble(
     issues.clear();
     let geometry = assembler.assemble(fr, issues);
     for issue in issues.drain(..) {
-        problems.push(Problem::new(
-            issue.severity,
-            file,
-            feature_record(fr.rcid),
-            issue.field,
-            issue.message,
-        ));
+        problems.push(
+            Problem::new(issue.severity, file, issue.message)
+                .at(RecordRef::Feature { rcid: fr.rcid })
+                .in_field(issue.field),
+        );
     }
     geometry
 }

@@ -20,6 +20,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::decode::{Control, DecodedFeature, DecodedFile, DecodedVector};
+use crate::error::{FieldTag, RecordRef};
 use crate::model::{Cancellation, Problem, Severity};
 use crate::records::{BuildKeyHasher, CellRecords, FeatureRecord, VectorRecord};
 
@@ -43,16 +44,6 @@ pub(crate) struct Updater {
     index: HashMap<u32, usize, BuildKeyHasher>,
     /// False for features deleted by an update (removed from the list by [`Updater::finish`]).
     alive: Vec<bool>,
-}
-
-fn name_of(rcnm: u8) -> &'static str {
-    match rcnm {
-        110 => "vector isolated node",
-        120 => "vector connected node",
-        130 => "vector edge",
-        140 => "vector face",
-        _ => "vector record",
-    }
 }
 
 impl Updater {
@@ -90,21 +81,19 @@ impl Updater {
         update: DecodedFile,
         problems: &mut Vec<Problem>,
     ) -> bool {
-        let report = |problems: &mut Vec<Problem>, field: &str, message: String| {
-            problems.push(Problem {
-                severity: Severity::Error,
-                file: file.to_path_buf(),
-                record: "DSID".to_owned(),
-                field: field.to_owned(),
-                message,
-            });
+        let report = |problems: &mut Vec<Problem>, field: &[u8; 4], message: String| {
+            problems.push(
+                Problem::error(file, message)
+                    .at(RecordRef::Dsid)
+                    .in_field(FieldTag(*field)),
+            );
         };
         let updn: Option<u32> = update.dsid.updn.trim().parse().ok();
         let expected = self.updn + 1;
         if updn != Some(expected) {
             report(
                 problems,
-                "UPDN",
+                b"UPDN",
                 format!(
                     "update number is {:?}, the next in the chain is {expected}; the file is not applied",
                     update.dsid.updn
@@ -119,7 +108,7 @@ impl Updater {
         if update.dsid.edtn.trim() != self.edition {
             report(
                 problems,
-                "EDTN",
+                b"EDTN",
                 format!(
                     "edition is {:?}, the base cell is edition {:?}; the file is not applied",
                     update.dsid.edtn, self.edition
@@ -128,37 +117,42 @@ impl Updater {
             return false;
         }
         if update.dsid.expp != 2 {
-            problems.push(Problem {
-                severity: Severity::Warning,
-                file: file.to_path_buf(),
-                record: "DSID".to_owned(),
-                field: "EXPP".to_owned(),
-                message: format!(
-                    "exchange purpose is {}, expected 2 (revision) in an update",
-                    update.dsid.expp
-                ),
-            });
+            problems.push(
+                Problem::warning(
+                    file,
+                    format!(
+                        "exchange purpose is {}, expected 2 (revision) in an update",
+                        update.dsid.expp
+                    ),
+                )
+                .at(RecordRef::Dsid)
+                .in_field(FieldTag(*b"EXPP")),
+            );
         }
         for v in update.vectors {
             if let Err((field, message)) = apply_vector(cell, &v) {
-                problems.push(Problem {
-                    severity: Severity::Error,
-                    file: file.to_path_buf(),
-                    record: format!("{} RCID {}", name_of(v.record.rcnm), v.record.rcid),
-                    field: field.to_owned(),
-                    message: format!("{message}; this record's update is not applied"),
-                });
+                problems.push(
+                    Problem::error(
+                        file,
+                        format!("{message}; this record's update is not applied"),
+                    )
+                    .at(RecordRef::vector(v.record.rcnm, v.record.rcid))
+                    .in_field(field),
+                );
             }
         }
         for f in update.features {
             if let Err((field, message)) = self.apply_feature(cell, f.clone()) {
-                problems.push(Problem {
-                    severity: Severity::Error,
-                    file: file.to_path_buf(),
-                    record: format!("feature RCID {}", f.record.rcid),
-                    field: field.to_owned(),
-                    message: format!("{message}; this record's update is not applied"),
-                });
+                problems.push(
+                    Problem::error(
+                        file,
+                        format!("{message}; this record's update is not applied"),
+                    )
+                    .at(RecordRef::Feature {
+                        rcid: f.record.rcid,
+                    })
+                    .in_field(field),
+                );
             }
         }
         self.updn = expected;
@@ -208,7 +202,11 @@ impl Updater {
                 ),
             )
         };
-        problems.push(Problem::new(severity, file, "DSID", "EDTN", message));
+        problems.push(
+            Problem::new(severity, file, message)
+                .at(RecordRef::Dsid)
+                .in_field(FieldTag(*b"EDTN")),
+        );
         self.cancelled = Some(Cancellation {
             file: file.to_path_buf(),
             update: updn,
@@ -224,7 +222,10 @@ impl Updater {
             .copied()
             .filter(|&i| self.alive.get(i) == Some(&true));
         match (f.ruin, slot) {
-            (1, Some(_)) => Err(("FRID", "inserts a feature that already exists".into())),
+            (1, Some(_)) => Err((
+                FieldTag(*b"FRID"),
+                "inserts a feature that already exists".into(),
+            )),
             (1, None) => {
                 self.index.insert(rcid, cell.features.len());
                 self.alive.push(true);
@@ -232,14 +233,14 @@ impl Updater {
                 Ok(())
             }
             (2 | 3, None) => Err((
-                "FRID",
+                FieldTag(*b"FRID"),
                 format!("{} a feature that does not exist", verb(f.ruin)),
             )),
             (2, Some(i)) => {
                 let target = cell
                     .features
                     .get(i)
-                    .ok_or(("FRID", "internal index".to_owned()))?;
+                    .ok_or((FieldTag(*b"FRID"), "internal index".to_owned()))?;
                 check_rver(target.rver, f.record.rver)?;
                 if let Some(a) = self.alive.get_mut(i) {
                     *a = false;
@@ -251,7 +252,7 @@ impl Updater {
                 let target = cell
                     .features
                     .get(i)
-                    .ok_or(("FRID", "internal index".to_owned()))?;
+                    .ok_or((FieldTag(*b"FRID"), "internal index".to_owned()))?;
                 check_rver(target.rver, f.record.rver)?;
                 let mut edited = target.clone();
                 modify_feature(&mut edited, &f)?;
@@ -261,7 +262,10 @@ impl Updater {
                 }
                 Ok(())
             }
-            (other, _) => Err(("FRID", format!("unknown update instruction RUIN {other}"))),
+            (other, _) => Err((
+                FieldTag(*b"FRID"),
+                format!("unknown update instruction RUIN {other}"),
+            )),
         }
     }
 
@@ -274,7 +278,7 @@ impl Updater {
 }
 
 /// A failed edit: the field concerned and why.
-type Edit = (&'static str, String);
+type Edit = (FieldTag, String);
 
 fn verb(ruin: u8) -> &'static str {
     if ruin == 2 {
@@ -289,7 +293,7 @@ fn check_rver(target: u16, update: u16) -> Result<(), Edit> {
         Ok(())
     } else {
         Err((
-            "RVER",
+            FieldTag(*b"RVER"),
             format!(
                 "record version is {update}, but the target is at version {target} (expected {})",
                 u32::from(target) + 1
@@ -301,13 +305,16 @@ fn check_rver(target: u16, update: u16) -> Result<(), Edit> {
 fn apply_vector(cell: &mut CellRecords, v: &DecodedVector) -> Result<(), Edit> {
     let key = (v.record.rcnm, v.record.rcid);
     match (v.ruin, cell.vectors.get(&key)) {
-        (1, Some(_)) => Err(("VRID", "inserts a record that already exists".into())),
+        (1, Some(_)) => Err((
+            FieldTag(*b"VRID"),
+            "inserts a record that already exists".into(),
+        )),
         (1, None) => {
             cell.vectors.insert(key, v.record.clone());
             Ok(())
         }
         (2 | 3, None) => Err((
-            "VRID",
+            FieldTag(*b"VRID"),
             format!("{} a record that does not exist", verb(v.ruin)),
         )),
         (2, Some(t)) => {
@@ -323,29 +330,35 @@ fn apply_vector(cell: &mut CellRecords, v: &DecodedVector) -> Result<(), Edit> {
             cell.vectors.insert(key, edited);
             Ok(())
         }
-        (other, _) => Err(("VRID", format!("unknown update instruction RUIN {other}"))),
+        (other, _) => Err((
+            FieldTag(*b"VRID"),
+            format!("unknown update instruction RUIN {other}"),
+        )),
     }
 }
 
 fn modify_vector(t: &mut VectorRecord, v: &DecodedVector) -> Result<(), Edit> {
     if v.has_attv {
-        edit_attributes(&mut t.attributes, &v.record.attributes, "ATTV")?;
+        edit_attributes(&mut t.attributes, &v.record.attributes, FieldTag(*b"ATTV"))?;
     }
     match v.vrpc {
-        Some(c) => edit_list(&mut t.pointers, c, &v.record.pointers, "VRPC")?,
+        Some(c) => edit_list(&mut t.pointers, c, &v.record.pointers, FieldTag(*b"VRPC"))?,
         None if v.has_vrpt => {
-            return Err(("VRPT", "pointers given without a VRPC control field".into()))
+            return Err((
+                FieldTag(*b"VRPT"),
+                "pointers given without a VRPC control field".into(),
+            ))
         }
         None => {}
     }
     match v.sgcc {
         Some(c) if v.has_sg3d || (!v.has_sg2d && t.coords.is_empty() && !t.coords3d.is_empty()) => {
-            edit_list(&mut t.coords3d, c, &v.record.coords3d, "SGCC")?;
+            edit_list(&mut t.coords3d, c, &v.record.coords3d, FieldTag(*b"SGCC"))?;
         }
-        Some(c) => edit_list(&mut t.coords, c, &v.record.coords, "SGCC")?,
+        Some(c) => edit_list(&mut t.coords, c, &v.record.coords, FieldTag(*b"SGCC"))?,
         None if v.has_sg2d || v.has_sg3d => {
             return Err((
-                "SGCC",
+                FieldTag(*b"SGCC"),
                 "coordinates given without an SGCC control field".into(),
             ));
         }
@@ -356,26 +369,26 @@ fn modify_vector(t: &mut VectorRecord, v: &DecodedVector) -> Result<(), Edit> {
 
 fn modify_feature(t: &mut FeatureRecord, f: &DecodedFeature) -> Result<(), Edit> {
     if f.has_attf {
-        edit_attributes(&mut t.attf, &f.record.attf, "ATTF")?;
+        edit_attributes(&mut t.attf, &f.record.attf, FieldTag(*b"ATTF"))?;
     }
     if f.has_natf {
-        edit_attributes(&mut t.natf, &f.record.natf, "NATF")?;
+        edit_attributes(&mut t.natf, &f.record.natf, FieldTag(*b"NATF"))?;
     }
     match f.ffpc {
-        Some(c) => edit_list(&mut t.ffpt, c, &f.record.ffpt, "FFPC")?,
+        Some(c) => edit_list(&mut t.ffpt, c, &f.record.ffpt, FieldTag(*b"FFPC"))?,
         None if !f.record.ffpt.is_empty() => {
             return Err((
-                "FFPT",
+                FieldTag(*b"FFPT"),
                 "pointers given without an FFPC control field".into(),
             ));
         }
         None => {}
     }
     match f.fspc {
-        Some(c) => edit_list(&mut t.fspt, c, &f.record.fspt, "FSPC")?,
+        Some(c) => edit_list(&mut t.fspt, c, &f.record.fspt, FieldTag(*b"FSPC"))?,
         None if !f.record.fspt.is_empty() => {
             return Err((
-                "FSPT",
+                FieldTag(*b"FSPT"),
                 "pointers given without an FSPC control field".into(),
             ));
         }
@@ -390,7 +403,7 @@ fn edit_list<T: Clone>(
     list: &mut Vec<T>,
     c: Control,
     items: &[T],
-    field: &'static str,
+    field: FieldTag,
 ) -> Result<(), Edit> {
     let len = list.len();
     let start =
@@ -461,7 +474,7 @@ fn edit_list<T: Clone>(
 fn edit_attributes(
     list: &mut Vec<(u16, String)>,
     updates: &[(u16, String)],
-    field: &'static str,
+    field: FieldTag,
 ) -> Result<(), Edit> {
     for (code, value) in updates {
         let pos = list.iter().position(|(c, _)| c == code);
@@ -963,8 +976,12 @@ pub(crate) mod tests {
         assert_eq!(problems.len(), 1, "{problems:?}");
         let p = &problems[0];
         assert_eq!(
-            (p.severity, p.record.as_str(), p.field.as_str()),
-            (Severity::Error, "DSID", "EDTN")
+            (p.severity, p.record, p.field),
+            (
+                Severity::Error,
+                Some(RecordRef::Dsid),
+                Some(FieldTag(*b"EDTN"))
+            )
         );
         assert!(
             p.message
@@ -981,13 +998,13 @@ pub(crate) mod tests {
     #[test]
     fn indexed_edits_follow_the_standard() {
         let mut l = vec![1, 2, 3, 4];
-        edit_list(&mut l, ctl(1, 1, 2), &[8, 9], "FSPC").unwrap();
+        edit_list(&mut l, ctl(1, 1, 2), &[8, 9], FieldTag(*b"FSPC")).unwrap();
         assert_eq!(l, [8, 9, 1, 2, 3, 4]);
-        edit_list(&mut l, ctl(1, 7, 1), &[5], "FSPC").unwrap();
+        edit_list(&mut l, ctl(1, 7, 1), &[5], FieldTag(*b"FSPC")).unwrap();
         assert_eq!(l, [8, 9, 1, 2, 3, 4, 5]);
-        edit_list(&mut l, ctl(2, 2, 3), &[], "FSPC").unwrap();
+        edit_list(&mut l, ctl(2, 2, 3), &[], FieldTag(*b"FSPC")).unwrap();
         assert_eq!(l, [8, 3, 4, 5]);
-        edit_list(&mut l, ctl(3, 4, 1), &[7], "FSPC").unwrap();
+        edit_list(&mut l, ctl(3, 4, 1), &[7], FieldTag(*b"FSPC")).unwrap();
         assert_eq!(l, [8, 3, 4, 7]);
         for bad in [
             ctl(2, 4, 2),
@@ -997,10 +1014,13 @@ pub(crate) mod tests {
             ctl(2, usize::MAX, 2),
         ] {
             let before = l.clone();
-            assert!(edit_list(&mut l, bad, &[1], "FSPC").is_err(), "{bad:?}");
+            assert!(
+                edit_list(&mut l, bad, &[1], FieldTag(*b"FSPC")).is_err(),
+                "{bad:?}"
+            );
             assert_eq!(l, before);
         }
-        assert!(edit_list(&mut l, ctl(1, 1, 2), &[1], "FSPC").is_err());
+        assert!(edit_list(&mut l, ctl(1, 1, 2), &[1], FieldTag(*b"FSPC")).is_err());
     }
 
     #[test]
@@ -1013,10 +1033,10 @@ pub(crate) mod tests {
                 (87, DELETE_MARKER.into()),
                 (133, "22000".into()),
             ],
-            "ATTF",
+            FieldTag(*b"ATTF"),
         )
         .unwrap();
         assert_eq!(a, vec![(116, "New".to_owned()), (133, "22000".to_owned())]);
-        assert!(edit_attributes(&mut a, &[(1, DELETE_MARKER.into())], "ATTF").is_err());
+        assert!(edit_attributes(&mut a, &[(1, DELETE_MARKER.into())], FieldTag(*b"ATTF")).is_err());
     }
 }

@@ -276,7 +276,7 @@ fn great_lakes_cancellations_are_typed_warnings() {
         let edtn: Vec<&Problem> = summary
             .problems
             .iter()
-            .filter(|p| p.field == "EDTN")
+            .filter(|p| p.field_name() == "EDTN")
             .collect();
         let Some(c) = &summary.cancelled else {
             assert!(edtn.is_empty(), "{}: {edtn:?}", source.name);
@@ -292,7 +292,7 @@ fn great_lakes_cancellations_are_typed_warnings() {
         assert_eq!(edtn.len(), 1, "{}: {edtn:?}", source.name);
         let p = edtn[0];
         assert_eq!(
-            (p.severity, p.file.as_path(), p.record.as_str()),
+            (p.severity, p.file.as_path(), p.record_name().as_str()),
             (Severity::Warning, c.file.as_path(), "DSID")
         );
         let issued = format!(

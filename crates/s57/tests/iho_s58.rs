@@ -977,8 +977,8 @@ fn rows(problems: &[Problem]) -> Vec<(String, String, String, Severity)> {
                     .file_name()
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_default(),
-                p.record.clone(),
-                p.field.clone(),
+                p.record_name(),
+                p.field_name(),
                 p.severity,
             )
         })
@@ -995,8 +995,8 @@ fn as_table(problems: &[Problem]) -> String {
             format!(
                 "    ({:?}, {:?}, {:?}, {}, {:?}),\n",
                 p.file.file_name().unwrap_or_default().to_string_lossy(),
-                p.record,
-                p.field,
+                p.record_name(),
+                p.field_name(),
                 if p.severity == Severity::Error {
                     "E"
                 } else {
@@ -1043,10 +1043,10 @@ fn aa500004_skips_the_undescribed_field() {
     let p = chart
         .problems
         .iter()
-        .find(|p| p.field == "ARCC")
+        .find(|p| p.field_name() == "ARCC")
         .expect("the ARCC field is reported");
     assert_eq!(p.file.file_name().unwrap(), "AA500004.000");
-    assert_eq!(p.record, "record 28 (RCID 25)");
+    assert_eq!(p.record_name(), "record 28 (RCID 25)");
     assert_eq!(p.severity, Severity::Error);
     // 161 feature records (DSSI NOMR 3 + NOGR 158), all decoded, as in the dump.
     assert_eq!(chart.features.len(), 161);
@@ -1099,8 +1099,8 @@ fn every_dataset_opens_with_the_problems_listed() {
         for (file, record, field, severity, words) in *expected {
             let hit = chart.problems.iter().any(|p| {
                 p.file.file_name().is_some_and(|n| n == *file)
-                    && p.record == *record
-                    && p.field == *field
+                    && p.record_name() == *record
+                    && p.field_name() == *field
                     && p.severity == *severity
                     && p.message.contains(words)
             });
@@ -1195,7 +1195,7 @@ fn every_catalogue_reads_and_its_cells_resolve() {
             assert!(
                 set.problems
                     .iter()
-                    .any(|p| p.record == record && p.field == "FILE"),
+                    .any(|p| p.record_name() == record && p.field_name() == "FILE"),
                 "{}: {record}",
                 catalog.display()
             );

@@ -35,6 +35,7 @@ use std::mem;
 use super::edge::{self, Edge};
 use super::ring::{ring_inside, signed_area2, IBox, Pt, RingIndex};
 use super::{GeometryIssue, Scale};
+use crate::error::FieldTag;
 use crate::model::{Geometry, LonLat, Polygon, Severity};
 use crate::records::{BuildKeyHasher, CellRecords, FeatureRecord, VectorKey, RCNM_EDGE, RCNM_FACE};
 
@@ -176,7 +177,7 @@ fn collect_edges<'a>(
                 sp.target.1,
                 sp.ornt,
                 sp.usag,
-                "FSPT",
+                FieldTag(*b"FSPT"),
                 issues,
             )),
             RCNM_FACE => match cell.vectors.get(&sp.target) {
@@ -187,14 +188,14 @@ fn collect_edges<'a>(
                             vp.target.1,
                             vp.ornt,
                             vp.usag,
-                            "VRPT",
+                            FieldTag(*b"VRPT"),
                             issues,
                         ));
                     }
                 }
                 None => issues.push(GeometryIssue {
                     severity: Severity::Error,
-                    field: "FSPT",
+                    field: FieldTag(*b"FSPT"),
                     message: format!(
                         "face RCID {} is referenced but not in the cell; face skipped",
                         sp.target.1
@@ -203,7 +204,7 @@ fn collect_edges<'a>(
             },
             other => issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "area feature points to RCNM {other} RCID {}, which is neither an edge nor a \
                      face; pointer skipped",
@@ -300,7 +301,7 @@ fn build_rings(scratch: &mut Scratch<'_>, issues: &mut Vec<GeometryIssue>) {
                     .collect();
                 issues.push(GeometryIssue {
                     severity: Severity::Error,
-                    field: "FSPT",
+                    field: FieldTag(*b"FSPT"),
                     message: format!(
                         "ring of edges RCID {} does not close: it runs from node {} to node {} \
                          and no unused edge continues it; ring left out",
@@ -317,7 +318,7 @@ fn build_rings(scratch: &mut Scratch<'_>, issues: &mut Vec<GeometryIssue>) {
                 if let Some(e) = edges.get(j) {
                     issues.push(GeometryIssue {
                         severity: Severity::Warning,
-                        field: "FSPT",
+                        field: FieldTag(*b"FSPT"),
                         message: format!(
                             "edge RCID {} is walked against its orientation (ORNT) to close a ring",
                             e.rcid
@@ -365,7 +366,7 @@ fn finish_ring(
         let ids: Vec<u32> = oriented().map(|e| e.rcid).collect();
         issues.push(GeometryIssue {
             severity: Severity::Warning,
-            field: "FSPT",
+            field: FieldTag(*b"FSPT"),
             message: format!(
                 "ring of edges RCID {} has fewer than 4 positions; ring left out",
                 join_ids(&ids)
@@ -466,7 +467,7 @@ fn classify(
         if ring.usag == USAG_INTERIOR {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "interior ring (USAG 2) starting at edge RCID {} is inside no exterior \
                      ring; kept as an exterior ring",
@@ -490,7 +491,7 @@ fn classify(
         if USAG_EXTERIOR.contains(&ring.usag) {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "exterior ring (USAG {}) starting at edge RCID {} lies inside another \
                      exterior ring; used as a hole",

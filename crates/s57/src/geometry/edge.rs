@@ -3,6 +3,7 @@
 
 use super::ring::Pt;
 use super::GeometryIssue;
+use crate::error::FieldTag;
 use crate::model::Severity;
 use crate::records::{
     CellRecords, VectorKey, VectorRecord, RCNM_CONNECTED_NODE, RCNM_EDGE, RCNM_ISOLATED_NODE,
@@ -78,7 +79,7 @@ pub(crate) fn resolve<'a>(
     rcid: u32,
     ornt: u8,
     usag: u8,
-    field: &'static str,
+    field: FieldTag,
     issues: &mut Vec<GeometryIssue>,
 ) -> Option<Edge<'a>> {
     let Some(rec) = cell.vectors.get(&(RCNM_EDGE, rcid)) else {
@@ -93,7 +94,7 @@ pub(crate) fn resolve<'a>(
     if begin.is_none() || end.is_none() {
         issues.push(GeometryIssue {
             severity: Severity::Error,
-            field: "VRPT",
+            field: FieldTag(*b"VRPT"),
             message: format!(
                 "edge RCID {rcid} does not name both its begin and end nodes ({} node pointers)",
                 rec.pointers.len()
@@ -166,7 +167,7 @@ fn node_point(
     if pt.is_none() {
         issues.push(GeometryIssue {
             severity: Severity::Error,
-            field: "VRPT",
+            field: FieldTag(*b"VRPT"),
             message: format!(
                 "node RCNM {} RCID {} of edge RCID {edge} is missing or has no coordinates",
                 key.0, key.1

@@ -2,6 +2,7 @@
 
 use super::ring::Pt;
 use super::{edge, GeometryIssue, Scale};
+use crate::error::FieldTag;
 use crate::model::{Geometry, LonLat, Severity};
 use crate::records::{CellRecords, FeatureRecord, VectorKey, RCNM_EDGE};
 
@@ -32,7 +33,7 @@ pub(crate) fn assemble(
         if sp.target.0 != RCNM_EDGE {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "line feature points to RCNM {} RCID {}, which is not an edge; pointer skipped",
                     sp.target.0, sp.target.1
@@ -40,7 +41,14 @@ pub(crate) fn assemble(
             });
             continue;
         }
-        let Some(e) = edge::resolve(cell, sp.target.1, sp.ornt, sp.usag, "FSPT", issues) else {
+        let Some(e) = edge::resolve(
+            cell,
+            sp.target.1,
+            sp.ornt,
+            sp.usag,
+            FieldTag(*b"FSPT"),
+            issues,
+        ) else {
             continue;
         };
         let joins = !current.is_empty() && e.begin.is_some() && e.begin == current_end;
@@ -57,7 +65,7 @@ pub(crate) fn assemble(
     if short > 0 {
         issues.push(GeometryIssue {
             severity: Severity::Warning,
-            field: "FSPT",
+            field: FieldTag(*b"FSPT"),
             message: format!("{short} chain(s) of fewer than two positions left out of the line"),
         });
     }

@@ -21,6 +21,7 @@ mod edge;
 mod line;
 mod ring;
 
+use crate::error::FieldTag;
 use crate::model::{Geometry, LonLat, Severity, Sounding};
 use crate::records::{CellRecords, FeatureRecord, RCNM_CONNECTED_NODE, RCNM_ISOLATED_NODE};
 use ring::Pt;
@@ -31,7 +32,7 @@ pub struct GeometryIssue {
     /// How serious it is.
     pub severity: Severity,
     /// The field it concerns (e.g. `FSPT`, `VRPT`, `SG2D`).
-    pub field: &'static str,
+    pub field: FieldTag,
     /// One sentence saying what was wrong.
     pub message: String,
 }
@@ -95,7 +96,7 @@ impl<'a> Assembler<'a> {
             if feature.prim != 255 {
                 issues.push(GeometryIssue {
                     severity: Severity::Warning,
-                    field: "FRID",
+                    field: FieldTag(*b"FRID"),
                     message: format!(
                         "unknown geometric primitive PRIM {}; no geometry",
                         feature.prim
@@ -107,7 +108,7 @@ impl<'a> Assembler<'a> {
         if feature.fspt.is_empty() {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "feature of primitive PRIM {} has no spatial pointers; no geometry",
                     feature.prim
@@ -118,7 +119,7 @@ impl<'a> Assembler<'a> {
         if cell.dspm.comf == 0 {
             issues.push(GeometryIssue {
                 severity: Severity::Error,
-                field: "DSPM",
+                field: FieldTag(*b"DSPM"),
                 message: "coordinate multiplication factor COMF is 0; no geometry".to_owned(),
             });
             return Geometry::None;
@@ -148,7 +149,7 @@ fn point(
         if !matches!(sp.target.0, RCNM_ISOLATED_NODE | RCNM_CONNECTED_NODE) {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "point feature points to RCNM {} RCID {}, which is not a node; pointer skipped",
                     sp.target.0, sp.target.1
@@ -159,7 +160,7 @@ fn point(
         let Some(node) = cell.vectors.get(&sp.target) else {
             issues.push(GeometryIssue {
                 severity: Severity::Error,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: format!(
                     "node RCNM {} RCID {} is referenced but not in the cell",
                     sp.target.0, sp.target.1
@@ -171,7 +172,7 @@ fn point(
             if cell.dspm.somf == 0 {
                 issues.push(GeometryIssue {
                     severity: Severity::Error,
-                    field: "DSPM",
+                    field: FieldTag(*b"DSPM"),
                     message: format!(
                         "sounding multiplication factor SOMF is 0; the {} soundings of node \
                          RCID {} are left out",
@@ -195,7 +196,7 @@ fn point(
             if node.coords.len() > 1 {
                 issues.push(GeometryIssue {
                     severity: Severity::Warning,
-                    field: "SG2D",
+                    field: FieldTag(*b"SG2D"),
                     message: format!(
                         "node RCID {} has {} positions; the first is used",
                         node.rcid,
@@ -211,7 +212,7 @@ fn point(
         } else {
             issues.push(GeometryIssue {
                 severity: Severity::Error,
-                field: "SG2D",
+                field: FieldTag(*b"SG2D"),
                 message: format!("node RCID {} has no coordinates", node.rcid),
             });
         }
@@ -220,7 +221,7 @@ fn point(
         if first.is_some() {
             issues.push(GeometryIssue {
                 severity: Severity::Warning,
-                field: "FSPT",
+                field: FieldTag(*b"FSPT"),
                 message: "point feature mixes soundings and 2-D nodes; the 2-D nodes are left out"
                     .to_owned(),
             });
@@ -230,7 +231,7 @@ fn point(
     if extra_points > 0 {
         issues.push(GeometryIssue {
             severity: Severity::Warning,
-            field: "FSPT",
+            field: FieldTag(*b"FSPT"),
             message: format!(
                 "point feature points to {} nodes; the first is used",
                 extra_points + 1
@@ -404,7 +405,7 @@ mod tests {
         let g = assemble(&cell, &feature(1, vec![ptr(8)]), &mut issues);
         assert_eq!(g, Geometry::None);
         assert_eq!(issues.len(), 1);
-        assert_eq!(issues[0].field, "DSPM");
+        assert_eq!(issues[0].field, FieldTag(*b"DSPM"));
     }
 
     #[test]
@@ -648,7 +649,7 @@ mod tests {
             .filter(|i| i.severity == Severity::Error)
             .collect();
         assert_eq!(err.len(), 1, "{issues:?}");
-        assert_eq!(err[0].field, "FSPT");
+        assert_eq!(err[0].field, FieldTag(*b"FSPT"));
         assert!(err[0].message.contains("11, 12"), "{}", err[0].message);
         assert!(err[0].message.contains("RCID 3"), "{}", err[0].message);
     }

@@ -171,7 +171,7 @@ fn assembled_rings_are_closed_and_oriented_on_real_cells() {
         let geometry_problems: Vec<String> = chart
             .problems
             .iter()
-            .filter(|p| p.field == "FSPT" || p.field == "VRPT")
+            .filter(|p| p.field_name() == "FSPT" || p.field_name() == "VRPT")
             .map(ToString::to_string)
             .collect();
         assert!(
