@@ -157,8 +157,7 @@ fn single(cell: f64) {
     for c in charts {
         chart.append(c.as_ref().clone());
     }
-    let spec =
-        GridSpec::metres(cell).with_bbox(region.south, region.west, region.north, region.east);
+    let spec = GridSpec::metres(cell).with_region(region);
     let t = Instant::now();
     match encroute::Environment::new(chart, vessel(), spec) {
         Ok(one) => {

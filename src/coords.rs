@@ -21,7 +21,7 @@
 
 use std::fmt;
 
-use encroute_s57::LonLat;
+use encroute_s57::{BBox, LonLat};
 
 /// How positions are written, for error messages and `--help`.
 pub const POSITION_FORMS: &str =
@@ -287,12 +287,11 @@ fn parse_half(text: &str) -> Result<Half, String> {
 }
 
 /// Parses a box `S,W,N,E` in decimal degrees (south, west, north, east), as `--bbox` takes it.
-/// Returns `[west, south, east, north]` (the order [`encroute_s57::CellInfo::bbox`] uses).
 ///
 /// # Errors
 /// A message when there are not four numbers, a value is out of range, or south ≥ north or
 /// west ≥ east.
-pub fn parse_bbox(input: &str) -> Result<[f64; 4], ParseBboxError> {
+pub fn parse_bbox(input: &str) -> Result<BBox, ParseBboxError> {
     let err = |reason: String| ParseBboxError {
         input: input.to_owned(),
         reason,
@@ -324,7 +323,7 @@ pub fn parse_bbox(input: &str) -> Result<[f64; 4], ParseBboxError> {
     if w >= e {
         return Err(err(format!("west {w} is not below east {e}")));
     }
-    Ok([w, s, e, n])
+    Ok(BBox::new(w, s, e, n))
 }
 
 /// A `--bbox` that could not be read.
@@ -445,7 +444,7 @@ mod tests {
     fn bbox() {
         assert_eq!(
             parse_bbox("38.4,-76.6,39.0,-76.2").unwrap(),
-            [-76.6, 38.4, -76.2, 39.0]
+            BBox::new(-76.6, 38.4, -76.2, 39.0)
         );
         assert!(parse_bbox("39,-76.6,38.4,-76.2")
             .unwrap_err()

@@ -209,9 +209,15 @@ impl EnvironmentBuilder {
     }
 
     /// Grids only this box (degrees) instead of the charts' whole coverage.
-    pub fn bbox(mut self, south: f64, west: f64, north: f64, east: f64) -> Self {
-        self.spec = self.spec.with_bbox(south, west, north, east);
+    pub fn region(mut self, region: encroute_s57::BBox) -> Self {
+        self.spec = self.spec.with_region(region);
         self
+    }
+
+    /// Grids only this box, given as `--bbox` gives it: south, west, north, east (degrees). A
+    /// convenience for [`Self::region`].
+    pub fn bbox(self, south: f64, west: f64, north: f64, east: f64) -> Self {
+        self.region(encroute_s57::BBox::new(west, south, east, north))
     }
 
     /// The most memory the grid build may use, bytes (default 2 GiB).

@@ -47,7 +47,7 @@ fn cell_dict<'py>(py: Python<'py>, c: &CellInfo) -> PyResult<Bound<'py, PyDict>>
     d.set_item("scale", c.scale)?;
     d.set_item("comf", c.comf)?;
     d.set_item("somf", c.somf)?;
-    d.set_item("bbox", c.bbox.map(|[w, s, e, n]| (w, s, e, n)))?;
+    d.set_item("bbox", c.bbox.map(convert::bbox_tuple))?;
     let coverage = convert::geo_interface(py, &s57::Geometry::Area(c.coverage.clone()))?;
     d.set_item(
         "coverage",
@@ -94,7 +94,7 @@ impl Chart {
             .map(|cell| cell_dict(py, cell))
             .collect::<PyResult<Vec<_>>>()?;
         d.set_item("cells", cells)?;
-        d.set_item("bbox", c.bbox().map(|[w, s, e, n]| (w, s, e, n)))?;
+        d.set_item("bbox", c.bbox().map(convert::bbox_tuple))?;
         d.set_item("features", c.features.len())?;
         let classes = PyDict::new(py);
         for f in &c.features {
@@ -177,7 +177,7 @@ impl Chart {
             (m, None) => GridSpec::metres(m.unwrap_or(50.0)),
         };
         if let Some((w, s, e, n)) = bbox {
-            spec = spec.with_bbox(s, w, n, e);
+            spec = spec.with_region(s57::BBox::new(w, s, e, n));
         }
         if let Some(bytes) = memory_limit {
             spec = spec.with_memory_limit(bytes);

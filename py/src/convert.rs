@@ -1,7 +1,7 @@
 //! Conversions of chart values to Python objects: attribute values, GeoJSON-like geometry
 //! mappings (`__geo_interface__`), WKB, and the facade's JSON reports.
 
-use encroute::s57::{AttrValue, Feature, Geometry, LonLat, Polygon};
+use encroute::s57::{AttrValue, BBox, Feature, Geometry, LonLat, Polygon};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use serde_json::Value;
@@ -107,26 +107,19 @@ pub(crate) fn geo_interface<'py>(py: Python<'py>, g: &Geometry) -> PyResult<Boun
     Ok(d)
 }
 
-/// The bounding box `(west, south, east, north)` of a geometry, `None` for no geometry.
+/// A box as Python sees it: `(west, south, east, north)`.
+pub(crate) fn bbox_tuple(b: BBox) -> (f64, f64, f64, f64) {
+    (b.west, b.south, b.east, b.north)
+}
+
+/// The bounding box `(west, south, east, north)` of a geometry (of an area's exteriors, as
+/// shapely gives it), `None` for no geometry.
 pub(crate) fn bounds(g: &Geometry) -> Option<(f64, f64, f64, f64)> {
-    let mut b: Option<(f64, f64, f64, f64)> = None;
-    let mut add = |lon: f64, lat: f64| {
-        b = Some(match b {
-            None => (lon, lat, lon, lat),
-            Some((w, s, e, n)) => (w.min(lon), s.min(lat), e.max(lon), n.max(lat)),
-        });
+    let b = match g {
+        Geometry::Area(polys) => BBox::of_points(polys.iter().flat_map(|p| &p.exterior)),
+        _ => g.bbox(),
     };
-    match g {
-        Geometry::None => {}
-        Geometry::Point(p) => add(p.lon, p.lat),
-        Geometry::Soundings(s) => s.iter().for_each(|s| add(s.lon, s.lat)),
-        Geometry::Line(chains) => chains.iter().flatten().for_each(|p| add(p.lon, p.lat)),
-        Geometry::Area(polys) => polys
-            .iter()
-            .flat_map(|p| &p.exterior)
-            .for_each(|p| add(p.lon, p.lat)),
-    }
-    b
+    b.map(bbox_tuple)
 }
 
 // ISO WKB (OGC 06-103r4) geometry type codes; +1000 for geometries with Z.

@@ -21,6 +21,7 @@ use encroute::{Encroute, PortfolioEnvironment};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::convert::bbox_tuple;
 use crate::grid::Vessel;
 use crate::route::{algorithm, line_interface, metrics_dict, snaps_list, Exports};
 use crate::{detached, Error};
@@ -110,11 +111,6 @@ fn severity(s: Severity) -> &'static str {
         Severity::Error => "error",
         Severity::Warning => "warning",
     }
-}
-
-fn bbox_tuple(b: s57::BBox) -> (f64, f64, f64, f64) {
-    let [w, s, e, n] = b.to_array();
-    (w, s, e, n)
 }
 
 fn cell_dict<'py>(py: Python<'py>, c: &IndexedCell) -> PyResult<Bound<'py, PyDict>> {

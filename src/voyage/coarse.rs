@@ -69,7 +69,7 @@ pub fn search(
         cell,
         ..GridSpec::metres(cell_m)
     }
-    .with_bbox(region.south, region.west, region.north, region.east)
+    .with_region(*region)
     .with_memory_limit(req.memory_limit);
     let ids = req.portfolio.select(region);
     (req.progress)(super::Progress::Coarse);

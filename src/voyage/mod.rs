@@ -205,7 +205,7 @@ impl PortfolioEnvironment {
             progress,
             dangers: &self.dangers,
         };
-        let span = BBox::of_points(&[from, to]).unwrap_or(BBox::around(from));
+        let span = BBox::of_points([from, to]).unwrap_or(BBox::around(from));
         let distance_m = encroute_planner::metrics::geodesic_length_m(&[from, to]);
         let mut pad = (distance_m / 3.0).max(3_000.0);
         let mut last_error = None;
@@ -264,7 +264,7 @@ impl PortfolioEnvironment {
             chart.append(c.as_ref().clone());
         }
         let spec = encroute_grid::GridSpec::metres(cell_m)
-            .with_bbox(region.south, region.west, region.north, region.east)
+            .with_region(region)
             .with_memory_limit(self.memory_limit);
         let env = crate::Environment::new(chart, self.vessel.clone(), spec)?;
         let on_grid = route.on_grid(env.grid());

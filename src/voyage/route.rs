@@ -80,7 +80,7 @@ impl PortfolioRoute {
                     l.grid.frame().to_lonlat(f64::from(w), f64::from(s)),
                 ];
                 WindowReport {
-                    bbox: BBox::of_points(&corners).unwrap_or_default(),
+                    bbox: BBox::of_points(corners).unwrap_or_default(),
                     cell_m: l.cell_m,
                     width: w,
                     height: s,

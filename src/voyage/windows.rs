@@ -242,7 +242,7 @@ pub fn window_grid(
     let ids = req.portfolio.select(region);
     let classified = req.classified(&ids)?;
     let spec = GridSpec::metres(cell_m)
-        .with_bbox(region.south, region.west, region.north, region.east)
+        .with_region(*region)
         .with_memory_limit(req.memory_limit);
     let grid = encroute_grid::build_classified(&pairs(&classified), req.vessel, &spec)?;
     Ok((grid, classified.len()))

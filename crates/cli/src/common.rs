@@ -191,7 +191,7 @@ pub struct GridArgs {
     /// coverage).
     #[arg(long, value_name = "S,W,N,E", value_parser = encroute::coords::parse_bbox,
           allow_hyphen_values = true)]
-    pub bbox: Option<[f64; 4]>,
+    pub bbox: Option<s57::BBox>,
 }
 
 impl GridArgs {
@@ -202,7 +202,7 @@ impl GridArgs {
             None => GridSpec::metres(self.cell.unwrap_or(DEFAULT_CELL_M)),
         };
         match self.bbox {
-            Some([w, s, e, n]) => spec.with_bbox(s, w, n, e),
+            Some(b) => spec.with_region(b),
             None => spec,
         }
     }

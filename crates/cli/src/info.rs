@@ -97,7 +97,7 @@ fn cell_json(cell: &CellInfo, classes: &BTreeMap<String, usize>) -> Value {
         "scale": cell.scale,
         "comf": cell.comf,
         "somf": cell.somf,
-        "bbox": cell.bbox,
+        "bbox": cell.bbox.map(|b| b.to_array()),
         "coverage_polygons": cell.coverage.len(),
         "features": classes.values().sum::<usize>(),
         "classes": classes,
@@ -127,7 +127,7 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
     if args.json {
         let doc = json!({
             "cells": chart.cells.iter().zip(&per_cell).map(|(c, k)| cell_json(c, k)).collect::<Vec<_>>(),
-            "bbox": chart.bbox(),
+            "bbox": chart.bbox().map(|b| b.to_array()),
             "features": chart.features.len(),
             "classes": total,
             "problems": {
@@ -189,7 +189,11 @@ fn write_text(
             usage_name(cell.intended_usage)
         )?;
         match cell.bbox {
-            Some([w, s, e, n]) => writeln!(out, "  bbox       S,W,N,E {s},{w},{n},{e}")?,
+            Some(b) => writeln!(
+                out,
+                "  bbox       S,W,N,E {},{},{},{}",
+                b.south, b.west, b.north, b.east
+            )?,
             None => writeln!(out, "  bbox       none (no coordinates)")?,
         }
     }

@@ -176,7 +176,7 @@ pub fn grid_failure(e: GridError) -> Failure {
 
 /// The charts' extent in words: `38.347 N to 39.053 N, 76.622 W to 75.998 W`.
 fn extent_text(env: &Environment) -> Option<String> {
-    let [w, s, e, n] = env.chart().bbox()?;
+    let [w, s, e, n] = env.chart().bbox()?.to_array();
     let lon = |v: f64| format!("{:.3} {}", v.abs(), if v < 0.0 { 'W' } else { 'E' });
     let lat = |v: f64| format!("{:.3} {}", v.abs(), if v < 0.0 { 'S' } else { 'N' });
     Some(format!(

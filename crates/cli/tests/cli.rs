@@ -49,7 +49,7 @@ fn info_reports_cells_classes_and_problems() {
         .sum();
     assert_eq!(sum as usize, lib.features.len());
     assert_eq!(v["problems"]["count"], lib.problems.len());
-    let bbox = c.bbox.unwrap();
+    let bbox = c.bbox.unwrap().to_array();
     assert_eq!(v["bbox"][0].as_f64().unwrap(), bbox[0]);
     assert_eq!(v["bbox"][3].as_f64().unwrap(), bbox[3]);
 }
@@ -67,7 +67,7 @@ fn info_on_the_two_adjacent_alaska_cells() {
     assert_eq!(cells[1]["features"], sj.features.len());
     assert_eq!(v["features"], si.features.len() + sj.features.len());
     // The union box spans both cells.
-    let (a, b) = (si.bbox().unwrap(), sj.bbox().unwrap());
+    let (a, b) = (si.bbox().unwrap().to_array(), sj.bbox().unwrap().to_array());
     assert_eq!(v["bbox"][0].as_f64().unwrap(), a[0].min(b[0]));
     assert_eq!(v["bbox"][2].as_f64().unwrap(), a[2].max(b[2]));
     let text = String::from_utf8(ok(&["info", SI, SJ]).stdout).unwrap();

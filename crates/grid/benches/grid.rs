@@ -63,7 +63,7 @@ fn bench_window(c: &mut Criterion) {
     let chart = chart();
     let vessel = vessel();
     // cannot fail: the chart has cells with a box.
-    let b = chart.cells[0].bbox.expect("US4MD81M has a box");
+    let b = chart.cells[0].bbox.expect("US4MD81M has a box").to_array();
     let (lon, lat) = ((b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0);
     let spec = GridSpec::metres(10.0).with_bbox(lat - 0.025, lon - 0.025, lat + 0.025, lon + 0.025);
     let set = DangerSet::of_chart(&chart, &vessel);

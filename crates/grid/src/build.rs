@@ -244,6 +244,7 @@ mod tests {
 
     use super::*;
     use crate::region::GridSpec;
+    use encroute_s57::{BBox, LonLat};
 
     fn open(rel: &str) -> Chart {
         let path = format!("{}/../../tests/data/noaa/{rel}", env!("CARGO_MANIFEST_DIR"));
@@ -261,24 +262,14 @@ mod tests {
         C.get_or_init(|| [open("US5AK5SI/US5AK5SI.000"), open("US5AK5SJ/US5AK5SJ.000")])
     }
 
-    /// `[west, south, east, north]` of the charts' cells.
-    fn extent(charts: &[&Chart]) -> [f64; 4] {
-        charts
-            .iter()
-            .flat_map(|c| &c.cells)
-            .filter_map(|c| c.bbox)
-            .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, b| {
-                [
-                    a[0].min(b[0]),
-                    a[1].min(b[1]),
-                    a[2].max(b[2]),
-                    a[3].max(b[3]),
-                ]
-            })
+    /// The box of the charts' cells.
+    fn extent(charts: &[&Chart]) -> BBox {
+        BBox::union_all(charts.iter().filter_map(|c| c.bbox()))
+            .expect("the charts have coordinates")
     }
 
     /// Boxes of `size` degrees at fractions of the extent, the last near its west edge.
-    fn boxes(e: [f64; 4], size: f64) -> Vec<[f64; 4]> {
+    fn boxes(e: BBox, size: f64) -> Vec<BBox> {
         [
             (0.5, 0.5),
             (0.23, 0.71),
@@ -290,9 +281,9 @@ mod tests {
         ]
         .iter()
         .map(|&(fx, fy)| {
-            let w = e[0] + fx * (e[2] - e[0]) - size / 2.0;
-            let s = e[1] + fy * (e[3] - e[1]) - size / 2.0;
-            [w, s, w + size, s + size]
+            let w = e.west + fx * e.width() - size / 2.0;
+            let s = e.south + fy * e.height() - size / 2.0;
+            BBox::new(w, s, w + size, s + size)
         })
         .collect()
     }
@@ -326,7 +317,7 @@ mod tests {
             let sets: Vec<&DangerSet> = sets.iter().collect();
             for b in boxes(extent(charts), size) {
                 for cell in [GridSpec::metres(10.0), GridSpec::degrees(0.0001)] {
-                    let spec = cell.with_bbox(b[1], b[0], b[3], b[2]);
+                    let spec = cell.with_region(b);
                     let what = format!("{b:?} {spec:?} clearance {clearance}");
                     let Ok(all) = conservative(charts, Some(&sets), &vessel, &spec, false) else {
                         continue;
@@ -368,7 +359,7 @@ mod tests {
         let vessel = VesselProfile::new(2.0).with_ukc(0.5).with_clearance(30.0);
         let set = DangerSet::of_chart(chart, &vessel);
         let e = extent(&[chart]);
-        let (lon, lat) = ((e[0] + e[2]) / 2.0, (e[1] + e[3]) / 2.0);
+        let LonLat { lon, lat } = e.center();
         let spec =
             GridSpec::metres(10.0).with_bbox(lat - 0.009, lon - 0.0115, lat + 0.009, lon + 0.0115);
         let charts = [chart];

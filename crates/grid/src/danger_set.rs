@@ -32,7 +32,7 @@
 //! # let cell = CellInfo {
 //! #     name: "XX5DEMO1".into(), path: "XX5DEMO1.000".into(), updates: vec![], edition: 1,
 //! #     update: 0, issue_date: String::new(), update_date: String::new(), intended_usage: 5,
-//! #     scale: 20_000, comf: 10_000_000, somf: 10, bbox: Some([-76.4, 38.6, -76.3, 38.7]),
+//! #     scale: 20_000, comf: 10_000_000, somf: 10, bbox: Some(encroute_s57::BBox::new(-76.4, 38.6, -76.3, 38.7)),
 //! #     coverage: vec![square(-76.4, 38.6, -76.3, 38.7)],
 //! # };
 //! # let chart = Chart { cells: vec![cell], features: vec![], problems: vec![] };
@@ -51,7 +51,7 @@
 //! # Ok::<(), encroute_grid::GridError>(())
 //! ```
 
-use encroute_s57::{Chart, Geometry, LonLat};
+use encroute_s57::{BBox, Chart, LonLat};
 
 use crate::dangers::{dangers, DangerShape, DANGER_TABLE};
 use crate::error::GridError;
@@ -69,9 +69,9 @@ pub struct ClassifiedDanger {
     pub rank: usize,
     /// Why it is dangerous (as [`Danger::why`](crate::Danger)).
     pub why: String,
-    /// `[west, south, east, north]` of every finite vertex of the danger, degrees (a point's
-    /// box is the point); `None` when it has none, so it can block no cell.
-    pub bbox: Option<[f64; 4]>,
+    /// The box of every finite vertex of the danger, degrees (a point's box is the point);
+    /// `None` when it has none, so it can block no cell.
+    pub bbox: Option<BBox>,
 }
 
 /// What of a vessel the classification depends on.
@@ -110,8 +110,8 @@ impl DangerSet {
             .into_iter()
             .map(|d| {
                 let (point, bbox) = match d.shape {
-                    DangerShape::Point(p) => (Some(p), bbox_of(std::iter::once(p))),
-                    DangerShape::Geometry(g) => (None, geometry_bbox(g)),
+                    DangerShape::Point(p) => (Some(p), BBox::of_points([p])),
+                    DangerShape::Geometry(g) => (None, g.bbox()),
                 };
                 ClassifiedDanger {
                     feature: d.feature,
@@ -193,34 +193,6 @@ pub(crate) fn wrong_feature(chart_index: usize, d: &ClassifiedDanger) -> GridErr
         message: format!(
             "the danger set of chart {chart_index} names feature {} as {class:?}, which that chart's feature is not: the set was classified from another chart",
             d.feature
-        ),
-    }
-}
-
-/// The box of the finite positions among `pts`.
-fn bbox_of(pts: impl Iterator<Item = LonLat>) -> Option<[f64; 4]> {
-    pts.filter(|p| p.lon.is_finite() && p.lat.is_finite())
-        .fold(None, |acc, p| {
-            Some(match acc {
-                None => [p.lon, p.lat, p.lon, p.lat],
-                Some([w, s, e, n]) => [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
-            })
-        })
-}
-
-/// The box of every vertex of a geometry (holes included).
-pub(crate) fn geometry_bbox(g: &Geometry) -> Option<[f64; 4]> {
-    match g {
-        Geometry::None => None,
-        Geometry::Point(p) => bbox_of(std::iter::once(*p)),
-        Geometry::Soundings(s) => bbox_of(s.iter().map(|s| LonLat::new(s.lon, s.lat))),
-        Geometry::Line(chains) => bbox_of(chains.iter().flatten().copied()),
-        Geometry::Area(polys) => bbox_of(
-            polys
-                .iter()
-                .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-                .flatten()
-                .copied(),
         ),
     }
 }

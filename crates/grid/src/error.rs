@@ -1,5 +1,7 @@
 //! Errors of the grid crate.
 
+use encroute_s57::BBox;
+
 /// Everything that can go wrong while building a navigability grid.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -36,13 +38,14 @@ pub enum GridError {
     /// The requested region does not overlap the charts' coverage.
     #[error(
         "the region S {:.5}, W {:.5}, N {:.5}, E {:.5} does not overlap the charts, which cover S {:.5}, W {:.5}, N {:.5}, E {:.5}",
-        .region[1], .region[0], .region[3], .region[2], .charts[1], .charts[0], .charts[3], .charts[2]
+        .region.south, .region.west, .region.north, .region.east,
+        .charts.south, .charts.west, .charts.north, .charts.east
     )]
     NoOverlap {
-        /// The region asked for, `[west, south, east, north]` in degrees.
-        region: [f64; 4],
-        /// The extent of the charts' coverage, `[west, south, east, north]` in degrees.
-        charts: [f64; 4],
+        /// The region asked for, degrees.
+        region: BBox,
+        /// The extent of the charts' coverage, degrees.
+        charts: BBox,
     },
     /// The charts have no data coverage (no M_COVR with CATCOV = 1), so nothing is navigable.
     #[error("the charts have no data coverage (no M_COVR feature with CATCOV = 1)")]

@@ -31,7 +31,7 @@
 //! let cell = CellInfo {
 //!     name: "XX5DEMO1".into(), path: "XX5DEMO1.000".into(), updates: vec![], edition: 1,
 //!     update: 0, issue_date: String::new(), update_date: String::new(), intended_usage: 5,
-//!     scale: 20_000, comf: 10_000_000, somf: 10, bbox: Some([-76.4, 38.6, -76.3, 38.7]),
+//!     scale: 20_000, comf: 10_000_000, somf: 10, bbox: Some(encroute_s57::BBox::new(-76.4, 38.6, -76.3, 38.7)),
 //!     coverage: vec![square(-76.4, 38.6, -76.3, 38.7)],
 //! };
 //! let island = Feature {

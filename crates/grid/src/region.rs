@@ -1,6 +1,8 @@
 //! What to grid: the region (the charts' coverage or a latitude/longitude box), the cell size
 //! (metres in a local transverse Mercator projection, or degrees) and a memory limit.
 
+use encroute_s57::BBox;
+
 use crate::error::GridError;
 use crate::navgrid::Frame;
 use crate::projection::{LocalProjection, MAX_HALF_WIDTH_M};
@@ -21,16 +23,7 @@ pub enum Region {
     /// The bounding box of the charts' data coverage (M_COVR, CATCOV = 1).
     Coverage,
     /// A box in degrees; it must overlap the charts' coverage.
-    BBox {
-        /// Southern latitude.
-        south: f64,
-        /// Western longitude.
-        west: f64,
-        /// Northern latitude.
-        north: f64,
-        /// Eastern longitude.
-        east: f64,
-    },
+    BBox(BBox),
 }
 
 /// The size of a grid cell.
@@ -72,15 +65,16 @@ impl GridSpec {
         }
     }
 
-    /// The same spec over a latitude/longitude box (degrees).
-    pub fn with_bbox(mut self, south: f64, west: f64, north: f64, east: f64) -> Self {
-        self.region = Region::BBox {
-            south,
-            west,
-            north,
-            east,
-        };
+    /// The same spec over a box in degrees.
+    pub fn with_region(mut self, region: BBox) -> Self {
+        self.region = Region::BBox(region);
         self
+    }
+
+    /// The same spec over a box given as the command line's `--bbox` gives it: south, west,
+    /// north, east (degrees). A convenience for [`GridSpec::with_region`].
+    pub fn with_bbox(self, south: f64, west: f64, north: f64, east: f64) -> Self {
+        self.with_region(BBox::new(west, south, east, north))
     }
 
     /// The same spec with another memory limit (bytes).
@@ -90,7 +84,7 @@ impl GridSpec {
     }
 }
 
-/// The frame and shape a spec gives over a coverage extent `[west, south, east, north]`.
+/// The frame and shape a spec gives over a coverage extent.
 #[derive(Debug)]
 pub(crate) struct Layout {
     pub frame: Frame,
@@ -111,19 +105,19 @@ fn invalid(message: String) -> GridError {
 /// memory estimate.
 pub(crate) fn layout(
     spec: &GridSpec,
-    coverage: [f64; 4],
+    coverage: BBox,
     clearance: bool,
 ) -> Result<Layout, GridError> {
     let bbox = match spec.region {
         Region::Coverage => coverage,
-        Region::BBox {
-            south,
-            west,
-            north,
-            east,
-        } => {
-            let b = [west, south, east, north];
-            if !b.iter().all(|v| v.is_finite())
+        Region::BBox(b) => {
+            let BBox {
+                west,
+                south,
+                east,
+                north,
+            } = b;
+            if !b.to_array().iter().all(|v| v.is_finite())
                 || south >= north
                 || west >= east
                 || south < -90.0
@@ -133,10 +127,11 @@ pub(crate) fn layout(
                     "the box S {south}, W {west}, N {north}, E {east} is not a region: it needs south < north within ±90° and west < east"
                 )));
             }
-            if b[0] >= coverage[2]
-                || b[2] <= coverage[0]
-                || b[1] >= coverage[3]
-                || b[3] <= coverage[1]
+            // Boxes that only touch leave no cell to grid.
+            if west >= coverage.east
+                || east <= coverage.west
+                || south >= coverage.north
+                || north <= coverage.south
             {
                 return Err(GridError::NoOverlap {
                     region: b,
@@ -146,7 +141,12 @@ pub(crate) fn layout(
             b
         }
     };
-    let [west, south, east, north] = bbox;
+    let BBox {
+        west,
+        south,
+        east,
+        north,
+    } = bbox;
     let (frame, wf, hf, max_scale, min_cell_m) = match spec.cell {
         CellSize::Degrees(d) => {
             if !(d.is_finite() && d > 0.0) {
@@ -258,7 +258,7 @@ pub(crate) fn layout(
 mod tests {
     use super::*;
 
-    const CHESAPEAKE: [f64; 4] = [-76.58, 38.37, -76.06, 39.03];
+    const CHESAPEAKE: BBox = BBox::new(-76.58, 38.37, -76.06, 39.03);
 
     #[test]
     fn metric_layout_covers_the_box() {

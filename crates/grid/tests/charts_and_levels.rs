@@ -88,7 +88,7 @@ fn the_optimistic_level_keeps_a_channel_narrower_than_its_cells() {
         scale: 20_000,
         comf: 10_000_000,
         somf: 10,
-        bbox: Some([w, s, e, n]),
+        bbox: Some(encroute_s57::BBox::new(w, s, e, n)),
         coverage: vec![rect(w, s, e, n)],
     };
     let chart = Chart {

@@ -14,7 +14,7 @@ fn windows(charts: &[&Chart], size: f64) -> Vec<[f64; 4]> {
     let e = charts
         .iter()
         .flat_map(|c| &c.cells)
-        .filter_map(|c| c.bbox)
+        .filter_map(|c| c.bbox.map(|b| b.to_array()))
         .fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |a, b| {
             [
                 a[0].min(b[0]),

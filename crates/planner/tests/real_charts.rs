@@ -316,7 +316,7 @@ fn alaska_route_crosses_from_us5ak5si_into_us5ak5sj() {
             .cells
             .iter()
             .find(|c| c.name == name)
-            .and_then(|c| c.bbox)
+            .and_then(|c| c.bbox.map(|b| b.to_array()))
             .expect("bbox")
     };
     let (si, sj) = (bbox("US5AK5SI"), bbox("US5AK5SJ"));

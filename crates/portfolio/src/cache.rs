@@ -18,7 +18,8 @@ use serde::{Deserialize, Serialize};
 /// Bumped whenever the layout of the cache or of a summary changes: older files are ignored.
 /// 2: summaries say whether an update cancelled the cell.
 /// 3: problems name their record and field as typed values, not text.
-const FORMAT: u32 = 3;
+/// 4: bounding boxes are `BBox` records (west, south, east, north by name), not arrays.
+const FORMAT: u32 = 4;
 
 /// Where the index cache lives.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]

@@ -44,7 +44,7 @@ impl IndexedCell {
     /// The index entry of a summarised cell.
     pub(crate) fn new(source: CellSource, summary: encroute_s57::CellSummary) -> Self {
         let coverage_box = BBox::of_points(summary.info.coverage.iter().flat_map(|p| &p.exterior))
-            .or(summary.info.bbox.map(BBox::from_array));
+            .or(summary.info.bbox);
         IndexedCell {
             source,
             info: summary.info,
@@ -201,10 +201,7 @@ impl Portfolio {
 
     /// The box of every cell's coverage, `None` when no cell has coordinates.
     pub fn extent(&self) -> Option<BBox> {
-        self.cells
-            .iter()
-            .filter_map(|c| c.coverage_box)
-            .reduce(|a, b| a.union(&b))
+        BBox::union_all(self.cells.iter().filter_map(|c| c.coverage_box))
     }
 
     /// The cells whose coverage box meets `region`, in discovery order.

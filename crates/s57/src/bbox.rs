@@ -47,13 +47,22 @@ impl BBox {
         Self::new(p.lon, p.lat, p.lon, p.lat)
     }
 
-    /// The smallest box holding every finite position of `points`; `None` when there is none.
-    pub fn of_points<'a>(points: impl IntoIterator<Item = &'a LonLat>) -> Option<Self> {
+    /// The smallest box holding every finite position of `points` (given by value or by
+    /// reference); `None` when there is none.
+    pub fn of_points<P: std::borrow::Borrow<LonLat>>(
+        points: impl IntoIterator<Item = P>,
+    ) -> Option<Self> {
         points
             .into_iter()
+            .map(|p| *p.borrow())
             .filter(|p| p.lon.is_finite() && p.lat.is_finite())
-            .map(|&p| Self::around(p))
+            .map(Self::around)
             .reduce(|a, b| a.union(&b))
+    }
+
+    /// The smallest box holding every box of `boxes`; `None` when there is none.
+    pub fn union_all(boxes: impl IntoIterator<Item = Self>) -> Option<Self> {
+        boxes.into_iter().reduce(|a, b| a.union(&b))
     }
 
     /// `[west, south, east, north]`, GeoJSON's order.
@@ -88,9 +97,13 @@ impl BBox {
         (b.west <= b.east && b.south <= b.north).then_some(b)
     }
 
-    /// True when the closed boxes share at least one point.
+    /// True when the closed boxes share at least one point (false when an edge of either is
+    /// NaN).
     pub fn intersects(&self, other: &Self) -> bool {
-        self.intersection(other).is_some()
+        self.west <= other.east
+            && other.west <= self.east
+            && self.south <= other.north
+            && other.south <= self.north
     }
 
     /// True when the closed box holds `p`.
@@ -207,10 +220,25 @@ mod tests {
         // At 39° N a degree of longitude is 86.63 km on WGS-84: the margin is at least 1852 m.
         assert!((-76.5 - b.west) * 86_630.0 >= 1852.0);
         assert_eq!(
-            BBox::of_points(&[LonLat::new(2.0, 1.0), LonLat::new(-1.0, 3.0)]),
+            BBox::of_points([LonLat::new(2.0, 1.0), LonLat::new(-1.0, 3.0)]),
             Some(BBox::new(-1.0, 1.0, 2.0, 3.0))
         );
-        assert_eq!(BBox::of_points(&[]), None);
+        assert_eq!(BBox::of_points(Vec::<LonLat>::new()), None);
+        assert_eq!(
+            BBox::of_points([LonLat::new(f64::NAN, 1.0), LonLat::new(5.0, 6.0)]),
+            Some(BBox::new(5.0, 6.0, 5.0, 6.0)),
+            "non-finite positions are left out"
+        );
+        assert_eq!(
+            BBox::union_all([
+                BBox::new(0.0, 0.0, 1.0, 1.0),
+                BBox::new(-1.0, 0.5, 0.5, 2.0)
+            ]),
+            Some(BBox::new(-1.0, 0.0, 1.0, 2.0))
+        );
+        assert_eq!(BBox::union_all([]), None);
+        let nan = BBox::new(f64::NAN, 0.0, 1.0, 1.0);
+        assert!(!nan.intersects(&BBox::new(0.0, 0.0, 1.0, 1.0)));
         assert_eq!(
             BBox::new(-76.5, 38.9, -76.4, 39.0).to_string(),
             "38.9000 N–39.0000 N, 76.5000 W–76.4000 W"

@@ -18,6 +18,7 @@
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 
+use crate::bbox::BBox;
 use crate::discover::{merge_into, open_discovered, Discoverer};
 use crate::error::{Error, FieldTag, RecordRef, Result};
 use crate::iso8211::{Field, Reader, Value};
@@ -67,9 +68,8 @@ pub struct CatalogEntry {
     pub volume: String,
     /// Implementation (IMPL).
     pub implementation: Implementation,
-    /// Coverage `[west, south, east, north]` in degrees (WLON, SLAT, ELON, NLAT), when all
-    /// four are given.
-    pub bounds: Option<[f64; 4]>,
+    /// Coverage in degrees (WLON, SLAT, ELON, NLAT), when all four are given.
+    pub bounds: Option<BBox>,
     /// The CRC-32 of the file (CRCS), when given as hexadecimal digits.
     pub crc: Option<u32>,
     /// Comment (COMT).
@@ -489,7 +489,7 @@ fn catd_entry(catd: &Field<'_, '_>) -> (Option<CatalogEntry>, Vec<Issue>) {
         coord("ELON", "ELAT"),
         coord("NLAT", "NLAT"),
     ) {
-        (Some(w), Some(s), Some(e), Some(n)) => Some([w, s, e, n]),
+        (Some(w), Some(s), Some(e), Some(n)) => Some(BBox::new(w, s, e, n)),
         _ => None,
     };
     let crcs = text("CRCS");
@@ -768,7 +768,7 @@ mod tests {
         assert_eq!(cell.cell_file(), Some(("AA000001", 0)));
         assert_eq!(cell.volume, "V01X01");
         assert_eq!(cell.implementation, Implementation::Binary);
-        assert_eq!(cell.bounds, Some([-32.5, 60.5, -32.0, 61.0]));
+        assert_eq!(cell.bounds, Some(BBox::new(-32.5, 60.5, -32.0, 61.0)));
         assert_eq!(cell.crc, Some(0xABCD));
         assert_eq!(entries[0].cell_file(), None, "CATALOG.031 is not a cell");
         assert_eq!(entries[2].crc, None);

@@ -66,6 +66,34 @@ pub enum Geometry {
     Area(Vec<Polygon>),
 }
 
+impl Polygon {
+    /// The box of every finite vertex, holes included; `None` when there is none.
+    pub fn bbox(&self) -> Option<BBox> {
+        BBox::of_points(std::iter::once(&self.exterior).chain(&self.holes).flatten())
+    }
+}
+
+impl Geometry {
+    /// The box of every finite vertex (of every ring of an area, holes included); `None` for
+    /// no geometry or when no vertex is finite.
+    ///
+    /// ```
+    /// use encroute_s57::{BBox, Geometry, LonLat};
+    /// let line = Geometry::Line(vec![vec![LonLat::new(1.0, 2.0), LonLat::new(-1.0, 3.0)]]);
+    /// assert_eq!(line.bbox(), Some(BBox::new(-1.0, 2.0, 1.0, 3.0)));
+    /// assert_eq!(Geometry::None.bbox(), None);
+    /// ```
+    pub fn bbox(&self) -> Option<BBox> {
+        match self {
+            Geometry::None => None,
+            Geometry::Point(p) => BBox::of_points([p]),
+            Geometry::Soundings(s) => BBox::of_points(s.iter().map(|s| LonLat::new(s.lon, s.lat))),
+            Geometry::Line(chains) => BBox::of_points(chains.iter().flatten()),
+            Geometry::Area(polys) => BBox::union_all(polys.iter().filter_map(Polygon::bbox)),
+        }
+    }
+}
+
 /// The S-57 geometric primitive of a feature (FRID PRIM).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Primitive {
@@ -237,9 +265,9 @@ pub struct CellInfo {
     pub comf: u32,
     /// Sounding multiplication factor (DSPM SOMF).
     pub somf: u32,
-    /// The bounding box of all decoded coordinates: `[west, south, east, north]`, or `None`
-    /// when the cell has no coordinates.
-    pub bbox: Option<[f64; 4]>,
+    /// The bounding box of all decoded coordinates, or `None` when the cell has no
+    /// coordinates.
+    pub bbox: Option<BBox>,
     /// The cell's data coverage: the polygons of its M_COVR features with CATCOV = 1.
     pub coverage: Vec<Polygon>,
 }
@@ -426,12 +454,8 @@ impl Chart {
         }
     }
 
-    /// The bounding box of all cells: `[west, south, east, north]`.
-    pub fn bbox(&self) -> Option<[f64; 4]> {
-        self.cells
-            .iter()
-            .filter_map(|c| c.bbox.map(BBox::from_array))
-            .reduce(|a, b| a.union(&b))
-            .map(BBox::to_array)
+    /// The bounding box of all cells.
+    pub fn bbox(&self) -> Option<BBox> {
+        BBox::union_all(self.cells.iter().filter_map(|c| c.bbox))
     }
 }

@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use crate::bbox::BBox;
 use crate::catalogue::{self, AttrType};
 use crate::codes::{AttributeCode, ObjectClass};
 use crate::decode::{decode_file, DecodedFile};
@@ -687,7 +688,7 @@ pub(crate) fn summarise_cell(
 }
 
 /// The bounding box of every coordinate of the cell's vector records, in degrees.
-fn bbox(cell: &CellRecords) -> Option<[f64; 4]> {
+fn bbox(cell: &CellRecords) -> Option<BBox> {
     if cell.dspm.comf == 0 {
         return None;
     }
@@ -709,11 +710,11 @@ fn bbox(cell: &CellRecords) -> Option<[f64; 4]> {
     }
     let f = f64::from(cell.dspm.comf);
     b.map(|[w, s, e, n]| {
-        [
+        BBox::new(
             f64::from(w) / f,
             f64::from(s) / f,
             f64::from(e) / f,
             f64::from(n) / f,
-        ]
+        )
     })
 }

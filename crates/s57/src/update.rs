@@ -767,7 +767,10 @@ pub(crate) mod tests {
         );
         let w: Vec<_> = c.problems.iter().map(|p| p.to_string()).collect();
         assert_eq!(w, vec!["TEST.000, feature RCID 11, field ATTF: attribute VALSOU value \"x\" is not a number; it is kept as text"]);
-        assert_eq!(c.cells[0].bbox, Some([-76.5, 38.5, -76.4, 38.6]));
+        assert_eq!(
+            c.cells[0].bbox,
+            Some(crate::BBox::new(-76.5, 38.5, -76.4, 38.6))
+        );
     }
 
     #[test]

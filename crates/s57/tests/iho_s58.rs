@@ -1226,7 +1226,7 @@ fn every_catalogue_reads_and_its_cells_resolve() {
     // The IHO catalogues store longitudes in SLAT/NLAT and latitudes in WLON/ELON (the cell
     // lies at 61° N 32.5° W): kept as labelled.
     assert_eq!(
-        base.bounds,
+        base.bounds.map(|b| b.to_array()),
         Some([60.9666667, -32.5, 61.0042444, -32.4666667])
     );
     assert!(set.problems.is_empty(), "{:?}", set.problems);
@@ -1296,12 +1296,15 @@ fn alaska_cells_open_together_into_one_chart() {
         assert!(!mine.coverage.is_empty());
     }
     // The cells share the meridian 151°21' W.
-    let (ba, bb) = (both.cells[0].bbox.unwrap(), both.cells[1].bbox.unwrap());
+    let (ba, bb) = (
+        both.cells[0].bbox.unwrap().to_array(),
+        both.cells[1].bbox.unwrap().to_array(),
+    );
     assert!(
         (ba[2] - (-151.35)).abs() < 1e-3 && (bb[0] - (-151.35)).abs() < 1e-3,
         "{ba:?} {bb:?}"
     );
-    let whole = both.bbox().unwrap();
+    let whole = both.bbox().unwrap().to_array();
     assert_eq!((whole[0], whole[2]), (ba[0], bb[2]));
     // The same cell twice is loaded once.
     let twice = open_any(&[&si, &si], &OpenOptions::default()).unwrap();

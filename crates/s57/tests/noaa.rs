@@ -71,7 +71,7 @@ fn base_without_updates() {
         (80_000, 10_000_000, 10, 4)
     );
     // The README's extent: 38.37–39.03 N, 76.58–76.06 W, inside the coordinates' bbox.
-    let [w, s, e, n] = cell.bbox.unwrap();
+    let [w, s, e, n] = cell.bbox.unwrap().to_array();
     assert!(
         w < -76.58 && e > -76.06 && s < 38.37 && n > 39.03,
         "{:?}",

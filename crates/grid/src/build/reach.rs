@@ -37,6 +37,8 @@
 //! antimeridian (where longitudes wrap in the projection but not in the boxes), nothing is
 //! left out.
 
+use encroute_s57::{BBox, LonLat};
+
 use crate::navgrid::Frame;
 use crate::projection::metres_per_degree;
 use crate::region::Layout;
@@ -56,10 +58,10 @@ const SAFETY: f64 = 1.01;
 pub(super) enum Reach {
     /// Everything may (the test is off, or the grid is near a pole or the antimeridian).
     All,
-    /// A degree frame: `[west, south, east, north]` grown by the margins already.
-    Degrees([f64; 4]),
+    /// A degree frame: its box grown by the margins already.
+    Degrees(BBox),
     /// A metric frame: the outline's box and the margin before any danger's sagitta, metres.
-    Metric { ext: [f64; 4], base_m: f64 },
+    Metric { ext: BBox, base_m: f64 },
 }
 
 /// Curvature bound (per metre) of projected parallels and meridians up to latitude `phi`.
@@ -72,21 +74,15 @@ fn max_abs_lat(s: f64, n: f64) -> f64 {
 }
 
 /// Grows `ext` by `m` metres in every direction (never too little); `None` near a pole.
-fn grow(ext: [f64; 4], m: f64) -> Option<[f64; 4]> {
-    let [w, s, e, n] = ext;
+fn grow(ext: BBox, m: f64) -> Option<BBox> {
     let dlat = SAFETY * m / MIN_M_PER_DEG_LAT;
-    let band = max_abs_lat(s - dlat, n + dlat);
+    let band = max_abs_lat(ext.south - dlat, ext.north + dlat);
     // NaN (a non-finite box) counts as polar: nothing is left out.
     if band.is_nan() || band >= POLAR {
         return None;
     }
     let dlon = SAFETY * m / metres_per_degree(band).0;
-    Some([w - dlon, s - dlat, e + dlon, n + dlat])
-}
-
-/// Whether two closed boxes meet.
-fn meet(a: &[f64; 4], b: &[f64; 4]) -> bool {
-    a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3]
+    Some(ext.grow_by(dlon, dlat))
 }
 
 impl Reach {
@@ -105,69 +101,68 @@ impl Reach {
                 dlon,
                 dlat,
             } => {
-                let cells = [
+                let cells = BBox::new(
                     west - 2.0 * dlon,
                     north - (h + 2.0) * dlat,
                     west + (w + 2.0) * dlon,
                     north + 2.0 * dlat,
-                ];
+                );
                 match grow(cells, clearance) {
-                    Some(b) if b.iter().all(|v| v.is_finite()) => Reach::Degrees(b),
+                    Some(b) if b.to_array().iter().all(|v| v.is_finite()) => Reach::Degrees(b),
                     _ => Reach::All,
                 }
             }
             Frame::Metric { size, .. } => {
-                let mut ext = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
-                for i in 0..=STEPS {
-                    let t = f64::from(i) / f64::from(STEPS);
-                    for (c, r) in [(t * w, 0.0), (t * w, h), (0.0, t * h), (w, t * h)] {
-                        let p = lay.frame.to_lonlat(c, r);
-                        ext = [
-                            ext[0].min(p.lon),
-                            ext[1].min(p.lat),
-                            ext[2].max(p.lon),
-                            ext[3].max(p.lat),
-                        ];
-                    }
-                }
-                if !ext.iter().all(|v| v.is_finite()) || ext[0] < -179.0 || ext[2] > 179.0 {
+                let outline: Vec<LonLat> = (0..=STEPS)
+                    .flat_map(|i| {
+                        let t = f64::from(i) / f64::from(STEPS);
+                        [(t * w, 0.0), (t * w, h), (0.0, t * h), (w, t * h)]
+                            .map(|(c, r)| lay.frame.to_lonlat(c, r))
+                    })
+                    .collect();
+                // A sample that is not finite leaves the outline unknown: keep everything.
+                let finite = outline
+                    .iter()
+                    .all(|p| p.lon.is_finite() && p.lat.is_finite());
+                let Some(ext) = BBox::of_points(&outline).filter(|_| finite) else {
+                    return Reach::All;
+                };
+                if ext.west < -179.0 || ext.east > 179.0 {
                     return Reach::All;
                 }
                 let step = w.max(h) * size / f64::from(STEPS);
-                let phi = max_abs_lat(ext[1], ext[3]).min(POLAR);
+                let phi = max_abs_lat(ext.south, ext.north).min(POLAR);
                 let slack = kappa(phi) * step * step / 4.0;
                 let base_m = 2.0 * size + clearance + 1.0 + slack;
                 match grow(ext, base_m) {
-                    Some(g) if g[0] >= -179.0 && g[2] <= 179.0 => Reach::Metric { ext, base_m },
+                    Some(g) if g.west >= -179.0 && g.east <= 179.0 => Reach::Metric { ext, base_m },
                     _ => Reach::All,
                 }
             }
         }
     }
 
-    /// Whether a danger (or coverage polygon) with this `[west, south, east, north]` box may
-    /// touch the grid; `None` (no finite vertex) touches nothing (kept only by
-    /// [`Reach::All`], which keeps everything).
-    pub fn meets(&self, bbox: Option<&[f64; 4]>) -> bool {
+    /// Whether a danger (or coverage polygon) with this box may touch the grid; `None` (no
+    /// finite vertex) touches nothing (kept only by [`Reach::All`], which keeps everything).
+    pub fn meets(&self, bbox: Option<&BBox>) -> bool {
         let Some(b) = bbox else {
             return matches!(self, Reach::All);
         };
         match self {
             Reach::All => true,
-            Reach::Degrees(g) => meet(g, b),
+            Reach::Degrees(g) => g.intersects(b),
             Reach::Metric { ext, base_m } => {
-                let phi = max_abs_lat(ext[1], ext[3]).max(max_abs_lat(b[1], b[3]));
+                let phi = max_abs_lat(ext.south, ext.north).max(max_abs_lat(b.south, b.north));
                 if phi.is_nan() || phi >= POLAR {
                     return true;
                 }
                 let k = kappa(phi);
-                let diag =
-                    SAFETY * ((b[2] - b[0]) * MAX_M_PER_DEG.0 + (b[3] - b[1]) * MAX_M_PER_DEG.1);
+                let diag = SAFETY * (b.width() * MAX_M_PER_DEG.0 + b.height() * MAX_M_PER_DEG.1);
                 if (k * diag).is_nan() || k * diag > 0.5 {
                     return true;
                 }
                 match grow(*ext, base_m + k * diag * diag / 4.0) {
-                    Some(g) => meet(&g, b),
+                    Some(g) => g.intersects(b),
                     None => true,
                 }
             }

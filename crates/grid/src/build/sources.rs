@@ -1,7 +1,7 @@
 //! What a build starts from: the charts' cells in scale groups, their coverage in grid
 //! coordinates, the frame, and one block reason per danger.
 
-use encroute_s57::{Chart, Feature, LonLat, ObjectClass, Polygon};
+use encroute_s57::{BBox, Chart, Feature, LonLat, ObjectClass, Polygon};
 
 use super::reach::Reach;
 use crate::coverage::{CoverPolygon, OUTSIDE};
@@ -70,7 +70,7 @@ impl<'a> Job<'a> {
                 out.extend(
                     cell.coverage
                         .iter()
-                        .filter(|p| reach.meets(polygon_bbox(p).as_ref()))
+                        .filter(|p| reach.meets(p.bbox().as_ref()))
                         .map(|p| CoverPolygon {
                             group: self.group(k, i),
                             rings: project_polygon(self.frame(), p),
@@ -125,39 +125,15 @@ pub fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
         .collect())
 }
 
-/// `[west, south, east, north]` of every coverage polygon of the charts.
-fn coverage_extent(charts: &[&Chart]) -> Option<[f64; 4]> {
-    charts
-        .iter()
-        .flat_map(|c| &c.cells)
-        .flat_map(|c| &c.coverage)
-        .flat_map(|p| &p.exterior)
-        .filter(|p| p.lon.is_finite() && p.lat.is_finite())
-        .fold(None, |acc: Option<[f64; 4]>, p| {
-            Some(match acc {
-                None => [p.lon, p.lat, p.lon, p.lat],
-                Some(b) => [
-                    b[0].min(p.lon),
-                    b[1].min(p.lat),
-                    b[2].max(p.lon),
-                    b[3].max(p.lat),
-                ],
-            })
-        })
-}
-
-/// `[west, south, east, north]` of a polygon's finite vertices.
-fn polygon_bbox(p: &Polygon) -> Option<[f64; 4]> {
-    std::iter::once(&p.exterior)
-        .chain(&p.holes)
-        .flatten()
-        .filter(|p| p.lon.is_finite() && p.lat.is_finite())
-        .fold(None, |acc: Option<[f64; 4]>, q| {
-            Some(match acc {
-                None => [q.lon, q.lat, q.lon, q.lat],
-                Some([w, s, e, n]) => [w.min(q.lon), s.min(q.lat), e.max(q.lon), n.max(q.lat)],
-            })
-        })
+/// The box of the exteriors of every coverage polygon of the charts.
+fn coverage_extent(charts: &[&Chart]) -> Option<BBox> {
+    BBox::of_points(
+        charts
+            .iter()
+            .flat_map(|c| &c.cells)
+            .flat_map(|c| &c.coverage)
+            .flat_map(|p| &p.exterior),
+    )
 }
 
 /// One danger of a build, as rasterised: its chart, feature, shape, table row and why.
