@@ -63,7 +63,7 @@ pub(crate) fn candidates<'a>(
                     };
                     let mask = match (overlap, d.bbox) {
                         (Overlap::BestScale, Some(b)) => {
-                            governing.finer_than(governing.group(k, feature.cell), &b)
+                            governing.finer_than(governing.group(k, feature.cell), &b.to_array())
                         }
                         _ => Vec::new(),
                     };
@@ -75,7 +75,7 @@ pub(crate) fn candidates<'a>(
                     Some((
                         Candidate {
                             shape,
-                            bbox: d.bbox,
+                            bbox: d.bbox.map(|b| b.to_array()),
                             mask,
                         },
                         DangerRef {

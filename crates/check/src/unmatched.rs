@@ -87,7 +87,7 @@ pub fn unmatched_dangers(
                 f.objl,
                 Candidate {
                     shape,
-                    bbox: d.bbox,
+                    bbox: d.bbox.map(|b| b.to_array()),
                     mask: Vec::new(),
                 },
             ));
