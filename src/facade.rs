@@ -89,6 +89,10 @@ pub enum Error {
         /// The box of every cell's coverage.
         extent: encroute_s57::BBox,
     },
+    /// A route file could not be read (the error names the file and, where it can, the
+    /// waypoint and line).
+    #[error(transparent)]
+    Import(#[from] crate::import::ImportError),
 }
 
 impl From<PlanError> for Error {

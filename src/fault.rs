@@ -122,6 +122,7 @@ impl Classify for crate::Error {
             crate::Error::Plan(e) => e.fault(),
             crate::Error::Portfolio(e) => e.fault(),
             crate::Error::OutsideCoverage { .. } => Fault::Endpoint,
+            crate::Error::Import(e) => e.fault(),
         }
     }
 }

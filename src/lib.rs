@@ -5,7 +5,8 @@
 //! MCAP and PNG, chart features as GeoJSON ([`export::features_geojson`]), grids as NumPy
 //! arrays ([`export::npy`], [`export::grid_npy`]) and as PNG ([`export::grid_png`]); positions
 //! as mariners write them ([`coords`]), and output files that are never left half-written
-//! ([`output`]).
+//! ([`output`]). Routes from elsewhere (GeoJSON, GPX, RTZ) are read into the route check's
+//! [`encroute_check::Route`] by [`import`].
 //!
 //! # From charts to a route
 //!
@@ -83,6 +84,7 @@ pub mod coords;
 pub mod export;
 pub mod facade;
 pub mod fault;
+pub mod import;
 pub mod output;
 pub mod report;
 pub mod voyage;
