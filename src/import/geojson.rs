@@ -134,10 +134,11 @@ fn line_of(geometry: &Map<String, Value>) -> Result<Option<&[Value]>, ImportErro
     }
 }
 
+/// A line's name (if any) and its coordinates.
+type NamedLine<'a> = (Option<String>, &'a [Value]);
+
 /// The name and line of a Feature whose geometry is a line; `None` for other Features.
-fn feature_line(
-    feature: &Map<String, Value>,
-) -> Result<Option<(Option<String>, &[Value])>, ImportError> {
+fn feature_line(feature: &Map<String, Value>) -> Result<Option<NamedLine<'_>>, ImportError> {
     let Some(geometry) = feature.get("geometry").and_then(Value::as_object) else {
         return Ok(None);
     };
