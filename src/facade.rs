@@ -93,6 +93,9 @@ pub enum Error {
     /// waypoint and line).
     #[error(transparent)]
     Import(#[from] crate::import::ImportError),
+    /// A route could not be checked (a bad vessel or corridor, a leg the check cannot measure).
+    #[error(transparent)]
+    Check(#[from] encroute_check::CheckError),
 }
 
 impl From<PlanError> for Error {
@@ -389,6 +392,20 @@ impl Environment {
         snap: Option<f64>,
     ) -> Result<Comparison, Error> {
         Comparison::plan(&self.grid, from, to, &Comparison::table1(snap))
+    }
+
+    /// Checks `route` against this environment's charts, on their vector geometry (not the
+    /// grid), for `options`' vessel, corridor and overlap policy: see [`encroute_check`].
+    ///
+    /// # Errors
+    /// [`Error::Check`] for a vessel or corridor that cannot be used or a leg the check
+    /// cannot measure (across the antimeridian, beyond 85° of latitude).
+    pub fn check(
+        &self,
+        route: &encroute_check::Route,
+        options: &encroute_check::CheckOptions,
+    ) -> Result<encroute_check::RouteCheck, Error> {
+        Ok(encroute_check::check(&[&self.chart], route, options)?)
     }
 
     /// The index of the first leg of `route` (0 = from waypoint 0 to waypoint 1) whose straight

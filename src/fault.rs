@@ -109,6 +109,17 @@ impl Classify for encroute_portfolio::Error {
     }
 }
 
+impl Classify for encroute_check::CheckError {
+    /// A route, vessel or corridor the check cannot use is the caller's ([`Fault::Option`]);
+    /// charts of too many scales to rank are the charts' ([`Fault::Chart`]).
+    fn fault(&self) -> Fault {
+        match self {
+            encroute_check::CheckError::TooManyScales { .. } => Fault::Chart,
+            _ => Fault::Option,
+        }
+    }
+}
+
 impl Classify for OutputError {
     fn fault(&self) -> Fault {
         Fault::Output
@@ -132,6 +143,7 @@ impl Classify for crate::Error {
             crate::Error::Portfolio(e) => e.fault(),
             crate::Error::OutsideCoverage { .. } => Fault::Endpoint,
             crate::Error::Import(e) => e.fault(),
+            crate::Error::Check(e) => e.fault(),
         }
     }
 }

@@ -69,6 +69,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub use encroute_check as check;
 pub use encroute_grid as grid;
 pub use encroute_planner as planner;
 pub use encroute_portfolio as portfolio;
@@ -79,6 +80,7 @@ pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, T
 pub use voyage::{PortfolioEnvironment, PortfolioRoute};
 
 pub mod chart_error;
+pub mod check_report;
 pub mod comparison;
 pub mod coords;
 pub mod export;

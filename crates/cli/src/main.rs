@@ -22,6 +22,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod check;
 mod common;
 mod compare;
 mod demo;
@@ -75,12 +76,18 @@ enum Command {
     /// The paper's Table 1: every algorithm, without and with smoothing, between two
     /// positions.
     Compare(compare::CompareArgs),
+    /// Check a route from a file (GeoJSON, GPX, RTZ) against the charts' vector geometry,
+    /// as an ECDIS does: dangers in each leg's corridor, the governing chart, coverage and
+    /// the true clearance.
+    Check(check::CheckArgs),
     /// The demo (what `plan` alone runs): the bundled Chesapeake Bay chart, Table 1 at 0.005°
     /// and 50 m cells, the route in every format in ./encroute-demo/.
     Demo(demo::DemoArgs),
 }
 
-fn run(cli: &Cli) -> Result<(), Failure> {
+/// Runs the subcommand; `Ok` with the exit code of a success (0, or
+/// [`check::EXIT_NOT_CLEAN`] for a route check that found a danger).
+fn run(cli: &Cli) -> Result<u8, Failure> {
     let ctx = Context::new(cli.quiet);
     match &cli.command {
         None => demo::run(&demo::DemoArgs::defaults(), &ctx),
@@ -90,7 +97,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         Some(Command::Route(args)) => route::run(args, &ctx),
         Some(Command::Compare(args)) => compare::run(args, &ctx),
         Some(Command::Demo(args)) => demo::run(args, &ctx),
+        Some(Command::Check(args)) => {
+            let clean = check::run(args, &ctx)?;
+            return Ok(if clean { 0 } else { check::EXIT_NOT_CLEAN });
+        }
     }
+    .map(|()| 0)
 }
 
 fn main() -> ExitCode {
@@ -106,7 +118,7 @@ fn main() -> ExitCode {
             ))
         });
     match outcome {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(code),
         // The reader of our stdout went away (`plan features … | head`): not an error.
         Err(f) if f.is_broken_pipe() => ExitCode::SUCCESS,
         Err(f) => {

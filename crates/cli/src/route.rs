@@ -430,7 +430,8 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let mut out = stdout.lock();
     if args.json {
         writeln!(out, "{}", route_json(&env, &route, &written)).or_exit(Exit::Output)?;
-    } else {
+    } else if !ctx.quiet {
+        // -q: nothing but errors (and what was asked for explicitly: --json, files).
         out.write_all(route_text(&route).as_bytes())
             .or_exit(Exit::Output)?;
     }

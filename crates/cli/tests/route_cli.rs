@@ -172,7 +172,6 @@ fn text_output_lists_the_waypoints() {
         "2.5",
         "--cell-deg",
         "0.005",
-        "--quiet",
     ]);
     let text = String::from_utf8(out.stdout).unwrap();
     let mut lines = text.lines();
@@ -194,7 +193,24 @@ fn text_output_lists_the_waypoints() {
         wps.iter().all(|l| l.starts_with("WP") && l.ends_with('W')),
         "{text}"
     );
-    assert!(out.stderr.is_empty(), "--quiet prints nothing on stderr");
+    // -q prints nothing but errors: no summary, no waypoints, no status lines.
+    let quiet = ok(&[
+        "route",
+        MD,
+        "--from",
+        "38°59.4'N 76°22.2'W",
+        "--to",
+        TO,
+        "--draft",
+        "2.5",
+        "--cell-deg",
+        "0.005",
+        "--quiet",
+    ]);
+    assert!(
+        quiet.stdout.is_empty() && quiet.stderr.is_empty(),
+        "{quiet:?}"
+    );
 }
 
 #[test]
