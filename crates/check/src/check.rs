@@ -4,8 +4,10 @@ use encroute_grid::VesselProfile;
 use encroute_s57::Chart;
 use rayon::prelude::*;
 
+use crate::areas;
 use crate::dangers::{candidates, classify, DangerRef};
 use crate::error::{CheckError, CheckLength};
+use crate::geometry::course_deg;
 use crate::governing::Governing;
 use crate::near::{Candidate, Hit, RoutePath};
 use crate::report::{Clearance, LegCheck, RouteCheck};
@@ -76,8 +78,9 @@ impl CheckOptions {
 
 /// Checks a route against the charts' vector geometry: every danger of the danger table for
 /// the vessel within each leg's corridor (the leg's own cross-track distances, or
-/// [`CheckOptions::corridor_m`]), the cells governing each part of each leg (parts outside
-/// every coverage are dangers of their own), and the route's true clearance. Charts are
+/// [`CheckOptions::corridor_m`]), every area with special conditions of the area table the leg
+/// crosses or passes within that corridor, the cells governing each part of each leg (parts
+/// outside every coverage are dangers of their own), and the route's true clearance. Charts are
 /// usually one decoded cell each; every danger names its chart by its index in `charts`.
 /// Runs on rayon's pool.
 ///
@@ -103,14 +106,29 @@ pub fn check(
         .collect();
     let reach = widths.iter().fold(0.0_f64, |m, &(p, s)| m.max(p).max(s));
     let hits = path.near(&cands, reach);
+    let (area_cands, area_refs) = areas::candidates(charts, &governing, options.overlap);
+    let area_hits = path.near(&area_cands, reach);
     let coverage: Vec<_> = path.legs.par_iter().map(|l| governing.parts(l)).collect();
     let legs = route
         .legs()
         .zip(&hits)
+        .zip(&area_hits)
         .zip(coverage)
         .zip(&path.legs)
-        .map(|(((leg, hits), coverage), lp)| {
+        .map(|((((leg, hits), area_hits), coverage), lp)| {
             let (port_m, starboard_m) = widths[leg.index];
+            let course = course_deg(&leg);
+            let mut areas: Vec<_> = area_hits
+                .iter()
+                .filter(|h| h.within(port_m, starboard_m))
+                .map(|h| area_refs[h.candidate].finding(h, course))
+                .collect();
+            areas.sort_by(|a, b| {
+                a.along_m
+                    .total_cmp(&b.along_m)
+                    .then(a.chart.cmp(&b.chart))
+                    .then(a.feature.cmp(&b.feature))
+            });
             LegCheck {
                 index: leg.index,
                 from: leg.from.position,
@@ -123,6 +141,7 @@ pub fn check(
                     .filter(|h| h.within(port_m, starboard_m))
                     .map(|h| refs[h.candidate].finding(h))
                     .collect(),
+                areas,
                 coverage,
             }
         })

@@ -131,6 +131,31 @@ impl Curve {
     }
 }
 
+/// The course at the start of a leg, degrees true in 0..360: the constant bearing of a
+/// loxodrome (on the WGS-84 ellipsoid, from the isometric latitudes), the initial geodesic
+/// azimuth of an orthodrome. 0 for a leg of no length.
+pub(crate) fn course_deg(leg: &Leg<'_>) -> f64 {
+    let (a, b) = (leg.from.position, leg.to.position);
+    let course = match leg.geometry() {
+        LegGeometry::Loxodrome => {
+            let dlon = (b.lon - a.lon).to_radians();
+            let dpsi = isometric(b.lat) - isometric(a.lat);
+            dlon.atan2(dpsi).to_degrees()
+        }
+        LegGeometry::Orthodrome => {
+            let (_s12, azi1, _azi2, _a12): (f64, f64, f64, f64) =
+                Geodesic::wgs84().inverse(a.lat, a.lon, b.lat, b.lon);
+            azi1
+        }
+    };
+    let course = course.rem_euclid(360.0);
+    if course.is_finite() && course < 360.0 {
+        course
+    } else {
+        0.0
+    }
+}
+
 /// Geodesic distance between two positions, metres.
 pub(crate) fn geodesic_m(a: LonLat, b: LonLat) -> f64 {
     Geodesic::wgs84().inverse(a.lat, a.lon, b.lat, b.lon)
@@ -467,6 +492,37 @@ mod tests {
         let route = Route::new(None, vec![Waypoint::at(a), w]).unwrap();
         let leg = route.legs().next().unwrap();
         LegPath::new(&leg).unwrap()
+    }
+
+    fn course(a: LonLat, b: LonLat, geometry: LegGeometry) -> f64 {
+        let mut w = Waypoint::at(b);
+        w.leg = geometry;
+        let route = Route::new(None, vec![Waypoint::at(a), w]).unwrap();
+        let leg = route.legs().next().unwrap();
+        course_deg(&leg)
+    }
+
+    #[test]
+    fn a_legs_course_is_its_rhumb_bearing_or_its_initial_azimuth() {
+        let a = LonLat::new(-76.4, 38.9);
+        let east = LonLat::new(-75.4, 38.9);
+        assert!((course(a, east, LegGeometry::Loxodrome) - 90.0).abs() < 1e-9);
+        // The great circle east leaves a northern parallel a little north of east.
+        let gc = course(a, east, LegGeometry::Orthodrome);
+        assert!(gc > 89.5 && gc < 90.0, "{gc}");
+        let south = LonLat::new(-76.4, 38.4);
+        assert!((course(a, south, LegGeometry::Loxodrome) - 180.0).abs() < 1e-9);
+        let west = LonLat::new(-76.5, 38.9);
+        assert!((course(a, west, LegGeometry::Loxodrome) - 270.0).abs() < 1e-9);
+        assert_eq!(course(a, a, LegGeometry::Loxodrome), 0.0);
+        // Over 14 km the rhumb line's bearing is the geodesic's azimuth halfway along.
+        let ne = LonLat::new(-76.3, 39.0);
+        let g = Geodesic::wgs84();
+        let (s12, azi1, _azi2, _a12): (f64, f64, f64, f64) =
+            g.inverse(a.lat, a.lon, ne.lat, ne.lon);
+        let (_lat, _lon, mid): (f64, f64, f64) = g.direct(a.lat, a.lon, azi1, 0.5 * s12);
+        let rhumb = course(a, ne, LegGeometry::Loxodrome);
+        assert!((rhumb - mid).abs() < 0.01, "{rhumb} {mid}");
     }
 
     #[test]

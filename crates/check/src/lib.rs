@@ -17,6 +17,13 @@
 //!   starboard half-widths may differ): its class, RCID, cell, why it is dangerous, the
 //!   geodesic distance (0 when the leg crosses it), the side it lies on and the closest points
 //!   on the danger and on the leg ([`DangerFinding`]);
+//! - every **area with special conditions** of the area table ([`encroute_grid::areas`]: traffic
+//!   separation schemes, restricted and military practice areas, cable areas, anchorages, …)
+//!   the leg crosses or passes within its corridor, in order along the leg: its class, RCID,
+//!   cell, kind, what it means to a mariner, whether it is crossed, its distance and side, and
+//!   for an area with a direction of traffic flow (a traffic lane, a one-way route part) how
+//!   the leg's course lies against it ([`AreaFinding`]); the same overlap policy as the
+//!   dangers applies;
 //! - the **governing cell** of each part of the leg (name, usage band, compilation scale,
 //!   edition, update, and the CATZOC of the M_QUAL polygons the part crosses in that cell), and
 //!   the parts **outside every chart's coverage** ([`CoveragePart`]);
@@ -24,6 +31,8 @@
 //! and for the route its **true clearance** ([`Clearance`]): the distance to the nearest danger
 //! wherever it is, searched outwards up to [`CLEARANCE_SEARCH_M`]. Dangers and parts outside
 //! the coverage are [`Severity::Danger`]; [`RouteCheck::is_clean`] says whether there are none.
+//! Areas are [`Severity::Warning`] and never make a route unclean, a leg against a lane's
+//! direction included; [`RouteCheck::against_lanes`] lists those.
 //!
 //! A danger lies in a leg's corridor when its closest point to the leg is within the
 //! half-width of the side it lies on; the corridor's ends are round (a danger just beyond a
@@ -63,6 +72,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod areas;
 mod check;
 mod dangers;
 mod error;
@@ -73,6 +83,7 @@ mod report;
 mod route;
 mod unmatched;
 
+pub use areas::{traffic_flow, AreaFinding};
 pub use check::{check, CheckOptions, Overlap, CLEARANCE_SEARCH_M};
 pub use error::{CheckError, CheckLength};
 pub use near::{Candidate, Hit, RoutePath, Shape, Side};

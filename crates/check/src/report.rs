@@ -1,8 +1,9 @@
-//! What a check finds: per leg its dangers and the cells governing it, and the route's true
-//! clearance, each finding with its severity.
+//! What a check finds: per leg its dangers, its areas with special conditions and the cells
+//! governing it, and the route's true clearance, each finding with its severity.
 
 use encroute_s57::{LonLat, ObjectClass};
 
+use crate::areas::AreaFinding;
 use crate::near::Side;
 use crate::Overlap;
 
@@ -120,6 +121,9 @@ pub struct LegCheck {
     pub starboard_m: f64,
     /// Every danger within the corridor, nearest first.
     pub dangers: Vec<DangerFinding>,
+    /// Every area with special conditions the leg crosses or passes within its corridor, in
+    /// order along the leg (by [`AreaFinding::along_m`]).
+    pub areas: Vec<AreaFinding>,
     /// The leg in parts by governing cell, in order along it.
     pub coverage: Vec<CoveragePart>,
 }
@@ -130,7 +134,8 @@ impl LegCheck {
         self.coverage.iter().filter(|p| p.governing.is_none())
     }
 
-    /// Whether the leg has no danger in its corridor and no part outside the coverage.
+    /// Whether the leg has no danger in its corridor and no part outside the coverage (its
+    /// areas with special conditions are warnings and do not count).
     pub fn is_clean(&self) -> bool {
         self.dangers.is_empty() && self.uncovered().next().is_none()
     }
@@ -165,7 +170,8 @@ pub struct RouteCheck {
 }
 
 impl RouteCheck {
-    /// Whether no leg has a danger in its corridor or a part outside the coverage.
+    /// Whether no leg has a danger in its corridor or a part outside the coverage (areas with
+    /// special conditions are warnings and do not count).
     pub fn is_clean(&self) -> bool {
         self.legs.iter().all(LegCheck::is_clean)
     }
@@ -184,5 +190,20 @@ impl RouteCheck {
         self.legs
             .iter()
             .flat_map(|l| l.dangers.iter().map(move |d| (l.index, d)))
+    }
+
+    /// Every area with special conditions a leg crosses or passes within its corridor, leg by
+    /// leg, in order along each leg.
+    pub fn areas(&self) -> impl Iterator<Item = (usize, &AreaFinding)> + '_ {
+        self.legs
+            .iter()
+            .flat_map(|l| l.areas.iter().map(move |a| (l.index, a)))
+    }
+
+    /// The areas whose direction of traffic flow a leg runs against (a traffic lane sailed the
+    /// wrong way), leg by leg: warnings like every area, listed apart because COLREG Rule 10
+    /// forbids it.
+    pub fn against_lanes(&self) -> impl Iterator<Item = (usize, &AreaFinding)> + '_ {
+        self.areas().filter(|(_, a)| a.is_against())
     }
 }
