@@ -3,8 +3,8 @@
 //!
 //! It sits beside the grid's danger table in the data flow (`s57 → grid → planner →
 //! encroute`): it reads the decoded charts and classifies their features with the same
-//! [`encroute_grid::dangers`] table the grid rasterises, but measures on the features'
-//! geometry in geodesic metres instead of on grid cells.
+//! [`encroute_grid::dangers`](mod@encroute_grid::dangers) table the grid rasterises, but
+//! measures on the features' geometry in geodesic metres instead of on grid cells.
 //!
 //! A [`Route`] is a list of [`Waypoint`]s; each waypoint after the first says how the leg
 //! arriving at it is sailed ([`LegGeometry`]) and how far the vessel may leave it on either
