@@ -8,12 +8,18 @@
 //! or `null` when none lies within [`encroute_check::CLEARANCE_SEARCH_M`]) and `legs`, each
 //! with `leg` (1-based), `from`, `to` (`{lat, lon}`), `length_m`, `port_m`, `starboard_m`,
 //! `dangers` (`class`, `rcid`, `cell`, `why`, `distance_m`, `crossed`, `side`, `on_danger`,
-//! `on_leg`, `along_m`) and `coverage` (`from_m`, `to_m`, and `cell` with `name`, `usage`,
-//! `scale`, `edition`, `update`, `catzoc`, or `null` outside every chart's coverage).
+//! `on_leg`, `along_m`), `coverage` (`from_m`, `to_m`, and `cell` with `name`, `usage`,
+//! `scale`, `edition`, `update`, `catzoc`, or `null` outside every chart's coverage) and
+//! `areas` (the areas with special conditions the leg crosses or passes within its corridor:
+//! `class`, `rcid`, `cell`, `meaning`, `crossed`, `distance_m`, `side`, `along_m`, and `lane`
+//! — `heading` `along`, `across` or `against` the direction of traffic flow — or `null`).
 
 use std::fmt::Write as _;
 
-use encroute_check::{CoveragePart, DangerFinding, LegCheck, Overlap, RouteCheck, Severity, Side};
+use encroute_check::{
+    AreaFinding, CoveragePart, DangerFinding, LegCheck, Overlap, RouteCheck, Severity, Side,
+};
+use encroute_grid::areas::LaneHeading;
 use encroute_planner::{Position, METRES_PER_NM};
 use serde_json::{json, Value};
 
@@ -59,6 +65,31 @@ fn danger_json(d: &DangerFinding) -> Value {
     })
 }
 
+/// A leg's heading against a lane's direction of traffic flow, as JSON.
+fn lane_json(lane: &LaneHeading) -> Value {
+    match *lane {
+        LaneHeading::Along { off } => json!({ "heading": "along", "off_deg": off }),
+        LaneHeading::Across { off_perpendicular } => {
+            json!({ "heading": "across", "off_perpendicular_deg": off_perpendicular })
+        }
+        LaneHeading::Against { off } => json!({ "heading": "against", "off_deg": off }),
+    }
+}
+
+fn area_json(a: &AreaFinding) -> Value {
+    json!({
+        "class": a.class.to_string(),
+        "rcid": a.rcid,
+        "cell": a.cell,
+        "meaning": a.meaning,
+        "crossed": a.crossed,
+        "distance_m": a.distance_m,
+        "side": side_name(a.side),
+        "along_m": a.along_m,
+        "lane": a.lane.as_ref().map(lane_json),
+    })
+}
+
 fn part_json(p: &CoveragePart) -> Value {
     let cell = p.governing.as_ref().map(|g| {
         json!({
@@ -83,10 +114,46 @@ fn leg_json(leg: &LegCheck) -> Value {
         "starboard_m": leg.starboard_m,
         "dangers": leg.dangers.iter().map(danger_json).collect::<Vec<_>>(),
         "coverage": leg.coverage.iter().map(part_json).collect::<Vec<_>>(),
+        "areas": leg.areas.iter().map(area_json).collect::<Vec<_>>(),
     })
 }
 
-/// The check as JSON (see the [module](self) for the keys).
+/// Every finding of the check as one flat list of records (ready for a data frame): `leg`
+/// (1-based), `kind` (`"danger"`, `"outside coverage"` or `"area"`), `severity`, `class`,
+/// `rcid`, `cell`, `what` (why it is a danger, or what the area means), `distance_m`,
+/// `crossed`, `lat`, `lon` (a danger's point nearest to the leg, or where the uncovered part
+/// begins; `null` for an area).
+pub fn findings_json(check: &RouteCheck) -> Vec<Value> {
+    let mut out = Vec::new();
+    for leg in &check.legs {
+        let n = leg.index + 1;
+        for d in &leg.dangers {
+            out.push(json!({
+                "leg": n, "kind": "danger", "severity": "danger", "class": d.class.to_string(),
+                "rcid": d.rcid, "cell": d.cell, "what": d.why, "distance_m": d.distance_m,
+                "crossed": d.crossed, "lat": d.on_danger.lat, "lon": d.on_danger.lon,
+            }));
+        }
+        for p in leg.uncovered() {
+            out.push(json!({
+                "leg": n, "kind": "outside coverage", "severity": "danger", "class": null,
+                "rcid": null, "cell": null, "what": "outside every chart's coverage",
+                "distance_m": 0.0, "crossed": true, "lat": p.from.lat, "lon": p.from.lon,
+            }));
+        }
+        for a in &leg.areas {
+            out.push(json!({
+                "leg": n, "kind": "area", "severity": "warning", "class": a.class.to_string(),
+                "rcid": a.rcid, "cell": a.cell, "what": a.meaning, "distance_m": a.distance_m,
+                "crossed": a.crossed, "lat": null, "lon": null,
+            }));
+        }
+    }
+    out
+}
+
+/// The check as JSON (see the [module](self) for the keys, and [`findings_json`] for
+/// `findings`).
 pub fn check_json(check: &RouteCheck) -> Value {
     let clearance = check.clearance.as_ref().map(|c| {
         let mut d = danger_json(&c.danger);
@@ -101,6 +168,7 @@ pub fn check_json(check: &RouteCheck) -> Value {
         "overlap": overlap_name(check.overlap),
         "clearance": clearance,
         "legs": check.legs.iter().map(leg_json).collect::<Vec<_>>(),
+        "findings": findings_json(check),
     })
 }
 
@@ -117,6 +185,28 @@ fn danger_line(d: &DangerFinding) -> String {
         d.cell,
         Position(d.on_danger),
         d.why
+    )
+}
+
+fn area_line(a: &AreaFinding) -> String {
+    let place = if a.crossed {
+        "crossed".to_string()
+    } else {
+        format!("{:.0} m to {}", a.distance_m, side_name(a.side))
+    };
+    let lane = match a.lane {
+        Some(LaneHeading::Against { off }) => {
+            format!("; AGAINST the lane's direction of traffic flow ({off:+.0}°)")
+        }
+        Some(LaneHeading::Across { off_perpendicular }) => {
+            format!("; crossing the lane {off_perpendicular:.0}° off a right angle")
+        }
+        Some(LaneHeading::Along { .. }) => "; along the lane's direction".to_string(),
+        _ => String::new(),
+    };
+    format!(
+        "  area    {} RCID {} in {}, {place}: {}{lane}",
+        a.class, a.rcid, a.cell, a.meaning
     )
 }
 
@@ -173,6 +263,9 @@ pub fn check_text(check: &RouteCheck) -> String {
         for d in &leg.dangers {
             let _ = writeln!(s, "{}", danger_line(d));
         }
+        for a in &leg.areas {
+            let _ = writeln!(s, "{}", area_line(a));
+        }
     }
     match &check.clearance {
         Some(c) => {
@@ -196,6 +289,20 @@ pub fn check_text(check: &RouteCheck) -> String {
                 encroute_check::CLEARANCE_SEARCH_M
             );
         }
+    }
+    let areas = check.areas().count();
+    if areas > 0 {
+        let _ = writeln!(s, "{areas} area(s) with special conditions on the way");
+    }
+    for (leg, a) in check.against_lanes() {
+        let _ = writeln!(
+            s,
+            "WARNING: leg {} runs against the traffic flow of {} RCID {} in {}",
+            leg + 1,
+            a.class,
+            a.rcid,
+            a.cell
+        );
     }
     let dangers = check.dangers().count();
     let uncovered = check.legs.iter().flat_map(|l| l.uncovered()).count();

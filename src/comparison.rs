@@ -84,7 +84,7 @@ const HEADINGS: [&str; 10] = [
     "nodes traversed",
     "potential hazards",
     "turns",
-    "min clearance m",
+    "grid clearance m",
     "time ms",
 ];
 

@@ -394,6 +394,17 @@ impl Environment {
         Comparison::plan(&self.grid, from, to, &Comparison::table1(snap))
     }
 
+    /// The report of a route planned on this environment, with the vector route check of
+    /// its waypoints for this vessel (corridor: the hazard clearance; best-scale overlap):
+    /// the true clearance, the nearest danger and the areas with special conditions on the
+    /// way ([`RouteReport::with_check`]). A route of one waypoint has no leg to check.
+    ///
+    /// # Errors
+    /// As [`check`](Self::check).
+    pub fn report(&self, route: &Route) -> Result<crate::report::RouteReport, Error> {
+        crate::report::RouteReport::checked(route, &[&self.chart], &self.vessel)
+    }
+
     /// Checks `route` against this environment's charts, on their vector geometry (not the
     /// grid), for `options`' vessel, corridor and overlap policy: see [`encroute_check`].
     ///

@@ -32,8 +32,10 @@
 //! # Ok::<(), encroute::Error>(())
 //! ```
 
+use encroute_check::RouteCheck;
+use encroute_grid::VesselProfile;
 use encroute_planner::{Route, Snap};
-use encroute_s57::LonLat;
+use encroute_s57::{Chart, LonLat};
 use serde::Serialize;
 use serde_json::{Map, Value};
 
@@ -95,6 +97,44 @@ pub struct WaypointReport {
     pub lon: f64,
 }
 
+/// The danger nearest to a route, on the charts' vector geometry.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NearestDanger {
+    /// Its object class (`"DEPARE"`).
+    pub class: String,
+    /// Its record id in its cell.
+    pub rcid: u32,
+    /// The cell.
+    pub cell: String,
+    /// Why it is a danger for the vessel.
+    pub why: String,
+    /// Its point nearest to the route.
+    pub at: LatLon,
+    /// The (1-based) leg nearest to it.
+    pub leg: usize,
+}
+
+/// An area with special conditions on a route (see `encroute::grid::areas`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AreaReport {
+    /// The (1-based) leg.
+    pub leg: usize,
+    /// Its object class (`"MIPARE"`).
+    pub class: String,
+    /// Its record id in its cell.
+    pub rcid: u32,
+    /// The cell.
+    pub cell: String,
+    /// What it means to a mariner.
+    pub meaning: String,
+    /// Whether the leg crosses it (else it lies within the corridor).
+    pub crossed: bool,
+    /// Distance from the leg, metres (0 when crossed).
+    pub distance_m: f64,
+    /// Whether the leg runs against a traffic lane's direction of flow in it.
+    pub against_lane: bool,
+}
+
 /// What a planned route is: how it was planned, the paper's metrics, and its waypoints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RouteReport {
@@ -116,9 +156,20 @@ pub struct RouteReport {
     pub turns: usize,
     /// Sum of the heading changes, degrees.
     pub total_turn_deg: f64,
-    /// Smallest distance from the route to a blocked cell of the grid, metres; `None` when
-    /// the grid has no blocked cell.
+    /// Geodesic distance from the route to the nearest danger of the governing charts, on
+    /// their vector geometry, metres ([`RouteReport::with_check`]); `None` when the route was
+    /// not checked against charts (a grid made from arrays) or no danger lies within
+    /// [`encroute_check::CLEARANCE_SEARCH_M`].
     pub min_clearance_m: Option<f64>,
+    /// Smallest distance from the route to a blocked cell of the grid, metres (a lower bound
+    /// on [`min_clearance_m`](Self::min_clearance_m): blocked cells include the clearance band
+    /// around each danger); `None` when the grid has no blocked cell.
+    pub grid_clearance_m: Option<f64>,
+    /// The danger nearest to the route, when checked.
+    pub nearest_danger: Option<NearestDanger>,
+    /// The areas with special conditions the route crosses or passes within its corridor
+    /// (the hazard clearance), when checked; empty otherwise.
+    pub areas: Vec<AreaReport>,
     /// The search objective of the path: metres, weighted when the search was.
     pub cost: Option<f64>,
     /// Wall-clock time of the search, milliseconds.
@@ -143,7 +194,10 @@ impl RouteReport {
             potential_hazards: m.potential_hazards,
             turns: m.turns,
             total_turn_deg: m.total_turn_deg,
-            min_clearance_m: finite(m.min_clearance_m),
+            min_clearance_m: None,
+            grid_clearance_m: finite(m.min_clearance_m),
+            nearest_danger: None,
+            areas: Vec::new(),
             cost: finite(route.cost),
             time_ms: m.search_time.as_secs_f64() * 1000.0,
             snaps: route.snaps.iter().map(SnapReport::from).collect(),
@@ -160,6 +214,61 @@ impl RouteReport {
         }
     }
 
+    /// The report of `route` with the vector route check of its waypoints against `charts`
+    /// for `vessel` (corridor: the hazard clearance; best-scale overlap): the true clearance,
+    /// the nearest danger and the areas with special conditions on the way. A route of one
+    /// waypoint has no leg to check: its report is [`RouteReport::of`]'s.
+    ///
+    /// # Errors
+    /// [`Error::Check`](crate::Error::Check) for a vessel the check refuses or a leg it
+    /// cannot measure (across the antimeridian, beyond 85° of latitude).
+    pub fn checked(
+        route: &Route,
+        charts: &[&Chart],
+        vessel: &VesselProfile,
+    ) -> Result<Self, crate::Error> {
+        let report = Self::of(route);
+        if route.waypoints.len() < 2 {
+            return Ok(report);
+        }
+        let legs = encroute_check::Route::through(route.waypoints.iter().copied())
+            .map_err(encroute_check::CheckError::from)?;
+        let options = encroute_check::CheckOptions::new(vessel.clone());
+        let check = encroute_check::check(charts, &legs, &options)?;
+        Ok(report.with_check(&check))
+    }
+
+    /// The same report with what the vector route check found: the true clearance, the
+    /// nearest danger and the areas with special conditions on the way.
+    pub fn with_check(mut self, check: &RouteCheck) -> Self {
+        if let Some(c) = &check.clearance {
+            let d = &c.danger;
+            self.min_clearance_m = Some(d.distance_m);
+            self.nearest_danger = Some(NearestDanger {
+                class: d.class.to_string(),
+                rcid: d.rcid,
+                cell: d.cell.clone(),
+                why: d.why.clone(),
+                at: d.on_danger.into(),
+                leg: c.leg + 1,
+            });
+        }
+        self.areas = check
+            .areas()
+            .map(|(leg, a)| AreaReport {
+                leg: leg + 1,
+                class: a.class.to_string(),
+                rcid: a.rcid,
+                cell: a.cell.clone(),
+                meaning: a.meaning.clone(),
+                crossed: a.crossed,
+                distance_m: a.distance_m,
+                against_lane: a.is_against(),
+            })
+            .collect();
+        self
+    }
+
     /// The report as a JSON object (keys in sorted order, as `plan route --json` prints them).
     pub fn to_map(&self) -> Map<String, Value> {
         match serde_json::to_value(self) {
@@ -169,11 +278,13 @@ impl RouteReport {
         }
     }
 
-    /// The metrics alone: the report without `snaps` and `waypoints`.
+    /// The metrics alone: the report without `snaps`, `waypoints`, `nearest_danger` and
+    /// `areas`.
     pub fn metrics_map(&self) -> Map<String, Value> {
         let mut map = self.to_map();
-        map.remove("snaps");
-        map.remove("waypoints");
+        for key in ["snaps", "waypoints", "nearest_danger", "areas"] {
+            map.remove(key);
+        }
         map
     }
 }

@@ -3,8 +3,11 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use encroute::check;
+use encroute::check_report::check_json;
 use encroute::export::features_geojson::write_feature_collection;
 use encroute::grid::{build, GridSpec};
+use encroute::import::{read_route_with, ImportOptions};
 use encroute::s57::{self, CellInfo, ObjectClass, OpenOptions, Polygon, Severity};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
@@ -154,6 +157,57 @@ impl Chart {
         String::from_utf8(bytes)
             .map_err(|e| Error::Internal(format!("GeoJSON writer produced invalid UTF-8: {e}")))
             .map_err(PyErr::from)
+    }
+
+    /// Checks a route against the charts' vector geometry for `vessel`, as `plan check`
+    /// does: `route` is a route file (GeoJSON, GPX, RTZ; `route_name` picks one of several)
+    /// or a list of `(lat, lon)` waypoints. The corridor of a leg is its own XTDs (RTZ), else
+    /// `corridor`, else the vessel's clearance; `overlap` is `"best-scale"` or `"union"`.
+    /// Returns the report of `plan check --json` as a dict; its `findings` are flat records
+    /// for `pandas.DataFrame`.
+    #[pyo3(signature = (route, vessel, *, corridor = None, overlap = "best-scale", route_name = None))]
+    fn check<'py>(
+        &self,
+        py: Python<'py>,
+        route: &Bound<'py, PyAny>,
+        vessel: &Vessel,
+        corridor: Option<f64>,
+        overlap: &str,
+        route_name: Option<String>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let legs = if let Ok(path) = route.extract::<PathBuf>() {
+            let mut options = ImportOptions::default();
+            options.route_name = route_name;
+            read_route_with(&path, &options)
+                .map_err(encroute::Error::from)
+                .map_err(Error::from)?
+        } else {
+            let points: Vec<(f64, f64)> = route.extract().map_err(|_| {
+                Error::Option("route must be a path or a list of (lat, lon) pairs".into())
+            })?;
+            check::Route::through(points.iter().map(|&(lat, lon)| s57::LonLat::new(lon, lat)))
+                .map_err(|e| Error::Option(e.to_string()))?
+        };
+        let overlap = match overlap {
+            "best-scale" => check::Overlap::BestScale,
+            "union" => check::Overlap::Union,
+            other => {
+                return Err(Error::Option(format!(
+                    "unknown overlap {other:?}: use \"best-scale\" or \"union\""
+                ))
+                .into())
+            }
+        };
+        let mut options = check::CheckOptions::new(vessel.profile.clone()).with_overlap(overlap);
+        if let Some(c) = corridor {
+            options = options.with_corridor(c);
+        }
+        let chart = Arc::clone(&self.inner);
+        let report = detached(py, move || {
+            check::check(&[chart.as_ref()], &legs, &options)
+                .map_err(|e| Error::from(encroute::Error::from(e)))
+        })?;
+        convert::json_value(py, &check_json(&report))
     }
 
     /// Builds the navigability grid of `vessel`: square cells of `cell` metres (default 50)

@@ -86,6 +86,8 @@ impl From<encroute::Error> for Error {
             encroute::Error::Portfolio(p) => Error::from(p),
             e @ encroute::Error::OutsideCoverage { .. } => Error::OutsideCoverage(e.to_string()),
             e @ encroute::Error::NoCharts => Error::Option(e.to_string()),
+            // A route file or a check that cannot be used is the caller's.
+            other if other.fault() == Fault::Option => Error::Option(one_line(&other)),
             other => Error::Internal(one_line(&other)),
         }
     }

@@ -433,11 +433,20 @@ impl PortfolioRoute {
     }
 
     /// The metrics of the whole route (the keys of `Route.metrics`): distance and turns over
-    /// every waypoint; nodes, hazards, times and costs added up over the windows, the
-    /// clearance their minimum.
+    /// every waypoint; nodes, hazards, times and costs added up over the windows, the grid
+    /// clearance their minimum; `min_clearance_m` the true clearance from the vector check
+    /// against the portfolio's cells around the route.
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        metrics_dict(py, &self.route.report())
+        let (env, route, vessel) = (
+            Arc::clone(&self.env),
+            Arc::clone(&self.route),
+            self.vessel.clone(),
+        );
+        let report = detached(py, move || {
+            Ok(with_vessel(&env, &vessel, |e| e.report(&route))?)
+        })?;
+        metrics_dict(py, &report)
     }
 
     /// The algorithm's name.

@@ -227,10 +227,19 @@ impl Route {
             .collect()
     }
 
-    /// The metrics of the paper's Table 1 (distance in NM, nodes, hazards, turns, …).
+    /// The metrics of `plan route --json` (distance in NM, nodes, hazards, turns, …);
+    /// `min_clearance_m` is the true clearance from the charts' vector geometry when the route
+    /// was planned on a chart, `grid_clearance_m` the distance to the nearest blocked cell.
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        metrics_dict(py, &RouteReport::of(&self.route))
+        let report = match (&self.chart, &self.exports.vessel) {
+            // Planned on a chart: the true clearance from the vector check.
+            (Some(chart), Some(vessel)) => {
+                RouteReport::checked(&self.route, &[chart.as_ref()], vessel).map_err(Error::from)?
+            }
+            _ => RouteReport::of(&self.route),
+        };
+        metrics_dict(py, &report)
     }
 
     /// The algorithm's name.

@@ -108,7 +108,7 @@ def test_the_harbour_route_uses_harbour_cells(
     m = route.metrics
     assert set(m) == {"algorithm", "weights", "smoothed", "distance_nm", "route_nodes",
                       "nodes_traversed", "potential_hazards", "turns", "total_turn_deg",
-                      "min_clearance_m", "cost", "time_ms"}
+                      "min_clearance_m", "grid_clearance_m", "cost", "time_ms"}
     assert m["potential_hazards"] == 0 and m["route_nodes"] == len(route) == len(route.waypoints)
     assert 2.5 < m["distance_nm"] < 8
     (lat0, lon0), (lat1, lon1) = route.waypoints[0], route.waypoints[-1]

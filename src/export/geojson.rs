@@ -36,7 +36,10 @@ use crate::output::{write_atomic, OutputError};
 /// not a WGS-84 position.
 pub fn route_collection(route: &Route, meta: &RouteMeta) -> io::Result<Value> {
     let line = line_positions(&route.waypoints)?;
-    let report = RouteReport::of(route);
+    let report = meta
+        .report
+        .clone()
+        .unwrap_or_else(|| RouteReport::of(route));
     let mut properties = report.metrics_map();
     properties.insert("snaps".into(), json!(report.snaps));
     properties.insert("kind".into(), json!("route"));
@@ -156,7 +159,9 @@ mod tests {
         assert_eq!(p["distance_nm"], 34.5);
         assert_eq!(p["algorithm"], "improved-astar");
         assert_eq!(p["time_ms"], 1.5);
-        assert_eq!(p["min_clearance_m"], 75.0);
+        // The grid's figure; the true clearance needs the charts ([`RouteMeta::report`]).
+        assert_eq!(p["grid_clearance_m"], 75.0);
+        assert_eq!(p["min_clearance_m"], Value::Null);
         assert_eq!(features[3]["properties"]["name"], "WP003");
         assert_eq!(features[3]["geometry"]["type"], "Point");
     }

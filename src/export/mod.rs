@@ -60,6 +60,10 @@ pub struct RouteMeta {
     pub name: String,
     /// When the route was planned (GPX `time`, MCAP message times).
     pub created: SystemTime,
+    /// The route's report with its vector check ([`Environment::report`]
+    /// (crate::Environment::report)), for the GeoJSON properties; `None`: the report of the
+    /// route alone ([`RouteReport::of`](crate::report::RouteReport::of)).
+    pub report: Option<crate::report::RouteReport>,
 }
 
 impl RouteMeta {
@@ -68,7 +72,14 @@ impl RouteMeta {
         Self {
             name: name.into(),
             created: SystemTime::now(),
+            report: None,
         }
+    }
+
+    /// The same with the route's checked report (see [`report`](Self::report)).
+    pub fn with_report(mut self, report: crate::report::RouteReport) -> Self {
+        self.report = Some(report);
+        self
     }
 
     /// The same with a given creation time (for reproducible files).

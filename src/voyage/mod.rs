@@ -141,6 +141,11 @@ pub struct PortfolioEnvironment {
     levels: (u64, u64),
 }
 
+/// How far around a route's waypoints [`PortfolioEnvironment::report`] takes the cells it
+/// checks against, metres: the true clearance is searched up to
+/// [`encroute_check::CLEARANCE_SEARCH_M`] from the route.
+pub const REPORT_REACH_M: f64 = encroute_check::CLEARANCE_SEARCH_M;
+
 /// How many times the region may grow before the goal is called unreachable.
 const MAX_GROWTH: usize = 8;
 
@@ -153,6 +158,24 @@ impl PortfolioEnvironment {
     /// The vessel.
     pub fn vessel(&self) -> &VesselProfile {
         &self.vessel
+    }
+
+    /// The report of a route planned on this portfolio, with the vector route check of its
+    /// waypoints for this vessel ([`RouteReport::checked`](crate::report::RouteReport::checked))
+    /// against every cell within [`REPORT_REACH_M`] of them (decoded if they were not yet).
+    ///
+    /// # Errors
+    /// [`Error::Portfolio`] when a cell cannot be decoded; as
+    /// [`RouteReport::checked`](crate::report::RouteReport::checked).
+    pub fn report(&self, route: &PortfolioRoute) -> Result<crate::report::RouteReport, Error> {
+        let flat = route.to_route();
+        let Some(bbox) = encroute_s57::BBox::of_points(&flat.waypoints) else {
+            return Ok(crate::report::RouteReport::of(&flat));
+        };
+        let ids = self.portfolio.select(&bbox.grow_m(REPORT_REACH_M));
+        let charts = self.portfolio.charts(&ids)?;
+        let charts: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
+        crate::report::RouteReport::checked(&flat, &charts, &self.vessel)
     }
 
     /// Another vessel for the next routes (the index and decoded cells are kept).

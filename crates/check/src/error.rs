@@ -16,6 +16,10 @@ pub enum CheckError {
         /// 1-based number of the leg.
         leg: usize,
     },
+    /// The route itself is not usable (fewer than two waypoints, a position off the earth, a
+    /// negative cross-track distance).
+    #[error(transparent)]
+    Route(#[from] crate::route::RouteError),
     /// The vessel is not usable (a negative or non-finite length).
     #[error("{0}")]
     Vessel(encroute_grid::InputKind),

@@ -11,7 +11,7 @@ use serde_json::{json, Value};
 
 use crate::common::{metres, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
-use encroute::report::RouteReport;
+use encroute::fault::Classify;
 
 use crate::route::{environment, grid_json, plan_failure, EndpointArgs};
 
@@ -45,12 +45,18 @@ pub struct CompareArgs {
     json: bool,
 }
 
-/// The rows of a comparison in JSON.
-pub fn rows_json(table: &Comparison) -> Value {
+/// The rows of a comparison in JSON: each row's report with its vector check
+/// ([`Environment::report`]), without snaps, waypoints and areas.
+pub fn rows_json(env: &Environment, table: &Comparison) -> Result<Value, Failure> {
     table
         .rows
         .iter()
-        .map(|r| Value::Object(RouteReport::of(r).metrics_map()))
+        .map(|r| {
+            let report = env
+                .report(r)
+                .map_err(|e| Failure::msg(e.fault().into(), e))?;
+            Ok(Value::Object(report.metrics_map()))
+        })
         .collect()
 }
 
@@ -92,7 +98,7 @@ pub fn run(args: &CompareArgs, ctx: &Context) -> Result<(), Failure> {
             "from": { "lat": from.lat, "lon": from.lon },
             "to": { "lat": to.lat, "lon": to.lon },
             "grid": grid_json(&env),
-            "rows": rows_json(&table),
+            "rows": rows_json(&env, &table)?,
         });
         writeln!(out, "{doc}").or_exit(Exit::Output)?;
     } else {

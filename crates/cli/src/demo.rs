@@ -17,6 +17,8 @@ use encroute::{Comparison, Encroute, Environment, Error};
 use serde_json::json;
 
 use crate::common::{millis, Context};
+use encroute::fault::Classify;
+
 use crate::compare::{rows_json, table_title};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::route::{grid_json, plan_failure, Outputs};
@@ -113,6 +115,7 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
     let decoded = env.timings().decode;
     let title_deg = table_title(&env);
     let table_deg = table(&env)?;
+    let rows_deg = rows_json(&env, &table_deg)?;
     let grid_deg = grid_json(&env);
 
     // The decoded chart is reused for the finer grid.
@@ -149,14 +152,18 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
         file("route.png"),
         file("table1.json"),
     );
-    let meta = RouteMeta::new("Chesapeake Bay: Bay Bridge to the southern edge of US4MD81M");
+    let report = env
+        .report(route)
+        .map_err(|e| Failure::msg(e.fault().into(), e))?;
+    let meta = RouteMeta::new("Chesapeake Bay: Bay Bridge to the southern edge of US4MD81M")
+        .with_report(report);
     let tables = json!({
         "chart": path.display().to_string(),
         "from": { "lat": FROM.lat, "lon": FROM.lon },
         "to": { "lat": TO.lat, "lon": TO.lon },
         "tables": [
-            { "grid": grid_deg, "rows": rows_json(&table_deg) },
-            { "grid": grid_json(&env), "rows": rows_json(&table_m) },
+            { "grid": grid_deg, "rows": rows_deg },
+            { "grid": grid_json(&env), "rows": rows_json(&env, &table_m)? },
         ],
     });
     let mut files = AtomicFiles::new();

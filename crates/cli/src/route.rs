@@ -353,8 +353,8 @@ pub fn grid_json_of(g: &NavGrid, vessel: &VesselProfile) -> Value {
 }
 
 /// The route as `--json` prints it.
-fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
-    let mut doc = RouteReport::of(route).to_map();
+fn route_json(env: &Environment, report: &RouteReport, files: &[PathBuf]) -> Value {
+    let mut doc = report.to_map();
     doc.insert("grid".into(), grid_json(env));
     doc.insert(
         "files".into(),
@@ -363,13 +363,19 @@ fn route_json(env: &Environment, route: &Route, files: &[PathBuf]) -> Value {
     Value::Object(doc)
 }
 
-/// The route as text: a summary line and the waypoints.
-pub fn route_text(route: &Route) -> String {
+/// The route as text: a summary line, the waypoints and the areas with special conditions on
+/// the way (when `report` was checked against the charts).
+pub fn route_text(route: &Route, report: &RouteReport) -> String {
     let m = &route.metrics;
-    let clearance = if m.min_clearance_m.is_finite() {
-        format!(", min clearance {:.0} m", m.min_clearance_m)
-    } else {
-        String::new()
+    let clearance = match (&report.nearest_danger, report.min_clearance_m) {
+        (Some(d), Some(metres)) => format!(
+            ", clearance {metres:.0} m (nearest danger {} RCID {} in {})",
+            d.class, d.rcid, d.cell
+        ),
+        _ => report
+            .grid_clearance_m
+            .map(|g| format!(", {g:.0} m from the nearest blocked cell"))
+            .unwrap_or_default(),
     };
     let mut s = format!(
         "route {:.2} NM, {} waypoints, {} turns, {} potential hazards{clearance}\n\
@@ -400,6 +406,18 @@ pub fn route_text(route: &Route) -> String {
     for (i, p) in route.waypoints.iter().enumerate() {
         s.push_str(&format!("{:<7} {}\n", waypoint_name(i), format_dm(*p)));
     }
+    for a in &report.areas {
+        let place = if a.crossed { "crosses" } else { "passes" };
+        let lane = if a.against_lane {
+            " AGAINST the lane's direction of traffic flow"
+        } else {
+            ""
+        };
+        s.push_str(&format!(
+            "leg {} {place} {} RCID {} in {}{lane}: {}\n",
+            a.leg, a.class, a.rcid, a.cell, a.meaning
+        ));
+    }
     s
 }
 
@@ -416,7 +434,13 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
         env.plan(from, to, &options)
             .map_err(|e| plan_failure(&env, e))?
     };
-    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)));
+    let report = {
+        let _spinner = ctx.spinner("checking the route against the charts");
+        env.report(&route)
+            .map_err(|e| Failure::msg(e.fault().into(), e))?
+    };
+    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
+        .with_report(report.clone());
     let outputs = Outputs {
         geojson: args.out.as_deref(),
         gpx: args.gpx.as_deref(),
@@ -429,10 +453,10 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        writeln!(out, "{}", route_json(&env, &route, &written)).or_exit(Exit::Output)?;
+        writeln!(out, "{}", route_json(&env, &report, &written)).or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
-        out.write_all(route_text(&route).as_bytes())
+        out.write_all(route_text(&route, &report).as_bytes())
             .or_exit(Exit::Output)?;
     }
     out.flush().or_exit(Exit::Output)?;

@@ -77,16 +77,21 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
             .map_err(failure)?
     };
     ctx.note(summary(&route, start.elapsed()));
-    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)));
+    let report = {
+        let _spinner = ctx.spinner("checking the route against the charts");
+        env.report(&route).map_err(failure)?
+    };
+    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
+        .with_report(report.clone());
     let flat = route.to_route();
     let written = write(args, &env, &route, &flat, &meta, ctx)?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        writeln!(out, "{}", route_json(&env, &route, &flat, &written)).or_exit(Exit::Output)?;
+        writeln!(out, "{}", route_json(&env, &route, &report, &written)).or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
-        out.write_all(route_text(&flat).as_bytes())
+        out.write_all(route_text(&flat, &report).as_bytes())
             .or_exit(Exit::Output)?;
     }
     out.flush().or_exit(Exit::Output)?;
@@ -187,10 +192,10 @@ fn write(
 fn route_json(
     env: &PortfolioEnvironment,
     route: &PortfolioRoute,
-    flat: &Route,
+    report: &RouteReport,
     files: &[std::path::PathBuf],
 ) -> Value {
-    let mut doc = RouteReport::of(flat).to_map();
+    let mut doc = report.to_map();
     let windows: Vec<Value> = route
         .windows()
         .iter()

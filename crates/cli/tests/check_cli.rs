@@ -86,10 +86,13 @@ fn dangers(doc: &Value) -> Vec<(String, u64, String, bool)> {
         .collect()
 }
 
+/// A route's (lat, lon) points and the danger expected: class, RCID, crossed.
+type Case<'a> = (&'a [(f64, f64)], Option<(&'a str, u64, bool)>);
+
 #[test]
 fn land_shoal_wreck_and_clean_routes_in_every_format() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&[(f64, f64)], Option<(&str, u64, bool)>); 4] = [
+    let cases: [Case<'_>; 4] = [
         // Across Kent Island.
         (
             &[(38.98, -76.36), (38.98, -76.30)],

@@ -184,9 +184,14 @@ fn text_output_lists_the_waypoints() {
         .next()
         .unwrap()
         .starts_with("improved-astar, weights on, smoothed"));
-    let wps: Vec<&str> = lines.collect();
+    // The waypoints, then the areas with special conditions the route crosses.
+    let wps: Vec<&str> = lines.take_while(|l| l.starts_with("WP")).collect();
     assert!(
         wps.len() >= 2 && wps[0].starts_with("WP001   38°59."),
+        "{text}"
+    );
+    assert!(
+        text.contains("crosses MIPARE RCID 5037 in US4MD81M") && text.contains("entry restricted"),
         "{text}"
     );
     assert!(

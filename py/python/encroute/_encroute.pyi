@@ -84,6 +84,15 @@ class Chart:
         bbox: Optional[_Bbox] = None,
         memory_limit: Optional[int] = None,
     ) -> Grid: ...
+    def check(
+        self,
+        route: Union[_Path, Sequence[tuple[float, float]]],
+        vessel: Vessel,
+        *,
+        corridor: Optional[float] = None,
+        overlap: str = "best-scale",
+        route_name: Optional[str] = None,
+    ) -> dict[str, Any]: ...
     def __len__(self) -> int: ...
     def __iter__(self) -> FeatureIter: ...
 
