@@ -78,25 +78,7 @@ struct RawRoute {
 /// Reads the route of a GPX document (see the [module docs](self)); `wanted` chooses a route
 /// by name.
 pub(super) fn read(bytes: &[u8], wanted: Option<&str>) -> Result<Route, ImportError> {
-    let mut doc = Doc::new(bytes, FORMAT)?;
-    let root = match doc.next()? {
-        Item::Open(e) => e,
-        // cannot happen: the first item of a document is its root element or an error.
-        _ => {
-            return Err(ImportError::not_a_route(
-                FORMAT,
-                None,
-                "it has no root element",
-            ))
-        }
-    };
-    if root.local != "gpx" {
-        return Err(ImportError::not_a_route(
-            FORMAT,
-            Some(root.line),
-            format!("its root element is <{}>, not <gpx>", root.local),
-        ));
-    }
+    let (mut doc, root) = Doc::with_root(bytes, FORMAT, "gpx")?;
     let ns = root.ns.clone();
     match ns.as_deref() {
         None | Some(GPX_1_0_NAMESPACE | GPX_1_1_NAMESPACE) => {}

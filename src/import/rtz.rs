@@ -77,25 +77,7 @@ struct RawWaypoint {
 
 /// Reads the route of an RTZ document (see the [module docs](self)).
 pub(super) fn read(bytes: &[u8]) -> Result<Route, ImportError> {
-    let mut doc = Doc::new(bytes, FORMAT)?;
-    let root = match doc.next()? {
-        Item::Open(e) => e,
-        // cannot happen: the first item of a document is its root element or an error.
-        _ => {
-            return Err(ImportError::not_a_route(
-                FORMAT,
-                None,
-                "it has no root element",
-            ))
-        }
-    };
-    if root.local != "route" {
-        return Err(ImportError::not_a_route(
-            FORMAT,
-            Some(root.line),
-            format!("its root element is <{}>, not <route>", root.local),
-        ));
-    }
+    let (mut doc, root) = Doc::with_root(bytes, FORMAT, "route")?;
     let ns = root.ns.clone();
     match ns.as_deref() {
         None | Some(RTZ_1_0_NAMESPACE | RTZ_1_1_NAMESPACE) => {}

@@ -79,6 +79,35 @@ pub(super) struct Doc<'a> {
 }
 
 impl<'a> Doc<'a> {
+    /// The document in `bytes` and its root element, which must be named `root` (in any
+    /// namespace: the caller checks it).
+    pub fn with_root(
+        bytes: &'a [u8],
+        format: RouteFormat,
+        root: &str,
+    ) -> Result<(Self, Element), ImportError> {
+        let mut doc = Self::new(bytes, format)?;
+        let element = match doc.next()? {
+            Item::Open(e) => e,
+            // cannot happen: the first item of a document is its root element or an error.
+            _ => {
+                return Err(ImportError::not_a_route(
+                    format,
+                    None,
+                    "it has no root element",
+                ))
+            }
+        };
+        if element.local != root {
+            return Err(ImportError::not_a_route(
+                format,
+                Some(element.line),
+                format!("its root element is <{}>, not <{root}>", element.local),
+            ));
+        }
+        Ok((doc, element))
+    }
+
     /// The document in `bytes`, which must be UTF-8 (a byte-order mark is skipped).
     pub fn new(bytes: &'a [u8], format: RouteFormat) -> Result<Self, ImportError> {
         let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
