@@ -16,6 +16,7 @@ use std::time::{Duration, UNIX_EPOCH};
 use encroute::export::{geojson, gpx, mcap, png, rtz, RouteMeta};
 use encroute::grid::{build, dangers, GridSpec, VesselProfile};
 use encroute::planner::{plan, PlanOptions};
+use encroute::report::RouteReport;
 use encroute::s57::{open, LonLat};
 use serde_json::json;
 
@@ -58,8 +59,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             ..PlanOptions::default()
         },
     )?;
+    // The route's report with its vector check (the true clearance), as `plan route` writes it.
+    let report = RouteReport::checked(&route, &[&chart], &vessel)?;
     let meta = RouteMeta::new("Chesapeake Bay: Bay Bridge to southern edge")
-        .with_created(UNIX_EPOCH + Duration::from_secs(1_750_000_000));
+        .with_created(UNIX_EPOCH + Duration::from_secs(1_750_000_000))
+        .with_report(report);
     let found = dangers(&chart, &vessel);
     let rtz_options = rtz::RtzOptions::new(vessel.clearance);
 

@@ -376,6 +376,16 @@ pub(crate) struct PortfolioRoute {
 }
 
 impl PortfolioRoute {
+    /// The route's report with its vector check against the portfolio's cells around it
+    /// ([`PortfolioEnvironment::report`]), as `plan route DIR` gives it.
+    fn report(&self, py: Python<'_>) -> PyResult<encroute::report::RouteReport> {
+        let (env, route) = (Arc::clone(&self.env), Arc::clone(&self.route));
+        let vessel = self.vessel.clone();
+        Ok(detached(py, move || {
+            Ok(with_vessel(&env, &vessel, |e| e.report(&route))?)
+        })?)
+    }
+
     fn new(route: voyage::PortfolioRoute, env: Arc<Env>, vessel: VesselProfile) -> Self {
         let exports = Exports {
             route: Arc::new(route.to_route()),
@@ -531,7 +541,8 @@ impl PortfolioRoute {
     /// The route as GeoJSON (RFC 7946), as `plan route DIR … --out` writes it.
     #[pyo3(signature = (name = "encroute route"))]
     fn to_geojson(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        self.exports.geojson(py, name)
+        let report = self.report(py)?;
+        self.exports.geojson(py, name, report)
     }
 
     /// The route as GPX 1.1, as `plan route DIR … --gpx` writes it.

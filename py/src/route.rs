@@ -96,9 +96,15 @@ impl Exports {
             .map_err(|e| Error::Internal(format!("a writer produced invalid UTF-8: {e}")).into())
     }
 
-    /// GeoJSON (RFC 7946), as `plan route --out` writes it.
-    pub(crate) fn geojson(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        let meta = RouteMeta::new(name);
+    /// GeoJSON (RFC 7946), as `plan route --out` writes it: with the route's checked
+    /// `report` in its properties, as the command line has it.
+    pub(crate) fn geojson(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        report: RouteReport,
+    ) -> PyResult<String> {
+        let meta = RouteMeta::new(name).with_report(report);
         self.text(py, move |r, out| geojson::write_route(out, r, &meta))
     }
 
@@ -190,6 +196,17 @@ pub(crate) struct Route {
 }
 
 impl Route {
+    /// The route's report: checked against the chart it was planned on (the true clearance,
+    /// the areas on the way), or the grid's figures alone for a grid made from arrays.
+    fn report(&self) -> Result<RouteReport, Error> {
+        Ok(match (&self.chart, &self.exports.vessel) {
+            (Some(chart), Some(vessel)) => {
+                RouteReport::checked(&self.route, &[chart.as_ref()], vessel)?
+            }
+            _ => RouteReport::of(&self.route),
+        })
+    }
+
     pub(crate) fn new(
         route: planner::Route,
         grid: Arc<NavGrid>,
@@ -232,14 +249,7 @@ impl Route {
     /// was planned on a chart, `grid_clearance_m` the distance to the nearest blocked cell.
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let report = match (&self.chart, &self.exports.vessel) {
-            // Planned on a chart: the true clearance from the vector check.
-            (Some(chart), Some(vessel)) => {
-                RouteReport::checked(&self.route, &[chart.as_ref()], vessel).map_err(Error::from)?
-            }
-            _ => RouteReport::of(&self.route),
-        };
-        metrics_dict(py, &report)
+        metrics_dict(py, &self.report()?)
     }
 
     /// The algorithm's name.
@@ -286,7 +296,7 @@ impl Route {
     /// The route as GeoJSON (RFC 7946): a FeatureCollection with the line and the waypoints.
     #[pyo3(signature = (name = "encroute route"))]
     fn to_geojson(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        self.exports.geojson(py, name)
+        self.exports.geojson(py, name, self.report()?)
     }
 
     /// The route as GPX 1.1 (a `rte` with one `rtept` per waypoint).

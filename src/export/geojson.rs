@@ -7,9 +7,12 @@
 //! `route_nodes`, `nodes_traversed`, `potential_hazards`, `turns`, `total_turn_deg`,
 //! `min_clearance_m` (`null` when the grid has no blocked cell: the clearance is unbounded),
 //! `cost` (the search objective, metres, weighted when the search was), `time_ms` (search
-//! time), `algorithm`, `weights`, `smoothed`, and `snaps` (endpoints moved to navigable water:
-//! which, from and to as `{lat, lon}`, distance in metres, direction). Properties of a waypoint: `kind` (`"waypoint"`), `index` (0-based),
-//! `name` ([`waypoint_name`]).
+//! time), `algorithm`, `weights`, `smoothed`, `snaps` (endpoints moved to navigable water:
+//! which, from and to as `{lat, lon}`, distance in metres, direction), and, when the route was
+//! checked against the charts ([`RouteMeta::report`](super::RouteMeta::report)), the true
+//! clearance `min_clearance_m` with its `nearest_danger` and the `areas` with special
+//! conditions on the way (`grid_clearance_m` is the grid's figure). Properties of a
+//! waypoint: `kind` (`"waypoint"`), `index` (0-based), `name` ([`waypoint_name`]).
 //!
 //! [`dangers_collection`] writes the dangers of a chart for one vessel the same way (one
 //! Feature per danger with its class, record id, cell and reason), for maps and for the MCAP
@@ -40,8 +43,9 @@ pub fn route_collection(route: &Route, meta: &RouteMeta) -> io::Result<Value> {
         .report
         .clone()
         .unwrap_or_else(|| RouteReport::of(route));
-    let mut properties = report.metrics_map();
-    properties.insert("snaps".into(), json!(report.snaps));
+    // Everything of the report but the waypoints, which are the line and the Points.
+    let mut properties = report.to_map();
+    properties.remove("waypoints");
     properties.insert("kind".into(), json!("route"));
     properties.insert("name".into(), json!(meta.name));
     let mut features = Vec::with_capacity(route.waypoints.len() + 1);

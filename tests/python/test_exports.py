@@ -67,7 +67,28 @@ def test_geojson_is_a_valid_line_string_through_the_waypoints(out: Path, manifes
     assert props["weights"] is True and props["smoothed"] is True
     for key in ("nodes_traversed", "potential_hazards", "turns", "total_turn_deg", "cost", "time_ms"):
         assert isinstance(props[key], (int, float)), key
-    assert props["min_clearance_m"] > 0
+    # The true clearance: at least the 30 m asked for, at least the grid's figure (a blocked
+    # cell holds the part of the danger that blocks it), and GDAL's geometry of the danger
+    # named gives the same distance within 1 m.
+    clearance, danger = props["min_clearance_m"], props["nearest_danger"]
+    assert clearance >= 30.0 and clearance >= props["grid_clearance_m"] > 0
+    assert danger["cell"] == "US4MD81M"
+    import pyogrio.raw
+
+    chart = ROOT / "tests" / "data" / "noaa" / "US4MD81M" / "US4MD81M.000"
+    meta, _, wkb, fields = pyogrio.raw.read(chart, layer=danger["class"])
+    rcids = list(fields[list(meta["fields"]).index("RCID")])
+    geometry = shapely.from_wkb(wkb[rcids.index(danger["rcid"])])
+    lat0, lon0 = danger["at"]["lat"], danger["at"]["lon"]
+    a, e2 = 6378137.0, 0.00669437999014
+    w = 1 - e2 * math.sin(math.radians(lat0)) ** 2
+    east = a / math.sqrt(w) * math.cos(math.radians(lat0)) * math.pi / 180
+    north = a * (1 - e2) / w**1.5 * math.pi / 180
+
+    def local(g):  # metres around the danger's nearest point (fine within a few km)
+        return shapely.transform(g, lambda xy: (xy - [lon0, lat0]) * [east, north])
+
+    assert local(line).distance(local(geometry)) == pytest.approx(clearance, abs=1.0)
     # One Point per waypoint, named WP001…, in order.
     assert len(points) == len(manifest["waypoints"])
     for i, (f, wp) in enumerate(zip(points, manifest["waypoints"])):
