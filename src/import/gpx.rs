@@ -21,7 +21,9 @@
 use encroute_check::{Route, Waypoint};
 
 use super::xml::{Doc, Element, Item};
-use super::{check_position, number, route, select, ImportError, RouteFormat, WaypointProblem};
+use super::{
+    check_position, non_empty, number, route, select, ImportError, RouteFormat, WaypointProblem,
+};
 
 /// The GPX 1.0 namespace.
 pub const GPX_1_0_NAMESPACE: &str = "http://www.topografix.com/GPX/1/0";
@@ -205,12 +207,6 @@ fn raw_point(e: &Element) -> RawPoint {
         line: e.line,
         name: String::new(),
     }
-}
-
-/// The trimmed text, or `None` when nothing is left.
-fn non_empty(text: &str) -> Option<String> {
-    let t = text.trim();
-    (!t.is_empty()).then(|| t.to_owned())
 }
 
 #[cfg(test)]

@@ -594,6 +594,13 @@ fn select<T>(
     }
 }
 
+/// The trimmed text, or `None` when nothing is left (names and other optional texts of
+/// every format).
+fn non_empty(text: &str) -> Option<String> {
+    let t = text.trim();
+    (!t.is_empty()).then(|| t.to_owned())
+}
+
 /// A coordinate given as text: a finite number.
 fn number(text: &str, what: &'static str) -> Result<f64, WaypointProblem> {
     match text.trim().parse::<f64>() {

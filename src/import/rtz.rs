@@ -26,7 +26,7 @@ use encroute_check::{LegGeometry, Route, Waypoint};
 use encroute_planner::METRES_PER_NM;
 
 use super::xml::{Doc, Element, Item};
-use super::{check_position, number, route, ImportError, RouteFormat, WaypointProblem};
+use super::{check_position, non_empty, number, route, ImportError, RouteFormat, WaypointProblem};
 
 /// The RTZ 1.0 namespace (the one [`crate::export::rtz`] writes).
 pub const RTZ_1_0_NAMESPACE: &str = crate::export::rtz::RTZ_NAMESPACE;
@@ -255,11 +255,6 @@ fn xtd(
         return Err((line, WaypointProblem::NegativeXtd { what, value: nm }));
     }
     Ok(Some(nm * METRES_PER_NM))
-}
-
-fn non_empty(text: &str) -> Option<String> {
-    let t = text.trim();
-    (!t.is_empty()).then(|| t.to_owned())
 }
 
 #[cfg(test)]
