@@ -1,6 +1,6 @@
-//! What the overlap policy changes on two pairs of overlapping NOAA cells: the point dangers
-//! of the smaller-scale cell under the larger-scale cell's coverage that the larger-scale cell
-//! does not chart within 100 m (`unmatched_dangers`), by class.
+//! What the overlap policy changes on two pairs of overlapping NOAA cells: the dangers of the
+//! smaller-scale cell under the larger-scale cell's coverage that the larger-scale cell does not
+//! chart within 100 m (`unmatched_dangers`), points and lines or areas, by class.
 //!
 //! Panics on a missing test chart: it is a tool for the repository's own data.
 //!
@@ -44,9 +44,17 @@ fn main() {
         for u in &unmatched {
             *classes.entry(u.class.to_string()).or_default() += 1;
         }
+        let points = unmatched.iter().filter(|u| u.point).count();
         println!(
-            "{small} + {large}: {} unmatched point dangers {classes:?}",
-            unmatched.len()
+            "{small} + {large}: {} unmatched dangers ({points} points, {} lines or areas) {classes:?}",
+            unmatched.len(),
+            unmatched.len() - points
         );
+        for u in unmatched.iter().filter(|u| !u.point) {
+            println!(
+                "  {} RCID {} in {} at {:.5},{:.5} under {}: {}",
+                u.class, u.rcid, u.cell, u.position.lat, u.position.lon, u.under, u.why
+            );
+        }
     }
 }

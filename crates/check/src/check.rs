@@ -10,8 +10,10 @@ use crate::error::{CheckError, CheckLength};
 use crate::geometry::course_deg;
 use crate::governing::Governing;
 use crate::near::{Candidate, Hit, RoutePath};
+use crate::overhead;
 use crate::report::{Clearance, LegCheck, RouteCheck};
 use crate::route::Route;
+use crate::unmatched::{self, validate_distance, DEFAULT_RECONCILE_M};
 
 /// How dangers of overlapping chart cells count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -36,6 +38,11 @@ pub struct CheckOptions {
     pub corridor_m: f64,
     /// How dangers of overlapping cells count.
     pub overlap: Overlap,
+    /// Under [`Overlap::BestScale`], how near a danger of the same class in the larger-scale
+    /// cell must be to match a danger of a smaller-scale cell under its coverage, metres; those
+    /// without a match within a leg's corridor are listed for review
+    /// ([`LegCheck::review`](crate::LegCheck::review)).
+    pub reconcile_m: f64,
 }
 
 /// The true clearance is searched for up to this distance from the route, metres (10 NM):
@@ -49,7 +56,14 @@ impl CheckOptions {
             corridor_m: vessel.clearance,
             vessel,
             overlap: Overlap::BestScale,
+            reconcile_m: DEFAULT_RECONCILE_M,
         }
+    }
+
+    /// The same options with another matching distance for the dangers to review, metres.
+    pub fn with_reconcile(mut self, reconcile_m: f64) -> Self {
+        self.reconcile_m = reconcile_m;
+        self
     }
 
     /// The same options with another default corridor half-width, metres.
@@ -72,7 +86,7 @@ impl CheckOptions {
                 value: self.corridor_m,
             });
         }
-        Ok(())
+        validate_distance(self.reconcile_m)
     }
 }
 
@@ -108,43 +122,63 @@ pub fn check(
     let hits = path.near(&cands, reach);
     let (area_cands, area_refs) = areas::candidates(charts, &governing, options.overlap);
     let area_hits = path.near(&area_cands, reach);
+    let (overhead_cands, overhead_refs) = overhead::candidates(charts, &governing, options.overlap);
+    let overhead_hits = path.near(&overhead_cands, 0.0);
+    let air_draft = options.vessel.air_draft;
+    let review_hits = match options.overlap {
+        Overlap::BestScale => unmatched::review(
+            charts,
+            &sets,
+            &governing,
+            &path,
+            options.reconcile_m,
+            &widths,
+        ),
+        Overlap::Union => vec![Vec::new(); path.legs.len()],
+    };
     let coverage: Vec<_> = path.legs.par_iter().map(|l| governing.parts(l)).collect();
     let legs = route
         .legs()
         .zip(&hits)
         .zip(&area_hits)
+        .zip(&overhead_hits)
+        .zip(review_hits)
         .zip(coverage)
         .zip(&path.legs)
-        .map(|((((leg, hits), area_hits), coverage), lp)| {
-            let (port_m, starboard_m) = widths[leg.index];
-            let course = course_deg(&leg);
-            let mut areas: Vec<_> = area_hits
-                .iter()
-                .filter(|h| h.within(port_m, starboard_m))
-                .map(|h| area_refs[h.candidate].finding(h, course))
-                .collect();
-            areas.sort_by(|a, b| {
-                a.along_m
-                    .total_cmp(&b.along_m)
-                    .then(a.chart.cmp(&b.chart))
-                    .then(a.feature.cmp(&b.feature))
-            });
-            LegCheck {
-                index: leg.index,
-                from: leg.from.position,
-                to: leg.to.position,
-                length_m: lp.length_m,
-                port_m,
-                starboard_m,
-                dangers: hits
+        .map(
+            |((((((leg, hits), area_hits), overhead_hits), review), coverage), lp)| {
+                let (port_m, starboard_m) = widths[leg.index];
+                let course = course_deg(&leg);
+                let mut areas: Vec<_> = area_hits
                     .iter()
                     .filter(|h| h.within(port_m, starboard_m))
-                    .map(|h| refs[h.candidate].finding(h))
-                    .collect(),
-                areas,
-                coverage,
-            }
-        })
+                    .map(|h| area_refs[h.candidate].finding(h, course))
+                    .collect();
+                areas.sort_by(|a, b| {
+                    a.along_m
+                        .total_cmp(&b.along_m)
+                        .then(a.chart.cmp(&b.chart))
+                        .then(a.feature.cmp(&b.feature))
+                });
+                LegCheck {
+                    index: leg.index,
+                    from: leg.from.position,
+                    to: leg.to.position,
+                    length_m: lp.length_m,
+                    port_m,
+                    starboard_m,
+                    dangers: hits
+                        .iter()
+                        .filter(|h| h.within(port_m, starboard_m))
+                        .map(|h| refs[h.candidate].finding(h))
+                        .collect(),
+                    areas,
+                    overhead: overhead::along(overhead_hits, &overhead_refs, air_draft),
+                    review,
+                    coverage,
+                }
+            },
+        )
         .collect();
     let clearance = nearest(&path, &cands, &refs, &hits, reach);
     Ok(RouteCheck {

@@ -24,6 +24,9 @@
 //!   for an area with a direction of traffic flow (a traffic lane, a one-way route part) how
 //!   the leg's course lies against it ([`AreaFinding`]); the same overlap policy as the
 //!   dangers applies;
+//! - every **overhead structure** the leg passes under (bridges, overhead cables and
+//!   pipelines, conveyors) with its charted vertical clearance and what is left of it above
+//!   the air draft ([`OverheadFinding`]); one too low is also a danger of the leg;
 //! - the **governing cell** of each part of the leg (name, usage band, compilation scale,
 //!   edition, update, and the CATZOC of the M_QUAL polygons the part crosses in that cell), and
 //!   the parts **outside every chart's coverage** ([`CoveragePart`]);
@@ -44,8 +47,9 @@
 //! scale whose coverage holds it (the grid's ranking, [`encroute_grid::scale_groups`]), and a
 //! danger counts only where no finer cell's coverage holds it. [`Overlap::Union`]: every
 //! danger counts everywhere. See [`governing`] for the rule. [`unmatched_dangers`] lists the
-//! point dangers of smaller-scale cells that best scale leaves out and the larger-scale cell
-//! does not chart nearby, for the user to review.
+//! dangers of smaller-scale cells that best scale leaves out and the larger-scale cell does not
+//! chart nearby ([`CheckOptions::reconcile_m`]); a best-scale check lists those within a leg's
+//! corridor for review ([`LegCheck::review`], warnings).
 //!
 //! # Geometry
 //!
@@ -79,6 +83,7 @@ mod error;
 pub mod geometry;
 pub mod governing;
 mod near;
+mod overhead;
 mod report;
 mod route;
 mod unmatched;
@@ -87,8 +92,10 @@ pub use areas::{traffic_flow, AreaFinding};
 pub use check::{check, CheckOptions, Overlap, CLEARANCE_SEARCH_M};
 pub use error::{CheckError, CheckLength};
 pub use near::{Candidate, Hit, RoutePath, Shape, Side};
+pub use overhead::{OverheadFinding, VerticalClearance};
 pub use report::{
-    Clearance, CoveragePart, DangerFinding, GoverningCell, LegCheck, RouteCheck, Severity,
+    Clearance, CoveragePart, DangerFinding, GoverningCell, LegCheck, ReviewFinding, RouteCheck,
+    Severity,
 };
 pub use route::{Leg, LegGeometry, Route, RouteError, Waypoint};
-pub use unmatched::{unmatched_dangers, UnmatchedDanger};
+pub use unmatched::{unmatched_dangers, UnmatchedDanger, DEFAULT_RECONCILE_M};

@@ -5,6 +5,7 @@ use encroute_s57::{LonLat, ObjectClass};
 
 use crate::areas::AreaFinding;
 use crate::near::Side;
+use crate::overhead::OverheadFinding;
 use crate::Overlap;
 
 /// How serious a finding is (IEC 61174 speaks of alarms, warnings and indications).
@@ -53,6 +54,24 @@ impl DangerFinding {
     /// Always [`Severity::Danger`].
     pub fn severity(&self) -> Severity {
         Severity::Danger
+    }
+}
+
+/// A danger of a smaller-scale cell within a leg's corridor, under a larger-scale cell's
+/// coverage that charts no danger of its class near it: the best-scale check leaves it out,
+/// the mariner should look at it ([`unmatched_dangers`](crate::unmatched_dangers) for the rule).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReviewFinding {
+    /// The danger as the smaller-scale cell charts it, measured against the leg.
+    pub danger: DangerFinding,
+    /// The larger-scale cell that governs there.
+    pub under: String,
+}
+
+impl ReviewFinding {
+    /// Always [`Severity::Warning`]: the governing chart does not chart it.
+    pub fn severity(&self) -> Severity {
+        Severity::Warning
     }
 }
 
@@ -124,6 +143,12 @@ pub struct LegCheck {
     /// Every area with special conditions the leg crosses or passes within its corridor, in
     /// order along the leg (by [`AreaFinding::along_m`]).
     pub areas: Vec<AreaFinding>,
+    /// Every bridge, overhead cable or pipeline and conveyor the leg passes under, with its
+    /// vertical clearance against the air draft, in order along the leg.
+    pub overhead: Vec<OverheadFinding>,
+    /// Under the best-scale overlap policy, the dangers of smaller-scale cells within the
+    /// corridor that the governing larger-scale cell does not chart near them, nearest first.
+    pub review: Vec<ReviewFinding>,
     /// The leg in parts by governing cell, in order along it.
     pub coverage: Vec<CoveragePart>,
 }
@@ -176,13 +201,36 @@ impl RouteCheck {
         self.legs.iter().all(LegCheck::is_clean)
     }
 
-    /// The most serious finding: [`Severity::Danger`] unless the route is clean.
+    /// The most serious finding: [`Severity::Danger`] unless the route is clean, else
+    /// [`Severity::Warning`] when a leg meets an area with special conditions or passes under
+    /// an overhead structure with no air draft to compare or has a danger to review, else
+    /// [`Severity::Information`].
     pub fn severity(&self) -> Severity {
-        if self.is_clean() {
-            Severity::Information
-        } else {
-            Severity::Danger
+        if !self.is_clean() {
+            return Severity::Danger;
         }
+        let overhead = self.overhead().map(|(_, o)| o.severity());
+        let areas = self.areas().map(|(_, a)| a.severity());
+        let review = self.review().map(|(_, r)| r.severity());
+        overhead
+            .chain(areas)
+            .chain(review)
+            .max()
+            .unwrap_or(Severity::Information)
+    }
+
+    /// Every danger to review (see [`LegCheck::review`]), leg by leg.
+    pub fn review(&self) -> impl Iterator<Item = (usize, &ReviewFinding)> + '_ {
+        self.legs
+            .iter()
+            .flat_map(|l| l.review.iter().map(move |r| (l.index, r)))
+    }
+
+    /// Every overhead structure a leg passes under, leg by leg.
+    pub fn overhead(&self) -> impl Iterator<Item = (usize, &OverheadFinding)> + '_ {
+        self.legs
+            .iter()
+            .flat_map(|l| l.overhead.iter().map(move |o| (l.index, o)))
     }
 
     /// Every danger in a corridor, leg by leg.

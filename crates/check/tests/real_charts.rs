@@ -411,3 +411,192 @@ fn point_dangers_of_the_band_4_cell_unmatched_under_the_harbour_cell() {
             .iter()
             .all(|d| us5().features[d.feature].objl != u.class)));
 }
+
+#[test]
+fn a_route_under_the_bay_bridge_reports_its_vertical_clearance() {
+    use encroute_check::Severity;
+    // Due south under the Chesapeake Channel spans of the Bay Bridge (VERCLR 55.4 m).
+    let pts = [(38.9975, -76.3819), (38.9915, -76.3819)];
+    let cases = [
+        (None, Severity::Warning, None),
+        (Some(20.0), Severity::Information, Some(35.4)),
+        (Some(60.0), Severity::Danger, Some(-4.6)),
+    ];
+    for (air, severity, margin) in cases {
+        let v = match air {
+            Some(a) => vessel().with_air_draft(a),
+            None => vessel(),
+        };
+        let report = check(&[us4()], &route(&pts), &CheckOptions::new(v)).unwrap();
+        let under: Vec<_> = report.overhead().map(|(_, o)| (o.class, o.rcid)).collect();
+        assert_eq!(
+            under,
+            [(ObjectClass::BRIDGE, 3223), (ObjectClass::BRIDGE, 3227)],
+            "air draft {air:?}"
+        );
+        let along: Vec<f64> = report.overhead().map(|(_, o)| o.along_m).collect();
+        assert!(along[0] < along[1], "{along:?}");
+        for (_, o) in report.overhead() {
+            let c = o.clearance.unwrap();
+            assert_eq!(
+                (c.attribute.to_string().as_str(), c.metres),
+                ("VERCLR", 55.4)
+            );
+            assert_eq!(o.air_draft_m, air);
+            match (o.margin_m(), margin) {
+                (Some(m), Some(want)) => assert!((m - want).abs() < 1e-9, "{m} against {want}"),
+                (m, want) => assert_eq!(m, want),
+            }
+            assert_eq!(o.severity(), severity);
+        }
+        // Where the leg passes under span 3223: its line from (-76.384577, 38.9950684) to
+        // (-76.3791877, 38.9938213) at 76.3819° W.
+        let first = report.overhead().next().unwrap().1;
+        assert!(
+            (first.on_leg.lat - 38.99445).abs() < 1e-4,
+            "{:?}",
+            first.on_leg
+        );
+        assert!((first.on_leg.lon + 76.3819).abs() < 1e-6);
+        // Too low for the air draft: a danger of the leg too, crossed; else no danger.
+        let dangers: Vec<_> = report.dangers().map(|(_, d)| (d.rcid, d.crossed)).collect();
+        let want: &[(u32, bool)] = if severity == Severity::Danger {
+            &[(3223, true), (3227, true)]
+        } else {
+            &[]
+        };
+        assert_eq!(dangers, want, "air draft {air:?}");
+        assert_eq!(report.severity(), severity, "air draft {air:?}");
+        assert_eq!(report.is_clean(), severity != Severity::Danger);
+    }
+}
+
+#[test]
+fn a_band_4_pile_the_harbour_cell_does_not_chart_is_listed_for_review() {
+    use encroute_check::Severity;
+    let charts = [us4(), us5()];
+    let pile = encroute_check::unmatched_dangers(&charts, &vessel(), 100.0)
+        .unwrap()
+        .into_iter()
+        .find(|u| u.rcid == 7437)
+        .unwrap();
+    // Northbound, 20 m east of the pile: it lies 20 m to port, inside the 30 m corridor.
+    let east = 20.0 / (111_320.0 * pile.position.lat.to_radians().cos());
+    let lon = pile.position.lon + east;
+    let pts = [
+        (pile.position.lat - 0.002, lon),
+        (pile.position.lat + 0.002, lon),
+    ];
+    let best = run(&charts, &pts, Overlap::BestScale);
+    let review: Vec<_> = best.review().map(|(_, r)| r).collect();
+    let r = review
+        .iter()
+        .find(|r| r.danger.rcid == 7437)
+        .unwrap_or_else(|| panic!("{review:#?}"));
+    assert_eq!(
+        (r.danger.class, r.danger.cell.as_str(), r.under.as_str()),
+        (ObjectClass::PILPNT, "US4MD81M", "US5MD1MC")
+    );
+    assert_eq!(r.danger.side, Side::Port);
+    assert!(
+        (r.danger.distance_m - 20.0).abs() < 0.5,
+        "{}",
+        r.danger.distance_m
+    );
+    assert_consistent(&r.danger);
+    assert_eq!(r.severity(), Severity::Warning);
+    // Best scale does not count it as a danger; union does, and has nothing to review.
+    assert!(best
+        .dangers()
+        .all(|(_, d)| d.rcid != 7437 || d.cell != "US4MD81M"));
+    let union = run(&charts, &pts, Overlap::Union);
+    assert_eq!(union.review().count(), 0);
+    assert!(union
+        .dangers()
+        .any(|(_, d)| (d.rcid, d.cell.as_str()) == (7437, "US4MD81M")));
+    // A matching distance wider than the pile's distance to the harbour cell's nearest pile
+    // takes it off the list.
+    let options = CheckOptions::new(vessel()).with_reconcile(20_000.0);
+    let wide = check(&charts, &route(&pts), &options).unwrap();
+    assert!(wide.review().all(|(_, r)| r.danger.rcid != 7437));
+}
+
+#[test]
+fn a_negative_matching_distance_is_refused() {
+    let options = CheckOptions::new(vessel()).with_reconcile(-1.0);
+    let err = check(
+        &[us4()],
+        &route(&[(38.7, -76.35), (38.74, -76.37)]),
+        &options,
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("distance to a matching danger"),
+        "{err}"
+    );
+}
+
+/// The plane distance, metres, between two polylines (vertex to segment both ways, in an
+/// equirectangular plane at `lat0`: within a few millimetres over the metres compared here);
+/// 0 when they cross.
+fn polyline_gap_m(a: &[LonLat], b: &[LonLat], lat0: f64) -> f64 {
+    let k = lat0.to_radians().cos();
+    let xy = |p: LonLat| (p.lon * 111_320.0 * k, p.lat * 110_574.0);
+    let seg = |p: (f64, f64), s0: (f64, f64), s1: (f64, f64)| {
+        let (dx, dy) = (s1.0 - s0.0, s1.1 - s0.1);
+        let l2 = dx * dx + dy * dy;
+        let t = if l2 == 0.0 {
+            0.0
+        } else {
+            (((p.0 - s0.0) * dx + (p.1 - s0.1) * dy) / l2).clamp(0.0, 1.0)
+        };
+        ((p.0 - s0.0 - t * dx).powi(2) + (p.1 - s0.1 - t * dy).powi(2)).sqrt()
+    };
+    let one_way = |a: &[LonLat], b: &[LonLat]| {
+        a.iter()
+            .flat_map(|&p| b.windows(2).map(move |w| seg(xy(p), xy(w[0]), xy(w[1]))))
+            .fold(f64::INFINITY, f64::min)
+    };
+    one_way(a, b).min(one_way(b, a))
+}
+
+#[test]
+fn line_dangers_of_the_band_4_cell_are_matched_against_the_harbour_cells_lines() {
+    let charts = [us4(), us5()];
+    let at = |m: f64| encroute_check::unmatched_dangers(&charts, &vessel(), m).unwrap();
+    let lines = |m: f64| -> Vec<(ObjectClass, u32)> {
+        at(m)
+            .iter()
+            .filter(|u| !u.point)
+            .map(|u| (u.class, u.rcid))
+            .collect()
+    };
+    // Within 10 m, two shoreline constructions of the band-4 cell have no counterpart in the
+    // harbour cell; within 30 m every line and area has one.
+    assert_eq!(
+        lines(10.0),
+        [(ObjectClass::SLCONS, 2616), (ObjectClass::SLCONS, 2892)]
+    );
+    assert!(lines(30.0).is_empty());
+    // Independently: those two lines are more than 10 m from every shoreline construction of
+    // the harbour cell, and one of them is within 30 m.
+    let chains = |c: &Chart, rcid: Option<u32>| -> Vec<Vec<LonLat>> {
+        c.features
+            .iter()
+            .filter(|f| f.objl == ObjectClass::SLCONS && rcid.is_none_or(|r| f.rcid == r))
+            .flat_map(|f| match &f.geometry {
+                Geometry::Line(ch) => ch.clone(),
+                Geometry::Area(p) => p.iter().map(|p| p.exterior.clone()).collect(),
+                _ => Vec::new(),
+            })
+            .collect()
+    };
+    let harbour = chains(us5(), None);
+    for rcid in [2616, 2892] {
+        let gap = chains(us4(), Some(rcid))
+            .iter()
+            .flat_map(|a| harbour.iter().map(move |b| polyline_gap_m(a, b, 38.95)))
+            .fold(f64::INFINITY, f64::min);
+        assert!((10.0..30.0).contains(&gap), "SLCONS {rcid}: {gap} m");
+    }
+}

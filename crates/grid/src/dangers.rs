@@ -16,7 +16,7 @@
 //! | DEPARE, DRGARE | DRVAL1 < safety depth, or DRVAL1 unknown* | too shallow |
 //! | OBSTRN, WRECKS, UWTROC | VALSOU < safety depth, VALSOU unknown*, or WATLEV 1, 2, 4, 5 (dries, covers and uncovers, awash) | may hit it |
 //! | SOUNDG | each sounding shallower than the safety depth | too shallow |
-//! | BRIDGE, CBLOHD, PIPOHD | air draft set and VERCLR / VERCCL / VERCSA below it or all unknown | too low to pass under |
+//! | BRIDGE, CBLOHD, PIPOHD, CONVYR | air draft set and the lowest of VERCLR / VERCCL / VERCSA ([`vertical_clearance`]) below it, or all unknown | too low to pass under |
 //! | RESARE | RESTRN 7 (entry prohibited) or 14 (area to be avoided); 8 (entry restricted) on request | not allowed there |
 //!
 //! \* unknown depth counts as dangerous unless [`VesselProfile::unknown_depth_dangerous`] is
@@ -100,6 +100,7 @@ pub const DANGER_TABLE: &[DangerRule] = &[
     rule(ObjectClass::BRIDGE, Test::Overhead, "bridge"),
     rule(ObjectClass::CBLOHD, Test::Overhead, "overhead cable"),
     rule(ObjectClass::PIPOHD, Test::Overhead, "overhead pipeline"),
+    rule(ObjectClass::CONVYR, Test::Overhead, "conveyor"),
     rule(ObjectClass::RESARE, Test::Restricted, "restricted area"),
 ];
 
@@ -165,6 +166,22 @@ pub fn dangers_of<'a>(charts: &[&'a Chart], vessel: &VesselProfile) -> Vec<Chart
     // Stable: within one table row, chart order then feature order are kept.
     out.sort_by_key(|d| d.danger.rank);
     out
+}
+
+/// The lowest vertical clearance an overhead feature charts, with the attribute that gives it:
+/// the least of VERCLR (vertical clearance), VERCCL (closed, for an opening bridge) and VERCSA
+/// (safe, under a power line's safety margin); `None` when none is given. VERCOP (open) is
+/// left out: a bridge is passed under as it may be, closed. This is the figure the danger
+/// table compares with the air draft.
+pub fn vertical_clearance(f: &Feature) -> Option<(AttributeCode, f64)> {
+    [
+        AttributeCode::VERCLR,
+        AttributeCode::VERCCL,
+        AttributeCode::VERCSA,
+    ]
+    .into_iter()
+    .filter_map(|a| f.attr_f64(a).map(|v| (a, v)))
+    .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
 /// The dangers one feature makes (none, one, or one per shallow sounding).
@@ -257,15 +274,7 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
             let Some(air) = vessel.air_draft else {
                 return Vec::new();
             };
-            let clearance = [
-                AttributeCode::VERCLR,
-                AttributeCode::VERCCL,
-                AttributeCode::VERCSA,
-            ]
-            .into_iter()
-            .filter_map(|a| f.attr_f64(a).map(|v| (a, v)))
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-            match clearance {
+            match vertical_clearance(f) {
                 Some((attribute, clearance)) if clearance < air => one(DangerCause::Overhead {
                     what,
                     attribute,

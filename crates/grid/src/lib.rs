@@ -99,7 +99,8 @@ pub use build::{
 pub use cause::{BlockCause, DangerCause};
 pub use danger_set::{ClassifiedDanger, DangerSet};
 pub use dangers::{
-    dangers, dangers_of, ChartDanger, Danger, DangerRule, DangerShape, DANGER_TABLE,
+    dangers, dangers_of, vertical_clearance, ChartDanger, Danger, DangerRule, DangerShape,
+    DANGER_TABLE,
 };
 pub use error::{GridArray, GridError, InputKind, ShapeKind, TooLargeKind, VesselLength};
 pub use navgrid::{safety_weight, Cell, Frame, NavGrid};

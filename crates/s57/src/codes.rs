@@ -29,6 +29,7 @@ consts!(ObjectClass {
     CAUSWY = 26, "Causeway.";
     CTNARE = 27, "Caution area.";
     COALNE = 30, "Coastline.";
+    CONVYR = 34, "Conveyor.";
     DAMCON = 38, "Dam.";
     DWRTCL = 40, "Deep water route centreline.";
     DWRTPT = 41, "Deep water route part.";
