@@ -12,17 +12,23 @@
 //! `scale`, `edition`, `update`, `catzoc`, or `null` outside every chart's coverage) and
 //! `areas` (the areas with special conditions the leg crosses or passes within its corridor:
 //! `class`, `rcid`, `cell`, `meaning`, `crossed`, `distance_m`, `side`, `along_m`, and `lane`
-//! — `heading` `along`, `across` or `against` the direction of traffic flow — or `null`).
+//! — `heading` `along`, `across` or `against` the direction of traffic flow — or `null`) and
+//! `overhead` (what the leg passes under: `class`, `rcid`, `cell`, `what`, `clearance_m` and
+//! `clearance_attribute` or `null` when not charted, `open_m`, `air_draft_m`, `margin_m`,
+//! `severity`, `on_leg`, `along_m`) and `review` (dangers of smaller-scale cells the governing
+//! cell does not chart near them: a danger's fields and `under`, the governing cell).
 
 use std::fmt::Write as _;
 
 use encroute_check::{
-    AreaFinding, CoveragePart, DangerFinding, LegCheck, Overlap, RouteCheck, Severity, Side,
+    AreaFinding, CoveragePart, DangerFinding, LegCheck, OverheadFinding, Overlap, ReviewFinding,
+    RouteCheck, Severity, Side,
 };
 use encroute_grid::areas::LaneHeading;
 use encroute_planner::{Position, METRES_PER_NM};
 use serde_json::{json, Value};
 
+use crate::numbers::scale;
 use crate::report::LatLon;
 
 /// The name of an overlap policy as the command line spells it.
@@ -90,6 +96,31 @@ fn area_json(a: &AreaFinding) -> Value {
     })
 }
 
+fn review_json(r: &ReviewFinding) -> Value {
+    let mut d = danger_json(&r.danger);
+    if let Value::Object(map) = &mut d {
+        map.insert("under".into(), json!(r.under));
+    }
+    d
+}
+
+fn overhead_json(o: &OverheadFinding) -> Value {
+    json!({
+        "class": o.class.to_string(),
+        "rcid": o.rcid,
+        "cell": o.cell,
+        "what": o.what,
+        "clearance_m": o.clearance.map(|c| c.metres),
+        "clearance_attribute": o.clearance.map(|c| c.attribute.to_string()),
+        "open_m": o.open_m,
+        "air_draft_m": o.air_draft_m,
+        "margin_m": o.margin_m(),
+        "severity": severity_name(o.severity()),
+        "on_leg": LatLon::from(o.on_leg),
+        "along_m": o.along_m,
+    })
+}
+
 fn part_json(p: &CoveragePart) -> Value {
     let cell = p.governing.as_ref().map(|g| {
         json!({
@@ -115,14 +146,17 @@ fn leg_json(leg: &LegCheck) -> Value {
         "dangers": leg.dangers.iter().map(danger_json).collect::<Vec<_>>(),
         "coverage": leg.coverage.iter().map(part_json).collect::<Vec<_>>(),
         "areas": leg.areas.iter().map(area_json).collect::<Vec<_>>(),
+        "overhead": leg.overhead.iter().map(overhead_json).collect::<Vec<_>>(),
+        "review": leg.review.iter().map(review_json).collect::<Vec<_>>(),
     })
 }
 
 /// Every finding of the check as one flat list of records (ready for a data frame): `leg`
-/// (1-based), `kind` (`"danger"`, `"outside coverage"` or `"area"`), `severity`, `class`,
+/// (1-based), `kind` (`"danger"`, `"outside coverage"`, `"area"`, `"overhead"` or
+/// `"review"`), `severity`, `class`,
 /// `rcid`, `cell`, `what` (why it is a danger, or what the area means), `distance_m`,
 /// `crossed`, `lat`, `lon` (a danger's point nearest to the leg, or where the uncovered part
-/// begins; `null` for an area).
+/// begins, where the leg passes under an overhead structure; `null` for an area).
 pub fn findings_json(check: &RouteCheck) -> Vec<Value> {
     let mut out = Vec::new();
     for leg in &check.legs {
@@ -146,6 +180,23 @@ pub fn findings_json(check: &RouteCheck) -> Vec<Value> {
                 "leg": n, "kind": "area", "severity": "warning", "class": a.class.to_string(),
                 "rcid": a.rcid, "cell": a.cell, "what": a.meaning, "distance_m": a.distance_m,
                 "crossed": a.crossed, "lat": null, "lon": null,
+            }));
+        }
+        for r in &leg.review {
+            let d = &r.danger;
+            out.push(json!({
+                "leg": n, "kind": "review", "severity": "warning", "class": d.class.to_string(),
+                "rcid": d.rcid, "cell": d.cell, "what": review_what(r),
+                "distance_m": d.distance_m, "crossed": d.crossed, "lat": d.on_danger.lat,
+                "lon": d.on_danger.lon,
+            }));
+        }
+        for o in &leg.overhead {
+            out.push(json!({
+                "leg": n, "kind": "overhead", "severity": severity_name(o.severity()),
+                "class": o.class.to_string(), "rcid": o.rcid, "cell": o.cell,
+                "what": overhead_what(o), "distance_m": 0.0, "crossed": true,
+                "lat": o.on_leg.lat, "lon": o.on_leg.lon,
             }));
         }
     }
@@ -210,6 +261,72 @@ fn area_line(a: &AreaFinding) -> String {
     )
 }
 
+/// Why a danger is to be reviewed, in words: `"wreck VALSOU unknown; US5MD1MC (larger scale)
+/// governs here and charts no WRECKS near it"`.
+fn review_what(r: &ReviewFinding) -> String {
+    format!(
+        "{}; {} (larger scale) governs here and charts no {} near it",
+        r.danger.why, r.under, r.danger.class
+    )
+}
+
+fn review_line(r: &ReviewFinding) -> String {
+    let d = &r.danger;
+    let place = if d.crossed {
+        "crossed".to_string()
+    } else {
+        format!("{:.1} m to {}", d.distance_m, side_name(d.side))
+    };
+    format!(
+        "  review  {} RCID {} in {}, {place} at {}: {}",
+        d.class,
+        d.rcid,
+        d.cell,
+        Position(d.on_danger),
+        review_what(r)
+    )
+}
+
+/// An overhead crossing in words: `"bridge, vertical clearance VERCLR 12 m, 4 m above the air
+/// draft 8 m"`.
+fn overhead_what(o: &OverheadFinding) -> String {
+    let mut s = match o.clearance {
+        Some(c) => format!(
+            "{}, vertical clearance {} {} m",
+            o.what, c.attribute, c.metres
+        ),
+        None => format!("{}, vertical clearance not charted", o.what),
+    };
+    if let Some(open) = o.open_m {
+        let _ = write!(s, " (open: {open} m)");
+    }
+    match (o.margin_m(), o.air_draft_m) {
+        (Some(m), Some(air)) if m >= 0.0 => {
+            let _ = write!(s, ", {m:.1} m above the air draft {air} m");
+        }
+        (Some(m), Some(air)) => {
+            let _ = write!(s, ", {:.1} m BELOW the air draft {air} m", -m);
+        }
+        (None, Some(air)) => {
+            let _ = write!(s, ", unknown against the air draft {air} m");
+        }
+        _ => s.push_str(", no air draft given to compare"),
+    }
+    s
+}
+
+fn overhead_line(o: &OverheadFinding) -> String {
+    format!(
+        "  under   {} RCID {} in {}, at {} ({:.0} m along): {}",
+        o.class,
+        o.rcid,
+        o.cell,
+        Position(o.on_leg),
+        o.along_m,
+        overhead_what(o)
+    )
+}
+
 fn part_line(p: &CoveragePart) -> String {
     let span = format!("{:.0}–{:.0} m", p.from_m, p.to_m);
     match &p.governing {
@@ -221,8 +338,12 @@ fn part_line(p: &CoveragePart) -> String {
                 format!(", ZOC {}", z.join("/"))
             };
             format!(
-                "  chart   {span}: {} (band {}, 1:{}, edition {} update {}{zoc})",
-                g.name, g.usage, g.scale, g.edition, g.update
+                "  chart   {span}: {} (band {}, {}, edition {} update {}{zoc})",
+                g.name,
+                g.usage,
+                scale(g.scale),
+                g.edition,
+                g.update
             )
         }
         None => format!("  DANGER  {span}: outside every chart's coverage"),
@@ -266,6 +387,12 @@ pub fn check_text(check: &RouteCheck) -> String {
         for a in &leg.areas {
             let _ = writeln!(s, "{}", area_line(a));
         }
+        for o in &leg.overhead {
+            let _ = writeln!(s, "{}", overhead_line(o));
+        }
+        for r in &leg.review {
+            let _ = writeln!(s, "{}", review_line(r));
+        }
     }
     match &check.clearance {
         Some(c) => {
@@ -289,6 +416,13 @@ pub fn check_text(check: &RouteCheck) -> String {
                 encroute_check::CLEARANCE_SEARCH_M
             );
         }
+    }
+    let review = check.review().count();
+    if review > 0 {
+        let _ = writeln!(
+            s,
+            "{review} danger(s) of smaller-scale charts to review: the governing chart does not chart them"
+        );
     }
     let areas = check.areas().count();
     if areas > 0 {

@@ -405,6 +405,18 @@ impl Environment {
         crate::report::RouteReport::checked(route, &[&self.chart], &self.vessel)
     }
 
+    /// The vector route check of a route planned on this environment, for this vessel
+    /// ([`check_planned`](crate::report::check_planned)); `None` for a route of one waypoint.
+    ///
+    /// # Errors
+    /// As [`check`](Self::check).
+    pub fn check_planned(
+        &self,
+        route: &Route,
+    ) -> Result<Option<encroute_check::RouteCheck>, Error> {
+        crate::report::check_planned(route, &[&self.chart], &self.vessel)
+    }
+
     /// Checks `route` against this environment's charts, on their vector geometry (not the
     /// grid), for `options`' vessel, corridor and overlap policy: see [`encroute_check`].
     ///

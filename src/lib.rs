@@ -87,6 +87,7 @@ pub mod export;
 pub mod facade;
 pub mod fault;
 pub mod import;
+pub mod numbers;
 pub mod output;
 pub mod report;
 pub mod voyage;

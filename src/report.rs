@@ -215,27 +215,22 @@ impl RouteReport {
     }
 
     /// The report of `route` with the vector route check of its waypoints against `charts`
-    /// for `vessel` (corridor: the hazard clearance; best-scale overlap): the true clearance,
-    /// the nearest danger and the areas with special conditions on the way. A route of one
-    /// waypoint has no leg to check: its report is [`RouteReport::of`]'s.
+    /// for `vessel` ([`check_planned`]): the true clearance, the nearest danger and the areas
+    /// with special conditions on the way. A route of one waypoint has no leg to check: its
+    /// report is [`RouteReport::of`]'s.
     ///
     /// # Errors
-    /// [`Error::Check`](crate::Error::Check) for a vessel the check refuses or a leg it
-    /// cannot measure (across the antimeridian, beyond 85° of latitude).
+    /// As [`check_planned`].
     pub fn checked(
         route: &Route,
         charts: &[&Chart],
         vessel: &VesselProfile,
     ) -> Result<Self, crate::Error> {
         let report = Self::of(route);
-        if route.waypoints.len() < 2 {
-            return Ok(report);
-        }
-        let legs = encroute_check::Route::through(route.waypoints.iter().copied())
-            .map_err(encroute_check::CheckError::from)?;
-        let options = encroute_check::CheckOptions::new(vessel.clone());
-        let check = encroute_check::check(charts, &legs, &options)?;
-        Ok(report.with_check(&check))
+        Ok(match check_planned(route, charts, vessel)? {
+            Some(check) => report.with_check(&check),
+            None => report,
+        })
     }
 
     /// The same report with what the vector route check found: the true clearance, the
@@ -292,4 +287,25 @@ impl RouteReport {
 /// `Some(x)` when `x` is finite: JSON has no infinity.
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
+}
+
+/// The vector route check of a planned route: its waypoints as legs, against `charts`, for
+/// `vessel` (corridor: the hazard clearance; best-scale overlap). `None` for a route of one
+/// waypoint, which has no leg.
+///
+/// # Errors
+/// [`Error::Check`](crate::Error::Check) for a vessel the check refuses or a leg it cannot
+/// measure (across the antimeridian, beyond 85° of latitude).
+pub fn check_planned(
+    route: &Route,
+    charts: &[&Chart],
+    vessel: &VesselProfile,
+) -> Result<Option<RouteCheck>, crate::Error> {
+    if route.waypoints.len() < 2 {
+        return Ok(None);
+    }
+    let legs = encroute_check::Route::through(route.waypoints.iter().copied())
+        .map_err(encroute_check::CheckError::from)?;
+    let options = encroute_check::CheckOptions::new(vessel.clone());
+    Ok(Some(encroute_check::check(charts, &legs, &options)?))
 }

@@ -168,14 +168,31 @@ impl PortfolioEnvironment {
     /// [`Error::Portfolio`] when a cell cannot be decoded; as
     /// [`RouteReport::checked`](crate::report::RouteReport::checked).
     pub fn report(&self, route: &PortfolioRoute) -> Result<crate::report::RouteReport, Error> {
+        let report = crate::report::RouteReport::of(&route.to_route());
+        Ok(match self.check_planned(route)? {
+            Some(check) => report.with_check(&check),
+            None => report,
+        })
+    }
+
+    /// The vector route check of a route planned on this portfolio, for this vessel
+    /// ([`check_planned`](crate::report::check_planned)), against every cell within
+    /// [`REPORT_REACH_M`] of its waypoints; `None` for a route of one waypoint.
+    ///
+    /// # Errors
+    /// As [`report`](Self::report).
+    pub fn check_planned(
+        &self,
+        route: &PortfolioRoute,
+    ) -> Result<Option<encroute_check::RouteCheck>, Error> {
         let flat = route.to_route();
         let Some(bbox) = encroute_s57::BBox::of_points(&flat.waypoints) else {
-            return Ok(crate::report::RouteReport::of(&flat));
+            return Ok(None);
         };
         let ids = self.portfolio.select(&bbox.grow_m(REPORT_REACH_M));
         let charts = self.portfolio.charts(&ids)?;
         let charts: Vec<&encroute_s57::Chart> = charts.iter().map(|c| c.as_ref()).collect();
-        crate::report::RouteReport::checked(&flat, &charts, &self.vessel)
+        crate::report::check_planned(&flat, &charts, &self.vessel)
     }
 
     /// Another vessel for the next routes (the index and decoded cells are kept).

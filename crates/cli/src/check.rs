@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use encroute::check::{check, CheckOptions, Overlap};
+use encroute::check::{check, CheckOptions, Overlap, Severity, DEFAULT_RECONCILE_M};
 use encroute::check_report::{check_json, check_text};
 use encroute::fault::Classify;
 use encroute::import::{read_route_with, ImportOptions};
@@ -20,10 +20,17 @@ use crate::failure::{Exit, Failure, OrExit};
 The corridor of a leg is its own cross-track distances where the route file gives them (RTZ
 portsideXTD/starboardXTD), else --corridor, else the hazard clearance. Exit code 0 when no
 danger lies in any leg's corridor and every leg is on the charts, 7 when the check found a
-danger or a leg outside coverage.
+danger or a leg outside coverage. Warnings (areas with special conditions, a leg against a
+traffic lane, overhead structures with no --air-draft to compare, dangers of smaller-scale
+charts to review) are printed and do not change the exit code, unless --strict.
+
+Where charts overlap, the larger-scale cell governs (--overlap best-scale); a danger of a
+smaller-scale cell under it, within a leg's corridor, with no danger of its class in the
+larger-scale cell within --reconcile-distance, is listed for review.
 
 --json prints one object: clean, severity, overlap, clearance (the nearest danger to the
-route) and legs ([{leg, from, to, length_m, port_m, starboard_m, dangers, coverage}]).
+route), legs ([{leg, from, to, length_m, port_m, starboard_m, dangers, coverage, areas,
+overhead, review}]) and findings (one flat record per finding).
 
 Examples:
   plan check bay.gpx tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2.5 --ukc 0.5 --clearance 30
@@ -48,6 +55,15 @@ pub struct CheckArgs {
     /// Which route of a file that holds several (GPX rte/trk name, GeoJSON Feature name).
     #[arg(long, value_name = "NAME")]
     route_name: Option<String>,
+    /// How near a danger of the same class in the larger-scale cell must be to match a danger
+    /// of a smaller-scale cell under its coverage, metres; those unmatched within a leg's
+    /// corridor are listed for review.
+    #[arg(long, value_name = "M", value_parser = metres, default_value_t = DEFAULT_RECONCILE_M)]
+    reconcile_distance: f64,
+    /// Exit with 7 on warnings too (areas with special conditions, overhead structures not
+    /// compared with an air draft, dangers to review), not only on dangers.
+    #[arg(long)]
+    strict: bool,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
@@ -62,10 +78,12 @@ enum OverlapArg {
     Union,
 }
 
-/// The exit code of a check that found a danger or a leg outside coverage.
-pub const EXIT_NOT_CLEAN: u8 = 7;
+/// The exit code of a check that found a danger or a leg outside coverage (or, with
+/// `--strict`, a warning).
+pub const EXIT_NOT_CLEAN: u8 = Exit::NotClean as u8;
 
-/// Runs `plan check`; `Ok(false)` when the route is not clean.
+/// Runs `plan check`; `Ok(false)` when the route is not clean (with `--strict`: when it has
+/// a warning).
 pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
     let mut import = ImportOptions::default();
     import.route_name = args.route_name.clone();
@@ -77,7 +95,9 @@ pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
         OverlapArg::BestScale => Overlap::BestScale,
         OverlapArg::Union => Overlap::Union,
     };
-    let mut options = CheckOptions::new(vessel).with_overlap(overlap);
+    let mut options = CheckOptions::new(vessel)
+        .with_overlap(overlap)
+        .with_reconcile(args.reconcile_distance);
     if let Some(corridor) = args.corridor {
         options = options.with_corridor(corridor);
     }
@@ -94,5 +114,10 @@ pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
             .or_exit(Exit::Output)?;
     }
     out.flush().or_exit(Exit::Output)?;
-    Ok(report.is_clean())
+    let passes = if args.strict {
+        report.severity() < Severity::Warning
+    } else {
+        report.is_clean()
+    };
+    Ok(passes)
 }

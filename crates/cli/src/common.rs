@@ -216,19 +216,6 @@ impl GridArgs {
     }
 }
 
-/// Formats a count with thousands separators: 1234567 → "1,234,567".
-pub fn thousands(n: usize) -> String {
-    let s = n.to_string();
-    let mut out = String::with_capacity(s.len() + s.len() / 3);
-    for (i, c) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
 /// Formats a duration in milliseconds with one decimal below 10 ms.
 pub fn millis(d: Duration) -> String {
     let ms = d.as_secs_f64() * 1000.0;
@@ -244,11 +231,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn numbers_read_and_print() {
-        assert_eq!(thousands(0), "0");
-        assert_eq!(thousands(999), "999");
-        assert_eq!(thousands(1000), "1,000");
-        assert_eq!(thousands(1_234_567), "1,234,567");
+    fn lengths_read_and_durations_print() {
         assert_eq!(metres("2.5"), Ok(2.5));
         assert!(metres("-1").is_err());
         assert!(metres("NaN").is_err());

@@ -21,6 +21,9 @@ pub enum Exit {
     Route = 5,
     /// 6: an output file could not be written.
     Output = 6,
+    /// 7: a route check found a danger in a leg's corridor or a leg outside every chart's
+    /// coverage (`plan check`, `plan route --check`; with `--strict`, a warning too).
+    NotClean = 7,
 }
 
 impl From<Fault> for Exit {

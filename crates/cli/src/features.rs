@@ -9,8 +9,9 @@ use encroute::export::features_geojson::write_feature_collection;
 use encroute::output::write_atomic;
 use encroute::s57::{Chart, Feature, ObjectClass};
 
-use crate::common::{millis, thousands, ChartArgs, Context};
+use crate::common::{millis, ChartArgs, Context};
 use crate::failure::{Exit, Failure, OrExit};
+use encroute::numbers::thousands;
 
 /// Output formats of `plan features`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -13,8 +13,9 @@ use encroute::grid::{Frame, GridError, NavGrid};
 use encroute::output::AtomicFiles;
 use serde_json::json;
 
-use crate::common::{millis, thousands, ChartArgs, Context, GridArgs, VesselArgs};
+use crate::common::{millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use encroute::numbers::thousands;
 
 /// Options of `plan grid`.
 #[derive(Debug, Args)]

@@ -5,11 +5,16 @@ use std::collections::BTreeMap;
 use std::io::Write;
 
 use clap::Args;
+use encroute::check::{unmatched_dangers, UnmatchedDanger, DEFAULT_RECONCILE_M};
+use encroute::fault::Classify;
+use encroute::grid::VesselProfile;
+use encroute::report::LatLon;
 use encroute::s57::{CellInfo, Chart, ObjectClass, Severity};
 use serde_json::{json, Value};
 
-use crate::common::{millis, thousands, ChartArgs, Context};
+use crate::common::{metres, millis, ChartArgs, Context};
 use crate::failure::{Exit, Failure, OrExit};
+use encroute::numbers::{scale, thousands};
 
 /// Options of `plan info`.
 #[derive(Debug, Args)]
@@ -20,7 +25,8 @@ updates, coverage, problems; cached, so a second run is instant); --features dec
 Examples:
   plan info tests/data/noaa-great-lakes/ENC_ROOT
   plan info tests/data/noaa/US4MD81M/US4MD81M.000
-  plan info tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --json")]
+  plan info tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --json
+  plan info tests/data/noaa/US4MD81M/US4MD81M.000 tests/data/noaa-cells/US5MD1MC/US5MD1MC.000 --draft 2.5 --ukc 0.5")]
 pub struct InfoArgs {
     #[command(flatten)]
     charts: ChartArgs,
@@ -35,6 +41,21 @@ pub struct InfoArgs {
     /// editions, updates, coverage and problems, without decoding features).
     #[arg(long)]
     features: bool,
+    /// With a vessel's draft, also list the dangers of smaller-scale cells under a larger-scale
+    /// cell's coverage that the larger-scale cell does not chart within --reconcile-distance:
+    /// what a best-scale check or grid leaves out (a directory is then decoded whole).
+    #[arg(long, value_name = "M", value_parser = metres)]
+    draft: Option<f64>,
+    /// Under-keel clearance added to --draft, metres.
+    #[arg(long, value_name = "M", value_parser = metres, default_value_t = 0.0, requires = "draft")]
+    ukc: f64,
+    /// Air draft, metres: bridges and overhead cables lower than it are dangers too.
+    #[arg(long, value_name = "M", value_parser = metres, requires = "draft")]
+    air_draft: Option<f64>,
+    /// How near a danger of the same class in the larger-scale cell must be to match one of a
+    /// smaller-scale cell, metres.
+    #[arg(long, value_name = "M", value_parser = metres, default_value_t = DEFAULT_RECONCILE_M, requires = "draft")]
+    reconcile_distance: f64,
 }
 
 fn is_catalog(p: &std::path::Path) -> bool {
@@ -111,7 +132,7 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
         .charts
         .iter()
         .any(|p| p.is_dir() || is_catalog(p));
-    if portfolio && !args.features {
+    if portfolio && !args.features && args.draft.is_none() {
         return crate::portfolio_info::run(&args.charts.charts, args.json, args.problems, ctx);
     }
     let opened = args.charts.open(ctx)?;
@@ -122,10 +143,14 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
         .iter()
         .filter(|p| p.severity == Severity::Error)
         .count();
+    let unmatched = match args.draft {
+        Some(draft) => Some(unmatched(args, draft, chart, ctx)?),
+        None => None,
+    };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     if args.json {
-        let doc = json!({
+        let mut doc = json!({
             "cells": chart.cells.iter().zip(&per_cell).map(|(c, k)| cell_json(c, k)).collect::<Vec<_>>(),
             "bbox": chart.bbox().map(|b| b.to_array()),
             "features": chart.features.len(),
@@ -144,14 +169,95 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
             },
             "decode_ms": opened.elapsed.as_secs_f64() * 1000.0,
         });
+        if let (Some(list), Value::Object(map)) = (&unmatched, &mut doc) {
+            map.insert("unmatched".into(), unmatched_json(args, list));
+        }
         serde_json::to_writer_pretty(&mut out, &doc).or_exit(Exit::Output)?;
         writeln!(out).or_exit(Exit::Output)?;
     } else {
         write_text(&mut out, chart, &per_cell, &total, errors, args.problems)
             .or_exit(Exit::Output)?;
+        if let Some(list) = &unmatched {
+            write_unmatched(&mut out, args, list).or_exit(Exit::Output)?;
+        }
     }
     out.flush().or_exit(Exit::Output)?;
     ctx.note(format!("decoded in {}", millis(opened.elapsed)));
+    Ok(())
+}
+
+/// The dangers of smaller-scale cells that the larger-scale cell over them does not chart.
+fn unmatched(
+    args: &InfoArgs,
+    draft: f64,
+    chart: &Chart,
+    ctx: &Context,
+) -> Result<Vec<UnmatchedDanger>, Failure> {
+    let mut vessel = VesselProfile::new(draft).with_ukc(args.ukc);
+    if let Some(air) = args.air_draft {
+        vessel = vessel.with_air_draft(air);
+    }
+    let _spinner = ctx.spinner("comparing the dangers of overlapping cells");
+    unmatched_dangers(&[chart], &vessel, args.reconcile_distance)
+        .map_err(|e| Failure::msg(e.fault().into(), e))
+}
+
+fn unmatched_json(args: &InfoArgs, list: &[UnmatchedDanger]) -> Value {
+    json!({
+        "draft_m": args.draft,
+        "ukc_m": args.ukc,
+        "air_draft_m": args.air_draft,
+        "distance_m": args.reconcile_distance,
+        "count": list.len(),
+        "list": list.iter().map(|u| json!({
+            "class": u.class.to_string(),
+            "rcid": u.rcid,
+            "cell": u.cell,
+            "why": u.why,
+            "position": LatLon::from(u.position),
+            "point": u.point,
+            "under": u.under,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn write_unmatched(
+    out: &mut impl Write,
+    args: &InfoArgs,
+    list: &[UnmatchedDanger],
+) -> std::io::Result<()> {
+    let mut classes: BTreeMap<String, usize> = BTreeMap::new();
+    for u in list {
+        *classes.entry(u.class.to_string()).or_default() += 1;
+    }
+    let by_class: Vec<String> = classes.iter().map(|(c, n)| format!("{n} {c}")).collect();
+    writeln!(
+        out,
+        "
+unmatched dangers: {} ({}) of smaller-scale cells under a larger-scale cell that charts none of their class within {} m",
+        list.len(),
+        if by_class.is_empty() { "none".to_string() } else { by_class.join(", ") },
+        args.reconcile_distance
+    )?;
+    for u in list.iter().take(args.problems) {
+        writeln!(
+            out,
+            "  {} RCID {} in {} at {}, under {}: {}",
+            u.class,
+            u.rcid,
+            u.cell,
+            encroute::planner::Position(u.position),
+            u.under,
+            u.why
+        )?;
+    }
+    if list.len() > args.problems {
+        writeln!(
+            out,
+            "  … and {} more (see --problems N or --json)",
+            list.len() - args.problems
+        )?;
+    }
     Ok(())
 }
 
@@ -183,8 +289,8 @@ fn write_text(
         writeln!(out, "{edition}")?;
         writeln!(
             out,
-            "  scale      1:{}, intended usage {} ({})",
-            cell.scale,
+            "  scale      {}, intended usage {} ({})",
+            scale(cell.scale),
             cell.intended_usage,
             usage_name(cell.intended_usage)
         )?;

@@ -9,9 +9,10 @@ use encroute::portfolio::{IndexedCell, Portfolio, PortfolioOptions};
 use encroute::s57::{Problem, Severity};
 use serde_json::{json, Value};
 
-use crate::common::{millis, thousands, Context};
+use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::info::{date, usage_name};
+use encroute::numbers::{scale, thousands};
 
 /// Indexes `paths` as a portfolio and prints it.
 pub fn run(
@@ -165,11 +166,11 @@ fn bands_text(p: &Portfolio) -> String {
         .iter()
         .map(|(b, (n, lo, hi))| {
             format!(
-                "band {b} {:<9} {:>5} cell(s), 1:{} to 1:{}\n",
+                "band {b} {:<9} {:>5} cell(s), {} to {}\n",
                 usage_name(*b),
                 n,
-                thousands(*lo as usize),
-                thousands(*hi as usize)
+                scale(*lo),
+                scale(*hi)
             )
         })
         .collect()

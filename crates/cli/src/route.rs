@@ -7,6 +7,8 @@ use std::time::Instant;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
+use encroute::check::RouteCheck;
+use encroute::check_report::{check_json, check_text};
 use encroute::coords::{format_dm, position_arg};
 use encroute::export::{geojson, gpx, mcap, png, rtz, waypoint_name, RouteMeta};
 use encroute::facade::{covers_charts, Environment};
@@ -19,8 +21,9 @@ use encroute::s57::LonLat;
 use encroute::Error;
 use serde_json::{json, Value};
 
-use crate::common::{metres, millis, thousands, ChartArgs, Context, GridArgs, VesselArgs};
+use crate::common::{metres, millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use encroute::numbers::thousands;
 
 /// Options of `plan route`.
 #[derive(Debug, Args)]
@@ -82,6 +85,11 @@ pub struct RouteArgs {
     /// Print the metrics and waypoints as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Print the route's vector check after it, leg by leg, as `plan check` does (in --json
+    /// under "check"), and refuse the route, with exit code 7 and no file written, when the
+    /// check finds a danger in a leg's corridor or a leg outside every chart's coverage.
+    #[arg(long)]
+    pub check: bool,
 }
 
 /// Where the route begins and ends.
@@ -421,6 +429,65 @@ pub fn route_text(route: &Route, report: &RouteReport) -> String {
     s
 }
 
+/// The report with what the vector check found, when there was a leg to check.
+pub fn with_check(report: RouteReport, check: Option<&RouteCheck>) -> RouteReport {
+    match check {
+        Some(c) => report.with_check(c),
+        None => report,
+    }
+}
+
+/// `--check` on a route that is not clean: prints the check (its JSON with `--json`, nothing
+/// with `-q`) and fails with exit code 7 before any file is written.
+pub fn refuse_unclean(
+    args: &RouteArgs,
+    check: Option<&RouteCheck>,
+    ctx: &Context,
+) -> Result<(), Failure> {
+    let Some(c) = check.filter(|c| args.check && !c.is_clean()) else {
+        return Ok(());
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.json {
+        writeln!(out, "{}", json!({ "check": check_json(c) })).or_exit(Exit::Output)?;
+    } else if !ctx.quiet {
+        out.write_all(check_text(c).as_bytes())
+            .or_exit(Exit::Output)?;
+    }
+    out.flush().or_exit(Exit::Output)?;
+    let dangers = c.dangers().count();
+    let uncovered = c.legs.iter().flat_map(|l| l.uncovered()).count();
+    Err(Failure::msg(
+        Exit::NotClean,
+        format!(
+            "the route's check against the charts found {dangers} danger(s) in the legs' corridors and {uncovered} part(s) outside coverage; no file was written"
+        ),
+    ))
+}
+
+/// `--check`: the route's JSON with its check under `"check"`.
+pub fn with_check_json(args: &RouteArgs, mut doc: Value, check: Option<&RouteCheck>) -> Value {
+    if let (true, Value::Object(map)) = (args.check, &mut doc) {
+        map.insert("check".into(), check.map_or(Value::Null, check_json));
+    }
+    doc
+}
+
+/// `--check`: the route's check after the route, as `plan check` prints it.
+pub fn print_check(
+    out: &mut impl Write,
+    args: &RouteArgs,
+    check: Option<&RouteCheck>,
+) -> Result<(), Failure> {
+    if let (true, Some(c)) = (args.check, check) {
+        out.write_all(b"\n").or_exit(Exit::Output)?;
+        out.write_all(check_text(c).as_bytes())
+            .or_exit(Exit::Output)?;
+    }
+    Ok(())
+}
+
 /// Runs `plan route`.
 pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     if args.grid.follows_charts() {
@@ -434,11 +501,13 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
         env.plan(from, to, &options)
             .map_err(|e| plan_failure(&env, e))?
     };
-    let report = {
+    let check = {
         let _spinner = ctx.spinner("checking the route against the charts");
-        env.report(&route)
+        env.check_planned(&route)
             .map_err(|e| Failure::msg(e.fault().into(), e))?
     };
+    refuse_unclean(args, check.as_ref(), ctx)?;
+    let report = with_check(RouteReport::of(&route), check.as_ref());
     let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
         .with_report(report.clone());
     let outputs = Outputs {
@@ -453,11 +522,13 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        writeln!(out, "{}", route_json(&env, &report, &written)).or_exit(Exit::Output)?;
+        let doc = with_check_json(args, route_json(&env, &report, &written), check.as_ref());
+        writeln!(out, "{doc}").or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
         out.write_all(route_text(&route, &report).as_bytes())
             .or_exit(Exit::Output)?;
+        print_check(&mut out, args, check.as_ref())?;
     }
     out.flush().or_exit(Exit::Output)?;
     for p in &written {

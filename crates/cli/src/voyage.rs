@@ -15,11 +15,13 @@ use encroute::voyage::{PortfolioRoute, Progress};
 use encroute::{Encroute, Error, PortfolioEnvironment};
 use serde_json::{json, Value};
 
-use crate::common::{millis, thousands, Context};
+use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::route::{
-    grid_failure, grid_json_of, planner_failure, route_name, route_text, RouteArgs,
+    grid_failure, grid_json_of, planner_failure, print_check, refuse_unclean, route_name,
+    route_text, with_check, with_check_json, RouteArgs,
 };
+use encroute::numbers::thousands;
 
 /// Opens the portfolio of the charts given, saying how the index was made.
 pub fn open(args: &RouteArgs, ctx: &Context) -> Result<PortfolioEnvironment, Failure> {
@@ -77,10 +79,12 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
             .map_err(failure)?
     };
     ctx.note(summary(&route, start.elapsed()));
-    let report = {
+    let check = {
         let _spinner = ctx.spinner("checking the route against the charts");
-        env.report(&route).map_err(failure)?
+        env.check_planned(&route).map_err(failure)?
     };
+    refuse_unclean(args, check.as_ref(), ctx)?;
+    let report = with_check(RouteReport::of(&route.to_route()), check.as_ref());
     let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
         .with_report(report.clone());
     let flat = route.to_route();
@@ -88,11 +92,13 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        writeln!(out, "{}", route_json(&env, &route, &report, &written)).or_exit(Exit::Output)?;
+        let doc = route_json(&env, &route, &report, &written);
+        writeln!(out, "{}", with_check_json(args, doc, check.as_ref())).or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
         out.write_all(route_text(&flat, &report).as_bytes())
             .or_exit(Exit::Output)?;
+        print_check(&mut out, args, check.as_ref())?;
     }
     out.flush().or_exit(Exit::Output)?;
     for p in &written {

@@ -222,3 +222,190 @@ fn bad_route_files_are_refused_in_one_sentence() {
     assert_eq!(code, 7);
     assert!(doc["legs"][0]["coverage"][0]["cell"].is_null(), "{doc}");
 }
+
+#[test]
+fn under_the_bay_bridge_the_vertical_clearance_is_reported_and_strict_fails_on_warnings() {
+    let dir = tempfile::tempdir().unwrap();
+    let pts = [(38.9975, -76.3819), (38.9915, -76.3819)];
+    let route = files(dir.path(), &pts).remove(0);
+    let overhead = |doc: &Value| -> Vec<(u64, Option<f64>, String)> {
+        doc["legs"][0]["overhead"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|o| {
+                (
+                    o["rcid"].as_u64().unwrap(),
+                    o["margin_m"].as_f64(),
+                    o["severity"].as_str().unwrap().to_string(),
+                )
+            })
+            .collect()
+    };
+    // No air draft: both spans listed as warnings; the route is clean unless --strict.
+    let (code, doc) = check(&route, &[MD], &[]);
+    assert_eq!(
+        (code, doc["severity"].as_str()),
+        (0, Some("warning")),
+        "{doc}"
+    );
+    assert_eq!(
+        overhead(&doc),
+        [
+            (3223, None, "warning".into()),
+            (3227, None, "warning".into())
+        ]
+    );
+    let (code, _) = check(&route, &[MD], &["--strict"]);
+    assert_eq!(code, 7);
+    // 20 m of air draft passes 35.4 m below the span: nothing to warn of, --strict passes.
+    let (code, doc) = check(&route, &[MD], &["--air-draft", "20", "--strict"]);
+    assert_eq!(
+        (code, doc["severity"].as_str()),
+        (0, Some("information")),
+        "{doc}"
+    );
+    let margins: Vec<f64> = overhead(&doc).iter().map(|o| o.1.unwrap()).collect();
+    assert!(
+        margins.iter().all(|m| (m - 35.4).abs() < 1e-9),
+        "{margins:?}"
+    );
+    // 60 m does not pass: a danger, exit 7, and the crossing named in the flat findings.
+    let (code, doc) = check(&route, &[MD], &["--air-draft", "60"]);
+    assert_eq!(code, 7);
+    assert!(dangers(&doc).contains(&("BRIDGE".into(), 3223, "US4MD81M".into(), true)));
+    let kinds: Vec<&str> = doc["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["kind"].as_str().unwrap())
+        .collect();
+    assert!(
+        kinds.contains(&"overhead") && kinds.contains(&"danger"),
+        "{kinds:?}"
+    );
+    // The text names the clearance and the margin.
+    let text = plan(&["check", &route, MD, "--draft", "2.5", "--air-draft", "60"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("BRIDGE RCID 3223 in US4MD81M")
+            && text.contains("vertical clearance VERCLR 55.4 m, 4.6 m BELOW the air draft 60 m"),
+        "{text}"
+    );
+    assert!(text.contains("US4MD81M (band 4, 1:80,000,"), "{text}");
+}
+
+#[test]
+fn a_pile_only_the_band_4_cell_charts_is_listed_for_review_by_check_and_info() {
+    let dir = tempfile::tempdir().unwrap();
+    // 20 m east of US4MD81M's PILPNT 7437 (38.94830 N 76.46150 W), under US5MD1MC.
+    let info = plan(&["info", MD, MD1, "--draft", "2.5", "--ukc", "0.5", "--json"]);
+    assert!(info.status.success(), "{info:?}");
+    let info = json(&info);
+    let unmatched = &info["unmatched"];
+    assert_eq!(unmatched["count"], 2, "{unmatched}");
+    let pile = unmatched["list"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|u| u["rcid"] == 7437)
+        .unwrap();
+    assert_eq!(
+        (
+            pile["class"].as_str(),
+            pile["cell"].as_str(),
+            pile["under"].as_str()
+        ),
+        (Some("PILPNT"), Some("US4MD81M"), Some("US5MD1MC"))
+    );
+    let (lat, lon) = (
+        pile["position"]["lat"].as_f64().unwrap(),
+        pile["position"]["lon"].as_f64().unwrap(),
+    );
+    let east = 20.0 / (111_320.0 * lat.to_radians().cos());
+    let route = files(
+        dir.path(),
+        &[(lat - 0.002, lon + east), (lat + 0.002, lon + east)],
+    );
+    for route in &route {
+        let (code, doc) = check(route, &[MD, MD1], &[]);
+        let review = doc["legs"][0]["review"].as_array().unwrap();
+        let r = review.iter().find(|r| r["rcid"] == 7437).unwrap();
+        assert_eq!(
+            (r["under"].as_str(), r["side"].as_str()),
+            (Some("US5MD1MC"), Some("port"))
+        );
+        assert!(
+            (r["distance_m"].as_f64().unwrap() - 20.0).abs() < 0.5,
+            "{r}"
+        );
+        // A warning: exit 0 unless --strict, or a dangers of its own on the way.
+        assert_eq!(code, if dangers(&doc).is_empty() { 0 } else { 7 }, "{doc}");
+        let (strict, _) = check(route, &[MD, MD1], &["--strict"]);
+        assert_eq!(strict, 7);
+        // A wide matching distance finds the harbour cell's own piles: nothing to review.
+        let (_, wide) = check(route, &[MD, MD1], &["--reconcile-distance", "20000"]);
+        assert!(wide["legs"][0]["review"].as_array().unwrap().is_empty());
+    }
+    let text = plan(&["info", MD, MD1, "--draft", "2.5", "--ukc", "0.5"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("unmatched dangers: 2 (1 PILPNT, 1 SOUNDG)")
+            && text.contains(
+                "PILPNT RCID 7437 in US4MD81M at 38.9483 N 76.4615 W, under US5MD1MC: pile"
+            ),
+        "{text}"
+    );
+    let bad = fails(
+        &["info", MD, "--draft", "2.5", "--reconcile-distance=-3"],
+        2,
+    );
+    assert!(bad.contains("reconcile-distance"), "{bad}");
+}
+
+#[test]
+fn plan_route_check_prints_the_check_and_puts_it_in_the_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.geojson");
+    let args = [
+        "route",
+        MD,
+        "--from",
+        "38.9975,-76.3819",
+        "--to",
+        "38.9915,-76.3819",
+        "--draft",
+        "2.5",
+        "--clearance",
+        "30",
+        "--air-draft",
+        "20",
+        "--check",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let text = plan(&args);
+    assert!(text.status.success(), "{text:?}");
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("leg 1 ")
+            && text.contains("BRIDGE RCID 3223 in US4MD81M")
+            && text.contains("clean: no danger in any leg's corridor"),
+        "{text}"
+    );
+    assert!(out.exists());
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let doc = json(&plan(&with_json));
+    assert_eq!(doc["check"]["clean"], true, "{doc}");
+    assert_eq!(doc["check"]["legs"][0]["overhead"][0]["rcid"], 3223);
+    // Without --check the JSON has no "check".
+    let doc = json(&plan(
+        &with_json[..with_json.len() - 4]
+            .iter()
+            .copied()
+            .chain(["--json"])
+            .collect::<Vec<_>>(),
+    ));
+    assert!(doc.get("check").is_none(), "{doc}");
+}

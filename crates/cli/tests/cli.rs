@@ -19,7 +19,7 @@ fn info_reports_cells_classes_and_problems() {
         "{text}"
     );
     assert!(
-        text.contains("scale      1:80000, intended usage 4 (approach)"),
+        text.contains("scale      1:80,000, intended usage 4 (approach)"),
         "{text}"
     );
     assert!(text.contains("+ 3 updates"), "{text}");
