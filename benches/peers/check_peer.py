@@ -438,7 +438,9 @@ def clearance_text(c: dict[str, Any]) -> str:
             f"{x['distance_m']:.3f} m ({x['class']} {x['rcid']}, leg {x['leg']})")
 
     rc, pc = c["clearance_plan"], c["clearance_python"]
-    return f"clearance {one(rc)} by `plan check`, {one(pc)} by Python"
+    diff = "" if rc is None or pc is None else (
+        f", {abs(rc['distance_m'] - pc['distance_m']) * 1e3:.1f} mm apart")
+    return f"clearance {one(rc)} by `plan check`, {one(pc)} by Python{diff}"
 
 
 def cross_check_text(name: str, c: dict[str, Any]) -> str:
