@@ -11,7 +11,9 @@ checked on US4MD81M with its updates for a vessel of draft 2.5 m, UKC 0.5 m and 
 clearance, which is also each leg's corridor either side.
 
 1. `plan check ROUTE US4MD81M.000 --draft 2.5 --ukc 0.5 --clearance 30 --json`: best wall
-   time of --runs runs, process start and decoding the whole cell included, and its JSON.
+   time of --runs runs, process start and decoding the whole cell included, and its JSON;
+   and the same for leg 1 alone (it crosses land, so the clearance search stops at once):
+   what the process spends whatever the route.
 2. The same check in this process (imports excluded), best of --runs for each stage:
    - read: pyogrio reads every layer of the danger table the cell holds (GDAL's S-57 driver,
      updates applied);
@@ -457,11 +459,13 @@ def cross_check_text(name: str, c: dict[str, Any]) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-def measure(plan: Path, route: Path, runs: int) -> dict[str, Any]:
-    """Best-of-`runs` times of `plan check`, of each Python stage and of one GDAL open of
+def measure(plan: Path, route: Path, first_leg: Path, runs: int) -> dict[str, Any]:
+    """Best-of-`runs` times of `plan check` (of the route, and of its first leg alone: what
+    the process spends whatever the route), of each Python stage and of one GDAL open of
     the cell (`table_layers`: the S-57 driver ingests the cell and its updates on every open,
     and pyogrio opens it once per layer read), and both results."""
     plan_runs = [plan_check(plan, route) for _ in range(runs)]
+    first_leg_s = min(plan_check(plan, first_leg)[0] for _ in range(runs))
     open_s = min(timed(table_layers) for _ in range(runs))
     py_runs = [python_check(CLEARANCE, waypoints()) for _ in range(runs)]
     times = [t for t, *_ in py_runs]
@@ -471,6 +475,7 @@ def measure(plan: Path, route: Path, runs: int) -> dict[str, Any]:
         "plan_wall_s": min(w for w, _, _ in plan_runs),
         "plan_walls_s": [w for w, _, _ in plan_runs],
         "plan_cpu_s": min(c for _, c, _ in plan_runs),
+        "plan_first_leg_s": first_leg_s,
         "python_best_s": best,
         "gdal_open_s": open_s,
         "python_runs_s": times,
@@ -496,6 +501,8 @@ def results_table(m: dict[str, Any], runs: int) -> str:
     rows = [
         [f"`plan check` (one process: start, decoding the whole cell, check; its CPU time "
          f"{doctools.ms(m['plan_cpu_s'])} ms)", doctools.ms(ref), "1"],
+        ["— `plan check` of leg 1 alone (start, decoding, classification, one leg)",
+         doctools.ms(m["plan_first_leg_s"]), doctools.ratio(m["plan_first_leg_s"] / ref)],
         ["Python, total (one process, imports excluded)", doctools.ms(py["total"]),
          doctools.ratio(py["total"] / ref)],
         [f"— read: pyogrio, the {m['layers']} danger-table layers the cell holds, updates "
@@ -536,7 +543,8 @@ def main() -> None:
     doctools.RESULTS.mkdir(parents=True, exist_ok=True)
     route = write_route(doctools.RESULTS / "check-route.geojson", waypoints())
 
-    m = measure(plan, route, max(1, args.runs))
+    first_leg = write_route(doctools.RESULTS / "check-leg1.geojson", waypoints()[:2])
+    m = measure(plan, route, first_leg, max(1, args.runs))
     crossed = {"timed, 30 m corridor": cross_check(m["report"], *m["python"])}
     crossed[f"{WIDE_CORRIDOR:g} m corridor"] = extra_check(plan, route, waypoints(),
                                                            WIDE_CORRIDOR)
