@@ -340,11 +340,12 @@ class RouteChecker:
         """The nearest danger to the route, searched farther out (×4 up to 10 NM) when no leg
         has one within reach, as `plan check` does; ties go to the table's order."""
 
+        def order(h: Hit) -> tuple[float, int, int, int]:
+            d = self.dangers[h.danger]
+            return h.distance_m, d.rank, d.order, h.leg
+
         def best(hits: list[list[Hit]]) -> Hit | None:
-            flat = [h for leg in hits for h in leg]
-            key = lambda h: (h.distance_m, self.dangers[h.danger].rank,  # noqa: E731
-                             self.dangers[h.danger].order, h.leg)
-            return min(flat, key=key, default=None)
+            return min((h for leg in hits for h in leg), key=order, default=None)
 
         found, r = best(hits), max(reach_m, 100.0)
         while found is None and r < CLEARANCE_SEARCH_M:
