@@ -96,6 +96,8 @@ pub mod iso8211;
 pub mod model;
 mod open;
 pub mod records;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 pub mod text;
 mod update;
 
