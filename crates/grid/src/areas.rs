@@ -971,8 +971,10 @@ pub fn special_areas(chart: &Chart) -> Vec<SpecialArea> {
 }
 
 /// Within how many degrees of a lane's direction of traffic flow a course counts as following
-/// the lane ([`LaneHeading::Along`]): 45°, halfway between following (0°) and crossing at right
-/// angles (90°), so a course is called whichever of the two it is nearer. COLREG Rule 10 gives
+/// the lane ([`LaneHeading::Along`]), and within how many of the opposite direction as running
+/// against it ([`LaneHeading::Against`]): 45°, halfway between following (0°) or running against
+/// the flow (180°) and crossing at right angles (90°), so a course is called whichever of the
+/// three it is nearest. COLREG Rule 10 gives
 /// no number: it asks to "proceed in the general direction of traffic flow" and to cross "on a
 /// heading as nearly as practicable at right angles to the general direction of traffic flow".
 pub const ALONG_TOLERANCE_DEG: f64 = 45.0;
@@ -986,24 +988,28 @@ pub enum LaneHeading {
         /// points to starboard of the lane's direction).
         off: f64,
     },
-    /// Crossing the lane: more than the tolerance and at most 90° off its direction.
+    /// Crossing the lane: more than the tolerance off its direction and off the opposite
+    /// direction (slanting with the flow or against it: 91° off is a crossing 1° past the
+    /// right angle).
     Across {
         /// How far the crossing is from a right angle, degrees in 0..90−tolerance (0: exactly
         /// perpendicular, as Rule 10 c asks).
         off_perpendicular: f64,
     },
-    /// Against the lane's direction: more than 90° off it.
+    /// Against the lane's direction: within the tolerance of the opposite direction.
     Against {
-        /// Course minus lane direction, degrees in −180..−90 or 90..=180 (±180: head-on
-        /// against the flow).
+        /// Course minus lane direction, degrees in −180..=−(180−tolerance) or
+        /// 180−tolerance..=180 (±180: head-on against the flow).
         off: f64,
     },
 }
 
 /// How a course lies against a traffic lane: `orient` is the lane's ORIENT and `course` the
 /// leg's course, both degrees true (any finite value; they are taken modulo 360, so 350° and
-/// 10° are 20° apart). Along within [`ALONG_TOLERANCE_DEG`] (inclusive), across up to exactly
-/// 90° off, against beyond. `None` when either angle is not finite.
+/// 10° are 20° apart). Along within [`ALONG_TOLERANCE_DEG`] (inclusive) of the lane's
+/// direction, against within it (inclusive) of the opposite direction, across in between, on
+/// both sides of the right angle: a leg that crosses a lane at right angles is never called
+/// against it for being a hair past 90° off. `None` when either angle is not finite.
 pub fn lane_heading(orient: f64, course: f64) -> Option<LaneHeading> {
     lane_heading_with(orient, course, ALONG_TOLERANCE_DEG)
 }
@@ -1022,12 +1028,12 @@ pub fn lane_heading_with(orient: f64, course: f64, tolerance: f64) -> Option<Lan
     let abs = off.abs();
     Some(if abs <= tolerance {
         LaneHeading::Along { off }
-    } else if abs <= 90.0 {
-        LaneHeading::Across {
-            off_perpendicular: 90.0 - abs,
-        }
-    } else {
+    } else if abs >= 180.0 - tolerance {
         LaneHeading::Against { off }
+    } else {
+        LaneHeading::Across {
+            off_perpendicular: (90.0 - abs).abs(),
+        }
     })
 }
 
@@ -1337,13 +1343,32 @@ mod tests {
                 off_perpendicular: 0.0
             })
         );
+        // Past the right angle, slanting against the flow: still a crossing.
         assert_eq!(
             lane_heading(42.0, 132.5),
-            Some(LaneHeading::Against { off: 90.5 })
+            Some(LaneHeading::Across {
+                off_perpendicular: 0.5
+            })
         );
         assert_eq!(
             lane_heading(42.0, 311.5),
-            Some(LaneHeading::Against { off: -90.5 })
+            Some(LaneHeading::Across {
+                off_perpendicular: 0.5
+            })
+        );
+        assert_eq!(
+            lane_heading(42.0, 176.5),
+            Some(LaneHeading::Across {
+                off_perpendicular: 44.5
+            })
+        );
+        assert_eq!(
+            lane_heading(42.0, 177.0),
+            Some(LaneHeading::Against { off: 135.0 })
+        );
+        assert_eq!(
+            lane_heading(42.0, 267.0),
+            Some(LaneHeading::Against { off: -135.0 })
         );
         assert_eq!(
             lane_heading(42.0, 222.0),
@@ -1366,7 +1391,13 @@ mod tests {
         );
         assert_eq!(
             lane_heading(355.0, 86.0),
-            Some(LaneHeading::Against { off: 91.0 })
+            Some(LaneHeading::Across {
+                off_perpendicular: 1.0
+            })
+        );
+        assert_eq!(
+            lane_heading(355.0, 130.0),
+            Some(LaneHeading::Against { off: 135.0 })
         );
         assert_eq!(
             lane_heading(5.0, 185.0),
@@ -1385,6 +1416,32 @@ mod tests {
                 off_perpendicular: 79.5
             })
         );
+        assert_eq!(
+            lane_heading_with(0.0, 169.5, 10.0),
+            Some(LaneHeading::Across {
+                off_perpendicular: 79.5
+            })
+        );
+        assert_eq!(
+            lane_heading_with(0.0, 170.0, 10.0),
+            Some(LaneHeading::Against { off: 170.0 })
+        );
         assert_eq!(along(lane_heading_with(0.0, 90.0, 200.0)), Some(90.0));
+        // A tolerance of 90°: along up to the right angle, against beyond, never across.
+        assert_eq!(
+            lane_heading_with(0.0, 90.5, 90.0),
+            Some(LaneHeading::Against { off: 90.5 })
+        );
+        // A tolerance of 0°: only the exact directions are along and against.
+        assert_eq!(
+            lane_heading_with(0.0, 179.0, 0.0),
+            Some(LaneHeading::Across {
+                off_perpendicular: 89.0
+            })
+        );
+        assert_eq!(
+            lane_heading_with(0.0, 180.0, 0.0),
+            Some(LaneHeading::Against { off: 180.0 })
+        );
     }
 }
