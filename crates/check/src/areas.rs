@@ -47,7 +47,8 @@ pub struct AreaFinding {
     /// enters it, if crossed), metres.
     pub along_m: f64,
     /// How the leg's course lies against the area's direction of traffic flow, for an area that
-    /// has one ([`traffic_flow`]); `None` for any other area.
+    /// has one ([`traffic_flow`]); `None` for any other area. The course is the leg's where it
+    /// meets the area ([`along_m`](Self::along_m)): an orthodrome's turns along it.
     pub lane: Option<LaneHeading>,
 }
 
@@ -91,7 +92,8 @@ pub(crate) struct AreaRef {
 }
 
 impl AreaRef {
-    /// The finding for a hit on a leg of course `course` (degrees true).
+    /// The finding for a hit on a leg whose course where it meets the area is `course`
+    /// (degrees true).
     pub fn finding(&self, hit: &Hit, course: f64) -> AreaFinding {
         AreaFinding {
             chart: self.chart,

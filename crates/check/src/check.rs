@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::areas;
 use crate::dangers::{candidates, classify, DangerRef};
 use crate::error::{CheckError, CheckLength};
-use crate::geometry::course_deg;
+use crate::geometry::course_at_deg;
 use crate::governing::Governing;
 use crate::near::{Candidate, Hit, RoutePath};
 use crate::report::{Clearance, LegCheck, RouteCheck};
@@ -117,11 +117,11 @@ pub fn check(
         .zip(&path.legs)
         .map(|((((leg, hits), area_hits), coverage), lp)| {
             let (port_m, starboard_m) = widths[leg.index];
-            let course = course_deg(&leg);
+            // A lane is judged by the course where the leg meets it (an orthodrome turns).
             let mut areas: Vec<_> = area_hits
                 .iter()
                 .filter(|h| h.within(port_m, starboard_m))
-                .map(|h| area_refs[h.candidate].finding(h, course))
+                .map(|h| area_refs[h.candidate].finding(h, course_at_deg(&leg, h.along_m)))
                 .collect();
             areas.sort_by(|a, b| {
                 a.along_m

@@ -148,6 +148,30 @@ pub(crate) fn course_deg(leg: &Leg<'_>) -> f64 {
             azi1
         }
     };
+    true_course(course)
+}
+
+/// The course at the point `along_m` metres along a leg from its start, degrees true in
+/// 0..360: a loxodrome's constant course, an orthodrome's geodesic azimuth there (which turns
+/// along a long leg: from 61° to 119° on the great circle from 70° N 30° W to 70° N 30° E).
+pub(crate) fn course_at_deg(leg: &Leg<'_>, along_m: f64) -> f64 {
+    match leg.geometry() {
+        LegGeometry::Loxodrome => course_deg(leg),
+        LegGeometry::Orthodrome => {
+            let a = leg.from.position;
+            let (lat, lon, azi2): (f64, f64, f64) =
+                Geodesic::wgs84().direct(a.lat, a.lon, course_deg(leg), along_m);
+            if lat.is_finite() && lon.is_finite() {
+                true_course(azi2)
+            } else {
+                course_deg(leg)
+            }
+        }
+    }
+}
+
+/// A course in 0..360 degrees (0 for one that is not finite).
+fn true_course(course: f64) -> f64 {
     let course = course.rem_euclid(360.0);
     if course.is_finite() && course < 360.0 {
         course
@@ -500,6 +524,38 @@ mod tests {
         let route = Route::new(None, vec![Waypoint::at(a), w]).unwrap();
         let leg = route.legs().next().unwrap();
         course_deg(&leg)
+    }
+
+    #[test]
+    fn an_orthodromes_course_turns_along_it_a_loxodromes_does_not() {
+        let (a, b) = (LonLat::new(-30.0, 70.0), LonLat::new(30.0, 70.0));
+        for geometry in [LegGeometry::Loxodrome, LegGeometry::Orthodrome] {
+            let route = Route::new(
+                None,
+                vec![Waypoint::at(a), {
+                    let mut w = Waypoint::at(b);
+                    w.leg = geometry;
+                    w
+                }],
+            )
+            .unwrap();
+            let leg = route.legs().next().unwrap();
+            let (s12, azi1, azi2, _a12): (f64, f64, f64, f64) =
+                Geodesic::wgs84().inverse(a.lat, a.lon, b.lat, b.lon);
+            let start = course_at_deg(&leg, 0.0);
+            let end = course_at_deg(&leg, s12);
+            assert!((start - course_deg(&leg)).abs() < 1e-9, "{start}");
+            match geometry {
+                LegGeometry::Loxodrome => assert!((end - 90.0).abs() < 1e-9, "{end}"),
+                LegGeometry::Orthodrome => {
+                    assert!((start - azi1).abs() < 1e-9, "{start} {azi1}");
+                    assert!((end - azi2).abs() < 1e-6, "{end} {azi2}");
+                    assert!(start < 62.0 && end > 118.0, "{start} {end}");
+                    let middle = course_at_deg(&leg, s12 / 2.0);
+                    assert!((middle - 90.0).abs() < 1e-6, "{middle}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -5,11 +5,14 @@
 //! COLREG Rule 10 has them (keep to starboard); boundary lines along both outer sides; the
 //! whole in a 20–50 m depth area covering the cell.
 
-use encroute_check::{check, AreaFinding, CheckOptions, Route, RouteCheck, Severity, Side};
+use encroute_check::{
+    check, AreaFinding, CheckOptions, LegGeometry, Route, RouteCheck, Severity, Side, Waypoint,
+};
 use encroute_grid::areas::{AreaKind, LaneHeading};
 use encroute_grid::VesselProfile;
 use encroute_s57::testing::CellBuilder;
 use encroute_s57::{AttributeCode, Chart, Geometry, LonLat, ObjectClass};
+use geographiclib_rs::{DirectGeodesic, Geodesic, InverseGeodesic};
 
 const CELL: &str = "ZZ5TSS01";
 /// The centre of the scheme.
@@ -295,4 +298,43 @@ fn a_crossing_that_slants_against_the_flow_is_still_a_crossing() {
         }
     }
     assert!(report.against_lanes().next().is_none());
+}
+
+#[test]
+fn a_great_circle_leg_is_judged_by_its_course_where_it_meets_the_lane() {
+    // The great circle from 70° N 30° W to 70° N 30° E sets out on 061° and arrives on 119°. A
+    // lane lies across it nine tenths of the way, directed along its course there.
+    let (a, b) = (LonLat::new(-30.0, 70.0), LonLat::new(30.0, 70.0));
+    let g = Geodesic::wgs84();
+    let (s12, azi1, _azi2, _a12): (f64, f64, f64, f64) = g.inverse(a.lat, a.lon, b.lat, b.lon);
+    let (lat, lon, azi): (f64, f64, f64) = g.direct(a.lat, a.lon, azi1, 0.9 * s12);
+    let orient = azi.round();
+    assert!(orient - azi1 > 50.0, "{azi1} {azi}");
+    let mut cell = CellBuilder::new("ZZ3GC001")
+        .with_scale(350_000)
+        .with_usage(2);
+    let lane = cell.area(
+        "TSSLPT",
+        &[
+            (lon - 0.3, lat - 0.1),
+            (lon + 0.3, lat - 0.1),
+            (lon + 0.3, lat + 0.1),
+            (lon - 0.3, lat + 0.1),
+        ],
+        &[("ORIENT", &orient.to_string())],
+    );
+    let chart = cell.decode().unwrap();
+    let to = Waypoint {
+        leg: LegGeometry::Orthodrome,
+        ..Waypoint::at(b)
+    };
+    let route = Route::new(None, vec![Waypoint::at(a), to]).unwrap();
+    let vessel = VesselProfile::new(2.5).with_ukc(0.5).with_clearance(30.0);
+    let report = check(&[&chart], &route, &CheckOptions::new(vessel)).unwrap();
+    let a = find(&report, 0, lane);
+    assert!(a.crossed);
+    match a.lane {
+        Some(LaneHeading::Along { off }) => assert!(off.abs() < 1.0, "{off}"),
+        other => panic!("{other:?}"),
+    }
 }
