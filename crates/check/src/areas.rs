@@ -11,9 +11,11 @@ use encroute_grid::areas::{
 use encroute_s57::{Chart, ObjectClass};
 use rayon::prelude::*;
 
+use crate::geometry::course_at_deg;
 use crate::governing::Governing;
 use crate::near::{Candidate, Hit, Shape, Side};
 use crate::report::Severity;
+use crate::route::Leg;
 use crate::Overlap;
 
 /// TRAFIC 3: one-way.
@@ -47,7 +49,8 @@ pub struct AreaFinding {
     /// enters it, if crossed), metres.
     pub along_m: f64,
     /// How the leg's course lies against the area's direction of traffic flow, for an area that
-    /// has one ([`traffic_flow`]); `None` for any other area.
+    /// has one ([`traffic_flow`]); `None` for any other area. The course is the leg's where it
+    /// meets the area ([`along_m`](Self::along_m)): an orthodrome's turns along it.
     pub lane: Option<LaneHeading>,
 }
 
@@ -91,8 +94,9 @@ pub(crate) struct AreaRef {
 }
 
 impl AreaRef {
-    /// The finding for a hit on a leg of course `course` (degrees true).
-    pub fn finding(&self, hit: &Hit, course: f64) -> AreaFinding {
+    /// The finding for a hit on a leg whose course where it meets the area is `course`
+    /// (degrees true).
+    fn finding(&self, hit: &Hit, course: f64) -> AreaFinding {
         AreaFinding {
             chart: self.chart,
             feature: self.area.feature,
@@ -108,6 +112,28 @@ impl AreaRef {
             lane: traffic_flow(&self.area).and_then(|o| lane_heading(o, course)),
         }
     }
+}
+
+/// The areas a leg crosses or passes within its corridor (`port_m`, `starboard_m`), in order
+/// along it. A lane is judged by the leg's course where the leg meets it (an orthodrome turns).
+pub(crate) fn along(
+    leg: &Leg<'_>,
+    hits: &[Hit],
+    refs: &[AreaRef],
+    (port_m, starboard_m): (f64, f64),
+) -> Vec<AreaFinding> {
+    let mut areas: Vec<_> = hits
+        .iter()
+        .filter(|h| h.within(port_m, starboard_m))
+        .map(|h| refs[h.candidate].finding(h, course_at_deg(leg, h.along_m)))
+        .collect();
+    areas.sort_by(|a, b| {
+        a.along_m
+            .total_cmp(&b.along_m)
+            .then(a.chart.cmp(&b.chart))
+            .then(a.feature.cmp(&b.feature))
+    });
+    areas
 }
 
 /// Every special area of the charts, with the mask the overlap policy gives it.

@@ -7,7 +7,6 @@ use rayon::prelude::*;
 use crate::areas;
 use crate::dangers::{candidates, classify, DangerRef};
 use crate::error::{CheckError, CheckLength};
-use crate::geometry::course_deg;
 use crate::governing::Governing;
 use crate::near::{Candidate, Hit, RoutePath};
 use crate::overhead;
@@ -148,18 +147,6 @@ pub fn check(
         .map(
             |((((((leg, hits), area_hits), overhead_hits), review), coverage), lp)| {
                 let (port_m, starboard_m) = widths[leg.index];
-                let course = course_deg(&leg);
-                let mut areas: Vec<_> = area_hits
-                    .iter()
-                    .filter(|h| h.within(port_m, starboard_m))
-                    .map(|h| area_refs[h.candidate].finding(h, course))
-                    .collect();
-                areas.sort_by(|a, b| {
-                    a.along_m
-                        .total_cmp(&b.along_m)
-                        .then(a.chart.cmp(&b.chart))
-                        .then(a.feature.cmp(&b.feature))
-                });
                 LegCheck {
                     index: leg.index,
                     from: leg.from.position,
@@ -172,7 +159,7 @@ pub fn check(
                         .filter(|h| h.within(port_m, starboard_m))
                         .map(|h| refs[h.candidate].finding(h))
                         .collect(),
-                    areas,
+                    areas: areas::along(&leg, area_hits, &area_refs, (port_m, starboard_m)),
                     overhead: overhead::along(overhead_hits, &overhead_refs, air_draft),
                     review,
                     coverage,
