@@ -15,6 +15,9 @@ use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
 use crate::grid::{Grid, Vessel};
 use crate::{convert, detached, guarded, Error};
 
+/// `Chart.check`'s `reconcile` default, 100 m in its Python signature, is the check's own.
+const _: () = assert!(check::DEFAULT_RECONCILE_M as u32 == 100);
+
 /// A decoded chart: one or more S-57 cells with their updates applied.
 #[pyclass(module = "encroute", frozen)]
 pub(crate) struct Chart {
@@ -162,10 +165,17 @@ impl Chart {
     /// Checks a route against the charts' vector geometry for `vessel`, as `plan check`
     /// does: `route` is a route file (GeoJSON, GPX, RTZ; `route_name` picks one of several)
     /// or a list of `(lat, lon)` waypoints. The corridor of a leg is its own XTDs (RTZ), else
-    /// `corridor`, else the vessel's clearance; `overlap` is `"best-scale"` or `"union"`.
-    /// Returns the report of `plan check --json` as a dict; its `findings` are flat records
-    /// for `pandas.DataFrame`.
-    #[pyo3(signature = (route, vessel, *, corridor = None, overlap = "best-scale", route_name = None))]
+    /// `corridor`, else the vessel's clearance; `overlap` is `"best-scale"` or `"union"`;
+    /// under best scale, dangers of smaller-scale cells with no danger of their class within
+    /// `reconcile` metres in the larger-scale cell over them are listed for review.
+    /// Returns the report of `plan check --json` as a dict (each leg's `dangers`, `areas`,
+    /// `overhead`, `review`, `coverage`); its `findings` are flat records for
+    /// `pandas.DataFrame`.
+    #[pyo3(signature = (route, vessel, *, corridor = None, overlap = "best-scale", route_name = None, reconcile = 100.0))]
+    // The arguments are the Python method's keyword arguments, one each. `reconcile`'s default
+    // is written out for Python's signature; the assertion beside the imports keeps it the
+    // check's.
+    #[allow(clippy::too_many_arguments)]
     fn check<'py>(
         &self,
         py: Python<'py>,
@@ -174,6 +184,7 @@ impl Chart {
         corridor: Option<f64>,
         overlap: &str,
         route_name: Option<String>,
+        reconcile: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
         let legs = if let Ok(path) = route.extract::<PathBuf>() {
             let mut options = ImportOptions::default();
@@ -198,7 +209,9 @@ impl Chart {
                 .into())
             }
         };
-        let mut options = check::CheckOptions::new(vessel.profile.clone()).with_overlap(overlap);
+        let mut options = check::CheckOptions::new(vessel.profile.clone())
+            .with_overlap(overlap)
+            .with_reconcile(reconcile);
         if let Some(c) = corridor {
             options = options.with_corridor(c);
         }

@@ -57,3 +57,28 @@ def test_the_military_practice_area_is_reported_with_what_it_restricts(
         chart.check(route, vessel(), overlap="widest")
     with pytest.raises(encroute.OptionError, match="at least two waypoints"):
         chart.check(route[:1], vessel())
+
+
+def test_the_bay_bridge_span_is_passed_under_with_its_clearance_and_margin(
+    chart: encroute.Chart,
+) -> None:
+    # Due south under the Chesapeake Channel spans (VERCLR 55.4 m).
+    route = [(38.9975, -76.3819), (38.9915, -76.3819)]
+    no_air = chart.check(route, vessel())
+    assert (no_air["clean"], no_air["severity"]) == (True, "warning")
+    under = no_air["legs"][0]["overhead"]
+    assert [(o["class"], o["rcid"], o["clearance_m"]) for o in under] == [
+        ("BRIDGE", 3223, 55.4),
+        ("BRIDGE", 3227, 55.4),
+    ]
+    low = encroute.Vessel(draft=2.5, ukc=0.5, clearance=30.0, air_draft=20.0)
+    ok = chart.check(route, low)
+    assert ok["severity"] == "information"
+    assert [o["margin_m"] for o in ok["legs"][0]["overhead"]] == [pytest.approx(35.4)] * 2
+    tall = encroute.Vessel(draft=2.5, ukc=0.5, clearance=30.0, air_draft=60.0)
+    stuck = chart.check(route, tall)
+    assert stuck["clean"] is False
+    kinds = {(f["kind"], f["rcid"]) for f in stuck["findings"]}
+    assert {("danger", 3223), ("overhead", 3223)} <= kinds
+    with pytest.raises(encroute.OptionError, match="matching danger"):
+        chart.check(route, vessel(), reconcile=-1.0)

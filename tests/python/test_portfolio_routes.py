@@ -9,7 +9,9 @@ largest-scale cell whose M_COVR CATCOV 1 coverage holds it (read with pyogrio, u
 as GDAL does; cells cancelled by an update are left out), and that part must not meet that
 cell's land, its depth or dredged areas shallower than the safety depth (or of unknown depth),
 or its obstructions, wrecks and rocks shallower than the safety depth (or of unknown depth).
-Every cell is read once.
+The route's `min_clearance_m` (the vector check's true clearance) is checked too: no danger
+GDAL gives of a governing cell lies nearer the route, and the danger it names is at that
+distance on GDAL's geometry, within 1 m. Every cell is read once.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import pyogrio.raw
 import pytest
 import shapely
 from shapely.geometry import LineString, shape
+import shapely.ops
 from shapely.ops import unary_union
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -148,12 +151,43 @@ def cells(cache: Path) -> dict[Path, Cell]:
 
 
 def route_line(charts: list[Path], start: tuple[float, float], goal: tuple[float, float],
-               out: Path, cache: Path) -> LineString:
+               out: Path, cache: Path) -> tuple[LineString, dict]:
+    """The planned route's line and its GeoJSON properties (the checked report)."""
     plan("route", *map(str, charts), "--from", f"{start[0]},{start[1]}", "--to", f"{goal[0]},{goal[1]}",
          "--draft", str(DRAFT), "--ukc", str(UKC), "--out", str(out), "--quiet", cache=cache)
-    line = shape(json.loads(out.read_text())["features"][0]["geometry"])
+    feature = json.loads(out.read_text())["features"][0]
+    line = shape(feature["geometry"])
     assert isinstance(line, LineString) and len(line.coords) >= 2
-    return line
+    return line, feature["properties"]
+
+
+def metres(a: shapely.Geometry, b: shapely.Geometry) -> float:
+    """The distance between two nearby geometries in metres: both in a local plane at their
+    nearest points, scaled by WGS-84's radii of curvature there (millimetres over a few km)."""
+    p, _ = shapely.ops.nearest_points(a, b)
+    lon0, lat0 = p.x, p.y
+    ae, e2 = 6378137.0, 0.00669437999014
+    w = 1 - e2 * math.sin(math.radians(lat0)) ** 2
+    east = ae / math.sqrt(w) * math.cos(math.radians(lat0)) * math.pi / 180
+    north = ae * (1 - e2) / w**1.5 * math.pi / 180
+
+    def local(g: shapely.Geometry) -> shapely.Geometry:
+        return shapely.transform(g, lambda xy: (xy - [lon0, lat0]) * [east, north])
+
+    return float(local(a).distance(local(b)))
+
+
+def named_danger(cell: Cell, danger: dict) -> shapely.Geometry:
+    """The danger `plan route` names, as GDAL reads it (only the shallow soundings of a
+    SOUNDG, which is a danger sounding by sounding)."""
+    names, fields, geometries = read(cell.path, danger["class"])
+    rcids = [int(r) for r in fields[names.index("RCID")]]
+    geometry = geometries[rcids.index(danger["rcid"])]
+    if danger["class"] == "SOUNDG":
+        shallow = [q for q in shapely.get_parts(geometry)
+                   if shapely.get_coordinates(q, include_z=True)[0][2] < SAFETY_DEPTH]
+        geometry = shapely.MultiPoint(shallow)
+    return geometry
 
 
 @pytest.mark.parametrize("name", list(ROUTES))
@@ -161,7 +195,7 @@ def test_every_leg_avoids_the_governing_cells_dangers(
     name: str, cells: dict[Path, Cell], cache: Path, tmp_path: Path
 ) -> None:
     charts, start, goal = ROUTES[name]
-    line = route_line(charts, start, goal, tmp_path / f"{name}.geojson", cache)
+    line, props = route_line(charts, start, goal, tmp_path / f"{name}.geojson", cache)
     (lon0, lat0), (lon1, lat1) = line.coords[0], line.coords[-1]
     assert math.dist((lat0, lon0), start) < 0.01 and math.dist((lat1, lon1), goal) < 0.01
     mine = set(base_cells(charts, cache))
@@ -169,6 +203,7 @@ def test_every_leg_avoids_the_governing_cells_dangers(
     ranked = sorted((c for p, c in cells.items() if p in mine and c.coverage.intersects(line)),
                     key=lambda c: (c.scale, c.name))
     governed: dict[str, float] = {}
+    parts: list[tuple[Cell, shapely.Geometry]] = []
     hits: list[str] = []
     for a, b in zip(line.coords, line.coords[1:]):
         remaining: shapely.Geometry = LineString([a, b])
@@ -179,6 +214,7 @@ def test_every_leg_avoids_the_governing_cells_dangers(
             if part.is_empty:
                 continue
             governed[cell.name] = governed.get(cell.name, 0.0) + part.length
+            parts.append((cell, part))
             for i in cell.index.query(part, predicate="intersects"):
                 layer, rcid, geometry = cell.dangers[i]
                 hits.append(f"leg {a}→{b} meets {layer} RCID {rcid} of {cell.name} "
@@ -187,6 +223,15 @@ def test_every_leg_avoids_the_governing_cells_dangers(
         assert remaining.is_empty or remaining.length < 1e-9, f"leg {a}→{b} leaves every coverage"
     assert not hits, f"{len(hits)} legs meet a danger: " + "; ".join(hits[:5])
     assert governed, "no cell governs the route"
+    # The true clearance: no danger GDAL gives of a governing cell (within about 2 km) is
+    # nearer than it, and the danger named is at that distance on GDAL's geometry.
+    clearance, danger = props["min_clearance_m"], props["nearest_danger"]
+    nearest = min((metres(part, cell.dangers[i][2])
+                   for cell, part in parts for i in cell.index.query(part.buffer(0.02))),
+                  default=math.inf)
+    assert clearance <= nearest + 1.0, (clearance, nearest)
+    cell = next(c for c in cells.values() if c.name == danger["cell"] and c.path in mine)
+    assert metres(line, named_danger(cell, danger)) == pytest.approx(clearance, abs=1.0), danger
     if name == "annapolis":
         # The harbour end lies in the 1:12,000 harbour cell, which governs it over the approach.
         assert {"US5MD1MC", "US4MD81M"} <= set(governed)
