@@ -36,7 +36,7 @@ depth 3 m, unknown depth dangerous, no air draft, default restricted-area policy
 - DEPARE, DRGARE: DRVAL1 < 3 m or unknown;
 - SOUNDG: each sounding shallower than 3 m is a danger of its own (GDAL's Z);
 - RESARE: RESTRN 7 (entry prohibited) or 14 (area to be avoided).
-Not mirrored, because they cannot apply here: BRIDGE, CBLOHD, PIPOHD (judged only with an air
+Not mirrored, because they cannot apply here: BRIDGE, CBLOHD, PIPOHD, CONVYR (judged only with an air
 draft, which the check is not given). Coverage (M_COVR) is not a danger and is not compared.
 
 Geometry, as `plan check` measures: a leg is a rhumb line (straight in World Mercator,
