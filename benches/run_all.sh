@@ -36,7 +36,9 @@ done
 
 # shellcheck disable=SC2086
 "$PY" benches/peers/peers.py --plan "$CARGO_TARGET_DIR/release/plan" ${PEERS_ARGS:-}
-# The route check against GDAL + shapely in Python (docs/BENCHMARKS.md, "Route check").
+# The route check (docs/BENCHMARKS.md, "Route check"): criterion in process, then against
+# GDAL + shapely in Python.
+cargo bench -p encroute-check --bench check 2>&1 | tee "$RESULTS/check-bench.txt"
 "$PY" benches/peers/check_peer.py --plan "$CARGO_TARGET_DIR/release/plan"
 "$PY" benches/peers/criterion_tables.py --run-summary "$start" "$uptime_start"
 echo "run_all: done in $(( $(date +%s) - start )) s; $(uptime)"
