@@ -13,6 +13,7 @@
 //!
 //! [`CellInfo::coverage`]: encroute_s57::CellInfo::coverage
 
+use encroute_grid::ScaleGroups;
 use encroute_s57::{AttributeCode, Chart, Geometry, LonLat, ObjectClass, Polygon};
 
 use crate::error::CheckError;
@@ -43,22 +44,14 @@ struct Quality<'a> {
 #[derive(Debug)]
 pub(crate) struct Governing<'a> {
     charts: &'a [&'a Chart],
-    groups: Vec<Vec<u16>>,
+    groups: ScaleGroups,
     covers: Vec<Cover<'a>>,
     qualities: Vec<Quality<'a>>,
 }
 
+/// A polygon's box (every finite vertex, holes included) as the check's array.
 fn polygon_bbox(p: &Polygon) -> Option<[f64; 4]> {
-    std::iter::once(&p.exterior)
-        .chain(&p.holes)
-        .flatten()
-        .filter(|q| q.lon.is_finite() && q.lat.is_finite())
-        .fold(None, |acc: Option<[f64; 4]>, q| {
-            Some(match acc {
-                None => [q.lon, q.lat, q.lon, q.lat],
-                Some([w, s, e, n]) => [w.min(q.lon), s.min(q.lat), e.max(q.lon), n.max(q.lat)],
-            })
-        })
+    p.bbox().map(|b| b.to_array())
 }
 
 impl<'a> Governing<'a> {
@@ -80,7 +73,7 @@ impl<'a> Governing<'a> {
                         covers.push(Cover {
                             chart: k,
                             cell: i,
-                            group: groups[k][i],
+                            group: groups.group(k, i),
                             polygon,
                             bbox,
                         });
@@ -115,11 +108,7 @@ impl<'a> Governing<'a> {
 
     /// The scale group of a cell (0, finest, for an index that names no cell).
     pub fn group(&self, chart: usize, cell: usize) -> u16 {
-        self.groups
-            .get(chart)
-            .and_then(|g| g.get(cell))
-            .copied()
-            .unwrap_or(0)
+        self.groups.group(chart, cell)
     }
 
     /// The coverage polygons of cells finer than `group` whose box meets `bbox`: where a

@@ -45,8 +45,8 @@ use crate::region::GridSpec;
 use crate::vessel::VesselProfile;
 use reach::Reach;
 use runs::Mode;
-pub use sources::scale_groups;
 use sources::{pick, Job};
+pub use sources::{scale_groups, ScaleGroups};
 
 /// Builds the navigability grid of `vessel` on `chart` over the region and cell size of
 /// `spec`. The work runs on rayon's global thread pool. The same as [`build_charts`] with

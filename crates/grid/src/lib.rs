@@ -94,7 +94,7 @@ pub use areas::{
 };
 pub use build::{
     build, build_charts, build_classified, build_optimistic, build_optimistic_classified,
-    scale_groups,
+    scale_groups, ScaleGroups,
 };
 pub use cause::{BlockCause, DangerCause};
 pub use danger_set::{ClassifiedDanger, DangerSet};

@@ -18,8 +18,8 @@ use crate::vessel::VesselProfile;
 pub(super) struct Job<'a> {
     pub charts: &'a [&'a Chart],
     pub lay: Layout,
-    /// Scale group of every chart cell: `groups[chart][cell]`, 0 = largest scale.
-    groups: Vec<Vec<u16>>,
+    /// Scale group of every chart cell, 0 = largest scale.
+    groups: ScaleGroups,
 }
 
 impl<'a> Job<'a> {
@@ -54,11 +54,7 @@ impl<'a> Job<'a> {
     /// The scale group of cell `cell` of chart `chart` (0, finest, for a cell index that
     /// names no cell: its dangers then apply wherever there is coverage).
     pub fn group(&self, chart: usize, cell: usize) -> u16 {
-        self.groups
-            .get(chart)
-            .and_then(|g| g.get(cell))
-            .copied()
-            .unwrap_or(0)
+        self.groups.group(chart, cell)
     }
 
     /// Every coverage polygon of every chart cell that may touch the grid (`reach`), in grid
@@ -96,14 +92,14 @@ fn scale_key(scale: u32) -> u32 {
     }
 }
 
-/// The scale group of every chart cell, `groups[chart][cell]`: the rank of its compilation
+/// The scale group of every chart cell ([`ScaleGroups::group`]): the rank of its compilation
 /// scale among the distinct scales of all the charts, largest scale (smallest CSCL
 /// denominator) first as 0, an unknown scale (0) last. Cells of one scale share a group. This
 /// is the ranking by which the grid lets the largest-scale cell govern where cells overlap.
 ///
 /// # Errors
 /// [`GridError::TooLarge`] for cells of 65,535 or more distinct scales.
-pub fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
+pub fn scale_groups(charts: &[&Chart]) -> Result<ScaleGroups, GridError> {
     let mut scales: Vec<u32> = charts
         .iter()
         .flat_map(|c| &c.cells)
@@ -123,10 +119,31 @@ pub fn scale_groups(charts: &[&Chart]) -> Result<Vec<Vec<u16>>, GridError> {
         // cannot fail: every scale is in `scales`, which has fewer than u16::MAX entries.
         scales.binary_search(&scale_key(s)).unwrap_or(0) as u16
     };
-    Ok(charts
-        .iter()
-        .map(|c| c.cells.iter().map(|cell| group(cell.scale)).collect())
-        .collect())
+    Ok(ScaleGroups {
+        groups: charts
+            .iter()
+            .map(|c| c.cells.iter().map(|cell| group(cell.scale)).collect())
+            .collect(),
+    })
+}
+
+/// The scale group of every cell of some charts ([`scale_groups`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScaleGroups {
+    /// `groups[chart][cell]`.
+    groups: Vec<Vec<u16>>,
+}
+
+impl ScaleGroups {
+    /// The scale group of cell `cell` of chart `chart`, 0 for the largest scale (and for an
+    /// index that names no cell: its dangers then apply wherever there is coverage).
+    pub fn group(&self, chart: usize, cell: usize) -> u16 {
+        self.groups
+            .get(chart)
+            .and_then(|g| g.get(cell))
+            .copied()
+            .unwrap_or(0)
+    }
 }
 
 /// The box of the exteriors of every coverage polygon of the charts.
