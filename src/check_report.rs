@@ -224,18 +224,22 @@ pub fn check_json(check: &RouteCheck) -> Value {
 }
 
 fn danger_line(d: &DangerFinding) -> String {
+    finding_line("DANGER", d, &d.why)
+}
+
+/// A danger's line: `tag`, where it is against the leg, and `what` about it.
+fn finding_line(tag: &str, d: &DangerFinding, what: &str) -> String {
     let place = if d.crossed {
         "crossed".to_string()
     } else {
         format!("{:.1} m to {}", d.distance_m, side_name(d.side))
     };
     format!(
-        "  DANGER  {} RCID {} in {}, {place} at {}: {}",
+        "  {tag:<8}{} RCID {} in {}, {place} at {}: {what}",
         d.class,
         d.rcid,
         d.cell,
         Position(d.on_danger),
-        d.why
     )
 }
 
@@ -271,20 +275,7 @@ fn review_what(r: &ReviewFinding) -> String {
 }
 
 fn review_line(r: &ReviewFinding) -> String {
-    let d = &r.danger;
-    let place = if d.crossed {
-        "crossed".to_string()
-    } else {
-        format!("{:.1} m to {}", d.distance_m, side_name(d.side))
-    };
-    format!(
-        "  review  {} RCID {} in {}, {place} at {}: {}",
-        d.class,
-        d.rcid,
-        d.cell,
-        Position(d.on_danger),
-        review_what(r)
-    )
+    finding_line("review", &r.danger, &review_what(r))
 }
 
 /// An overhead crossing in words: `"bridge, vertical clearance VERCLR 12 m, 4 m above the air

@@ -373,17 +373,24 @@ pub(crate) struct PortfolioRoute {
     env: Arc<Env>,
     vessel: VesselProfile,
     overview: OnceLock<Overview>,
+    /// The report, checked once on first use.
+    report: OnceLock<encroute::report::RouteReport>,
 }
 
 impl PortfolioRoute {
     /// The route's report with its vector check against the portfolio's cells around it
     /// ([`PortfolioEnvironment::report`]), as `plan route DIR` gives it.
+    /// The check runs once; later calls return its report.
     fn report(&self, py: Python<'_>) -> PyResult<encroute::report::RouteReport> {
+        if let Some(r) = self.report.get() {
+            return Ok(r.clone());
+        }
         let (env, route) = (Arc::clone(&self.env), Arc::clone(&self.route));
         let vessel = self.vessel.clone();
-        Ok(detached(py, move || {
+        let report = detached(py, move || {
             Ok(with_vessel(&env, &vessel, |e| e.report(&route))?)
-        })?)
+        })?;
+        Ok(self.report.get_or_init(|| report).clone())
     }
 
     fn new(route: voyage::PortfolioRoute, env: Arc<Env>, vessel: VesselProfile) -> Self {
@@ -397,6 +404,7 @@ impl PortfolioRoute {
             env,
             vessel,
             overview: OnceLock::new(),
+            report: OnceLock::new(),
         }
     }
 
@@ -448,14 +456,7 @@ impl PortfolioRoute {
     /// against the portfolio's cells around the route.
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (env, route, vessel) = (
-            Arc::clone(&self.env),
-            Arc::clone(&self.route),
-            self.vessel.clone(),
-        );
-        let report = detached(py, move || {
-            Ok(with_vessel(&env, &vessel, |e| e.report(&route))?)
-        })?;
+        let report = self.report(py)?;
         metrics_dict(py, &report)
     }
 

@@ -1,7 +1,7 @@
 //! `Route`: a planned route, its metrics and its exports (GeoJSON, GPX, RTZ, MCAP, PNG).
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use encroute::export::{self, geojson, gpx, mcap, png, rtz, RouteMeta};
 use encroute::grid::{dangers, NavGrid, VesselProfile};
@@ -193,18 +193,25 @@ pub(crate) struct Route {
     grid: Arc<NavGrid>,
     chart: Option<Arc<s57::Chart>>,
     exports: Exports,
+    /// The report, checked once on first use.
+    report: OnceLock<RouteReport>,
 }
 
 impl Route {
     /// The route's report: checked against the chart it was planned on (the true clearance,
-    /// the areas on the way), or the grid's figures alone for a grid made from arrays.
+    /// the areas on the way), or the grid's figures alone for a grid made from arrays. The
+    /// check runs once; later calls return its report.
     fn report(&self) -> Result<RouteReport, Error> {
-        Ok(match (&self.chart, &self.exports.vessel) {
+        if let Some(r) = self.report.get() {
+            return Ok(r.clone());
+        }
+        let report = match (&self.chart, &self.exports.vessel) {
             (Some(chart), Some(vessel)) => {
                 RouteReport::checked(&self.route, &[chart.as_ref()], vessel)?
             }
             _ => RouteReport::of(&self.route),
-        })
+        };
+        Ok(self.report.get_or_init(|| report).clone())
     }
 
     pub(crate) fn new(
@@ -222,6 +229,7 @@ impl Route {
             route,
             grid,
             chart,
+            report: OnceLock::new(),
         }
     }
 
