@@ -49,7 +49,8 @@ pub struct AreaFinding {
     /// enters it, if crossed), metres.
     pub along_m: f64,
     /// How the leg's course lies against the area's direction of traffic flow, for an area that
-    /// has one ([`traffic_flow`]); `None` for any other area. The course is the leg's where it
+    /// has one ([`traffic_flow`]) and that the leg enters; `None` for any other area and for a
+    /// lane the leg only passes within its corridor. The course is the leg's where it
     /// meets the area ([`along_m`](Self::along_m)): an orthodrome's turns along it.
     pub lane: Option<LaneHeading>,
 }
@@ -109,7 +110,11 @@ impl AreaRef {
             distance_m: hit.distance_m,
             side: hit.side,
             along_m: hit.along_m,
-            lane: traffic_flow(&self.area).and_then(|o| lane_heading(o, course)),
+            // Only a lane the leg enters is sailed along, across or against; one it passes
+            // beside is kept clear of (Rule 10 (j)), whatever the course.
+            lane: traffic_flow(&self.area)
+                .filter(|_| hit.crossed)
+                .and_then(|o| lane_heading(o, course)),
         }
     }
 }

@@ -21,8 +21,8 @@
 //!   separation schemes, restricted and military practice areas, cable areas, anchorages, …)
 //!   the leg crosses or passes within its corridor, in order along the leg: its class, RCID,
 //!   cell, kind, what it means to a mariner, whether it is crossed, its distance and side, and
-//!   for an area with a direction of traffic flow (a traffic lane, a one-way route part) how
-//!   the leg's course lies against it ([`AreaFinding`]); the same overlap policy as the
+//!   for an area with a direction of traffic flow (a traffic lane, a one-way route part) that
+//!   the leg enters, how the leg's course lies against it ([`AreaFinding`]); the same overlap policy as the
 //!   dangers applies;
 //! - every **overhead structure** the leg passes under (bridges, overhead cables and
 //!   pipelines, conveyors) with its charted vertical clearance and what is left of it above

@@ -248,8 +248,8 @@ impl RouteCheck {
             .flat_map(|l| l.areas.iter().map(move |a| (l.index, a)))
     }
 
-    /// The areas whose direction of traffic flow a leg runs against (a traffic lane sailed the
-    /// wrong way), leg by leg: warnings like every area, listed apart because COLREG Rule 10
+    /// The areas a leg enters and whose direction of traffic flow it runs against (a traffic
+    /// lane sailed the wrong way), leg by leg: warnings like every area, listed apart because COLREG Rule 10
     /// forbids it.
     pub fn against_lanes(&self) -> impl Iterator<Item = (usize, &AreaFinding)> + '_ {
         self.areas().filter(|(_, a)| a.is_against())

@@ -338,3 +338,18 @@ fn a_great_circle_leg_is_judged_by_its_course_where_it_meets_the_lane() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_leg_beside_a_lane_the_wrong_way_is_not_against_it() {
+    let s = scheme();
+    // 20 m outside the north-east lane's outer boundary, heading 225°: the lane and the
+    // boundary lie within the 30 m corridor, but the leg never enters the lane, so it keeps
+    // clear of the scheme rather than sailing against it.
+    let report = run(&s.chart, &[(3000.0, 2520.0), (-3000.0, 2520.0)]);
+    let lane = find(&report, 0, s.north_east);
+    assert!(!lane.crossed, "{lane:?}");
+    assert!((lane.distance_m - 20.0).abs() < 0.5, "{}", lane.distance_m);
+    assert_eq!(lane.lane, None);
+    assert_eq!(find(&report, 0, s.boundaries[0]).lane, None);
+    assert_eq!(report.against_lanes().count(), 0);
+}

@@ -49,13 +49,14 @@ pub struct Metrics {
 /// Geodesic length of a polyline on WGS-84, metres.
 pub fn geodesic_length_m(points: &[LonLat]) -> f64 {
     let g = Geodesic::wgs84();
+    // A fold from +0: `sum` of no legs is −0.0, which prints as "-0.00 NM".
     points
         .windows(2)
         .map(|p| {
             let s: f64 = g.inverse(p[0].lat, p[0].lon, p[1].lat, p[1].lon);
             s
         })
-        .sum()
+        .fold(0.0, |total, s| total + s)
 }
 
 /// Heading changes along a polyline: the number above [`TURN_THRESHOLD_DEG`] and the sum of
@@ -327,6 +328,19 @@ mod tests {
             dlat: 0.001,
         };
         NavGrid::from_mask(frame, w, h, &mask).unwrap()
+    }
+
+    #[test]
+    fn a_route_of_one_point_has_a_length_of_plus_zero() {
+        let one = [LonLat::new(-76.4, 38.9)];
+        for pts in [&one[..], &[]] {
+            let m = geodesic_length_m(pts);
+            assert!(m == 0.0 && m.is_sign_positive(), "{m}");
+        }
+        assert_eq!(
+            format!("{:.2}", geodesic_length_m(&one) / METRES_PER_NM),
+            "0.00"
+        );
     }
 
     #[test]
