@@ -430,7 +430,7 @@ pub fn check_text(check: &RouteCheck) -> String {
         );
     }
     let dangers = check.dangers().count();
-    let uncovered = check.legs.iter().flat_map(|l| l.uncovered()).count();
+    let uncovered = check.uncovered().count();
     if check.is_clean() {
         let _ = writeln!(
             s,

@@ -226,11 +226,16 @@ impl RouteReport {
         charts: &[&Chart],
         vessel: &VesselProfile,
     ) -> Result<Self, crate::Error> {
-        let report = Self::of(route);
-        Ok(match check_planned(route, charts, vessel)? {
-            Some(check) => report.with_check(&check),
-            None => report,
-        })
+        Ok(Self::of(route).with_check_if(check_planned(route, charts, vessel)?.as_ref()))
+    }
+
+    /// [`with_check`](Self::with_check) when there is a check (a route of one waypoint has
+    /// none), else the report as it is.
+    pub fn with_check_if(self, check: Option<&RouteCheck>) -> Self {
+        match check {
+            Some(c) => self.with_check(c),
+            None => self,
+        }
     }
 
     /// The same report with what the vector route check found: the true clearance, the

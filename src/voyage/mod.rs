@@ -169,10 +169,7 @@ impl PortfolioEnvironment {
     /// [`RouteReport::checked`](crate::report::RouteReport::checked).
     pub fn report(&self, route: &PortfolioRoute) -> Result<crate::report::RouteReport, Error> {
         let report = crate::report::RouteReport::of(&route.to_route());
-        Ok(match self.check_planned(route)? {
-            Some(check) => report.with_check(&check),
-            None => report,
-        })
+        Ok(report.with_check_if(self.check_planned(route)?.as_ref()))
     }
 
     /// The vector route check of a route planned on this portfolio, for this vessel

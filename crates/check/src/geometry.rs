@@ -309,15 +309,13 @@ impl LegPath {
                 along_m,
             });
         }
-        let bbox = chunks.iter().map(|c| c.bbox).fold(
-            [
-                f64::INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-            ],
-            |[w, s, e, n], b| [w.min(b[0]), s.min(b[1]), e.max(b[2]), n.max(b[3])],
-        );
+        let empty = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let bbox = chunks.iter().map(|c| c.bbox).fold(empty, union);
         Ok(Self {
             chunks,
             length_m: along,
@@ -352,6 +350,16 @@ pub(crate) fn grow(bbox: [f64; 4], m: f64) -> [f64; 4] {
 }
 
 /// Whether two `[west, south, east, north]` boxes meet (closed).
+/// The smallest `[west, south, east, north]` box holding both.
+pub(crate) fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0].min(b[0]),
+        a[1].min(b[1]),
+        a[2].max(b[2]),
+        a[3].max(b[3]),
+    ]
+}
+
 pub(crate) fn meets(a: &[f64; 4], b: &[f64; 4]) -> bool {
     a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3]
 }

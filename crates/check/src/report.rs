@@ -219,6 +219,13 @@ impl RouteCheck {
             .unwrap_or(Severity::Information)
     }
 
+    /// Every part of a leg outside every chart's coverage, leg by leg.
+    pub fn uncovered(&self) -> impl Iterator<Item = (usize, &CoveragePart)> + '_ {
+        self.legs
+            .iter()
+            .flat_map(|l| l.uncovered().map(move |p| (l.index, p)))
+    }
+
     /// Every danger to review (see [`LegCheck::review`]), leg by leg.
     pub fn review(&self) -> impl Iterator<Item = (usize, &ReviewFinding)> + '_ {
         self.legs

@@ -26,11 +26,12 @@ use encroute_s57::{Chart, Geometry, LonLat, ObjectClass};
 use rayon::prelude::*;
 
 use crate::dangers::classify;
+use crate::dangers::DangerRef;
 use crate::error::{CheckError, CheckLength};
-use crate::geometry::{grow, meets, polygon_holds, LegPath};
+use crate::geometry::{grow, meets, polygon_holds, union, LegPath};
 use crate::governing::Governing;
 use crate::near::{near_leg, Candidate, RoutePath, Shape};
-use crate::report::{DangerFinding, ReviewFinding};
+use crate::report::ReviewFinding;
 use crate::route::Route;
 
 /// The distance within which a danger of the larger-scale cell matches one of a smaller-scale
@@ -202,14 +203,7 @@ pub(crate) fn review(
         .legs
         .iter()
         .map(|l| l.bbox)
-        .reduce(|a, b| {
-            [
-                a[0].min(b[0]),
-                a[1].min(b[1]),
-                a[2].max(b[2]),
-                a[3].max(b[3]),
-            ]
-        })
+        .reduce(union)
         .map(|b| grow(b, reach));
     let found = find(charts, sets, governing, reconcile_m, around);
     let cands: Vec<Candidate<'_>> = found.iter().map(|(_, s)| Candidate::new(*s)).collect();
@@ -221,21 +215,15 @@ pub(crate) fn review(
                 .filter(|h| h.within(port_m, starboard_m))
                 .map(|h| {
                     let u = &found[h.candidate].0;
+                    let danger = DangerRef {
+                        chart: u.chart,
+                        feature_index: u.feature,
+                        feature: &charts[u.chart].features[u.feature],
+                        cell: u.cell.clone(),
+                        why: u.why.clone(),
+                    };
                     ReviewFinding {
-                        danger: DangerFinding {
-                            chart: u.chart,
-                            feature: u.feature,
-                            class: u.class,
-                            rcid: u.rcid,
-                            cell: u.cell.clone(),
-                            why: u.why.clone(),
-                            distance_m: h.distance_m,
-                            crossed: h.crossed,
-                            side: h.side,
-                            on_danger: h.on_feature,
-                            on_leg: h.on_leg,
-                            along_m: h.along_m,
-                        },
+                        danger: danger.finding(h),
                         under: u.under.clone(),
                     }
                 })

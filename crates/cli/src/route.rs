@@ -429,14 +429,6 @@ pub fn route_text(route: &Route, report: &RouteReport) -> String {
     s
 }
 
-/// The report with what the vector check found, when there was a leg to check.
-pub fn with_check(report: RouteReport, check: Option<&RouteCheck>) -> RouteReport {
-    match check {
-        Some(c) => report.with_check(c),
-        None => report,
-    }
-}
-
 /// `--check` on a route that is not clean: prints the check (its JSON with `--json`, nothing
 /// with `-q`) and fails with exit code 7 before any file is written.
 pub fn refuse_unclean(
@@ -457,7 +449,7 @@ pub fn refuse_unclean(
     }
     out.flush().or_exit(Exit::Output)?;
     let dangers = c.dangers().count();
-    let uncovered = c.legs.iter().flat_map(|l| l.uncovered()).count();
+    let uncovered = c.uncovered().count();
     Err(Failure::msg(
         Exit::NotClean,
         format!(
@@ -507,7 +499,7 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
             .map_err(|e| Failure::msg(e.fault().into(), e))?
     };
     refuse_unclean(args, check.as_ref(), ctx)?;
-    let report = with_check(RouteReport::of(&route), check.as_ref());
+    let report = RouteReport::of(&route).with_check_if(check.as_ref());
     let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
         .with_report(report.clone());
     let outputs = Outputs {

@@ -19,7 +19,7 @@ use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::route::{
     grid_failure, grid_json_of, planner_failure, print_check, refuse_unclean, route_name,
-    route_text, with_check, with_check_json, RouteArgs,
+    route_text, with_check_json, RouteArgs,
 };
 use encroute::numbers::thousands;
 
@@ -84,7 +84,7 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
         env.check_planned(&route).map_err(failure)?
     };
     refuse_unclean(args, check.as_ref(), ctx)?;
-    let report = with_check(RouteReport::of(&route.to_route()), check.as_ref());
+    let report = RouteReport::of(&route.to_route()).with_check_if(check.as_ref());
     let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
         .with_report(report.clone());
     let flat = route.to_route();
