@@ -14,7 +14,7 @@
 //! are kept, and for an area the mask's own edges inside the area bound what is left of it.
 //! See [`geometry`](crate::geometry) for the shapes and the accuracy.
 
-use encroute_s57::{Geometry, LonLat, Polygon};
+use encroute_s57::{BBox, Geometry, LonLat, Polygon};
 use rayon::prelude::*;
 
 use crate::error::CheckError;
@@ -45,34 +45,31 @@ pub struct Candidate<'a> {
     pub mask: Vec<&'a Polygon>,
 }
 
+impl<'a> Shape<'a> {
+    /// Its vertices in order: the point, each sounding's position, each chain's or each ring's
+    /// (exterior, then holes) positions.
+    pub(crate) fn vertices(self) -> Box<dyn Iterator<Item = LonLat> + 'a> {
+        match self {
+            Shape::Point(p) => Box::new(std::iter::once(p)),
+            Shape::Geometry(Geometry::Point(p)) => Box::new(std::iter::once(*p)),
+            Shape::Geometry(Geometry::Soundings(s)) => {
+                Box::new(s.iter().map(|s| LonLat::new(s.lon, s.lat)))
+            }
+            Shape::Geometry(Geometry::Line(chains)) => Box::new(chains.iter().flatten().copied()),
+            Shape::Geometry(Geometry::Area(polys)) => {
+                Box::new(polys.iter().flat_map(rings).flatten().copied())
+            }
+            Shape::Geometry(Geometry::None) => Box::new(std::iter::empty()),
+        }
+    }
+}
+
 impl<'a> Candidate<'a> {
     /// A candidate of this shape, its box computed from its finite vertices, with no mask.
     pub fn new(shape: Shape<'a>) -> Self {
-        let mut pts: Vec<LonLat> = Vec::new();
-        match shape {
-            Shape::Point(p) => pts.push(p),
-            Shape::Geometry(Geometry::Point(p)) => pts.push(*p),
-            Shape::Geometry(Geometry::Soundings(s)) => {
-                pts.extend(s.iter().map(|s| LonLat::new(s.lon, s.lat)))
-            }
-            Shape::Geometry(Geometry::Line(chains)) => pts.extend(chains.iter().flatten()),
-            Shape::Geometry(Geometry::Area(polys)) => {
-                pts.extend(polys.iter().flat_map(rings).flatten())
-            }
-            Shape::Geometry(Geometry::None) => {}
-        }
-        let bbox = pts
-            .iter()
-            .filter(|p| p.lon.is_finite() && p.lat.is_finite())
-            .fold(None, |acc: Option<[f64; 4]>, p| {
-                Some(match acc {
-                    None => [p.lon, p.lat, p.lon, p.lat],
-                    Some([w, s, e, n]) => [w.min(p.lon), s.min(p.lat), e.max(p.lon), n.max(p.lat)],
-                })
-            });
         Self {
             shape,
-            bbox,
+            bbox: BBox::of_points(shape.vertices()).map(|b| b.to_array()),
             mask: Vec::new(),
         }
     }

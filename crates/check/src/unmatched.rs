@@ -236,25 +236,6 @@ fn is_point(shape: Shape<'_>) -> bool {
     matches!(shape, Shape::Point(_) | Shape::Geometry(Geometry::Point(_)))
 }
 
-/// The vertices of a shape, in order.
-fn vertices<'s>(shape: &'s Shape<'_>) -> Box<dyn Iterator<Item = LonLat> + 's> {
-    match shape {
-        Shape::Point(p) | Shape::Geometry(Geometry::Point(p)) => Box::new(std::iter::once(*p)),
-        Shape::Geometry(Geometry::Soundings(s)) => {
-            Box::new(s.iter().map(|s| LonLat::new(s.lon, s.lat)))
-        }
-        Shape::Geometry(Geometry::Line(chains)) => Box::new(chains.iter().flatten().copied()),
-        Shape::Geometry(Geometry::Area(polys)) => Box::new(
-            polys
-                .iter()
-                .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-                .flatten()
-                .copied(),
-        ),
-        Shape::Geometry(_) => Box::new(std::iter::empty()),
-    }
-}
-
 /// The first vertex of the danger under the coverage of a cell finer than its own, with that
 /// cell (chart, cell).
 fn under_finer(
@@ -264,7 +245,8 @@ fn under_finer(
     shape: Shape<'_>,
 ) -> Option<(LonLat, (usize, usize))> {
     let own = governing.group(chart, cell);
-    vertices(&shape)
+    shape
+        .vertices()
         .filter(|p| p.lon.is_finite() && p.lat.is_finite())
         .find_map(|p| {
             let (kc, c) = governing.at(p)?;
@@ -299,7 +281,8 @@ fn matched(p: &Probe<'_>, same: &[Candidate<'_>], distance_m: f64) -> bool {
             .any(|c| c.windows(2).any(|w| edge_meets(w[0], w[1]))),
         Shape::Geometry(Geometry::Area(polys)) => {
             let inside = near.iter().any(|c| {
-                vertices(&c.shape)
+                c.shape
+                    .vertices()
                     .next()
                     .is_some_and(|v| polys.iter().any(|poly| polygon_holds(poly, v)))
             });
