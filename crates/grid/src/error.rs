@@ -89,6 +89,10 @@ pub enum GridArray {
     ReasonCells,
     /// The caller's own weights.
     Weights,
+    /// The rules' cost factors ([`RuleCosts::with_factors`](crate::costs::RuleCosts::with_factors)).
+    CostFactors,
+    /// The lanes' traffic directions ([`RuleCosts::with_lanes`](crate::costs::RuleCosts::with_lanes)).
+    LaneDirections,
 }
 
 /// How arrays fail to match a grid's shape ([`GridError::Shape`]).
@@ -151,6 +155,14 @@ impl fmt::Display for ShapeKind {
                     GridArray::Weights => write!(
                         f,
                         "{len} weights were given for a grid of {width} × {height} = {n} cells"
+                    ),
+                    GridArray::CostFactors => write!(
+                        f,
+                        "{len} cost factors were given for a grid of {width} × {height} = {n} cells"
+                    ),
+                    GridArray::LaneDirections => write!(
+                        f,
+                        "{len} lane directions were given for a grid of {width} × {height} = {n} cells"
                     ),
                 }
             }
@@ -284,6 +296,15 @@ pub enum InputKind {
         /// Its weight.
         weight: f32,
     },
+    /// A cell's rule cost factor is not a finite number above 0.
+    CostFactor {
+        /// Row of the cell.
+        row: u32,
+        /// Column of the cell.
+        col: u32,
+        /// Its factor.
+        factor: f32,
+    },
     /// A free cell names a reason (only a blocked cell has one).
     ReasonOnFreeCell {
         /// Row of the cell.
@@ -356,6 +377,10 @@ impl fmt::Display for InputKind {
             InputKind::Weight { row, col, weight } => write!(
                 f,
                 "the weight of the free cell at row {row}, column {col} is {weight}; every free cell needs a finite weight of at least 1"
+            ),
+            InputKind::CostFactor { row, col, factor } => write!(
+                f,
+                "the cost factor of the cell at row {row}, column {col} is {factor}; every cost factor must be a finite number above 0"
             ),
             InputKind::ReasonOnFreeCell { row, col, reason } => write!(
                 f,

@@ -78,6 +78,7 @@ pub mod areas;
 mod build;
 pub mod cause;
 mod clearance;
+pub mod costs;
 mod coverage;
 pub mod danger_set;
 pub mod dangers;
@@ -97,6 +98,7 @@ pub use build::{
     scale_groups, ScaleGroups,
 };
 pub use cause::{BlockCause, DangerCause};
+pub use costs::{lane_factor, RuleCosts};
 pub use danger_set::{ClassifiedDanger, DangerSet};
 pub use dangers::{
     dangers, dangers_of, vertical_clearance, ChartDanger, Danger, DangerRule, DangerShape,

@@ -12,6 +12,7 @@ use encroute_s57::LonLat;
 use rayon::prelude::*;
 
 use crate::cause::BlockCause;
+use crate::costs::RuleCosts;
 use crate::error::{GridArray, GridError, InputKind, ShapeKind, TooLargeKind};
 use crate::projection::{metres_per_degree, LocalProjection};
 
@@ -136,6 +137,8 @@ pub struct NavGrid {
     cell_h_m: f64,
     /// The caller's own weights, row-major (infinity for blocked cells), when given.
     custom_weights: Option<Vec<f32>>,
+    /// What the rules (area policy, comfort distance, traffic lanes) add to move costs.
+    costs: RuleCosts,
 }
 
 impl NavGrid {
@@ -218,6 +221,7 @@ impl NavGrid {
             cell_w_m,
             cell_h_m,
             custom_weights: None,
+            costs: RuleCosts::none(),
         })
     }
 
@@ -259,6 +263,7 @@ impl NavGrid {
             cell_w_m,
             cell_h_m,
             custom_weights: None,
+            costs: RuleCosts::none(),
         })
     }
 
@@ -408,6 +413,34 @@ impl NavGrid {
     #[inline]
     pub fn custom_weights(&self) -> Option<&[f32]> {
         self.custom_weights.as_deref()
+    }
+
+    /// What the rules add to the cost of a move into each cell ([`RuleCosts`]: a factor per
+    /// cell and the traffic direction of lane cells; none by default).
+    #[inline]
+    pub fn rule_costs(&self) -> &RuleCosts {
+        &self.costs
+    }
+
+    /// The same grid with these rule costs (see [`crate::costs`] for how they combine with the
+    /// safety weights).
+    ///
+    /// # Errors
+    /// [`GridError::Shape`] when the costs were made for another number of cells.
+    pub fn with_rule_costs(mut self, costs: RuleCosts) -> Result<Self, GridError> {
+        let len = costs.cells().unwrap_or(self.cells.len());
+        if len != self.cells.len() {
+            return Err(GridError::Shape {
+                kind: ShapeKind::Cells {
+                    array: GridArray::CostFactors,
+                    len,
+                    width: self.width,
+                    height: self.height,
+                },
+            });
+        }
+        self.costs = costs;
+        Ok(self)
     }
 
     /// Why the cell at `index` is blocked, when known.
