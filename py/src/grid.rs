@@ -3,8 +3,8 @@
 use std::sync::Arc;
 
 use encroute::grid::{
-    BlockCause, Cell, Frame, GridError, LocalProjection, NavGrid, RestrictedAreas, ShapeKind,
-    TooLargeKind, VesselProfile,
+    AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, LocalProjection,
+    NavGrid, ShapeKind, TooLargeKind, VesselProfile,
 };
 use encroute::planner::{Algorithm, LonLat, PlanOptions, Planner};
 use encroute::s57;
@@ -28,12 +28,64 @@ pub(crate) struct Vessel {
     pub(crate) profile: VesselProfile,
 }
 
-fn restricted_name(r: RestrictedAreas) -> &'static str {
-    match r {
-        RestrictedAreas::Ignore => "ignore",
-        RestrictedAreas::ProhibitedOrAvoided => "prohibited-or-avoided",
-        RestrictedAreas::AlsoEntryRestricted => "also-entry-restricted",
+/// The area policy of `avoid`, `allow` and `prefer` (class acronyms or `RESTRN=N`; `prefer`
+/// also `"routes"`); a selector in two lists is refused.
+fn area_policy(avoid: &[String], allow: &[String], prefer: &[String]) -> Result<AreaPolicy, Error> {
+    let sel = |s: &String| {
+        s.parse::<AreaSelector>()
+            .map_err(|e| Error::Option(e.to_string()))
+    };
+    let mut seen: Vec<AreaSelector> = Vec::new();
+    let mut once = |s: AreaSelector| {
+        if seen.contains(&s) {
+            return Err(Error::Option(format!(
+                "{s} is given in two of avoid_areas, allow_areas and prefer_areas; give it once"
+            )));
+        }
+        seen.push(s);
+        Ok(s)
+    };
+    let mut p = AreaPolicy::new();
+    for s in avoid {
+        p = p.avoid(once(sel(s)?)?);
     }
+    for s in allow {
+        p = p.allow(once(sel(s)?)?);
+    }
+    for s in prefer {
+        if s.trim().eq_ignore_ascii_case("routes") {
+            p = p.prefer_routes();
+            continue;
+        }
+        p = match once(sel(s)?)? {
+            AreaSelector::Class(c) => p.prefer(c).map_err(|e| Error::Option(e.to_string()))?,
+            other => {
+                return Err(Error::Option(format!(
+                    "{other} cannot be preferred: only the charted routes can"
+                )))
+            }
+        };
+    }
+    Ok(p)
+}
+
+/// A list of strings as Python prints it: `['MARCUL', 'RESTRN=8']`.
+fn py_list(items: &[String]) -> String {
+    let quoted: Vec<String> = items.iter().map(|s| format!("'{s}'")).collect();
+    format!("[{}]", quoted.join(", "))
+}
+
+/// The overrides of `p` that do `what` ("avoid", "allow" or "prefer"), as given.
+fn overrides_of(p: &AreaPolicy, what: &str) -> Vec<String> {
+    p.overrides()
+        .iter()
+        .filter(|(_, a)| match a {
+            AreaAction::Block => what == "avoid",
+            AreaAction::Factor(x) if *x == 1.0 => what == "allow",
+            AreaAction::Factor(_) => what == "prefer",
+        })
+        .map(|(s, _)| s.to_string())
+        .collect()
 }
 
 fn length(name: &str, v: f64) -> Result<f64, Error> {
@@ -51,31 +103,29 @@ impl Vessel {
     /// A vessel of `draft` metres keeping `ukc` metres under the keel and `clearance` metres
     /// from every danger; with `air_draft`, bridges and overhead cables lower than that block.
     /// `unknown_depth_dangerous`: whether depths the chart does not give block.
-    /// `restricted`: `"ignore"`, `"prohibited-or-avoided"` (RESTRN 7, 14) or
-    /// `"also-entry-restricted"` (and RESTRN 8).
+    /// `avoid_areas`, `allow_areas`, `prefer_areas`: overrides of the area policy (S-57 class
+    /// acronyms or `"RESTRN=N"`; `prefer_areas` also `"routes"`). `zoc_margin`: raise the
+    /// safety depth by each zone of confidence's depth uncertainty. `comfort`: comfort
+    /// distance in metres.
     #[new]
     #[pyo3(signature = (draft, ukc = 0.0, clearance = 0.0, air_draft = None, *,
-                        unknown_depth_dangerous = true, restricted = "prohibited-or-avoided"))]
+                        unknown_depth_dangerous = true, avoid_areas = Vec::new(),
+                        allow_areas = Vec::new(), prefer_areas = Vec::new(),
+                        zoc_margin = false, comfort = 0.0))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         draft: f64,
         ukc: f64,
         clearance: f64,
         air_draft: Option<f64>,
         unknown_depth_dangerous: bool,
-        restricted: &str,
+        avoid_areas: Vec<String>,
+        allow_areas: Vec<String>,
+        prefer_areas: Vec<String>,
+        zoc_margin: bool,
+        comfort: f64,
     ) -> PyResult<Self> {
-        let restricted = match restricted {
-            "ignore" => RestrictedAreas::Ignore,
-            "prohibited-or-avoided" => RestrictedAreas::ProhibitedOrAvoided,
-            "also-entry-restricted" => RestrictedAreas::AlsoEntryRestricted,
-            other => {
-                return Err(Error::Option(format!(
-                    "unknown restricted-area rule {other:?}; expected \"ignore\", \
-                     \"prohibited-or-avoided\" or \"also-entry-restricted\""
-                ))
-                .into())
-            }
-        };
+        let areas = area_policy(&avoid_areas, &allow_areas, &prefer_areas)?;
         let mut profile = VesselProfile::new(length("draft", draft)?)
             .with_ukc(length("ukc", ukc)?)
             .with_clearance(length("clearance", clearance)?);
@@ -83,7 +133,9 @@ impl Vessel {
             profile = profile.with_air_draft(length("air_draft", a)?);
         }
         profile.unknown_depth_dangerous = unknown_depth_dangerous;
-        profile.restricted = restricted;
+        profile.areas = areas;
+        profile.zoc_margin = zoc_margin;
+        profile.comfort = length("comfort", comfort)?;
         Ok(Self { profile })
     }
 
@@ -117,10 +169,34 @@ impl Vessel {
         self.profile.unknown_depth_dangerous
     }
 
-    /// Which restricted areas block.
+    /// The area classes and RESTRN values kept out of beyond the defaults.
     #[getter]
-    fn restricted(&self) -> &'static str {
-        restricted_name(self.profile.restricted)
+    fn avoid_areas(&self) -> Vec<String> {
+        overrides_of(&self.profile.areas, "avoid")
+    }
+
+    /// The area classes and RESTRN values let through as open water.
+    #[getter]
+    fn allow_areas(&self) -> Vec<String> {
+        overrides_of(&self.profile.areas, "allow")
+    }
+
+    /// The charted route classes preferred.
+    #[getter]
+    fn prefer_areas(&self) -> Vec<String> {
+        overrides_of(&self.profile.areas, "prefer")
+    }
+
+    /// Whether the zone-of-confidence margin is kept.
+    #[getter]
+    fn zoc_margin(&self) -> bool {
+        self.profile.zoc_margin
+    }
+
+    /// Comfort distance, metres (0 = none).
+    #[getter]
+    fn comfort(&self) -> f64 {
+        self.profile.comfort
     }
 
     /// The safety depth: draft + under-keel clearance, metres.
@@ -139,7 +215,11 @@ impl Vessel {
             "unknown_depth_dangerous",
             self.profile.unknown_depth_dangerous,
         )?;
-        kw.set_item("restricted", self.restricted())?;
+        kw.set_item("avoid_areas", self.avoid_areas())?;
+        kw.set_item("allow_areas", self.allow_areas())?;
+        kw.set_item("prefer_areas", self.prefer_areas())?;
+        kw.set_item("zoc_margin", self.profile.zoc_margin)?;
+        kw.set_item("comfort", self.profile.comfort)?;
         Ok((
             (
                 self.profile.draft,
@@ -158,7 +238,8 @@ impl Vessel {
             .map_or_else(|| "None".to_string(), |a| format!("{a}"));
         format!(
             "Vessel(draft={}, ukc={}, clearance={}, air_draft={air}, \
-             unknown_depth_dangerous={}, restricted='{}')",
+             unknown_depth_dangerous={}, avoid_areas={}, allow_areas={}, \
+             prefer_areas={}, zoc_margin={}, comfort={})",
             p.draft,
             p.ukc,
             p.clearance,
@@ -167,7 +248,11 @@ impl Vessel {
             } else {
                 "False"
             },
-            self.restricted()
+            py_list(&self.avoid_areas()),
+            py_list(&self.allow_areas()),
+            py_list(&self.prefer_areas()),
+            if p.zoc_margin { "True" } else { "False" },
+            p.comfort
         )
     }
 }

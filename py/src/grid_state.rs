@@ -2,6 +2,7 @@
 //! version 2 read back into the same typed causes.
 
 use encroute::grid::dangers::Test;
+use encroute::grid::policy::{area_cause, area_name, AVOIDED_ON_REQUEST};
 use encroute::grid::{BlockCause, DangerCause, DangerRule, DANGER_TABLE};
 use encroute::s57::{AttributeCode, ObjectClass};
 
@@ -82,6 +83,9 @@ fn danger_state(why: &DangerCause) -> Option<(&'static str, Vec<f64>)> {
         } => ("overhead", vec![code(attribute), clearance, air_draft]),
         DangerCause::UnknownClearance { air_draft, .. } => ("unknown-clearance", vec![air_draft]),
         DangerCause::Restricted { restrn, .. } => ("restricted", vec![f64::from(restrn)]),
+        DangerCause::Area { why, .. } => {
+            ("area", vec![f64::from(u8::from(why == AVOIDED_ON_REQUEST))])
+        }
         _ => return None,
     })
 }
@@ -108,7 +112,7 @@ pub(crate) fn reason_from_state(state: ReasonState) -> Result<BlockCause, Error>
         BlockCause::OutsideCoverage
     } else {
         let class = ObjectClass(class);
-        let what = rule_of(class).ok_or_else(bad)?.what;
+        let what = rule_of(class).map_or_else(|| area_name(class), |r| r.what);
         let attribute = |x: f64| whole(x, u32::from(u16::MAX)).map(|a| AttributeCode(a as u16));
         let why = match (kind.as_str(), values.as_slice()) {
             ("always", []) => Some(DangerCause::Always { what }),
@@ -147,9 +151,11 @@ pub(crate) fn reason_from_state(state: ReasonState) -> Result<BlockCause, Error>
             ("unknown-clearance", &[air_draft]) => {
                 Some(DangerCause::UnknownClearance { what, air_draft })
             }
-            ("restricted", &[r]) => {
-                whole(r, u32::MAX).map(|restrn| DangerCause::Restricted { what, restrn })
-            }
+            ("restricted", &[r]) => whole(r, u32::MAX).map(|restrn| DangerCause::Restricted {
+                what: area_name(class),
+                restrn,
+            }),
+            ("area", &[by_request]) => whole(by_request, 1).map(|b| area_cause(class, b == 1)),
             _ => None,
         }
         .ok_or_else(bad)?;
@@ -203,7 +209,10 @@ fn sentence_cause(
     if why == "outside the charts' coverage" && rcid == 0 && cell_name.is_empty() {
         return Some(BlockCause::OutsideCoverage);
     }
-    let why = danger_cause(rule_of(class)?, why, air_draft)?;
+    let why = match rule_of(class) {
+        Some(rule) => danger_cause(rule, why, air_draft)?,
+        None => restricted_cause(class, why)?,
+    };
     Some(BlockCause::Danger {
         class,
         rcid,
@@ -284,15 +293,23 @@ fn danger_cause(rule: &DangerRule, why: &str, air_draft: Option<f64>) -> Option<
                 })
             }
         }
-        Test::Restricted => {
-            let r = after_what?.strip_prefix(": ")?.strip_suffix(')')?;
-            let (_, restrn) = r.rsplit_once(" (RESTRN ")?;
-            Some(DangerCause::Restricted {
-                what,
-                restrn: restrn.parse().ok()?,
-            })
-        }
     }?;
+    (cause.to_string() == why).then_some(cause)
+}
+
+/// The cause of a version 2 restricted area's sentence
+/// ("restricted area: entry prohibited (RESTRN 7)"); `None` unless it prints as that sentence.
+fn restricted_cause(class: ObjectClass, why: &str) -> Option<DangerCause> {
+    let what = area_name(class);
+    let r = why
+        .strip_prefix(what)?
+        .strip_prefix(": ")?
+        .strip_suffix(')')?;
+    let (_, restrn) = r.rsplit_once(" (RESTRN ")?;
+    let cause = DangerCause::Restricted {
+        what,
+        restrn: restrn.parse().ok()?,
+    };
     (cause.to_string() == why).then_some(cause)
 }
 

@@ -110,8 +110,12 @@ def test_option_errors(chart: encroute.Chart, grid: encroute.Grid, vessel: encro
         chart.features(class_="NOTACLASS")
     with pytest.raises(encroute.OptionError, match="draft"):
         encroute.Vessel(draft=-1)
-    with pytest.raises(encroute.OptionError, match="restricted"):
-        encroute.Vessel(draft=1, restricted="sometimes")
+    with pytest.raises(encroute.OptionError, match="'MARCULX' is not an S-57 object class"):
+        encroute.Vessel(draft=1, avoid_areas=["MARCULX"])
+    with pytest.raises(encroute.OptionError, match="MARCUL cannot be preferred"):
+        encroute.Vessel(draft=1, prefer_areas=["MARCUL"])
+    with pytest.raises(encroute.OptionError, match="given in two"):
+        encroute.Vessel(draft=1, avoid_areas=["MIPARE"], allow_areas=["mipare"])
     with pytest.raises(ValueError, match="not both"):
         chart.grid(vessel, cell=50, cell_deg=0.005)
 

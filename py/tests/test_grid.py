@@ -72,9 +72,9 @@ def test_bbox_and_vessel_change_the_grid(chart: encroute.Chart) -> None:
     assert 80 <= box.width <= 100 and 100 <= box.height <= 120
     deeper = chart.grid(encroute.Vessel(6.0), cell=100, bbox=(-76.45, 38.6, -76.35, 38.7))
     assert (deeper.blocked >= box.blocked).all() and deeper.blocked_count > box.blocked_count
-    v = encroute.Vessel(2.5, 0.5, 50, air_draft=20, restricted="ignore")
+    v = encroute.Vessel(2.5, 0.5, 50, air_draft=20, allow_areas=["RESTRN=7", "RESTRN=14"])
     assert (v.draft, v.ukc, v.clearance, v.air_draft, v.safety_depth) == (2.5, 0.5, 50, 20, 3.0)
-    assert pickle.loads(pickle.dumps(v)) == v and "restricted='ignore'" in repr(v)
+    assert pickle.loads(pickle.dumps(v)) == v and "allow_areas=['RESTRN=7', 'RESTRN=14']" in repr(v)
 
 
 def test_pickled_grid_plans_the_same(grid: encroute.Grid) -> None:

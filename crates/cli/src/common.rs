@@ -12,6 +12,7 @@ use encroute::s57::{self, Chart, OpenOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::failure::{Exit, Failure};
+use crate::rules::RulesArgs;
 
 /// Options every subcommand has.
 #[derive(Debug, Clone, Copy)]
@@ -161,6 +162,9 @@ pub struct VesselArgs {
     /// clearance block. Without it, overhead obstructions are ignored.
     #[arg(long, value_name = "M", value_parser = metres)]
     pub air_draft: Option<f64>,
+    /// The area policy, the zone-of-confidence margin and the comfort distance.
+    #[command(flatten)]
+    pub rules: RulesArgs,
 }
 
 impl VesselArgs {
@@ -169,10 +173,11 @@ impl VesselArgs {
         let v = VesselProfile::new(self.draft)
             .with_ukc(self.ukc)
             .with_clearance(self.clearance);
-        match self.air_draft {
+        let v = match self.air_draft {
             Some(a) => v.with_air_draft(a),
             None => v,
-        }
+        };
+        self.rules.apply(v)
     }
 }
 

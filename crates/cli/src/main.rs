@@ -32,6 +32,7 @@ mod grid;
 mod info;
 mod portfolio_info;
 mod route;
+mod rules;
 mod voyage;
 
 use common::Context;

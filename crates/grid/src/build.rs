@@ -30,6 +30,7 @@
 //! no step 6.
 
 mod apply;
+mod factors;
 mod reach;
 mod runs;
 mod sources;
@@ -37,6 +38,7 @@ mod sources;
 use encroute_s57::Chart;
 use rayon::prelude::*;
 
+use crate::costs::RuleCosts;
 use crate::coverage;
 use crate::danger_set::DangerSet;
 use crate::error::GridError;
@@ -156,11 +158,19 @@ pub(crate) fn conservative(
     drop(owned);
     let mut cells = apply::cells(&runs, &coarsest, w, outside);
     drop(runs);
+    let mut factors = factors::areas(&job, vessel, &reach, &coarsest);
     drop(coarsest);
     if vessel.clearance > 0.0 {
         apply::dilate(&mut cells, &mut reasons, vessel, &job.lay);
     }
-    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
+    if vessel.comfort > 0.0 {
+        apply::comfort(&cells, &mut factors, vessel, &job.lay);
+    }
+    let costs = match factors {
+        Some(f) => RuleCosts::none().with_factors(f, w, h)?,
+        None => RuleCosts::none(),
+    };
+    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)?.with_rule_costs(costs)
 }
 
 /// Builds the grid of an optimistic coarse search level: one that never loses a passage a

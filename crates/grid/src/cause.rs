@@ -116,13 +116,23 @@ pub enum DangerCause {
         /// The vessel's air draft.
         air_draft: f64,
     },
-    /// A restricted area whose RESTRN the vessel's policy refuses (7, 8 or 14):
-    /// `"restricted area: entry prohibited (RESTRN 7)"`.
+    /// An area carrying a RESTRN value the vessel's area policy blocks
+    /// ([`RESTRN_POLICY`](crate::policy::RESTRN_POLICY): 7 and 14 by default), on whatever
+    /// class: `"restricted area: entry prohibited (RESTRN 7)"`.
     Restricted {
         /// What it is.
         what: &'static str,
         /// The RESTRN value refused.
         restrn: u32,
+    },
+    /// An area whose class the vessel's area policy blocks
+    /// ([`AREA_POLICY`](crate::policy::AREA_POLICY)):
+    /// `"marine farm: nets, lines and cages in the water"`.
+    Area {
+        /// What it is.
+        what: &'static str,
+        /// Why the policy keeps out of it.
+        why: &'static str,
     },
 }
 
@@ -138,7 +148,8 @@ impl DangerCause {
             | DangerCause::WaterLevel { what, .. }
             | DangerCause::Overhead { what, .. }
             | DangerCause::UnknownClearance { what, .. }
-            | DangerCause::Restricted { what, .. } => what,
+            | DangerCause::Restricted { what, .. }
+            | DangerCause::Area { what, .. } => what,
         }
     }
 }
@@ -195,14 +206,10 @@ impl fmt::Display for DangerCause {
                 write!(f, "{what} of unknown vertical clearance")
             }
             DangerCause::Restricted { what, restrn } => {
-                let how = match restrn {
-                    7 => "entry prohibited",
-                    8 => "entry restricted",
-                    14 => "area to be avoided",
-                    _ => "refused",
-                };
+                let how = crate::areas::Restriction(restrn).name().unwrap_or("refused");
                 write!(f, "{what}: {how} (RESTRN {restrn})")
             }
+            DangerCause::Area { what, why } => write!(f, "{what}: {why}"),
         }
     }
 }

@@ -113,8 +113,35 @@ pub(crate) fn nearest_within(
     cell_h: f64,
     radius: f64,
 ) -> Vec<u32> {
+    field(cells, w, h, cell_w, cell_h, radius).0
+}
+
+/// For every cell, the distance in metres between its closed square and that of the nearest
+/// nonzero cell of `cells`, when at most `radius`; infinity beyond (0 for a nonzero cell and
+/// its 8 neighbours).
+pub(crate) fn distances_within(
+    cells: &[u32],
+    w: usize,
+    h: usize,
+    cell_w: f64,
+    cell_h: f64,
+    radius: f64,
+) -> Vec<f32> {
+    field(cells, w, h, cell_w, cell_h, radius).1
+}
+
+/// The nearest nonzero value within `radius` (0 for none) and its distance (infinity for
+/// none) of every cell.
+fn field(
+    cells: &[u32],
+    w: usize,
+    h: usize,
+    cell_w: f64,
+    cell_h: f64,
+    radius: f64,
+) -> (Vec<u32>, Vec<f32>) {
     if w == 0 || h == 0 {
-        return Vec::new();
+        return (Vec::new(), Vec::new());
     }
     // Distances on the edge of the radius are kept (closed disk), with room for rounding.
     let cap = radius * radius * (1.0 + 1e-9);
@@ -148,7 +175,7 @@ pub(crate) fn nearest_within(
             },
         );
     // Column pass, BLOCK columns per task, results column-major per block.
-    let blocks: Vec<Vec<u32>> = (0..w.div_ceil(BLOCK))
+    let blocks: Vec<(Vec<u32>, Vec<f32>)> = (0..w.div_ceil(BLOCK))
         .into_par_iter()
         .map_init(
             || {
@@ -163,6 +190,7 @@ pub(crate) fn nearest_within(
                 let c0 = b * BLOCK;
                 let c1 = (c0 + BLOCK).min(w);
                 let mut out = vec![0u32; (c1 - c0) * h];
+                let mut dist = vec![f32::INFINITY; (c1 - c0) * h];
                 let mut f = std::mem::take(&mut sc.f);
                 let mut a = std::mem::take(&mut sc.arg);
                 for c in c0..c1 {
@@ -173,25 +201,34 @@ pub(crate) fn nearest_within(
                     erode(&f, &a, g, ga);
                     let col = &mut out[(c - c0) * h..(c - c0 + 1) * h];
                     transform(g, ga, sy, cap, dcol, col, sc);
-                    for v in col.iter_mut() {
+                    let dc = &mut dist[(c - c0) * h..(c - c0 + 1) * h];
+                    for ((v, d), &d2) in col.iter_mut().zip(dc.iter_mut()).zip(dcol.iter()) {
                         if *v == NONE {
                             *v = 0;
+                        } else {
+                            *d = d2.sqrt() as f32;
                         }
                     }
                 }
                 sc.f = f;
                 sc.arg = a;
-                out
+                (out, dist)
             },
         )
         .collect();
     let mut out = vec![0u32; w * h];
-    out.par_chunks_mut(w).enumerate().for_each(|(r, row)| {
-        for (c, v) in row.iter_mut().enumerate() {
-            *v = blocks[c / BLOCK][(c % BLOCK) * h + r];
-        }
-    });
-    out
+    let mut dist = vec![f32::INFINITY; w * h];
+    out.par_chunks_mut(w)
+        .zip(dist.par_chunks_mut(w))
+        .enumerate()
+        .for_each(|(r, (row, drow))| {
+            for (c, (v, d)) in row.iter_mut().zip(drow.iter_mut()).enumerate() {
+                let (b, k) = (&blocks[c / BLOCK], (c % BLOCK) * h + r);
+                *v = b.0[k];
+                *d = b.1[k];
+            }
+        });
+    (out, dist)
 }
 
 #[cfg(test)]

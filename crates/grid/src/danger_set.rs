@@ -14,7 +14,7 @@
 //! A set is valid only with the chart it was classified from (the same decoded [`Chart`],
 //! unchanged) and with a vessel that classifies the same way: the same safety depth
 //! (draft + under-keel clearance), [`VesselProfile::unknown_depth_dangerous`], air draft and
-//! restricted-area policy. The hazard clearance does not enter the classification, so one set
+//! area policy. The hazard clearance does not enter the classification, so one set
 //! serves vessels that differ only in clearance. A build checks the vessel (and that the chart
 //! has as many features as when the set was made, and that each danger's feature still has
 //! its class) and refuses a mismatch with [`GridError::InvalidInput`]; it cannot tell two
@@ -56,7 +56,8 @@ use encroute_s57::{BBox, Chart, LonLat};
 use crate::cause::DangerCause;
 use crate::dangers::{dangers, DangerShape, DANGER_TABLE};
 use crate::error::{GridError, InputKind};
-use crate::vessel::{RestrictedAreas, VesselProfile};
+use crate::policy::AreaPolicy;
+use crate::vessel::VesselProfile;
 
 /// One classified danger of a [`DangerSet`].
 #[derive(Debug, Clone, PartialEq)]
@@ -77,7 +78,7 @@ pub struct ClassifiedDanger {
 
 /// What of a vessel the classification depends on: two vessels with the same classify every
 /// feature the same way.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Classification {
     /// Draft + under-keel clearance, metres.
     pub safety_depth: f64,
@@ -85,8 +86,10 @@ pub struct Classification {
     pub unknown_depth_dangerous: bool,
     /// [`VesselProfile::air_draft`], metres.
     pub air_draft: Option<f64>,
-    /// [`VesselProfile::restricted`].
-    pub restricted: RestrictedAreas,
+    /// [`VesselProfile::areas`].
+    pub areas: AreaPolicy,
+    /// [`VesselProfile::zoc_margin`].
+    pub zoc_margin: bool,
 }
 
 impl Classification {
@@ -96,7 +99,8 @@ impl Classification {
             safety_depth: v.safety_depth(),
             unknown_depth_dangerous: v.unknown_depth_dangerous,
             air_draft: v.air_draft,
-            restricted: v.restricted,
+            areas: v.areas.clone(),
+            zoc_margin: v.zoc_margin,
         }
     }
 }
@@ -168,8 +172,8 @@ impl DangerSet {
             return Err(GridError::InvalidInput {
                 kind: InputKind::SetVessel {
                     chart: chart_index,
-                    set: self.classification,
-                    vessel: Classification::of(vessel),
+                    set: Box::new(self.classification.clone()),
+                    vessel: Box::new(Classification::of(vessel)),
                 },
             });
         }

@@ -17,7 +17,7 @@
 //! | OBSTRN, WRECKS, UWTROC | VALSOU < safety depth, VALSOU unknown*, or WATLEV 1, 2, 4, 5 (dries, covers and uncovers, awash) | may hit it |
 //! | SOUNDG | each sounding shallower than the safety depth | too shallow |
 //! | BRIDGE, CBLOHD, PIPOHD, CONVYR | air draft set and the lowest of VERCLR / VERCCL / VERCSA ([`vertical_clearance`]) below it, or all unknown | too low to pass under |
-//! | RESARE | RESTRN 7 (entry prohibited) or 14 (area to be avoided); 8 (entry restricted) on request | not allowed there |
+//! | any class | the vessel's area policy blocks it ([`policy`](crate::policy): RESTRN 7 or 14 on any class, marine farms, production areas, traffic separation zones and lines, what the caller avoids) | not allowed there |
 //!
 //! \* unknown depth counts as dangerous unless [`VesselProfile::unknown_depth_dangerous`] is
 //! false. A wreck of category 1 ("non-dangerous wreck", CATWRK = 1) without VALSOU is taken as
@@ -26,7 +26,9 @@
 //! grid builder, since it is the absence of a feature.
 //!
 //! The order of the table is the order of precedence when several dangers block one cell: the
-//! reason recorded is the one highest in the table (land before a shallow depth area).
+//! reason recorded is the one highest in the table (land before a shallow depth area). The
+//! area policy comes after every row, as rank [`POLICY_RANK`]; it decides a feature the table
+//! leaves free (a dredged area deep enough but with RESTRN 7 is blocked by the policy).
 //!
 //! Each [`Danger`] says why as a [`DangerCause`]: the test that failed and the values it
 //! compared (DRVAL1 1.8 m against a safety depth of 3 m, a clearance against the air draft,
@@ -36,7 +38,8 @@ use encroute_s57::{AttributeCode, Chart, Feature, Geometry, LonLat, ObjectClass}
 use rayon::prelude::*;
 
 use crate::cause::DangerCause;
-use crate::vessel::{RestrictedAreas, VesselProfile};
+use crate::policy::Decision;
+use crate::vessel::VesselProfile;
 
 /// Assumed depth over a non-dangerous wreck (CATWRK = 1) whose VALSOU is not given, metres.
 pub const NON_DANGEROUS_WRECK_DEPTH: f64 = 20.0;
@@ -55,8 +58,6 @@ pub enum Test {
     Soundings,
     /// Dangerous when the vertical clearance is below the air draft (only with an air draft).
     Overhead,
-    /// Dangerous when RESTRN holds a value the vessel's policy refuses.
-    Restricted,
 }
 
 /// One row of [`DANGER_TABLE`].
@@ -101,8 +102,20 @@ pub const DANGER_TABLE: &[DangerRule] = &[
     rule(ObjectClass::CBLOHD, Test::Overhead, "overhead cable"),
     rule(ObjectClass::PIPOHD, Test::Overhead, "overhead pipeline"),
     rule(ObjectClass::CONVYR, Test::Overhead, "conveyor"),
-    rule(ObjectClass::RESARE, Test::Restricted, "restricted area"),
 ];
+
+/// The rank of a danger the area policy makes ([`crate::policy`]): after every row of
+/// [`DANGER_TABLE`].
+pub const POLICY_RANK: usize = DANGER_TABLE.len();
+
+/// Whether a danger of rank `rank` may be a feature of class `class`: the class of its table
+/// row, or any class for the area policy.
+pub(crate) fn rank_fits(rank: usize, class: ObjectClass) -> bool {
+    match DANGER_TABLE.get(rank) {
+        Some(r) => r.class == class,
+        None => rank == POLICY_RANK,
+    }
+}
 
 /// Where a danger is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -184,18 +197,40 @@ pub fn vertical_clearance(f: &Feature) -> Option<(AttributeCode, f64)> {
     .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
-/// The dangers one feature makes (none, one, or one per shallow sounding).
+/// The dangers one feature makes (none, one, or one per shallow sounding): those of its row of
+/// the danger table, else the area policy's.
 fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Danger<'a>> {
     if matches!(f.geometry, Geometry::None) {
         return Vec::new();
     }
-    let Some((rank, rule)) = DANGER_TABLE
+    let by_table = DANGER_TABLE
         .iter()
         .enumerate()
         .find(|(_, r)| r.class == f.objl)
-    else {
-        return Vec::new();
-    };
+        .map(|(rank, rule)| by_rule(index, f, rank, rule, vessel))
+        .unwrap_or_default();
+    if !by_table.is_empty() {
+        return by_table;
+    }
+    match vessel.areas.decide(f) {
+        Some(Decision::Block(why)) => vec![Danger {
+            feature: index,
+            shape: DangerShape::Geometry(&f.geometry),
+            rank: POLICY_RANK,
+            why,
+        }],
+        _ => Vec::new(),
+    }
+}
+
+/// The dangers one feature makes by its row `rank` of the danger table.
+fn by_rule<'a>(
+    index: usize,
+    f: &'a Feature,
+    rank: usize,
+    rule: &DangerRule,
+    vessel: &VesselProfile,
+) -> Vec<Danger<'a>> {
     let sd = vessel.safety_depth();
     let one = |why: DangerCause| {
         vec![Danger {
@@ -286,18 +321,6 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
                     what,
                     air_draft: air,
                 }),
-            }
-        }
-        Test::Restricted => {
-            let refused: &[u32] = match vessel.restricted {
-                RestrictedAreas::Ignore => &[],
-                RestrictedAreas::ProhibitedOrAvoided => &[7, 14],
-                RestrictedAreas::AlsoEntryRestricted => &[7, 8, 14],
-            };
-            let restrn = f.attr_list(AttributeCode::RESTRN);
-            match restrn.iter().find(|r| refused.contains(r)) {
-                Some(&restrn) => one(DangerCause::Restricted { what, restrn }),
-                None => Vec::new(),
             }
         }
     }
@@ -440,7 +463,8 @@ pub(crate) mod tests {
         );
         assert!(classify(0, &resare, &v).is_empty());
         let mut strict = v.clone();
-        strict.restricted = RestrictedAreas::AlsoEntryRestricted;
+        strict.areas =
+            crate::policy::AreaPolicy::new().avoid(crate::policy::AreaSelector::Restrn(8));
         assert_eq!(
             classify(0, &resare, &strict)[0].why.to_string(),
             "restricted area: entry restricted (RESTRN 8)"

@@ -242,6 +242,8 @@ pub enum VesselLength {
     HazardClearance,
     /// The air draft.
     AirDraft,
+    /// The comfort distance.
+    Comfort,
 }
 
 impl fmt::Display for VesselLength {
@@ -251,6 +253,7 @@ impl fmt::Display for VesselLength {
             VesselLength::UnderKeelClearance => "under-keel clearance",
             VesselLength::HazardClearance => "hazard clearance",
             VesselLength::AirDraft => "air draft",
+            VesselLength::Comfort => "comfort distance",
         })
     }
 }
@@ -326,9 +329,9 @@ pub enum InputKind {
         /// Index of the chart.
         chart: usize,
         /// What the set was classified for.
-        set: Classification,
+        set: Box<Classification>,
         /// What this vessel classifies by.
-        vessel: Classification,
+        vessel: Box<Classification>,
     },
     /// A danger set classified from a chart with another number of features.
     SetFeatureCount {
@@ -392,15 +395,15 @@ impl fmt::Display for InputKind {
             ),
             InputKind::SetVessel { chart, set, vessel } => write!(
                 f,
-                "the danger set of chart {chart} was classified for another vessel (safety depth {} m, unknown depth dangerous {}, air draft {:?}, restricted areas {:?}; this vessel: safety depth {} m, {}, {:?}, {:?}): classify it again for this vessel",
+                "the danger set of chart {chart} was classified for another vessel (safety depth {} m, unknown depth dangerous {}, air draft {:?}, area policy {}; this vessel: safety depth {} m, {}, {:?}, {}): classify it again for this vessel",
                 set.safety_depth,
                 set.unknown_depth_dangerous,
                 set.air_draft,
-                set.restricted,
+                set.areas,
                 vessel.safety_depth,
                 vessel.unknown_depth_dangerous,
                 vessel.air_draft,
-                vessel.restricted
+                vessel.areas
             ),
             InputKind::SetFeatureCount {
                 chart,
@@ -425,7 +428,6 @@ impl fmt::Display for InputKind {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vessel::RestrictedAreas;
 
     /// The sentences the errors carried as text before their kinds were typed.
     #[test]
@@ -543,15 +545,16 @@ mod tests {
             safety_depth: sd,
             unknown_depth_dangerous: true,
             air_draft: None,
-            restricted: RestrictedAreas::ProhibitedOrAvoided,
+            areas: crate::policy::AreaPolicy::new(),
+            zoc_margin: false,
         };
         assert_eq!(
             input(InputKind::SetVessel {
                 chart: 0,
-                set: class(2.0),
-                vessel: class(5.0)
+                set: Box::new(class(2.0)),
+                vessel: Box::new(class(5.0))
             }),
-            "the danger set of chart 0 was classified for another vessel (safety depth 2 m, unknown depth dangerous true, air draft None, restricted areas ProhibitedOrAvoided; this vessel: safety depth 5 m, true, None, ProhibitedOrAvoided): classify it again for this vessel"
+            "the danger set of chart 0 was classified for another vessel (safety depth 2 m, unknown depth dangerous true, air draft None, area policy the defaults; this vessel: safety depth 5 m, true, None, the defaults): classify it again for this vessel"
         );
         assert_eq!(
             input(InputKind::SetFeatureCount {

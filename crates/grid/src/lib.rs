@@ -78,16 +78,19 @@ pub mod areas;
 mod build;
 pub mod cause;
 mod clearance;
+pub mod comfort;
 pub mod costs;
 mod coverage;
 pub mod danger_set;
 pub mod dangers;
 pub mod error;
 pub mod navgrid;
+pub mod policy;
 pub mod projection;
 mod raster;
 pub mod region;
 pub mod vessel;
+pub mod zoc;
 
 pub use areas::{
     lane_heading, special_area, special_areas, AreaKind, AreaRule, LaneHeading, Restriction,
@@ -106,6 +109,7 @@ pub use dangers::{
 };
 pub use error::{GridArray, GridError, InputKind, ShapeKind, TooLargeKind, VesselLength};
 pub use navgrid::{safety_weight, Cell, Frame, NavGrid};
+pub use policy::{AreaAction, AreaPolicy, AreaSelector, PolicyError, AREA_POLICY, RESTRN_POLICY};
 pub use projection::LocalProjection;
 pub use region::{CellSize, GridSpec, Region};
-pub use vessel::{RestrictedAreas, VesselProfile};
+pub use vessel::VesselProfile;

@@ -2,19 +2,7 @@
 //! dangers and which restricted areas it respects.
 
 use crate::error::{InputKind, VesselLength};
-
-/// Which restricted areas (RESARE) block the vessel, by their RESTRN values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum RestrictedAreas {
-    /// Restricted areas never block.
-    Ignore,
-    /// Areas where entry is prohibited (RESTRN 7) or that are to be avoided (RESTRN 14) block.
-    #[default]
-    ProhibitedOrAvoided,
-    /// As [`ProhibitedOrAvoided`](Self::ProhibitedOrAvoided), and areas where entry is
-    /// restricted (RESTRN 8) block too.
-    AlsoEntryRestricted,
-}
+use crate::policy::AreaPolicy;
 
 /// The vessel: draft, clearances and the rules it sails by. All lengths are metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,13 +21,22 @@ pub struct VesselProfile {
     /// cables or pipelines with a smaller (or unknown) vertical clearance block. `None`: ignore
     /// overhead obstructions.
     pub air_draft: Option<f64>,
-    /// Which restricted areas block.
-    pub restricted: RestrictedAreas,
+    /// Which areas of special conditions block and which cost more
+    /// ([`policy`](crate::policy)).
+    pub areas: AreaPolicy,
+    /// Whether the safety depth is raised, in each area of the chart's data quality (M_QUAL),
+    /// by the depth uncertainty of its zone of confidence (CATZOC; see [`crate::zoc`]).
+    /// Default `false`.
+    pub zoc_margin: bool,
+    /// Comfort distance, metres (≥ 0; 0 = none): beyond the hazard clearance, a cell's cost
+    /// grows smoothly as its distance to the nearest blocked cell falls below this
+    /// ([`crate::comfort`]).
+    pub comfort: f64,
 }
 
 impl Default for VesselProfile {
     /// A small USV: draft 1 m, no under-keel clearance, no hazard clearance, unknown depth
-    /// dangerous, no air draft, prohibited and to-be-avoided areas block.
+    /// dangerous, no air draft, the default area policy.
     fn default() -> Self {
         Self::new(1.0)
     }
@@ -54,7 +51,9 @@ impl VesselProfile {
             clearance: 0.0,
             unknown_depth_dangerous: true,
             air_draft: None,
-            restricted: RestrictedAreas::default(),
+            areas: AreaPolicy::new(),
+            zoc_margin: false,
+            comfort: 0.0,
         }
     }
 
@@ -76,6 +75,24 @@ impl VesselProfile {
         self
     }
 
+    /// The same vessel with this area policy.
+    pub fn with_areas(mut self, areas: AreaPolicy) -> Self {
+        self.areas = areas;
+        self
+    }
+
+    /// The same vessel keeping the zone-of-confidence margin.
+    pub fn with_zoc_margin(mut self) -> Self {
+        self.zoc_margin = true;
+        self
+    }
+
+    /// The same vessel with a comfort distance (metres).
+    pub fn with_comfort(mut self, comfort: f64) -> Self {
+        self.comfort = comfort;
+        self
+    }
+
     /// The safety depth: draft + under-keel clearance, metres. Water shallower than this is
     /// dangerous.
     pub fn safety_depth(&self) -> f64 {
@@ -92,6 +109,7 @@ impl VesselProfile {
             (VesselLength::UnderKeelClearance, Some(self.ukc)),
             (VesselLength::HazardClearance, Some(self.clearance)),
             (VesselLength::AirDraft, self.air_draft),
+            (VesselLength::Comfort, Some(self.comfort)),
         ];
         for (length, v) in lengths {
             if let Some(value) = v {

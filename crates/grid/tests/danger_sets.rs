@@ -102,7 +102,7 @@ fn a_set_is_refused_with_another_vessel_or_chart() {
             ..VesselProfile::new(2.0)
         },
         VesselProfile {
-            restricted: encroute_grid::RestrictedAreas::Ignore,
+            areas: encroute_grid::AreaPolicy::new().allow(encroute_grid::AreaSelector::Restrn(7)),
             ..VesselProfile::new(2.0)
         },
     ] {

@@ -5,6 +5,7 @@ use rayon::prelude::*;
 use super::runs::Runs;
 use crate::cause::BlockCause;
 use crate::clearance;
+use crate::comfort::comfort_factor;
 use crate::coverage::OUTSIDE;
 use crate::region::Layout;
 use crate::vessel::VesselProfile;
@@ -35,6 +36,29 @@ pub(super) fn cells(runs: &Runs, groups: &[u16], w: u32, outside: u32) -> Vec<u3
             }
         });
     cells
+}
+
+/// The comfort factor of every free cell ([`crate::comfort`]) multiplied into `factors`
+/// (created when `None`).
+pub(super) fn comfort(
+    cells: &[u32],
+    factors: &mut Option<Vec<f32>>,
+    vessel: &VesselProfile,
+    lay: &Layout,
+) {
+    let (wu, h) = (lay.width as usize, lay.height as usize);
+    let (cw, ch) = lay.min_cell_m;
+    let dist = clearance::distances_within(cells, wu, h, cw, ch, vessel.comfort);
+    let m = vessel.comfort as f32;
+    let out = factors.get_or_insert_with(|| vec![1.0; cells.len()]);
+    out.par_iter_mut()
+        .zip(dist.par_iter())
+        .zip(cells.par_iter())
+        .for_each(|((f, &d), &c)| {
+            if c == 0 {
+                *f *= comfort_factor(d, m);
+            }
+        });
 }
 
 /// Blocks every free cell within the vessel's hazard clearance of a blocked one, with a

@@ -81,7 +81,7 @@ pub(super) fn rasterise(job: &Job<'_>, dangers: &[Picked<'_>], mode: Mode) -> Ru
 }
 
 /// Emits the cells whose closed square touches the danger.
-fn touching(
+pub(super) fn touching(
     frame: &Frame,
     w: u32,
     h: u32,

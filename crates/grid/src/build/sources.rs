@@ -7,7 +7,7 @@ use super::reach::Reach;
 use crate::cause::{BlockCause, DangerCause};
 use crate::coverage::{CoverPolygon, OUTSIDE};
 use crate::danger_set::{wrong_feature, DangerSet};
-use crate::dangers::{DangerShape, DANGER_TABLE};
+use crate::dangers::{rank_fits, DangerShape};
 use crate::error::{GridError, InputKind, TooLargeKind};
 use crate::navgrid::Frame;
 use crate::raster::Pt;
@@ -196,11 +196,10 @@ pub(super) fn pick<'a>(
             if !reach.meets(d.bbox.as_ref()) {
                 continue;
             }
-            let class = DANGER_TABLE.get(d.rank).map(|r| r.class);
             let feature = chart
                 .features
                 .get(d.feature)
-                .filter(|f| Some(f.objl) == class)
+                .filter(|f| rank_fits(d.rank, f.objl))
                 .ok_or_else(|| wrong_feature(k, d))?;
             let shape = match d.point {
                 Some(p) => DangerShape::Point(p),
