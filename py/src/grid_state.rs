@@ -3,6 +3,7 @@
 
 use encroute::grid::dangers::Test;
 use encroute::grid::policy::{area_cause, area_name, AVOIDED_ON_REQUEST};
+use encroute::grid::zoc::ZocLevel;
 use encroute::grid::{BlockCause, DangerCause, DangerRule, DANGER_TABLE};
 use encroute::s57::{AttributeCode, ObjectClass};
 
@@ -83,6 +84,23 @@ fn danger_state(why: &DangerCause) -> Option<(&'static str, Vec<f64>)> {
         } => ("overhead", vec![code(attribute), clearance, air_draft]),
         DangerCause::UnknownClearance { air_draft, .. } => ("unknown-clearance", vec![air_draft]),
         DangerCause::Restricted { restrn, .. } => ("restricted", vec![f64::from(restrn)]),
+        DangerCause::Uncertain {
+            attribute,
+            depth,
+            zoc,
+            uncertainty,
+            safety_depth,
+            ..
+        } => (
+            "uncertain",
+            vec![
+                attribute.map_or(-1.0, code),
+                depth,
+                f64::from(zoc as u8),
+                uncertainty,
+                safety_depth,
+            ],
+        ),
         DangerCause::Area { why, .. } => {
             ("area", vec![f64::from(u8::from(why == AVOIDED_ON_REQUEST))])
         }
@@ -155,6 +173,24 @@ pub(crate) fn reason_from_state(state: ReasonState) -> Result<BlockCause, Error>
                 what: area_name(class),
                 restrn,
             }),
+            ("uncertain", &[a, depth, level, uncertainty, safety_depth]) => {
+                let attribute = if a == -1.0 {
+                    Some(None)
+                } else {
+                    attribute(a).map(Some)
+                };
+                let zoc = whole(level, 4).and_then(|l| ZocLevel::of_level(l as u8));
+                attribute
+                    .zip(zoc)
+                    .map(|(attribute, zoc)| DangerCause::Uncertain {
+                        what,
+                        attribute,
+                        depth,
+                        zoc,
+                        uncertainty,
+                        safety_depth,
+                    })
+            }
             ("area", &[by_request]) => whole(by_request, 1).map(|b| area_cause(class, b == 1)),
             _ => None,
         }

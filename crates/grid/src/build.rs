@@ -31,6 +31,7 @@
 
 mod apply;
 mod factors;
+mod quality;
 mod reach;
 mod runs;
 mod sources;
@@ -156,8 +157,12 @@ pub(crate) fn conservative(
     let runs = runs::rasterise(&job, &dangers, Mode::Conservative);
     drop(dangers);
     drop(owned);
-    let mut cells = apply::cells(&runs, &coarsest, w, outside);
+    let zoc = vessel
+        .zoc_margin
+        .then(|| quality::levels(&job, &reach, &coarsest));
+    let mut cells = apply::cells(&runs, &coarsest, zoc.as_deref(), w, outside);
     drop(runs);
+    drop(zoc);
     let mut factors = factors::areas(&job, vessel, &reach, &coarsest);
     drop(coarsest);
     if vessel.clearance > 0.0 {
@@ -244,7 +249,7 @@ pub(crate) fn optimistic(
     let runs = runs::rasterise(&job, &dangers, Mode::Optimistic);
     drop(dangers);
     drop(owned);
-    let cells = apply::cells(&runs, &finest, w, outside);
+    let cells = apply::cells(&runs, &finest, None, w, outside);
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
 }
 

@@ -32,6 +32,8 @@ use std::fmt;
 
 use encroute_s57::{AttributeCode, ObjectClass};
 
+use crate::zoc::ZocLevel;
+
 /// Why one feature is dangerous for a vessel: the test of its row of
 /// [`DANGER_TABLE`](crate::DANGER_TABLE) that failed, with the values it compared. `what` is the
 /// row's name for the feature (e.g. `"depth area"`, [`DangerRule::what`](crate::DangerRule)).
@@ -116,6 +118,24 @@ pub enum DangerCause {
         /// The vessel's air draft.
         air_draft: f64,
     },
+    /// With the zone-of-confidence margin ([`crate::zoc`]), a charted depth that is deep
+    /// enough but not once its uncertainty in a zone of `zoc` or worse is taken off; a danger
+    /// only in the cells of such zones:
+    /// `"depth area DRVAL1 4 m − 1.08 m (ZOC A2/B or worse) < safety depth 3 m"`.
+    Uncertain {
+        /// What it is.
+        what: &'static str,
+        /// The attribute that gives the depth (DRVAL1 or VALSOU); `None` for a sounding.
+        attribute: Option<AttributeCode>,
+        /// The charted depth.
+        depth: f64,
+        /// The best zone in which it is too shallow.
+        zoc: ZocLevel,
+        /// The depth uncertainty of that zone at this depth.
+        uncertainty: f64,
+        /// The vessel's safety depth.
+        safety_depth: f64,
+    },
     /// An area carrying a RESTRN value the vessel's area policy blocks
     /// ([`RESTRN_POLICY`](crate::policy::RESTRN_POLICY): 7 and 14 by default), on whatever
     /// class: `"restricted area: entry prohibited (RESTRN 7)"`.
@@ -137,6 +157,15 @@ pub enum DangerCause {
 }
 
 impl DangerCause {
+    /// The zone of confidence from which on this danger applies, as its level (1–4; see
+    /// [`crate::zoc`]), or 0 for a danger wherever it lies.
+    pub fn zoc_level(&self) -> u8 {
+        match self {
+            DangerCause::Uncertain { zoc, .. } => *zoc as u8,
+            _ => 0,
+        }
+    }
+
     /// What the feature is, in the table's words (e.g. `"depth area"`).
     pub fn what(&self) -> &'static str {
         match *self {
@@ -148,6 +177,7 @@ impl DangerCause {
             | DangerCause::WaterLevel { what, .. }
             | DangerCause::Overhead { what, .. }
             | DangerCause::UnknownClearance { what, .. }
+            | DangerCause::Uncertain { what, .. }
             | DangerCause::Restricted { what, .. }
             | DangerCause::Area { what, .. } => what,
         }
@@ -204,6 +234,21 @@ impl fmt::Display for DangerCause {
             ),
             DangerCause::UnknownClearance { what, .. } => {
                 write!(f, "{what} of unknown vertical clearance")
+            }
+            DangerCause::Uncertain {
+                what,
+                attribute,
+                depth,
+                zoc,
+                uncertainty,
+                safety_depth,
+            } => {
+                let by = attribute.map_or_else(String::new, |a| format!(" {a}"));
+                let u = (uncertainty * 100.0).round() / 100.0;
+                write!(
+                    f,
+                    "{what}{by} {depth} m − {u} m (ZOC {zoc} or worse) < safety depth {safety_depth} m"
+                )
             }
             DangerCause::Restricted { what, restrn } => {
                 let how = crate::areas::Restriction(restrn).name().unwrap_or("refused");

@@ -40,6 +40,7 @@ use rayon::prelude::*;
 use crate::cause::DangerCause;
 use crate::policy::Decision;
 use crate::vessel::VesselProfile;
+use crate::zoc::threshold;
 
 /// Assumed depth over a non-dangerous wreck (CATWRK = 1) whose VALSOU is not given, metres.
 pub const NON_DANGEROUS_WRECK_DEPTH: f64 = 20.0;
@@ -223,6 +224,29 @@ fn classify<'a>(index: usize, f: &'a Feature, vessel: &VesselProfile) -> Vec<Dan
     }
 }
 
+/// With the zone-of-confidence margin, the danger a charted `depth` (deep enough for the
+/// safety depth) is in the zones where its uncertainty makes it too shallow.
+fn uncertain(
+    what: &'static str,
+    attribute: Option<AttributeCode>,
+    depth: f64,
+    vessel: &VesselProfile,
+) -> Option<DangerCause> {
+    if !vessel.zoc_margin {
+        return None;
+    }
+    let sd = vessel.safety_depth();
+    let zoc = threshold(depth, sd)?;
+    Some(DangerCause::Uncertain {
+        what,
+        attribute,
+        depth,
+        zoc,
+        uncertainty: zoc.uncertainty(depth),
+        safety_depth: sd,
+    })
+}
+
 /// The dangers one feature makes by its row `rank` of the danger table.
 fn by_rule<'a>(
     index: usize,
@@ -250,7 +274,9 @@ fn by_rule<'a>(
                 depth: d,
                 safety_depth: sd,
             }),
-            Some(_) => Vec::new(),
+            Some(d) => {
+                uncertain(what, Some(AttributeCode::DRVAL1), d, vessel).map_or_else(Vec::new, one)
+            }
             None if vessel.unknown_depth_dangerous => one(DangerCause::UnknownDepth {
                 what,
                 attribute: AttributeCode::DRVAL1,
@@ -272,7 +298,8 @@ fn by_rule<'a>(
                     depth: d,
                     safety_depth: sd,
                 }),
-                Some(_) => Vec::new(),
+                Some(d) => uncertain(what, Some(AttributeCode::VALSOU), d, vessel)
+                    .map_or_else(Vec::new, one),
                 None => match assumed {
                     Some(d) if d < sd => one(DangerCause::AssumedDepth {
                         what,
@@ -291,16 +318,22 @@ fn by_rule<'a>(
         Test::Soundings => match &f.geometry {
             Geometry::Soundings(s) => s
                 .iter()
-                .filter(|s| s.depth < sd)
-                .map(|s| Danger {
-                    feature: index,
-                    shape: DangerShape::Point(LonLat::new(s.lon, s.lat)),
-                    rank,
-                    why: DangerCause::Sounding {
-                        what,
-                        depth: s.depth,
-                        safety_depth: sd,
-                    },
+                .filter_map(|s| {
+                    let why = if s.depth < sd {
+                        DangerCause::Sounding {
+                            what,
+                            depth: s.depth,
+                            safety_depth: sd,
+                        }
+                    } else {
+                        uncertain(what, None, s.depth, vessel)?
+                    };
+                    Some(Danger {
+                        feature: index,
+                        shape: DangerShape::Point(LonLat::new(s.lon, s.lat)),
+                        rank,
+                        why,
+                    })
                 })
                 .collect(),
             _ => Vec::new(),

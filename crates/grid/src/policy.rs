@@ -96,17 +96,9 @@ use AreaAction::{Block, Factor};
 
 /// The policy of each class (see the [module](self) for the table and its reasons).
 pub const AREA_POLICY: &[PolicyRow] = &[
-    row(
-        class::MARCUL,
-        Block,
-        "marine farm: nets, lines and cages in the water",
-    ),
-    row(
-        class::PRDARE,
-        Block,
-        "production area: platforms, moorings and safety zones",
-    ),
-    row(ObjectClass::OFSPLF, Block, "offshore platform area"),
+    row(class::MARCUL, Block, "nets, lines and cages in the water"),
+    row(class::PRDARE, Block, "platforms, moorings and safety zones"),
+    row(ObjectClass::OFSPLF, Block, "a platform and its safety zone"),
     row(
         class::TSEZNE,
         Block,

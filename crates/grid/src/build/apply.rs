@@ -12,8 +12,16 @@ use crate::vessel::VesselProfile;
 
 /// One value per cell, row-major: 0 = free, k = blocked for reason `k − 1`. A cell whose
 /// group is [`OUTSIDE`] gets `outside`; a run applies where its group is at most the cell's
-/// (`coarsest`), and a cell keeps the lowest reason that applies.
-pub(super) fn cells(runs: &Runs, groups: &[u16], w: u32, outside: u32) -> Vec<u32> {
+/// (`coarsest`) and, for a danger of some zones of confidence only, where the cell's zone
+/// (`zoc`, [`crate::zoc`]) is at its level or worse; a cell keeps the lowest reason that
+/// applies.
+pub(super) fn cells(
+    runs: &Runs,
+    groups: &[u16],
+    zoc: Option<&[u8]>,
+    w: u32,
+    outside: u32,
+) -> Vec<u32> {
     let wu = w as usize;
     let mut cells = vec![0u32; groups.len()];
     cells
@@ -26,10 +34,15 @@ pub(super) fn cells(runs: &Runs, groups: &[u16], w: u32, outside: u32) -> Vec<u3
                     *v = outside;
                 }
             }
+            let zones = zoc.and_then(|z| z.get(r * wu..(r + 1) * wu));
             for run in runs.row(r) {
                 let span = run.c0 as usize..=run.c1 as usize;
-                for (v, &o) in row[span.clone()].iter_mut().zip(&own[span]) {
-                    if run.group <= o && (*v == 0 || run.reason < *v) {
+                for (c, (v, &o)) in span
+                    .clone()
+                    .zip(row[span.clone()].iter_mut().zip(&own[span]))
+                {
+                    let zone_ok = run.zoc == 0 || zones.is_some_and(|z| z[c] >= run.zoc);
+                    if run.group <= o && zone_ok && (*v == 0 || run.reason < *v) {
                         *v = run.reason;
                     }
                 }

@@ -17,6 +17,8 @@ pub(super) struct Run {
     pub reason: u32,
     /// Scale group of the danger's chart cell: it applies where `group <= coarsest`.
     pub group: u16,
+    /// The zone-of-confidence level from which on it applies (0: everywhere).
+    pub zoc: u8,
 }
 
 /// Runs sorted by row, with the index of each row's first run (`h + 1` entries).
@@ -52,6 +54,7 @@ pub(super) fn rasterise(job: &Job<'_>, dangers: &[Picked<'_>], mode: Mode) -> Ru
         .enumerate()
         .flat_map_iter(|(k, d)| {
             let group = job.group_of(d.chart, d.feature);
+            let zoc = d.why.zoc_level();
             let mut out = Vec::new();
             let mut emit = |row, c0, c1| {
                 out.push(Run {
@@ -60,10 +63,13 @@ pub(super) fn rasterise(job: &Job<'_>, dangers: &[Picked<'_>], mode: Mode) -> Ru
                     c1,
                     reason: k as u32 + 1,
                     group,
+                    zoc,
                 })
             };
             match mode {
                 Mode::Conservative => touching(job.frame(), w, h, &d.shape, &mut emit),
+                // A danger of some zones only may not block a whole coarse square.
+                Mode::Optimistic if zoc > 0 => {}
                 Mode::Optimistic => inside(job.frame(), w, h, &d.shape, &mut emit),
             }
             out
