@@ -114,6 +114,52 @@ pub struct NearestDanger {
     pub leg: usize,
 }
 
+/// The data quality under one leg of a route: the cells that govern it and the zones of
+/// confidence (M_QUAL CATZOC) of the parts of those cells it crosses.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LegQuality {
+    /// 1-based number of the leg.
+    pub leg: usize,
+    /// The governing cells, in order along the leg.
+    pub cells: Vec<String>,
+    /// The zones of confidence crossed, best first: `"A1"`, `"A2"`, `"B"`, `"C"`, `"D"`, `"U"`
+    /// (not assessed); empty where the cells say nothing.
+    pub zoc: Vec<&'static str>,
+}
+
+impl LegQuality {
+    /// The quality of one checked leg.
+    fn of(leg: &encroute_check::LegCheck) -> Self {
+        let mut cells: Vec<String> = Vec::new();
+        let mut catzoc: Vec<u32> = Vec::new();
+        for g in leg.coverage.iter().filter_map(|p| p.governing.as_ref()) {
+            if cells.last() != Some(&g.name) {
+                cells.push(g.name.clone());
+            }
+            catzoc.extend(&g.catzoc);
+        }
+        catzoc.sort_unstable();
+        catzoc.dedup();
+        Self {
+            leg: leg.index + 1,
+            cells,
+            zoc: catzoc.into_iter().filter_map(zoc_name).collect(),
+        }
+    }
+
+    /// The worst zone of the leg, when the cells give one.
+    pub fn worst(&self) -> Option<&'static str> {
+        self.zoc.last().copied()
+    }
+}
+
+/// The name of a CATZOC value.
+pub fn zoc_name(catzoc: u32) -> Option<&'static str> {
+    ["A1", "A2", "B", "C", "D", "U"]
+        .get((catzoc as usize).checked_sub(1)?)
+        .copied()
+}
+
 /// An area with special conditions on a route (see `encroute::grid::areas`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AreaReport {
@@ -170,6 +216,8 @@ pub struct RouteReport {
     /// The areas with special conditions the route crosses or passes within its corridor
     /// (the hazard clearance), when checked; empty otherwise.
     pub areas: Vec<AreaReport>,
+    /// The data quality under each leg (empty when the route was not checked).
+    pub legs: Vec<LegQuality>,
     /// The search objective of the path: metres, weighted when the search was.
     pub cost: Option<f64>,
     /// Wall-clock time of the search, milliseconds.
@@ -198,6 +246,7 @@ impl RouteReport {
             grid_clearance_m: finite(m.min_clearance_m),
             nearest_danger: None,
             areas: Vec::new(),
+            legs: Vec::new(),
             cost: finite(route.cost),
             time_ms: m.search_time.as_secs_f64() * 1000.0,
             snaps: route.snaps.iter().map(SnapReport::from).collect(),
@@ -266,6 +315,7 @@ impl RouteReport {
                 against_lane: a.is_against(),
             })
             .collect();
+        self.legs = check.legs.iter().map(LegQuality::of).collect();
         self
     }
 
@@ -278,11 +328,11 @@ impl RouteReport {
         }
     }
 
-    /// The metrics alone: the report without `snaps`, `waypoints`, `nearest_danger` and
-    /// `areas`.
+    /// The metrics alone: the report without `snaps`, `waypoints`, `nearest_danger`, `areas`
+    /// and `legs`.
     pub fn metrics_map(&self) -> Map<String, Value> {
         let mut map = self.to_map();
-        for key in ["snaps", "waypoints", "nearest_danger", "areas"] {
+        for key in ["snaps", "waypoints", "nearest_danger", "areas", "legs"] {
             map.remove(key);
         }
         map

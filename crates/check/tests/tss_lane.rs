@@ -9,7 +9,7 @@ use encroute_check::{
     check, AreaFinding, CheckOptions, LegGeometry, Route, RouteCheck, Severity, Side, Waypoint,
 };
 use encroute_grid::areas::{AreaKind, LaneHeading};
-use encroute_grid::VesselProfile;
+use encroute_grid::{AreaPolicy, AreaSelector, VesselProfile};
 use encroute_s57::testing::CellBuilder;
 use encroute_s57::{AttributeCode, Chart, Geometry, LonLat, ObjectClass};
 use geographiclib_rs::{DirectGeodesic, Geodesic, InverseGeodesic};
@@ -78,15 +78,28 @@ fn scheme() -> Scheme {
     }
 }
 
-/// Draft 2.5 m, under-keel clearance 0.5 m, clearance 30 m; waypoints in the scheme's frame.
-fn run(chart: &Chart, pts: &[(f64, f64)]) -> RouteCheck {
-    let route = Route::through(pts.iter().map(|&(u, v)| {
+/// Draft 2.5 m, under-keel clearance 0.5 m, clearance 30 m.
+fn vessel() -> VesselProfile {
+    VesselProfile::new(2.5).with_ukc(0.5).with_clearance(30.0)
+}
+
+fn route(pts: &[(f64, f64)]) -> Route {
+    Route::through(pts.iter().map(|&(u, v)| {
         let (lon, lat) = at(u, v);
         LonLat::new(lon, lat)
     }))
-    .unwrap();
-    let vessel = VesselProfile::new(2.5).with_ukc(0.5).with_clearance(30.0);
-    let report = check(&[chart], &route, &CheckOptions::new(vessel)).unwrap();
+    .unwrap()
+}
+
+/// The check of waypoints in the scheme's frame, for a vessel whose area policy lets it
+/// cross the separation zone (by default a danger, see
+/// `the_default_policy_makes_the_separation_zone_a_danger`), so that the zone is reported
+/// as an area.
+fn run(chart: &Chart, pts: &[(f64, f64)]) -> RouteCheck {
+    let crossing = vessel().with_areas(AreaPolicy::new().allow(AreaSelector::Class(
+        ObjectClass::from_acronym("TSEZNE").unwrap(),
+    )));
+    let report = check(&[chart], &route(pts), &CheckOptions::new(crossing)).unwrap();
     // Deep water everywhere and covered everywhere: areas are warnings only.
     assert!(report.is_clean(), "{report:#?}");
     for leg in &report.legs {
@@ -262,6 +275,22 @@ fn a_leg_across_the_scheme_crosses_both_lanes_at_right_angles_and_the_zone() {
         assert_eq!(a.lane, None);
     }
     assert!(report.against_lanes().next().is_none());
+}
+
+#[test]
+fn the_default_policy_makes_the_separation_zone_a_danger() {
+    let s = scheme();
+    let pts = [(0.0, -4000.0), (0.0, 4000.0)];
+    let report = check(&[&s.chart], &route(&pts), &CheckOptions::new(vessel())).unwrap();
+    assert!(!report.is_clean());
+    let dangers = &report.legs[0].dangers;
+    assert_eq!(dangers.len(), 1, "{dangers:#?}");
+    assert_eq!(dangers[0].rcid, s.zone);
+    assert!(dangers[0].crossed);
+    assert_eq!(
+        dangers[0].why,
+        "traffic separation zone: not to be entered except to cross the scheme (COLREG Rule 10 e)"
+    );
 }
 
 #[test]

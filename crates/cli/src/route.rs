@@ -414,6 +414,17 @@ pub fn route_text(route: &Route, report: &RouteReport) -> String {
     for (i, p) in route.waypoints.iter().enumerate() {
         s.push_str(&format!("{:<7} {}\n", waypoint_name(i), format_dm(*p)));
     }
+    for q in &report.legs {
+        let zoc = match q.zoc.as_slice() {
+            [] => "no zone of confidence given".to_string(),
+            z => format!("ZOC {}", z.join(", ")),
+        };
+        s.push_str(&format!(
+            "leg {} over {}: {zoc}\n",
+            q.leg,
+            q.cells.join(", ")
+        ));
+    }
     for a in &report.areas {
         let place = if a.crossed { "crosses" } else { "passes" };
         let lane = if a.against_lane {
