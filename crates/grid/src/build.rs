@@ -24,6 +24,9 @@
 //!    danger highest in the table among those that apply.
 //! 6. With a hazard clearance, the blocked set is dilated exactly (`clearance.rs`).
 //! 7. The 8-neighbour counts (and so the paper's weights) are computed in [`NavGrid`].
+//! 8. The traffic direction of each cell in a traffic separation scheme's lane or roundabout
+//!    (`lanes.rs`, by the same governing rule as the dangers) becomes the grid's
+//!    [`RuleCosts`] lanes, for the planners' directional move costs.
 //!
 //! [`build_optimistic`] runs the same steps for a coarse search level, with steps 3 and 4
 //! turned round (a cell is blocked only when none of its closed square can be navigable) and
@@ -37,10 +40,12 @@ mod sources;
 use encroute_s57::Chart;
 use rayon::prelude::*;
 
+use crate::costs::RuleCosts;
 use crate::coverage;
 use crate::danger_set::DangerSet;
 use crate::error::GridError;
-use crate::navgrid::NavGrid;
+use crate::lanes;
+use crate::navgrid::{cell_metres, NavGrid};
 use crate::region::GridSpec;
 use crate::vessel::VesselProfile;
 use reach::Reach;
@@ -156,11 +161,26 @@ pub(crate) fn conservative(
     drop(owned);
     let mut cells = apply::cells(&runs, &coarsest, w, outside);
     drop(runs);
+    let lanes = lane_directions(&job, &coarsest);
     drop(coarsest);
     if vessel.clearance > 0.0 {
         apply::dilate(&mut cells, &mut reasons, vessel, &job.lay);
     }
-    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
+    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)?
+        .with_rule_costs(RuleCosts::none().with_lanes(&lanes, w, h)?)
+}
+
+/// The traffic direction of every cell of a conservative grid (`lanes.rs`), NaN outside the
+/// schemes' lanes and roundabouts.
+fn lane_directions(job: &Job<'_>, coarsest: &[u16]) -> Vec<f32> {
+    let (w, h) = job.size();
+    let grid = lanes::LaneGrid {
+        frame: job.frame(),
+        width: w,
+        height: h,
+        cell_m: cell_metres(job.frame(), w, h),
+    };
+    lanes::directions(job.charts, grid, |k, f| job.group_of(k, f), coarsest)
 }
 
 /// Builds the grid of an optimistic coarse search level: one that never loses a passage a
@@ -174,7 +194,9 @@ pub(crate) fn conservative(
 /// - no coverage polygon touches it at all.
 ///
 /// Point, line and sounding dangers never block, and there is no hazard-clearance dilation;
-/// weights are the paper's, from the blocked count, and reasons as in [`build`].
+/// weights are the paper's, from the blocked count, and reasons as in [`build`]. There are
+/// no traffic lanes (no [`RuleCosts`]): a lane only makes moves dearer or forbids them, and a
+/// coarse level must never be costlier than the finer one it guides.
 ///
 /// Why no passage is lost: a point that any grid of [`build_charts`] on the same charts
 /// leaves free lies in the coverage and in no area danger whose cell is at least as fine as

@@ -15,7 +15,22 @@
 //! `lane(j, bearing)` is [`lane_factor`] of the cell's traffic direction and the move's
 //! bearing (1 outside lanes; a move more than 90° off the traffic direction is not allowed).
 //! A factor may be below 1 (a preferred fairway); the planners then scale their distance
-//! heuristics by [`RuleCosts::min_factor`] so that they stay admissible.
+//! heuristics by [`RuleCosts::min_factor`] so that they stay admissible (and consistent:
+//! every move costs at least `min_factor` × its length, since `w ≥ 1` and `lane ≥ 1`).
+//!
+//! A move between 8-neighbours `i` → `j` is allowed only when it goes with the traffic (within
+//! 90°) in both cells it lies in: half of it runs in `i`, so leaving a lane backwards is as
+//! much against the traffic as entering it backwards. The any-angle search prices a segment
+//! by integrating `w · factor · lane` along it, cell by cell, and refuses one that runs
+//! against the traffic in any cell it crosses (for a length above 0).
+//!
+//! # Directions and the grid's frame
+//! Lane directions and move bearings are both degrees clockwise from the grid's up
+//! (decreasing row), measured in metres on the grid (see `lanes.rs` of the build for how an
+//! ORIENT, degrees true, is turned into that frame: in a metric grid up is grid north, off
+//! true north by the meridian convergence, which the build corrects for). A caller building
+//! its own [`RuleCosts::with_lanes`] on a metric grid gives directions in that frame too;
+//! within a few kilometres of the projection's centre they equal degrees true.
 //!
 //! # Memory
 //! Nothing when no rule applies; 4 bytes per cell for the factors and 2 for the lane
@@ -123,8 +138,9 @@ impl RuleCosts {
         Ok(self)
     }
 
-    /// These costs with a traffic direction per cell (row-major, degrees true, NaN outside
-    /// lanes). No lane anywhere keeps no copy.
+    /// These costs with a traffic direction per cell (row-major, degrees clockwise from the
+    /// grid's up — true north in a degree grid, see the [module](self) — NaN outside lanes).
+    /// No lane anywhere keeps no copy.
     ///
     /// # Errors
     /// [`GridError::Shape`] when there are not `width × height` directions.
@@ -165,7 +181,8 @@ impl RuleCosts {
         self.min_factor.unwrap_or(1.0)
     }
 
-    /// The direction of traffic (degrees true) in the cell at `index`, when it lies in a lane.
+    /// The direction of traffic (degrees clockwise from the grid's up, 0..360) in the cell at
+    /// `index`, when it lies in a lane.
     #[inline]
     pub fn lane(&self, index: usize) -> Option<f32> {
         let l = *self.lanes.as_ref()?.get(index)?;

@@ -83,6 +83,7 @@ mod coverage;
 pub mod danger_set;
 pub mod dangers;
 pub mod error;
+mod lanes;
 pub mod navgrid;
 pub mod projection;
 mod raster;

@@ -570,7 +570,9 @@ fn too_many_reasons(count: usize) -> GridError {
     }
 }
 
-fn cell_metres(frame: &Frame, width: u32, height: u32) -> (f64, f64) {
+/// Cell width and height in metres of a grid of this frame and size (see
+/// [`NavGrid::cell_size_m`]).
+pub(crate) fn cell_metres(frame: &Frame, width: u32, height: u32) -> (f64, f64) {
     match *frame {
         Frame::Degrees {
             north, dlon, dlat, ..
