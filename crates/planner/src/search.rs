@@ -1,6 +1,27 @@
-//! The shared search machinery: the 8-connected move set, the cost of a move (paper eq. 1),
-//! reusable flat search buffers and the best-first loop that Dijkstra, A* and the improved A*
-//! all run with different heuristics (functions of a cell's row and column).
+//! The shared search machinery: the 8-connected move set, the cost of a move (paper eq. 1
+//! with the rules' directional costs), reusable flat search buffers and the best-first loop
+//! that Dijkstra, A* and the improved A* all run with different heuristics (functions of a
+//! cell's row and column).
+//!
+//! # Cost model
+//! A move from cell `i` into its 8-neighbour `j`, of length `len` metres and bearing `θ`
+//! (degrees clockwise from the grid's up, measured in metres), costs
+//!
+//! ```text
+//! len × w(j) × factor(j) × lane_factor(lane(j), θ)
+//! ```
+//!
+//! (see [`encroute_grid::costs`]): `w` the safety weight when the search is weighted (else
+//! 1), `factor` and `lane` the grid's [`RuleCosts`](encroute_grid::RuleCosts), the lane
+//! factor 1 outside lanes. A move that runs more than 90° off the traffic of a lane in `i` or
+//! in `j` is not made (COLREG Rule 10 b: never against a lane). The cost depends on the
+//! direction, so the graph is directed; every cost is still at least
+//! `min_factor × len`, so the Euclidean distance times
+//! [`min_factor`](encroute_grid::RuleCosts::min_factor) stays consistent, and
+//! [`best_first`] scales every heuristic by it. Each search is then exact for this model: a
+//! consistent heuristic closes every cell at its optimal cost on a directed graph as on an
+//! undirected one. A grid without rule costs runs a loop without them (one branch per
+//! search, not per move).
 //!
 //! # Memory
 //! Per cell the search keeps an `f64` g-cost whose sign bit is the closed flag (8 bytes) and a
@@ -11,7 +32,7 @@
 //! proportional to the cells the search reaches, not to the grid.
 //! [`SearchSpace::memory_bytes`] reports the current total.
 
-use encroute_grid::{safety_weight, NavGrid};
+use encroute_grid::{lane_factor, safety_weight, NavGrid, RuleCosts};
 
 /// Parent value of a cell without parent (the start, or not reached).
 pub(crate) const NO_PARENT: u32 = u32::MAX >> 1;
@@ -438,6 +459,28 @@ pub(crate) struct Moves {
     pub(crate) dd: f64,
     /// The safety weight by number of blocked neighbours (paper eq. 1).
     pub(crate) weight_of_count: [f64; 9],
+    /// The bearing of each move of [`for_each_move`](Self::for_each_move), in its order
+    /// (N, S, W, E, NW, NE, SW, SE): degrees clockwise from the grid's up, in metres.
+    pub(crate) bearing: [f64; 8],
+}
+
+/// Row and column steps of the 8 moves, in the order of [`Moves::bearing`].
+const STEPS: [(i64, i64); 8] = [
+    (-1, 0),
+    (1, 0),
+    (0, -1),
+    (0, 1),
+    (-1, -1),
+    (-1, 1),
+    (1, -1),
+    (1, 1),
+];
+
+/// The bearing (degrees clockwise from up, 0..360) of a displacement of `dcol` columns and
+/// `drow` rows (south) on cells `dx` × `dy` metres.
+#[inline]
+pub(crate) fn bearing_deg(dx: f64, dy: f64, dcol: f64, drow: f64) -> f64 {
+    (dcol * dx).atan2(-drow * dy).to_degrees().rem_euclid(360.0)
 }
 
 impl Moves {
@@ -454,7 +497,78 @@ impl Moves {
             dy,
             dd: dx.hypot(dy),
             weight_of_count,
+            bearing: STEPS.map(|(dr, dc)| bearing_deg(dx, dy, dc as f64, dr as f64)),
         }
+    }
+
+    /// The index (into [`bearing`](Self::bearing)) of the move of `dr` rows and `dc` columns,
+    /// when it is one of the 8.
+    pub(crate) fn dir_of(dr: i64, dc: i64) -> Option<usize> {
+        STEPS.iter().position(|&s| s == (dr, dc))
+    }
+
+    /// The rules' factor on the move of direction `dir` from `i` into `j` (see the module
+    /// doc): `factor(j) × lane_factor(lane(j), bearing)`, `None` when the move runs against
+    /// the traffic of a lane in `i` or in `j`.
+    #[inline]
+    pub(crate) fn rule_factor(
+        &self,
+        costs: &RuleCosts,
+        i: usize,
+        j: usize,
+        dir: usize,
+    ) -> Option<f64> {
+        let b = self.bearing.get(dir).copied().unwrap_or(0.0);
+        if let Some(l) = costs.lane(i) {
+            lane_factor(f64::from(l), b)?;
+        }
+        let lane = match costs.lane(j) {
+            Some(l) => lane_factor(f64::from(l), b)?,
+            None => 1.0,
+        };
+        Some(f64::from(costs.factor(j)) * lane)
+    }
+
+    /// The factor on each metre of a segment of bearing `b` inside cell `k`: its cost factor
+    /// times its lane factor, `None` against the cell's lane.
+    #[inline]
+    pub(crate) fn cell_factor(costs: &RuleCosts, k: usize, b: f64) -> Option<f64> {
+        let lane = match costs.lane(k) {
+            Some(l) => lane_factor(f64::from(l), b)?,
+            None => 1.0,
+        };
+        Some(f64::from(costs.factor(k)) * lane)
+    }
+
+    /// The bearing of the segment between the centres of cells `a` and `b`.
+    #[inline]
+    pub(crate) fn bearing_between(&self, a: usize, b: usize) -> f64 {
+        let w = self.width;
+        let dc = (b % w) as f64 - (a % w) as f64;
+        let dr = (b / w) as f64 - (a / w) as f64;
+        bearing_deg(self.dx, self.dy, dc, dr)
+    }
+
+    /// The cost of a move of `len` metres and direction `dir` from `i` into `j` under the
+    /// full model (see the module doc); `None` when it runs against a lane.
+    #[inline]
+    pub(crate) fn move_cost(
+        &self,
+        grid: &NavGrid,
+        weighted: bool,
+        (i, j, dir): (usize, usize, usize),
+        len: f64,
+    ) -> Option<f64> {
+        let base = if weighted {
+            len * self.weight(grid, j)
+        } else {
+            len
+        };
+        let costs = grid.rule_costs();
+        if costs.is_none() {
+            return Some(base);
+        }
+        Some(base * self.rule_factor(costs, i, j, dir)?)
     }
 
     /// The open list's bucket width for searches on this grid: 1/256 of the shorter
@@ -493,15 +607,15 @@ impl Moves {
         ((ax - bx) * (ax - bx) + (ay - by) * (ay - by)).sqrt()
     }
 
-    /// Calls `f(j, row, col, length_m)` for every 8-neighbour `j` (at `row`, `col`) of `i`
+    /// Calls `f(j, row, col, length_m, dir)` for every 8-neighbour `j` (at `row`, `col`) of `i`
     /// that is free and reachable without cutting the corner of a blocked cell (a diagonal
-    /// move needs both orthogonal neighbours free).
+    /// move needs both orthogonal neighbours free); `dir` indexes [`bearing`](Self::bearing).
     #[inline(always)]
     pub(crate) fn for_each_move(
         &self,
         grid: &NavGrid,
         i: usize,
-        mut f: impl FnMut(usize, usize, usize, f64),
+        mut f: impl FnMut(usize, usize, usize, f64, usize),
     ) {
         let w = self.width;
         let r = i / w;
@@ -511,42 +625,44 @@ impl Moves {
         let west = c > 0 && !grid.is_blocked(i - 1);
         let east = c + 1 < w && !grid.is_blocked(i + 1);
         if n {
-            f(i - w, r - 1, c, self.dy);
+            f(i - w, r - 1, c, self.dy, 0);
         }
         if s {
-            f(i + w, r + 1, c, self.dy);
+            f(i + w, r + 1, c, self.dy, 1);
         }
         if west {
-            f(i - 1, r, c - 1, self.dx);
+            f(i - 1, r, c - 1, self.dx, 2);
         }
         if east {
-            f(i + 1, r, c + 1, self.dx);
+            f(i + 1, r, c + 1, self.dx, 3);
         }
         if n && west && !grid.is_blocked(i - w - 1) {
-            f(i - w - 1, r - 1, c - 1, self.dd);
+            f(i - w - 1, r - 1, c - 1, self.dd, 4);
         }
         if n && east && !grid.is_blocked(i - w + 1) {
-            f(i - w + 1, r - 1, c + 1, self.dd);
+            f(i - w + 1, r - 1, c + 1, self.dd, 5);
         }
         if s && west && !grid.is_blocked(i + w - 1) {
-            f(i + w - 1, r + 1, c - 1, self.dd);
+            f(i + w - 1, r + 1, c - 1, self.dd, 6);
         }
         if s && east && !grid.is_blocked(i + w + 1) {
-            f(i + w + 1, r + 1, c + 1, self.dd);
+            f(i + w + 1, r + 1, c + 1, self.dd, 7);
         }
     }
 }
 
 /// The best-first loop shared by Dijkstra (`h = 0`), A* and the improved A*, open to a
 /// caller's own heuristic: expands cells in order of `f = g + h`, never reopens a closed cell,
-/// stops when the goal is closed. `h(row, col)` estimates the remaining cost from that cell,
-/// in metres (weighted when `weighted`).
+/// stops when the goal is closed. `h(row, col)` estimates the remaining distance from that
+/// cell in metres; the loop multiplies it by the grid's
+/// [`min_factor`](encroute_grid::RuleCosts::min_factor) (1 without rule costs), so a
+/// distance heuristic stays admissible when some cells cost less than their length.
 ///
-/// The move cost from `i` to `j` is the metric length of the move, times the weight of `j`
-/// when `weighted` (paper eq. 1). With a consistent heuristic (all heuristics of this crate
-/// are: each is 1-Lipschitz in metres and every move costs at least its length) the returned
-/// cost is optimal; with one that is admissible but not consistent it may exceed the optimum,
-/// since closed cells are not reopened.
+/// Moves cost as the [module](self) says (paper eq. 1 times the rules' directional costs;
+/// the weight of `j` only when `weighted`). With a consistent heuristic (all heuristics of
+/// this crate are: each is 1-Lipschitz in metres and every move costs at least `min_factor`
+/// times its length) the returned cost is optimal; with one that is admissible but not
+/// consistent it may exceed the optimum, since closed cells are not reopened.
 pub fn best_first(
     grid: &NavGrid,
     space: &mut SearchSpace,
@@ -562,6 +678,39 @@ pub fn best_first(
         return None;
     }
     let moves = Moves::new(grid);
+    let costs = grid.rule_costs();
+    if costs.is_none() {
+        let cost = |_: usize, j: usize, _: usize, len: f64| {
+            Some(if weighted {
+                len * moves.weight(grid, j)
+            } else {
+                len
+            })
+        };
+        return run(grid, space, (start, goal), &moves, h, cost);
+    }
+    let m = f64::from(costs.min_factor());
+    let cost = |i: usize, j: usize, dir: usize, len: f64| {
+        let base = if weighted {
+            len * moves.weight(grid, j)
+        } else {
+            len
+        };
+        Some(base * moves.rule_factor(costs, i, j, dir)?)
+    };
+    run(grid, space, (start, goal), &moves, |r, c| m * h(r, c), cost)
+}
+
+/// The loop of [`best_first`] with the move cost `cost(i, j, dir, len)` (`None`: no move).
+#[inline(always)]
+fn run(
+    grid: &NavGrid,
+    space: &mut SearchSpace,
+    (start, goal): (usize, usize),
+    moves: &Moves,
+    h: impl Fn(usize, usize) -> f64,
+    cost: impl Fn(usize, usize, usize, f64) -> Option<f64>,
+) -> Option<GridPath> {
     space.prepare(grid.len(), moves.bucket_width());
     space.reach(start, 0.0, NO_PARENT);
     let h0 = h(start / moves.width, start % moves.width);
@@ -582,13 +731,11 @@ pub fn best_first(
                 expanded,
             });
         }
-        moves.for_each_move(grid, i, |j, rj, cj, len| {
-            let cost = if weighted {
-                len * moves.weight(grid, j)
-            } else {
-                len
+        moves.for_each_move(grid, i, |j, rj, cj, len, dir| {
+            let Some(c) = cost(i, j, dir, len) else {
+                return;
             };
-            let ng = gi + cost;
+            let ng = gi + c;
             // A closed cell already has its optimal cost (consistent heuristic); its stored
             // cost is negative, so the test fails for it whatever the rounding.
             if ng < space.g[j] {
@@ -601,42 +748,45 @@ pub fn best_first(
     None
 }
 
-/// The cost of a grid path under the grid-search cost model (paper eq. 1): the sum of move
-/// lengths in metres, each times the safety weight of the cell moved into when `weighted`.
-/// Returns infinity when the path enters a blocked cell or makes a move that is not between
-/// 8-neighbours.
+/// The cost of a grid path under the grid-search cost model (the [module](self)'s: paper
+/// eq. 1, the weight of the cell moved into only when `weighted`, times the rules'
+/// directional costs). Returns infinity when the path enters a blocked cell, makes a move
+/// that is not between 8-neighbours or cuts a blocked corner, or runs against a lane.
 pub fn grid_path_cost(grid: &NavGrid, cells: &[u32], weighted: bool) -> f64 {
     let moves = Moves::new(grid);
-    let w = moves.width as i64;
     let mut total = 0.0;
     for pair in cells.windows(2) {
-        let (a, b) = (pair[0] as usize, pair[1] as usize);
-        if grid.is_blocked(a) || grid.is_blocked(b) {
-            return f64::INFINITY;
+        match step_cost(grid, &moves, (pair[0] as usize, pair[1] as usize), weighted) {
+            Some(c) => total += c,
+            None => return f64::INFINITY,
         }
-        let (ra, ca) = ((a / moves.width) as i64, (a % moves.width) as i64);
-        let (rb, cb) = ((b / moves.width) as i64, (b % moves.width) as i64);
-        let (dr, dc) = (rb - ra, cb - ca);
-        let len = match (dr.abs(), dc.abs()) {
-            (0, 1) => moves.dx,
-            (1, 0) => moves.dy,
-            (1, 1) => {
-                let side1 = (ra * w + cb) as usize;
-                let side2 = (rb * w + ca) as usize;
-                if grid.is_blocked(side1) || grid.is_blocked(side2) {
-                    return f64::INFINITY;
-                }
-                moves.dd
-            }
-            _ => return f64::INFINITY,
-        };
-        total += if weighted {
-            len * moves.weight(grid, b)
-        } else {
-            len
-        };
     }
     total
+}
+
+/// The cost of the one move `a` → `b` of a grid path, `None` when it is not a move.
+fn step_cost(grid: &NavGrid, moves: &Moves, (a, b): (usize, usize), weighted: bool) -> Option<f64> {
+    if a >= grid.len() || b >= grid.len() || grid.is_blocked(a) || grid.is_blocked(b) {
+        return None;
+    }
+    let w = moves.width as i64;
+    let (ra, ca) = ((a / moves.width) as i64, (a % moves.width) as i64);
+    let (rb, cb) = ((b / moves.width) as i64, (b % moves.width) as i64);
+    let (dr, dc) = (rb - ra, cb - ca);
+    let dir = Moves::dir_of(dr, dc)?;
+    let len = match (dr.abs(), dc.abs()) {
+        (0, 1) => moves.dx,
+        (1, 0) => moves.dy,
+        _ => {
+            let side1 = (ra * w + cb) as usize;
+            let side2 = (rb * w + ca) as usize;
+            if grid.is_blocked(side1) || grid.is_blocked(side2) {
+                return None;
+            }
+            moves.dd
+        }
+    };
+    moves.move_cost(grid, weighted, (a, b, dir), len)
 }
 
 #[cfg(test)]

@@ -22,12 +22,20 @@
 //!    costly band. The paper's weights only grade how close a cell is to dangers, which
 //!    rules 3 and 4 already bound; checking their cost too would keep the zigzag of a grid
 //!    path wherever a chord clips a corner of a cell beside a danger (measured on US4MD81M at
-//!    50 m: 47 waypoints instead of 6, 0.12 NM longer, no fewer hazards).
+//!    50 m: 47 waypoints instead of 6, 0.12 NM longer, no fewer hazards), and
+//! 6. on a grid with rule costs ([`NavGrid::rule_costs`]: cost factors, traffic lanes), never
+//!    runs against a lane (more than 90° off its traffic) in a cell it crosses, and costs no
+//!    more under the rules' model: each metre times the cell's cost factor and its lane
+//!    factor for the leg's bearing (times the caller's weight on a cost map, as in rule 5;
+//!    the paper's weights stay out for the reason given there). So a shortcut never cuts
+//!    across a lane the search crossed at right angles, nor through a costlier area the
+//!    search went round.
 //!
 //! Then each kept interior waypoint may move up to [`NUDGE_CELLS`] cells (Chebyshev) when that
 //! takes its two legs away from dangers: the move is made only when the two new legs obey
-//! rules 1, 2 and 4 against the two legs they replace (on a cost map, the route's weighted
-//! length also stays within that of the input) and their potential hazards are a strict
+//! rules 1, 2 and 4 against the two legs they replace (on a cost map or with rule costs, the
+//! route's cost under rules 5–6 also stays within that of the input, and no new leg runs
+//! against a lane) and their potential hazards are a strict
 //! subset of the old legs', and the route stays shorter than its input by at least 0.1 % (so a
 //! smoothed route is never longer than the path it smooths, even after the move from grid
 //! metres to geodesic miles). Dropping waypoints alone keeps every hazard the grid path brushed
@@ -81,7 +89,7 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     let rc = |i: u32| (i as usize / width, i as usize % width);
     let legs = path.len() - 1;
     let step = moves.dx.min(moves.dy);
-    let custom = grid.custom_weights().is_some();
+    let priced = grid.custom_weights().is_some() || !grid.rule_costs().is_none();
     // Per leg: the largest weight it touches and its clearance; per nearby danger: the legs it
     // is near (in order); the weighted length of the input up to each waypoint (rule 5).
     let mut leg_weight = vec![1.0f64; legs];
@@ -102,18 +110,22 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     let shortcut_ok = |i: usize, j: usize, wlimit: f64, clear_needed: f64| -> bool {
         let len = moves.dist(path[i] as usize, path[j] as usize);
         let (pa, pb) = (moves.pos(path[i] as usize), moves.pos(path[j] as usize));
-        let budget = if custom {
+        let budget = if priced {
             cost_to[j] - cost_to[i]
         } else {
             f64::INFINITY
         };
+        let bearing = moves.bearing_between(path[i] as usize, path[j] as usize);
         let mut cost = 0.0;
         walk(width, rc(path[i]), rc(path[j]), len, |cell, l| {
             if grid.is_blocked(cell) {
                 return false;
             }
+            let Some(c) = metre_cost(grid, &moves, cell, l, bearing) else {
+                return false;
+            };
+            cost += l * c;
             let w = moves.weight(grid, cell);
-            cost += l * w;
             if w > wlimit || cost > budget {
                 return false;
             }
@@ -160,13 +172,33 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
         &moves,
         &mut out,
         input_len * (1.0 - 1e-3),
-        if custom {
+        if priced {
             cost_to[path.len() - 1]
         } else {
             f64::INFINITY
         },
     );
     out
+}
+
+/// What one metre of a leg of `bearing` inside free cell `k` costs under rules 5–6: the
+/// caller's weight (1 without a cost map) times the cell's rule factor; `None` when the leg
+/// runs against the cell's lane for a length `part` above 0.
+#[inline]
+fn metre_cost(grid: &NavGrid, moves: &Moves, k: usize, part: f64, bearing: f64) -> Option<f64> {
+    let w = match grid.custom_weights() {
+        Some(_) => moves.weight(grid, k),
+        None => 1.0,
+    };
+    let costs = grid.rule_costs();
+    if costs.is_none() {
+        return Some(w);
+    }
+    match Moves::cell_factor(costs, k, bearing) {
+        Some(f) => Some(w * f),
+        None if part == 0.0 => Some(w),
+        None => None,
+    }
 }
 
 /// Distance from the segment `pa`–`pb` (metric positions) to the square of cell `n`.
@@ -182,12 +214,14 @@ fn square_distance(moves: &Moves, pa: (f64, f64), pb: (f64, f64), n: usize) -> f
 /// largest weight and the clearance to blocked squares near it (capped at one cell).
 struct Leg {
     hazards: Vec<u32>,
-    /// The leg touches a blocked cell (its weight and cost are then infinite).
+    /// The leg touches a blocked cell or runs against a lane (its weight and cost are then
+    /// infinite).
     blocked: bool,
     weight: f64,
     clear: f64,
     len: f64,
-    /// Weighted length: each metre times the weight of the cell it lies in.
+    /// Cost under rules 5–6: each metre times the caller's weight and the rule factor of the
+    /// cell it lies in.
     cost: f64,
 }
 
@@ -204,13 +238,16 @@ fn leg(grid: &NavGrid, moves: &Moves, a: u32, b: u32) -> Leg {
         len: moves.dist(a as usize, b as usize),
         cost: 0.0,
     };
+    let bearing = moves.bearing_between(a as usize, b as usize);
     walk(width, rc(a), rc(b), l.len, |cell, part| {
         if grid.is_blocked(cell) {
             l.blocked = true;
         } else {
-            let w = moves.weight(grid, cell);
-            l.weight = l.weight.max(w);
-            l.cost += part * w;
+            l.weight = l.weight.max(moves.weight(grid, cell));
+            match metre_cost(grid, moves, cell, part, bearing) {
+                Some(c) => l.cost += part * c,
+                None => l.blocked = true,
+            }
         }
         blocked_around(grid, width, cell, |n| {
             l.hazards.push(n as u32);

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeSet;
 
-use encroute_grid::{Frame, NavGrid};
+use encroute_grid::{Frame, NavGrid, RuleCosts};
 use encroute_planner::{
     astar, dijkstra, improved_astar, metrics, segment_cost, smooth, theta_star, SearchSpace,
 };
@@ -378,5 +378,263 @@ proptest! {
         let mut theirs: Vec<u32> = touched(&grid, s, g).into_iter().map(|k| k as u32).collect();
         theirs.sort_unstable();
         prop_assert_eq!(mine, theirs);
+    }
+}
+
+/// The rules' costs of a random grid: a factor per cell (some below 1) and patches of lanes,
+/// each with its own traffic direction (some on the grid's 8 directions, so that moves at
+/// exactly 90° off a lane occur).
+#[derive(Debug, Clone)]
+struct Rules {
+    factors: Vec<f32>,
+    lanes: Vec<f32>,
+}
+
+/// A lane patch: first row and column, height, width, direction.
+type Patch = (u32, u32, u32, u32, f32);
+
+fn lane_direction() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        2 => 0.0f32..360.0,
+        1 => (0u8..8).prop_map(|k| f32::from(k) * 45.0),
+    ]
+}
+
+/// A random grid (or one of one-cell corridors: every cell blocked but one row and one
+/// column) with random rule costs.
+fn case_with_rules() -> impl Strategy<Value = Option<(Case, Rules)>> {
+    (case(), any::<bool>(), any::<u64>())
+        .prop_flat_map(|(c, corridor, seed)| {
+            let n = c.as_ref().map_or(0, |c| c.mask.len());
+            let patch = (0u32..36, 0u32..36, 1u32..12, 1u32..12, lane_direction());
+            (
+                Just((c, corridor, seed)),
+                proptest::collection::vec(prop_oneof![3 => Just(1.0f32), 2 => 0.3f32..4.0], n),
+                proptest::collection::vec(patch, 0..5),
+            )
+        })
+        .prop_map(|((c, corridor, seed), factors, patches)| {
+            let mut c = c?;
+            if corridor {
+                let (row, col) = (
+                    (seed % u64::from(c.h)) as u32,
+                    (seed % u64::from(c.w)) as u32,
+                );
+                let w = c.w as usize;
+                for (i, m) in c.mask.iter_mut().enumerate() {
+                    *m = (i / w) as u32 != row && (i % w) as u32 != col;
+                }
+                let free: Vec<usize> = (0..c.mask.len()).filter(|&i| !c.mask[i]).collect();
+                c.start = free[(seed as usize / 7) % free.len()];
+                c.goal = free[(seed as usize / 13) % free.len()];
+            }
+            let lanes = paint(c.w, c.h, &patches);
+            Some((c, Rules { factors, lanes }))
+        })
+}
+
+/// The lane direction of every cell: the last patch holding it, NaN outside every patch.
+fn paint(w: u32, h: u32, patches: &[Patch]) -> Vec<f32> {
+    let mut lanes = vec![f32::NAN; (w * h) as usize];
+    for &(r0, c0, ph, pw, d) in patches {
+        for r in r0..(r0 + ph).min(h) {
+            for c in c0..(c0 + pw).min(w) {
+                lanes[(r * w + c) as usize] = d;
+            }
+        }
+    }
+    lanes
+}
+
+/// The bearing of a move of `dr` rows (south) and `dc` columns (east), degrees clockwise from
+/// north, on cells `dx` × `dy` metres: computed here, not by the crate.
+fn bearing(grid: &NavGrid, dr: f64, dc: f64) -> f64 {
+    let (dx, dy) = grid.cell_size_m();
+    let b = (dc * dx).atan2(-dr * dy).to_degrees();
+    if b < 0.0 {
+        b + 360.0
+    } else {
+        b
+    }
+}
+
+/// The lane factor of `encroute_grid::costs` (1 up to 22.5° off, growing with the sine of the
+/// deviation to 2 at 90°, nothing beyond), written here from its documented shape.
+fn lane_cost(lane: Option<f32>, bearing: f64) -> Option<f64> {
+    let Some(l) = lane else { return Some(1.0) };
+    let mut d = (bearing - f64::from(l)).abs() % 360.0;
+    if d > 180.0 {
+        d = 360.0 - d;
+    }
+    if d > 90.0 + 1e-9 {
+        return None;
+    }
+    let free = (22.5f64).to_radians().sin();
+    let s = d.min(90.0).to_radians().sin();
+    Some(1.0 + ((s - free) / (1.0 - free)).max(0.0))
+}
+
+/// What each metre in cell `k` on `bearing` costs beyond its weight: factor × lane factor.
+fn rule_at(grid: &NavGrid, k: usize, bearing: f64) -> Option<f64> {
+    let costs = grid.rule_costs();
+    Some(f64::from(costs.factor(k)) * lane_cost(costs.lane(k), bearing)?)
+}
+
+/// A reference Dijkstra with the directional costs: a move is allowed when it goes with the
+/// lanes of both cells; it costs `len × w(j) × rule(j)` (`Entered`, `w = 1` unweighted) or
+/// half of it in each cell (`Integrated`).
+fn directional_reference(
+    grid: &NavGrid,
+    start: usize,
+    goal: usize,
+    weighted: bool,
+    integrated: bool,
+) -> Option<f64> {
+    let w = grid.width() as i64;
+    let mut dist = vec![f64::INFINITY; grid.len()];
+    let mut open = BTreeSet::new();
+    dist[start] = 0.0;
+    open.insert((0u64, start));
+    while let Some((bits, i)) = open.pop_first() {
+        let d = f64::from_bits(bits);
+        if d > dist[i] {
+            continue;
+        }
+        if i == goal {
+            return Some(d);
+        }
+        for (j, len) in moves(grid, i) {
+            let (dr, dc) = (
+                (j as i64 / w - i as i64 / w) as f64,
+                (j as i64 % w - i as i64 % w) as f64,
+            );
+            let b = bearing(grid, dr, dc);
+            let (Some(ri), Some(rj)) = (rule_at(grid, i, b), rule_at(grid, j, b)) else {
+                continue;
+            };
+            let weight = |k: usize| {
+                if weighted {
+                    f64::from(grid.weight(k))
+                } else {
+                    1.0
+                }
+            };
+            let c = if integrated {
+                0.5 * len * (weight(i) * ri + weight(j) * rj)
+            } else {
+                len * weight(j) * rj
+            };
+            if d + c < dist[j] {
+                dist[j] = d + c;
+                open.insert(((d + c).to_bits(), j));
+            }
+        }
+    }
+    None
+}
+
+/// Cells the segment between the centres of `a` and `b` crosses for some length (not only at
+/// a corner): some corner of the cell lies strictly on each side of it.
+fn crossed(grid: &NavGrid, a: usize, b: usize) -> Vec<usize> {
+    let w = grid.width() as i64;
+    let (ar, ac) = (a as i64 / w, a as i64 % w);
+    let (br, bc) = (b as i64 / w, b as i64 % w);
+    if a == b {
+        return vec![a];
+    }
+    let (x0, y0, x1, y1) = (2 * ac + 1, 2 * ar + 1, 2 * bc + 1, 2 * br + 1);
+    let side = |px: i64, py: i64| ((x1 - x0) * (py - y0) - (y1 - y0) * (px - x0)).signum();
+    let mut out = Vec::new();
+    for r in ar.min(br)..=ar.max(br) {
+        for c in ac.min(bc)..=ac.max(bc) {
+            let s: Vec<i64> = [(0, 0), (2, 0), (0, 2), (2, 2)]
+                .iter()
+                .map(|&(ox, oy)| side(2 * c + ox, 2 * r + oy))
+                .collect();
+            if s.contains(&1) && s.contains(&-1) {
+                out.push((r * w + c) as usize);
+            }
+        }
+    }
+    out
+}
+
+/// Whether the leg between the centres of `a` and `b` runs against a lane in a cell it
+/// crosses.
+fn against_a_lane(grid: &NavGrid, a: usize, b: usize) -> bool {
+    let w = grid.width() as i64;
+    let (dr, dc) = (
+        (b as i64 / w - a as i64 / w) as f64,
+        (b as i64 % w - a as i64 % w) as f64,
+    );
+    let brg = bearing(grid, dr, dc);
+    crossed(grid, a, b)
+        .into_iter()
+        .any(|k| lane_cost(grid.rule_costs().lane(k), brg).is_none())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn every_search_is_exact_for_directional_costs(cr in case_with_rules()) {
+        let Some((case, rules)) = cr else { return Ok(()); };
+        let costs = RuleCosts::none()
+            .with_factors(rules.factors.clone(), case.w, case.h)
+            .and_then(|c| c.with_lanes(&rules.lanes, case.w, case.h))
+            .expect("shapes match");
+        let grid = case.grid().with_rule_costs(costs).expect("shapes match");
+        let (s, g) = (case.start, case.goal);
+        let mut space = SearchSpace::new();
+        for weighted in [false, true] {
+            let want = directional_reference(&grid, s, g, weighted, false);
+            let found = [
+                ("dijkstra", dijkstra(&grid, &mut space, s, g, weighted)),
+                ("astar", astar(&grid, &mut space, s, g, weighted)),
+                ("improved-astar", improved_astar(&grid, &mut space, s, g, weighted)),
+            ];
+            for (name, p) in found {
+                let pic = art(&grid, p.as_ref().map_or(&[][..], |p| &p.cells), s, g);
+                match (want, p) {
+                    (None, None) => {}
+                    (Some(cost), Some(p)) => {
+                        prop_assert!(close(p.cost, cost), "{name} weighted={weighted}: cost {} vs reference {cost}\n{pic}", p.cost);
+                        prop_assert!(check_grid_path(&grid, &p.cells, s, g).is_ok(), "{name}: {:?}\n{pic}", check_grid_path(&grid, &p.cells, s, g));
+                        prop_assert!(close(encroute_planner::grid_path_cost(&grid, &p.cells, weighted), p.cost), "{name}: reported cost is not the path's cost\n{pic}");
+                        for pair in p.cells.windows(2) {
+                            prop_assert!(!against_a_lane(&grid, pair[0] as usize, pair[1] as usize), "{name}: move {pair:?} against a lane\n{pic}");
+                        }
+                    }
+                    (want, p) => prop_assert!(false, "{name} weighted={weighted}: reference {want:?}, found {:?}\n{pic}", p.map(|p| p.cost)),
+                }
+            }
+            let t = theta_star(&grid, &mut space, s, g, weighted);
+            let best = directional_reference(&grid, s, g, weighted, true);
+            prop_assert_eq!(t.is_some(), best.is_some(), "theta* and the integrated grid disagree on reachability");
+            if let (Some(t), Some(best)) = (t, best) {
+                let pic = art(&grid, &t.cells, s, g);
+                prop_assert!(t.cost <= best * (1.0 + 1e-9), "theta* {} above the integrated grid optimum {best}\n{pic}", t.cost);
+                let mut sum = 0.0;
+                for pair in t.cells.windows(2) {
+                    let (a, b) = (pair[0] as usize, pair[1] as usize);
+                    prop_assert!(!against_a_lane(&grid, a, b), "theta* leg {pair:?} against a lane\n{pic}");
+                    sum += segment_cost(&grid, a, b, weighted).unwrap_or(f64::INFINITY);
+                }
+                prop_assert!(close(sum, t.cost), "theta* cost {} is not its segments' {sum}\n{pic}", t.cost);
+            }
+        }
+        // Smoothing never turns a leg against a lane nor raises the rules' cost of the route.
+        if let Some(p) = improved_astar(&grid, &mut space, s, g, true) {
+            let rules_cost = |cells: &[u32]| -> f64 {
+                cells.windows(2).map(|w| segment_cost(&grid, w[0] as usize, w[1] as usize, false).unwrap_or(f64::INFINITY)).sum()
+            };
+            let sm = smooth(&grid, &p.cells);
+            let pic = art(&grid, &sm, s, g);
+            for pair in sm.windows(2) {
+                prop_assert!(!against_a_lane(&grid, pair[0] as usize, pair[1] as usize), "smoothed leg {pair:?} against a lane\n{pic}");
+            }
+            let (before, after) = (rules_cost(&p.cells), rules_cost(&sm));
+            prop_assert!(after <= before * (1.0 + 1e-9), "smoothing raised the rules' cost from {before} to {after}\n{pic}");
+        }
     }
 }
