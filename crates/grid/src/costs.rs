@@ -13,13 +13,14 @@
 //! the caller's own weight, [`NavGrid::with_weights`](crate::NavGrid::with_weights)),
 //! `factor(j)` is the cell's [cost factor](RuleCosts::factor) (1 where no rule applies) and
 //! `lane(j, bearing)` is [`lane_factor`] of the cell's traffic direction and the move's
-//! bearing (1 outside lanes; a move more than 90° off the traffic direction is not allowed).
+//! bearing (1 outside lanes; a move more than 90° off the traffic direction, plus
+//! [`LANE_CROSSING_SLACK_DEG`], is not allowed).
 //! A factor may be below 1 (a preferred fairway); the planners then scale their distance
 //! heuristics by [`RuleCosts::min_factor`] so that they stay admissible (and consistent:
 //! every move costs at least `min_factor` × its length, since `w ≥ 1` and `lane ≥ 1`).
 //!
 //! A move between 8-neighbours `i` → `j` is allowed only when it goes with the traffic (within
-//! 90°) in both cells it lies in: half of it runs in `i`, so leaving a lane backwards is as
+//! 90°, plus the slack) in both cells it lies in: half of it runs in `i`, so leaving a lane backwards is as
 //! much against the traffic as entering it backwards. The any-angle search prices a segment
 //! by integrating `w · factor · lane` along it, cell by cell, and refuses one that runs
 //! against the traffic in any cell it crosses (for a length above 0).
@@ -53,10 +54,16 @@ pub const LANE_FREE_DEVIATION_DEG: f64 = 22.5;
 /// `(1 − sin 22.5°) / sin 22.5°` ≈ 1.61, so that a lane is cheapest crossed at right angles.
 pub const LANE_CROSSING_COST: f64 = 1.0;
 
+/// How far past the right angle a move still counts as crossing a lane, degrees: a lane
+/// charted at 090.01° (or one whose ORIENT the grid's frame turns by a hundredth of a degree)
+/// must not forbid the move due north that crosses it at right angles. Beyond 90° plus this,
+/// a move runs against the traffic.
+pub const LANE_CROSSING_SLACK_DEG: f64 = 1.0;
+
 /// The factor on a move of `bearing_deg` (degrees true) inside a lane whose traffic goes
 /// `lane_deg`: 1 up to [`LANE_FREE_DEVIATION_DEG`] off, then growing with the sine of the
-/// deviation to `1 + LANE_CROSSING_COST` at 90°; `None` (not allowed) beyond 90°, against the
-/// traffic (COLREG Rule 10 b).
+/// deviation to `1 + LANE_CROSSING_COST` at 90° (and up to [`LANE_CROSSING_SLACK_DEG`] past
+/// it); `None` (not allowed) beyond that, against the traffic (COLREG Rule 10 b).
 ///
 /// Why this shape: crossing a lane of width `W` at a deviation `δ` sails `W / sin δ` inside
 /// it, so its cost is `W · f(δ) / sin δ`; with `f` growing like `sin δ` that cost is least at
@@ -73,7 +80,7 @@ pub const LANE_CROSSING_COST: f64 = 1.0;
 pub fn lane_factor(lane_deg: f64, bearing_deg: f64) -> Option<f64> {
     let d = (bearing_deg - lane_deg).rem_euclid(360.0);
     let deviation = d.min(360.0 - d);
-    if deviation > 90.0 + 1e-9 {
+    if deviation > 90.0 + LANE_CROSSING_SLACK_DEG {
         return None;
     }
     let free = LANE_FREE_DEVIATION_DEG.to_radians().sin();

@@ -13,7 +13,7 @@
 //!
 //! (see [`encroute_grid::costs`]): `w` the safety weight when the search is weighted (else
 //! 1), `factor` and `lane` the grid's [`RuleCosts`](encroute_grid::RuleCosts), the lane
-//! factor 1 outside lanes. A move that runs more than 90° off the traffic of a lane in `i` or
+//! factor 1 outside lanes. A move that runs more than 90° (plus [`LANE_CROSSING_SLACK_DEG`](encroute_grid::costs::LANE_CROSSING_SLACK_DEG)) off the traffic of a lane in `i` or
 //! in `j` is not made (COLREG Rule 10 b: never against a lane). The cost depends on the
 //! direction, so the graph is directed; every cost is still at least
 //! `min_factor × len`, so the Euclidean distance times

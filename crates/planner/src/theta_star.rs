@@ -6,10 +6,12 @@
 //! `Σ length inside cell k × w(k) × factor(k) × lane_factor(lane(k), θ)` over the cells it
 //! crosses (`w = 1` without weights; see [`encroute_grid::costs`]); it has line of sight when
 //! every cell it touches, corner-touching cells included, is free, and it is refused when it
-//! runs more than 90° off the traffic of a lane in a cell it crosses for some length. When a
-//! cell `s` is expanded, each neighbour `s'` that the grid move from `s` may reach is offered
-//! that move (path 1, priced the same way: half the move in each cell) and the straight
-//! segment from `s`'s parent (path 2). Theta* walks path 2 for every neighbour; the lazy
+//! runs more than 90° (plus [`LANE_CROSSING_SLACK_DEG`](encroute_grid::costs::LANE_CROSSING_SLACK_DEG)) off the traffic of a lane in a cell it crosses for some length. When a
+//! cell `s` is expanded, each neighbour `s'` is offered the grid move from `s` (path 1,
+//! priced the same way: half the move in each cell; none when it runs against a lane) and
+//! the straight segment from `s`'s parent (path 2). A cell whose assumed segment turns out
+//! against a lane, with no closed neighbour's grid move allowed into it, is unreached again
+//! until a later expansion offers it a way. Theta* walks path 2 for every neighbour; the lazy
 //! variant assumes it, priced at its length times the grid's
 //! [`min_factor`](encroute_grid::RuleCosts::min_factor) (a lower bound, since weights and
 //! lane factors are at least 1), and walks it once, when `s'` comes off the open list: if the
@@ -163,6 +165,13 @@ pub fn theta_star(
                     }
                 }
             });
+            if best == f64::INFINITY {
+                // No true way in yet (the segment runs against a lane and no closed
+                // neighbour's grid move may enter): unreached again, until a move offers one.
+                space.g[s] = f64::INFINITY;
+                space.parent[s] = NO_PARENT;
+                continue;
+            }
             space.g[s] = best;
             space.parent[s] = parent;
             if best > assumed {
@@ -191,13 +200,9 @@ pub fn theta_star(
             if space.is_closed(j) {
                 return;
             }
-            // Path 1, exact; path 2 at its lower bound, checked when `j` is popped. A cell the
-            // grid move cannot reach (against a lane) is offered neither, so the cell that
-            // offered an assumed segment is always a choice when it is checked.
-            let Some(c1) = step(s, j, len, dir) else {
-                return;
-            };
-            let path1 = gs + c1;
+            // Path 1, exact (infinite when the grid move runs against a lane); path 2 at its
+            // lower bound, checked when `j` is popped.
+            let path1 = step(s, j, len, dir).map_or(f64::INFINITY, |c| gs + c);
             let lower = gp + m * moves.dist(pp, j);
             let (cost, parent) = if gp.is_finite() && lower < path1 {
                 (lower, pp as u32 | PARENT_FLAG)

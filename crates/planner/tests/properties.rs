@@ -459,14 +459,14 @@ fn bearing(grid: &NavGrid, dr: f64, dc: f64) -> f64 {
 }
 
 /// The lane factor of `encroute_grid::costs` (1 up to 22.5° off, growing with the sine of the
-/// deviation to 2 at 90°, nothing beyond), written here from its documented shape.
+/// deviation to 2 at 90° and up to the slack past it, nothing beyond), written here from its documented shape.
 fn lane_cost(lane: Option<f32>, bearing: f64) -> Option<f64> {
     let Some(l) = lane else { return Some(1.0) };
     let mut d = (bearing - f64::from(l)).abs() % 360.0;
     if d > 180.0 {
         d = 360.0 - d;
     }
-    if d > 90.0 + 1e-9 {
+    if d > 90.0 + encroute_grid::costs::LANE_CROSSING_SLACK_DEG {
         return None;
     }
     let free = (22.5f64).to_radians().sin();
