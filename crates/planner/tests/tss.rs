@@ -17,6 +17,11 @@ use encroute_s57::LonLat;
 
 const SLACK: f64 = encroute_grid::costs::LANE_CROSSING_SLACK_DEG;
 
+/// Whether the test cell also charts its separation zones and line as land: needed while the
+/// grid's area policy does not block TSEZNE and TSELNE themselves (false once it does, so
+/// that the tests stand on the real classes).
+const ZONES_AS_LAND: bool = true;
+
 fn grid(zones_as_land: bool) -> NavGrid {
     let chart = scheme::chart(zones_as_land);
     build(&chart, &VesselProfile::new(3.0), &GridSpec::metres(100.0)).expect("the grid builds")
@@ -128,7 +133,7 @@ fn options(algorithm: Algorithm, smooth: bool) -> PlanOptions {
 
 #[test]
 fn the_grid_holds_the_charted_directions_and_the_roundabouts() {
-    let g = grid(true);
+    let g = grid(ZONES_AS_LAND);
     let at = |x: f64, y: f64| {
         let c = g.cell_of(lonlat(x, y)).expect("inside the grid");
         g.rule_costs().lane(g.index(c).expect("inside"))
@@ -159,7 +164,7 @@ fn the_grid_holds_the_charted_directions_and_the_roundabouts() {
     // No direction in the zone's gap, outside the scheme, or in a coarse level.
     assert_eq!(at(-7_500.0, 0.0), None);
     assert_eq!(at(-25_000.0, 10_000.0), None);
-    let chart = scheme::chart(true);
+    let chart = scheme::chart(ZONES_AS_LAND);
     let coarse = encroute_grid::build_optimistic(
         &[&chart],
         &VesselProfile::new(3.0),
@@ -171,7 +176,7 @@ fn the_grid_holds_the_charted_directions_and_the_roundabouts() {
 
 #[test]
 fn routes_in_both_directions_keep_to_their_own_lanes() {
-    let g = grid(true);
+    let g = grid(ZONES_AS_LAND);
     let p = plane_areas();
     let h = std::f64::consts::FRAC_1_SQRT_2;
     let ne = |along: f64, right: f64| lonlat(along * h + right * h, along * h - right * h);
@@ -214,7 +219,7 @@ fn routes_in_both_directions_keep_to_their_own_lanes() {
 
 #[test]
 fn the_roundabout_is_passed_anticlockwise() {
-    let g = grid(true);
+    let g = grid(ZONES_AS_LAND);
     let (rx, ry) = scheme::ROUNDABOUT;
     let (south, north) = (lonlat(rx, ry - 2_250.0), lonlat(rx, ry + 2_250.0));
     for algorithm in [Algorithm::ImprovedAStar, Algorithm::ThetaStar] {
@@ -258,7 +263,7 @@ fn worst_crossing(route: &Route, lanes: &[(Vec<(f64, f64)>, f64)]) -> Option<f64
 
 #[test]
 fn a_lane_is_crossed_at_right_angles() {
-    let g = grid(true);
+    let g = grid(ZONES_AS_LAND);
     let p = plane_areas();
     // From the south coast to the zone's gap, 2.5 km to the west: against the east-bound
     // lane's flow; from the gap to the north coast, 2.5 km to the east: against the
@@ -291,7 +296,9 @@ fn a_lane_is_crossed_at_right_angles() {
             }
         }
         // Without the lanes the same search crosses obliquely: the lanes make the difference.
-        let bare = grid(true).with_rule_costs(RuleCosts::none()).unwrap();
+        let bare = grid(ZONES_AS_LAND)
+            .with_rule_costs(RuleCosts::none())
+            .unwrap();
         let r = plan(&bare, from, to, &options(Algorithm::ThetaStar, true)).unwrap();
         assert!(worst_crossing(&r, lanes).unwrap() > 25.0);
     }
