@@ -33,6 +33,8 @@
 //! no step 6.
 
 mod apply;
+mod factors;
+mod quality;
 mod reach;
 mod runs;
 mod sources;
@@ -159,15 +161,27 @@ pub(crate) fn conservative(
     let runs = runs::rasterise(&job, &dangers, Mode::Conservative);
     drop(dangers);
     drop(owned);
-    let mut cells = apply::cells(&runs, &coarsest, w, outside);
+    let zoc = vessel
+        .zoc_margin
+        .then(|| quality::levels(&job, &reach, &coarsest));
+    let mut cells = apply::cells(&runs, &coarsest, zoc.as_deref(), w, outside);
     drop(runs);
+    drop(zoc);
+    let mut factors = factors::areas(&job, vessel, &reach, &coarsest);
     let lanes = lane_directions(&job, &coarsest);
     drop(coarsest);
     if vessel.clearance > 0.0 {
         apply::dilate(&mut cells, &mut reasons, vessel, &job.lay);
     }
+    if vessel.comfort > 0.0 {
+        apply::comfort(&cells, &mut factors, vessel, &job.lay);
+    }
+    let costs = match factors {
+        Some(f) => RuleCosts::none().with_factors(f, w, h)?,
+        None => RuleCosts::none(),
+    };
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)?
-        .with_rule_costs(RuleCosts::none().with_lanes(&lanes, w, h)?)
+        .with_rule_costs(costs.with_lanes(&lanes, w, h)?)
 }
 
 /// The traffic direction of every cell of a conservative grid (`lanes.rs`), NaN outside the
@@ -256,7 +270,7 @@ pub(crate) fn optimistic(
     let runs = runs::rasterise(&job, &dangers, Mode::Optimistic);
     drop(dangers);
     drop(owned);
-    let cells = apply::cells(&runs, &finest, w, outside);
+    let cells = apply::cells(&runs, &finest, None, w, outside);
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
 }
 

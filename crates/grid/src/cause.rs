@@ -32,6 +32,8 @@ use std::fmt;
 
 use encroute_s57::{AttributeCode, ObjectClass};
 
+use crate::zoc::ZocLevel;
+
 /// Why one feature is dangerous for a vessel: the test of its row of
 /// [`DANGER_TABLE`](crate::DANGER_TABLE) that failed, with the values it compared. `what` is the
 /// row's name for the feature (e.g. `"depth area"`, [`DangerRule::what`](crate::DangerRule)).
@@ -116,17 +118,54 @@ pub enum DangerCause {
         /// The vessel's air draft.
         air_draft: f64,
     },
-    /// A restricted area whose RESTRN the vessel's policy refuses (7, 8 or 14):
-    /// `"restricted area: entry prohibited (RESTRN 7)"`.
+    /// With the zone-of-confidence margin ([`crate::zoc`]), a charted depth that is deep
+    /// enough but not once its uncertainty in a zone of `zoc` or worse is taken off; a danger
+    /// only in the cells of such zones:
+    /// `"depth area DRVAL1 4 m − 1.08 m (ZOC A2/B or worse) < safety depth 3 m"`.
+    Uncertain {
+        /// What it is.
+        what: &'static str,
+        /// The attribute that gives the depth (DRVAL1 or VALSOU); `None` for a sounding.
+        attribute: Option<AttributeCode>,
+        /// The charted depth.
+        depth: f64,
+        /// The best zone in which it is too shallow.
+        zoc: ZocLevel,
+        /// The depth uncertainty of that zone at this depth.
+        uncertainty: f64,
+        /// The vessel's safety depth.
+        safety_depth: f64,
+    },
+    /// An area carrying a RESTRN value the vessel's area policy blocks
+    /// ([`RESTRN_POLICY`](crate::policy::RESTRN_POLICY): 7 and 14 by default), on whatever
+    /// class: `"restricted area: entry prohibited (RESTRN 7)"`.
     Restricted {
         /// What it is.
         what: &'static str,
         /// The RESTRN value refused.
         restrn: u32,
     },
+    /// An area whose class the vessel's area policy blocks
+    /// ([`AREA_POLICY`](crate::policy::AREA_POLICY)):
+    /// `"marine farm: nets, lines and cages in the water"`.
+    Area {
+        /// What it is.
+        what: &'static str,
+        /// Why the policy keeps out of it.
+        why: &'static str,
+    },
 }
 
 impl DangerCause {
+    /// The zone of confidence from which on this danger applies, as its level (1–4; see
+    /// [`crate::zoc`]), or 0 for a danger wherever it lies.
+    pub fn zoc_level(&self) -> u8 {
+        match self {
+            DangerCause::Uncertain { zoc, .. } => *zoc as u8,
+            _ => 0,
+        }
+    }
+
     /// What the feature is, in the table's words (e.g. `"depth area"`).
     pub fn what(&self) -> &'static str {
         match *self {
@@ -138,7 +177,9 @@ impl DangerCause {
             | DangerCause::WaterLevel { what, .. }
             | DangerCause::Overhead { what, .. }
             | DangerCause::UnknownClearance { what, .. }
-            | DangerCause::Restricted { what, .. } => what,
+            | DangerCause::Uncertain { what, .. }
+            | DangerCause::Restricted { what, .. }
+            | DangerCause::Area { what, .. } => what,
         }
     }
 }
@@ -194,15 +235,26 @@ impl fmt::Display for DangerCause {
             DangerCause::UnknownClearance { what, .. } => {
                 write!(f, "{what} of unknown vertical clearance")
             }
+            DangerCause::Uncertain {
+                what,
+                attribute,
+                depth,
+                zoc,
+                uncertainty,
+                safety_depth,
+            } => {
+                let by = attribute.map_or_else(String::new, |a| format!(" {a}"));
+                let u = (uncertainty * 100.0).round() / 100.0;
+                write!(
+                    f,
+                    "{what}{by} {depth} m − {u} m (ZOC {zoc} or worse) < safety depth {safety_depth} m"
+                )
+            }
             DangerCause::Restricted { what, restrn } => {
-                let how = match restrn {
-                    7 => "entry prohibited",
-                    8 => "entry restricted",
-                    14 => "area to be avoided",
-                    _ => "refused",
-                };
+                let how = crate::areas::Restriction(restrn).name().unwrap_or("refused");
                 write!(f, "{what}: {how} (RESTRN {restrn})")
             }
+            DangerCause::Area { what, why } => write!(f, "{what}: {why}"),
         }
     }
 }

@@ -20,7 +20,7 @@ const SLACK: f64 = encroute_grid::costs::LANE_CROSSING_SLACK_DEG;
 /// Whether the test cell also charts its separation zones and line as land: needed while the
 /// grid's area policy does not block TSEZNE and TSELNE themselves (false once it does, so
 /// that the tests stand on the real classes).
-const ZONES_AS_LAND: bool = true;
+const ZONES_AS_LAND: bool = false;
 
 fn grid(zones_as_land: bool) -> NavGrid {
     let chart = scheme::chart(zones_as_land);

@@ -5,14 +5,23 @@ use rayon::prelude::*;
 use super::runs::Runs;
 use crate::cause::BlockCause;
 use crate::clearance;
+use crate::comfort::comfort_factor;
 use crate::coverage::OUTSIDE;
 use crate::region::Layout;
 use crate::vessel::VesselProfile;
 
 /// One value per cell, row-major: 0 = free, k = blocked for reason `k − 1`. A cell whose
 /// group is [`OUTSIDE`] gets `outside`; a run applies where its group is at most the cell's
-/// (`coarsest`), and a cell keeps the lowest reason that applies.
-pub(super) fn cells(runs: &Runs, groups: &[u16], w: u32, outside: u32) -> Vec<u32> {
+/// (`coarsest`) and, for a danger of some zones of confidence only, where the cell's zone
+/// (`zoc`, [`crate::zoc`]) is at its level or worse; a cell keeps the lowest reason that
+/// applies.
+pub(super) fn cells(
+    runs: &Runs,
+    groups: &[u16],
+    zoc: Option<&[u8]>,
+    w: u32,
+    outside: u32,
+) -> Vec<u32> {
     let wu = w as usize;
     let mut cells = vec![0u32; groups.len()];
     cells
@@ -25,16 +34,44 @@ pub(super) fn cells(runs: &Runs, groups: &[u16], w: u32, outside: u32) -> Vec<u3
                     *v = outside;
                 }
             }
+            let zones = zoc.and_then(|z| z.get(r * wu..(r + 1) * wu));
             for run in runs.row(r) {
                 let span = run.c0 as usize..=run.c1 as usize;
-                for (v, &o) in row[span.clone()].iter_mut().zip(&own[span]) {
-                    if run.group <= o && (*v == 0 || run.reason < *v) {
+                for (c, (v, &o)) in span
+                    .clone()
+                    .zip(row[span.clone()].iter_mut().zip(&own[span]))
+                {
+                    let zone_ok = run.zoc == 0 || zones.is_some_and(|z| z[c] >= run.zoc);
+                    if run.group <= o && zone_ok && (*v == 0 || run.reason < *v) {
                         *v = run.reason;
                     }
                 }
             }
         });
     cells
+}
+
+/// The comfort factor of every free cell ([`crate::comfort`]) multiplied into `factors`
+/// (created when `None`).
+pub(super) fn comfort(
+    cells: &[u32],
+    factors: &mut Option<Vec<f32>>,
+    vessel: &VesselProfile,
+    lay: &Layout,
+) {
+    let (wu, h) = (lay.width as usize, lay.height as usize);
+    let (cw, ch) = lay.min_cell_m;
+    let dist = clearance::distances_within(cells, wu, h, cw, ch, vessel.comfort);
+    let m = vessel.comfort as f32;
+    let out = factors.get_or_insert_with(|| vec![1.0; cells.len()]);
+    out.par_iter_mut()
+        .zip(dist.par_iter())
+        .zip(cells.par_iter())
+        .for_each(|((f, &d), &c)| {
+            if c == 0 {
+                *f *= comfort_factor(d, m);
+            }
+        });
 }
 
 /// Blocks every free cell within the vessel's hazard clearance of a blocked one, with a
