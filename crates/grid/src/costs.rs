@@ -13,9 +13,25 @@
 //! the caller's own weight, [`NavGrid::with_weights`](crate::NavGrid::with_weights)),
 //! `factor(j)` is the cell's [cost factor](RuleCosts::factor) (1 where no rule applies) and
 //! `lane(j, bearing)` is [`lane_factor`] of the cell's traffic direction and the move's
-//! bearing (1 outside lanes; a move more than 90° off the traffic direction is not allowed).
+//! bearing (1 outside lanes; a move more than 90° off the traffic direction, plus
+//! [`LANE_CROSSING_SLACK_DEG`], is not allowed).
 //! A factor may be below 1 (a preferred fairway); the planners then scale their distance
-//! heuristics by [`RuleCosts::min_factor`] so that they stay admissible.
+//! heuristics by [`RuleCosts::min_factor`] so that they stay admissible (and consistent:
+//! every move costs at least `min_factor` × its length, since `w ≥ 1` and `lane ≥ 1`).
+//!
+//! A move between 8-neighbours `i` → `j` is allowed only when it goes with the traffic (within
+//! 90°, plus the slack) in both cells it lies in: half of it runs in `i`, so leaving a lane backwards is as
+//! much against the traffic as entering it backwards. The any-angle search prices a segment
+//! by integrating `w · factor · lane` along it, cell by cell, and refuses one that runs
+//! against the traffic in any cell it crosses (for a length above 0).
+//!
+//! # Directions and the grid's frame
+//! Lane directions and move bearings are both degrees clockwise from the grid's up
+//! (decreasing row), measured in metres on the grid (see `lanes.rs` of the build for how an
+//! ORIENT, degrees true, is turned into that frame: in a metric grid up is grid north, off
+//! true north by the meridian convergence, which the build corrects for). A caller building
+//! its own [`RuleCosts::with_lanes`] on a metric grid gives directions in that frame too;
+//! within a few kilometres of the projection's centre they equal degrees true.
 //!
 //! # Memory
 //! Nothing when no rule applies; 4 bytes per cell for the factors and 2 for the lane
@@ -38,10 +54,16 @@ pub const LANE_FREE_DEVIATION_DEG: f64 = 22.5;
 /// `(1 − sin 22.5°) / sin 22.5°` ≈ 1.61, so that a lane is cheapest crossed at right angles.
 pub const LANE_CROSSING_COST: f64 = 1.0;
 
+/// How far past the right angle a move still counts as crossing a lane, degrees: a lane
+/// charted at 090.01° (or one whose ORIENT the grid's frame turns by a hundredth of a degree)
+/// must not forbid the move due north that crosses it at right angles. Beyond 90° plus this,
+/// a move runs against the traffic.
+pub const LANE_CROSSING_SLACK_DEG: f64 = 1.0;
+
 /// The factor on a move of `bearing_deg` (degrees true) inside a lane whose traffic goes
 /// `lane_deg`: 1 up to [`LANE_FREE_DEVIATION_DEG`] off, then growing with the sine of the
-/// deviation to `1 + LANE_CROSSING_COST` at 90°; `None` (not allowed) beyond 90°, against the
-/// traffic (COLREG Rule 10 b).
+/// deviation to `1 + LANE_CROSSING_COST` at 90° (and up to [`LANE_CROSSING_SLACK_DEG`] past
+/// it); `None` (not allowed) beyond that, against the traffic (COLREG Rule 10 b).
 ///
 /// Why this shape: crossing a lane of width `W` at a deviation `δ` sails `W / sin δ` inside
 /// it, so its cost is `W · f(δ) / sin δ`; with `f` growing like `sin δ` that cost is least at
@@ -58,7 +80,7 @@ pub const LANE_CROSSING_COST: f64 = 1.0;
 pub fn lane_factor(lane_deg: f64, bearing_deg: f64) -> Option<f64> {
     let d = (bearing_deg - lane_deg).rem_euclid(360.0);
     let deviation = d.min(360.0 - d);
-    if deviation > 90.0 + 1e-9 {
+    if deviation > 90.0 + LANE_CROSSING_SLACK_DEG {
         return None;
     }
     let free = LANE_FREE_DEVIATION_DEG.to_radians().sin();
@@ -123,8 +145,9 @@ impl RuleCosts {
         Ok(self)
     }
 
-    /// These costs with a traffic direction per cell (row-major, degrees true, NaN outside
-    /// lanes). No lane anywhere keeps no copy.
+    /// These costs with a traffic direction per cell (row-major, degrees clockwise from the
+    /// grid's up — true north in a degree grid, see the [module](self) — NaN outside lanes).
+    /// No lane anywhere keeps no copy.
     ///
     /// # Errors
     /// [`GridError::Shape`] when there are not `width × height` directions.
@@ -165,7 +188,8 @@ impl RuleCosts {
         self.min_factor.unwrap_or(1.0)
     }
 
-    /// The direction of traffic (degrees true) in the cell at `index`, when it lies in a lane.
+    /// The direction of traffic (degrees clockwise from the grid's up, 0..360) in the cell at
+    /// `index`, when it lies in a lane.
     #[inline]
     pub fn lane(&self, index: usize) -> Option<f32> {
         let l = *self.lanes.as_ref()?.get(index)?;

@@ -84,6 +84,7 @@ mod coverage;
 pub mod danger_set;
 pub mod dangers;
 pub mod error;
+mod lanes;
 pub mod navgrid;
 pub mod policy;
 pub mod projection;
