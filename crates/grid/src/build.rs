@@ -22,17 +22,22 @@
 //!    `g <= coarsest` — wherever its own chart cell governs any part of the square, and always
 //!    when it is finer than every cell governing there — and the cell keeps the reason of the
 //!    danger highest in the table among those that apply.
-//! 6. With a hazard clearance, the blocked set is dilated exactly (`clearance.rs`).
-//! 7. The 8-neighbour counts (and so the paper's weights) are computed in [`NavGrid`].
+//! 6. The operator's keep-out and keep-in zones ([`crate::zones`], `build/zones.rs`) block the
+//!    free cells they touch, or that lie within their clearance, or outside the keep-in set,
+//!    whatever chart cell governs them.
+//! 7. With a hazard clearance, the blocked set is dilated exactly (`clearance.rs`).
+//! 8. The 8-neighbour counts (and so the paper's weights) are computed in [`NavGrid`].
 //!
 //! [`build_optimistic`] runs the same steps for a coarse search level, with steps 3 and 4
-//! turned round (a cell is blocked only when none of its closed square can be navigable) and
-//! no step 6.
+//! turned round (a cell is blocked only when none of its closed square can be navigable), zones
+//! that block only squares wholly and deeply inside a keep-out zone or far from every keep-in
+//! zone, and no step 7.
 
 mod apply;
 mod reach;
 mod runs;
 mod sources;
+mod zones;
 
 use encroute_s57::Chart;
 use rayon::prelude::*;
@@ -157,6 +162,13 @@ pub(crate) fn conservative(
     let mut cells = apply::cells(&runs, &coarsest, w, outside);
     drop(runs);
     drop(coarsest);
+    zones::apply(
+        &mut cells,
+        &mut reasons,
+        &vessel.zones,
+        &job.lay,
+        Mode::Conservative,
+    );
     if vessel.clearance > 0.0 {
         apply::dilate(&mut cells, &mut reasons, vessel, &job.lay);
     }
@@ -230,11 +242,18 @@ pub(crate) fn optimistic(
     let dangers = pick(charts, sets, vessel, &reach)?;
     let (w, h) = job.size();
     let finest = coverage::finest_touching(&job.cover_polygons(&reach), w, h);
-    let (reasons, outside) = sources::reasons(charts, &dangers);
+    let (mut reasons, outside) = sources::reasons(charts, &dangers);
     let runs = runs::rasterise(&job, &dangers, Mode::Optimistic);
     drop(dangers);
     drop(owned);
-    let cells = apply::cells(&runs, &finest, w, outside);
+    let mut cells = apply::cells(&runs, &finest, w, outside);
+    zones::apply(
+        &mut cells,
+        &mut reasons,
+        &vessel.zones,
+        &job.lay,
+        Mode::Optimistic,
+    );
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
 }
 

@@ -207,8 +207,8 @@ impl fmt::Display for DangerCause {
     }
 }
 
-/// Why a grid cell is blocked: a danger feature, the absence of chart coverage, or the
-/// vessel's hazard clearance around either. The cells of a [`NavGrid`](crate::NavGrid) name
+/// Why a grid cell is blocked: a danger feature, the absence of chart coverage, one of the
+/// operator's zones ([`crate::zones`]), or the vessel's hazard clearance around any of them. The cells of a [`NavGrid`](crate::NavGrid) name
 /// one of its [`reasons`](crate::NavGrid::reasons) each.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -228,6 +228,24 @@ pub enum BlockCause {
     /// The cell is not wholly inside the charts' data coverage (M_COVR, CATCOV = 1):
     /// `"outside the charts' coverage"`.
     OutsideCoverage,
+    /// The cell touches a keep-out zone (`clearance` 0): `"keep-out zone 'exercise area'"`,
+    /// or lies within the zone's clearance of it: `"within 200 m of keep-out zone 'exercise
+    /// area'"`.
+    KeepOut {
+        /// The zone's name.
+        name: String,
+        /// 0 when the cell touches the zone, else the zone's clearance (metres) it lies within.
+        clearance: f64,
+    },
+    /// The cell is not wholly inside the keep-in zones (`clearance` 0): `"outside the keep-in
+    /// zone 'survey box'"`, or lies within a keep-in zone's clearance of its edge: `"within
+    /// 50 m of the edge of the keep-in zone 'survey box'"`.
+    OutsideKeepIn {
+        /// The names of the keep-in zones.
+        names: Vec<String>,
+        /// 0 when the cell is outside them, else the clearance (metres) it lies within.
+        clearance: f64,
+    },
     /// The cell is free itself but lies within the vessel's hazard clearance of a cell blocked
     /// for `of`: `"within 50 m of land (LNDARE, RCID 5213 in US4MD81M)"`.
     Clearance {
@@ -240,13 +258,36 @@ pub enum BlockCause {
 
 impl BlockCause {
     /// The cause itself, or for a clearance band the cause it keeps clear of (followed to the
-    /// end): a [`Danger`](Self::Danger) or [`OutsideCoverage`](Self::OutsideCoverage).
+    /// end): a [`Danger`](Self::Danger), [`OutsideCoverage`](Self::OutsideCoverage), a zone
+    /// ([`KeepOut`](Self::KeepOut), [`OutsideKeepIn`](Self::OutsideKeepIn)).
     pub fn origin(&self) -> &BlockCause {
         let mut c = self;
         while let BlockCause::Clearance { of, .. } = c {
             c = of;
         }
         c
+    }
+
+    /// The word that puts a position in this cause's place, with its space: `"on "` land or
+    /// any danger feature, `"in "` a keep-out zone, nothing before a cause that says where
+    /// it is itself ("outside the charts' coverage", "within 50 m of …"). An endpoint error
+    /// reads "start … lies " + this + the cause.
+    pub fn preposition(&self) -> &'static str {
+        match self {
+            BlockCause::Danger { .. } => "on ",
+            BlockCause::KeepOut { clearance, .. } if *clearance == 0.0 => "in ",
+            _ => "",
+        }
+    }
+}
+
+/// `'a'`, `'a' and 'b'`, `'a', 'b' and 'c'`.
+fn quoted_names(names: &[String]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("'{n}'")).collect();
+    match quoted.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
     }
 }
 
@@ -271,6 +312,24 @@ impl fmt::Display for BlockCause {
             }
             BlockCause::OutsideCoverage => f.write_str("outside the charts' coverage"),
             BlockCause::Clearance { metres, of } => write!(f, "within {metres} m of {of}"),
+            BlockCause::KeepOut { name, clearance } => {
+                if *clearance > 0.0 {
+                    write!(f, "within {clearance} m of ")?;
+                }
+                write!(f, "keep-out zone '{name}'")
+            }
+            BlockCause::OutsideKeepIn { names, clearance } => {
+                let zones = if names.len() == 1 { "zone" } else { "zones" };
+                let names = quoted_names(names);
+                if *clearance > 0.0 {
+                    write!(
+                        f,
+                        "within {clearance} m of the edge of the keep-in {zones} {names}"
+                    )
+                } else {
+                    write!(f, "outside the keep-in {zones} {names}")
+                }
+            }
         }
     }
 }
@@ -438,5 +497,44 @@ mod tests {
             &BlockCause::OutsideCoverage
         );
         assert_eq!(land(7, "").origin(), &land(7, ""));
+    }
+
+    #[test]
+    fn zone_causes_read_as_places_an_endpoint_lies_in() {
+        let out = |clearance| BlockCause::KeepOut {
+            name: "exercise area".into(),
+            clearance,
+        };
+        let lies = |c: &BlockCause| format!("lies {}{c}", c.preposition());
+        assert_eq!(lies(&out(0.0)), "lies in keep-out zone 'exercise area'");
+        assert_eq!(
+            lies(&out(200.0)),
+            "lies within 200 m of keep-out zone 'exercise area'"
+        );
+        let inside = |names: &[&str], clearance| BlockCause::OutsideKeepIn {
+            names: names.iter().map(|n| n.to_string()).collect(),
+            clearance,
+        };
+        assert_eq!(
+            lies(&inside(&["survey box"], 0.0)),
+            "lies outside the keep-in zone 'survey box'"
+        );
+        assert_eq!(
+            lies(&inside(&["a", "b", "c"], 0.0)),
+            "lies outside the keep-in zones 'a', 'b' and 'c'"
+        );
+        assert_eq!(
+            lies(&inside(&["a", "b"], 50.0)),
+            "lies within 50 m of the edge of the keep-in zones 'a' and 'b'"
+        );
+        let band = BlockCause::Clearance {
+            metres: 30.0,
+            of: Box::new(out(0.0)),
+        };
+        assert_eq!(
+            lies(&band),
+            "lies within 30 m of keep-out zone 'exercise area'"
+        );
+        assert_eq!(band.origin(), &out(0.0));
     }
 }

@@ -7,6 +7,7 @@ use std::fmt;
 use encroute_s57::ObjectClass;
 
 use crate::danger_set::Classification;
+use crate::zones::{ZoneKind, ZoneProblem};
 
 use encroute_s57::BBox;
 
@@ -339,6 +340,15 @@ pub enum InputKind {
         /// Features of this chart.
         features: usize,
     },
+    /// A keep-out or keep-in zone that cannot be used.
+    Zone {
+        /// Which list it is in.
+        kind: ZoneKind,
+        /// Its name.
+        name: String,
+        /// What is wrong with it.
+        problem: ZoneProblem,
+    },
     /// A danger set naming a feature as a class the chart's feature is not.
     SetFeature {
         /// Index of the chart.
@@ -386,6 +396,11 @@ impl fmt::Display for InputKind {
                 f,
                 "the free cell at row {row}, column {col} names reason {reason}; only a blocked cell has a reason"
             ),
+            InputKind::Zone {
+                kind,
+                name,
+                problem,
+            } => write!(f, "{kind} '{name}' {problem}"),
             InputKind::SetCount { charts, sets } => write!(
                 f,
                 "{charts} charts but {sets} danger sets: one set per chart"

@@ -70,6 +70,10 @@
 //! their names, categories, ORIENT, INFORM/TXTDSC, names), and [`lane_heading`] classifies a
 //! course against a traffic lane's direction (along, across, against: COLREG Rule 10).
 //!
+//! [`zones`]: the operator's keep-out and keep-in zones ([`VesselProfile::with_keep_out`],
+//! [`VesselProfile::with_keep_in`]), which block cells with their own reasons
+//! ([`BlockCause::KeepOut`], [`BlockCause::OutsideKeepIn`]) in every build.
+//!
 //! Exports: [`NavGrid::blocked_mask`], [`NavGrid::weights`], [`NavGrid::neighbour_counts`] and
 //! [`NavGrid::geo_transform`] give what a PNG or NumPy writer needs.
 #![deny(missing_docs)]
@@ -88,6 +92,7 @@ pub mod projection;
 mod raster;
 pub mod region;
 pub mod vessel;
+pub mod zones;
 
 pub use areas::{
     lane_heading, special_area, special_areas, AreaKind, AreaRule, LaneHeading, Restriction,
@@ -109,3 +114,4 @@ pub use navgrid::{safety_weight, Cell, Frame, NavGrid};
 pub use projection::LocalProjection;
 pub use region::{CellSize, GridSpec, Region};
 pub use vessel::{RestrictedAreas, VesselProfile};
+pub use zones::{RingProblem, Zone, ZoneKind, ZoneProblem, Zones};

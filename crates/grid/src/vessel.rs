@@ -1,7 +1,9 @@
 //! The vessel a grid is built for: how deep it goes, how tall it is, how far it keeps from
-//! dangers and which restricted areas it respects.
+//! dangers, which restricted areas it respects and the zones its operator keeps it out of or
+//! in.
 
 use crate::error::{InputKind, VesselLength};
+use crate::zones::{Zone, ZoneKind, Zones};
 
 /// Which restricted areas (RESARE) block the vessel, by their RESTRN values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -35,6 +37,8 @@ pub struct VesselProfile {
     pub air_draft: Option<f64>,
     /// Which restricted areas block.
     pub restricted: RestrictedAreas,
+    /// The operator's keep-out and keep-in zones ([`crate::zones`]); none by default.
+    pub zones: Zones,
 }
 
 impl Default for VesselProfile {
@@ -55,6 +59,7 @@ impl VesselProfile {
             unknown_depth_dangerous: true,
             air_draft: None,
             restricted: RestrictedAreas::default(),
+            zones: Zones::default(),
         }
     }
 
@@ -76,16 +81,30 @@ impl VesselProfile {
         self
     }
 
+    /// The same vessel with one more keep-out zone ([`Zones::avoid`]).
+    pub fn with_keep_out(mut self, zone: Zone) -> Self {
+        self.zones.avoid.push(zone);
+        self
+    }
+
+    /// The same vessel with one more keep-in zone ([`Zones::within`]).
+    pub fn with_keep_in(mut self, zone: Zone) -> Self {
+        self.zones.within.push(zone);
+        self
+    }
+
     /// The safety depth: draft + under-keel clearance, metres. Water shallower than this is
     /// dangerous.
     pub fn safety_depth(&self) -> f64 {
         self.draft + self.ukc
     }
 
-    /// Checks that every length is finite and not negative.
+    /// Checks that every length is finite and not negative, and every zone usable
+    /// ([`Zone::check`]).
     ///
     /// # Errors
-    /// The first length that is negative or not finite (its `Display` is one sentence).
+    /// The first length that is negative or not finite, or the first zone with a problem
+    /// ([`InputKind::Zone`], naming it); its `Display` is one sentence.
     pub fn validate(&self) -> Result<(), InputKind> {
         let lengths = [
             (VesselLength::Draft, Some(self.draft)),
@@ -98,6 +117,19 @@ impl VesselProfile {
                 if !(value.is_finite() && value >= 0.0) {
                     return Err(InputKind::VesselLength { length, value });
                 }
+            }
+        }
+        let kinds = [
+            (ZoneKind::KeepOut, &self.zones.avoid),
+            (ZoneKind::KeepIn, &self.zones.within),
+        ];
+        for (kind, zones) in kinds {
+            for zone in zones {
+                zone.check().map_err(|problem| InputKind::Zone {
+                    kind,
+                    name: zone.name.clone(),
+                    problem,
+                })?;
             }
         }
         Ok(())

@@ -145,6 +145,23 @@ pub enum PlanError {
         /// The goal position used by the search.
         goal: LonLat,
     },
+    /// No navigable connection joins the endpoints on a grid where the operator's zones
+    /// block cells (so the zones may be what closes the way).
+    #[error(
+        "no route from {} to {}: the endpoints are in separate waters on this grid, where {}",
+        Position(*.start),
+        Position(*.goal),
+        zones_clause(.zones)
+    )]
+    NoPathInZones {
+        /// The start position used by the search.
+        start: LonLat,
+        /// The goal position used by the search.
+        goal: LonLat,
+        /// The zones that block cells of the grid, as the grid names them
+        /// (`"keep-out zone 'closure'"`, `"outside the keep-in zone 'survey box'"`).
+        zones: Vec<String>,
+    },
     /// An option has a value that cannot be used.
     #[error("invalid option: {kind}")]
     InvalidOption {
@@ -194,6 +211,37 @@ impl fmt::Display for OptionKind {
     }
 }
 
+/// `keep-out zone 'a' blocks cells` (and more, joined), for [`PlanError::NoPathInZones`].
+fn zones_clause(zones: &[String]) -> String {
+    let list = zones.join(" and ");
+    let verb = if zones.len() == 1 { "blocks" } else { "block" };
+    format!("{list} {verb} cells")
+}
+
+/// The zones that block cells of `grid` (their reasons without clearance, each once):
+/// what [`PlanError::NoPathInZones`] names.
+pub(crate) fn zone_reasons(grid: &encroute_grid::NavGrid) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for r in grid.reasons() {
+        let zone = match r.origin() {
+            BlockCause::KeepOut { name, .. } => BlockCause::KeepOut {
+                name: name.clone(),
+                clearance: 0.0,
+            },
+            BlockCause::OutsideKeepIn { names, .. } => BlockCause::OutsideKeepIn {
+                names: names.clone(),
+                clearance: 0.0,
+            },
+            _ => continue,
+        };
+        let text = zone.to_string();
+        if !out.contains(&text) {
+            out.push(text);
+        }
+    }
+    out
+}
+
 fn blocked_message(
     which: Endpoint,
     at: LonLat,
@@ -203,11 +251,9 @@ fn blocked_message(
 ) -> String {
     let mut s = format!("{which} {} lies ", Position(at));
     match reason {
-        // "lies on land", but "lies outside the charts' coverage", "lies within 50 m of …".
-        Some(r @ (BlockCause::OutsideCoverage | BlockCause::Clearance { .. })) => {
-            s.push_str(&r.to_string())
-        }
-        Some(r) => s.push_str(&format!("on {r}")),
+        // "lies on land", "lies in keep-out zone 'x'", but "lies outside the charts'
+        // coverage", "lies within 50 m of …".
+        Some(r) => s.push_str(&format!("{}{r}", r.preposition())),
         None => s.push_str("in a non-navigable cell"),
     }
     match nearest {

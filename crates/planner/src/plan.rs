@@ -220,9 +220,12 @@ impl<'g> Planner<'g> {
         let t0 = Instant::now();
         let found = self.search(options.algorithm, s, g, options.weights);
         let search_time = t0.elapsed();
-        let found = found.ok_or(PlanError::NoPath {
-            start: grid.center_of(grid.cell(s)),
-            goal: grid.center_of(grid.cell(g)),
+        let found = found.ok_or_else(|| {
+            let (start, goal) = (grid.center_of(grid.cell(s)), grid.center_of(grid.cell(g)));
+            match crate::error::zone_reasons(grid) {
+                zones if zones.is_empty() => PlanError::NoPath { start, goal },
+                zones => PlanError::NoPathInZones { start, goal, zones },
+            }
         })?;
         let waypoints = if options.smooth {
             smooth::smooth(grid, &found.cells)
