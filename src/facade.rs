@@ -45,7 +45,9 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use encroute_grid::{CellSize, Danger, GridError, GridSpec, NavGrid, Region, VesselProfile};
+use encroute_grid::{
+    CellSize, Danger, GridError, GridSpec, NavGrid, Region, VesselProfile, Zone, Zones,
+};
 use encroute_planner::{PlanError, PlanOptions, Planner, Route};
 use encroute_s57::{Chart, LonLat, OpenOptions};
 
@@ -93,6 +95,9 @@ pub enum Error {
     /// waypoint and line).
     #[error(transparent)]
     Import(#[from] crate::import::ImportError),
+    /// A keep-out or keep-in zone file could not be used.
+    #[error(transparent)]
+    Zones(#[from] crate::import::zones::ZoneFileError),
     /// A route could not be checked (a bad vessel or corridor, a leg the check cannot measure).
     #[error(transparent)]
     Check(#[from] encroute_check::CheckError),
@@ -150,6 +155,9 @@ pub struct EnvironmentBuilder {
     source: Source,
     open_options: OpenOptions,
     vessel: VesselProfile,
+    /// Zones added with [`avoid`](EnvironmentBuilder::avoid) and
+    /// [`within`](EnvironmentBuilder::within), added to the vessel's own at build.
+    zones: Zones,
     spec: GridSpec,
 }
 
@@ -159,6 +167,7 @@ impl Default for EnvironmentBuilder {
             source: Source::Paths(Vec::new()),
             open_options: OpenOptions::default(),
             vessel: VesselProfile::default(),
+            zones: Zones::default(),
             spec: GridSpec::metres(DEFAULT_CELL_M),
         }
     }
@@ -202,9 +211,26 @@ impl EnvironmentBuilder {
         self
     }
 
-    /// The vessel the grid is built for.
+    /// The vessel the grid is built for (its own [`zones`](VesselProfile::zones) are kept, and
+    /// those of [`avoid`](Self::avoid) and [`within`](Self::within) added to them).
     pub fn vessel(mut self, vessel: VesselProfile) -> Self {
         self.vessel = vessel;
+        self
+    }
+
+    /// Adds a keep-out zone: the route never touches it nor comes within its clearance
+    /// ([`encroute_grid::zones`]). A zone that is not usable (no polygon, a ring of fewer than
+    /// three positions, a bad clearance) makes [`build`](Self::build) fail with
+    /// [`Error::Grid`] naming it.
+    pub fn avoid(mut self, zone: Zone) -> Self {
+        self.zones.avoid.push(zone);
+        self
+    }
+
+    /// Adds a keep-in zone: the route stays inside the union of the keep-in zones (see
+    /// [`avoid`](Self::avoid) for errors).
+    pub fn within(mut self, zone: Zone) -> Self {
+        self.zones.within.push(zone);
         self
     }
 
@@ -254,7 +280,10 @@ impl EnvironmentBuilder {
             Source::Paths(paths) => encroute_s57::open_any(&paths, &self.open_options)?,
         };
         let decode = start.elapsed();
-        let mut env = Environment::new(chart, self.vessel, self.spec)?;
+        let mut vessel = self.vessel;
+        vessel.zones.avoid.extend(self.zones.avoid);
+        vessel.zones.within.extend(self.zones.within);
+        let mut env = Environment::new(chart, vessel, self.spec)?;
         env.timings.decode = decode;
         Ok(env)
     }

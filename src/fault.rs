@@ -93,7 +93,7 @@ impl Classify for PlanError {
     fn fault(&self) -> Fault {
         match self {
             PlanError::OutsideGrid { .. } | PlanError::Blocked { .. } => Fault::Endpoint,
-            PlanError::NoPath { .. } => Fault::NoRoute,
+            PlanError::NoPath { .. } | PlanError::NoPathInZones { .. } => Fault::NoRoute,
             PlanError::InvalidOption { .. } => Fault::Option,
             _ => Fault::Grid,
         }
@@ -143,6 +143,7 @@ impl Classify for crate::Error {
             crate::Error::Portfolio(e) => e.fault(),
             crate::Error::OutsideCoverage { .. } => Fault::Endpoint,
             crate::Error::Import(e) => e.fault(),
+            crate::Error::Zones(e) => e.fault(),
             crate::Error::Check(e) => e.fault(),
         }
     }

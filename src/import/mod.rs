@@ -1,7 +1,8 @@
 //! Route imports, the mirror of [`crate::export`]: a route drawn in a chartplotter, received
 //! from an ECDIS or planned by encroute earlier, read into an [`encroute_check::Route`] to be
 //! checked against the charts. GeoJSON (RFC 7946, [`geojson`]), GPX 1.0 and 1.1 ([`gpx`]) and
-//! RTZ 1.0 and 1.1 (IEC 61174, [`rtz`]).
+//! RTZ 1.0 and 1.1 (IEC 61174, [`rtz`]). Keep-out and keep-in zones are read from GeoJSON by
+//! [`zones`].
 //!
 //! [`read_route`] tells the format from the file's extension (`.geojson` or `.json`, `.gpx`,
 //! `.rtz`, in any case) and, when the extension says nothing, from the content (JSON starts
@@ -45,6 +46,7 @@ pub mod geojson;
 pub mod gpx;
 pub mod rtz;
 mod xml;
+pub mod zones;
 
 /// The formats a route is read from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -44,7 +44,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use encroute_grid::region::DEFAULT_MEMORY_LIMIT;
-use encroute_grid::VesselProfile;
+use encroute_grid::{VesselProfile, Zone, Zones};
 use encroute_planner::{Endpoint, PlanError, PlanOptions};
 use encroute_portfolio::{Portfolio, PortfolioOptions};
 use encroute_s57::{BBox, LonLat};
@@ -62,6 +62,9 @@ pub struct PortfolioBuilder {
     paths: Vec<PathBuf>,
     options: PortfolioOptions,
     vessel: VesselProfile,
+    /// Zones of [`avoid`](PortfolioBuilder::avoid) and [`within`](PortfolioBuilder::within),
+    /// added to the vessel's own at build.
+    zones: Zones,
     cell_m: Option<f64>,
     memory_limit: u64,
     levels: (u64, u64),
@@ -73,6 +76,7 @@ impl PortfolioBuilder {
             paths,
             options: PortfolioOptions::default(),
             vessel: VesselProfile::default(),
+            zones: Zones::default(),
             cell_m: None,
             memory_limit: DEFAULT_MEMORY_LIMIT,
             levels: (COARSE_MAX_CELLS, WINDOW_MAX_CELLS),
@@ -93,9 +97,23 @@ impl PortfolioBuilder {
         self
     }
 
-    /// The vessel routes are planned for.
+    /// The vessel routes are planned for (its own [`zones`](VesselProfile::zones) are kept).
     pub fn vessel(mut self, vessel: VesselProfile) -> Self {
         self.vessel = vessel;
+        self
+    }
+
+    /// Adds a keep-out zone for every route ([`EnvironmentBuilder::avoid`](crate::EnvironmentBuilder::avoid)):
+    /// the coarse level and every window block it.
+    pub fn avoid(mut self, zone: Zone) -> Self {
+        self.zones.avoid.push(zone);
+        self
+    }
+
+    /// Adds a keep-in zone for every route
+    /// ([`EnvironmentBuilder::within`](crate::EnvironmentBuilder::within)).
+    pub fn within(mut self, zone: Zone) -> Self {
+        self.zones.within.push(zone);
         self
     }
 
@@ -118,10 +136,13 @@ impl PortfolioBuilder {
     /// [`Error::Portfolio`] when no path was given, a path cannot be read or holds no cell.
     pub fn build(self) -> Result<PortfolioEnvironment, Error> {
         let portfolio = Portfolio::open(&self.paths, &self.options)?;
+        let mut vessel = self.vessel;
+        vessel.zones.avoid.extend(self.zones.avoid);
+        vessel.zones.within.extend(self.zones.within);
         Ok(PortfolioEnvironment {
             portfolio,
             dangers: Default::default(),
-            vessel: self.vessel,
+            vessel,
             cell_m: self.cell_m,
             memory_limit: self.memory_limit,
             levels: self.levels,
