@@ -14,6 +14,7 @@ use crate::failure::{Exit, Failure, OrExit};
 use encroute::fault::Classify;
 
 use crate::route::{environment, grid_json, plan_failure, EndpointArgs};
+use crate::zone_args::ZoneArgs;
 
 /// Options of `plan compare`.
 #[derive(Debug, Args)]
@@ -34,6 +35,8 @@ pub struct CompareArgs {
     endpoints: EndpointArgs,
     #[command(flatten)]
     vessel: VesselArgs,
+    #[command(flatten)]
+    zones: ZoneArgs,
     #[command(flatten)]
     grid: GridArgs,
     /// Move an endpoint that lies on a danger to the nearest navigable water when it is at
@@ -84,7 +87,7 @@ pub fn table_title(env: &Environment) -> String {
 
 /// Runs `plan compare`.
 pub fn run(args: &CompareArgs, ctx: &Context) -> Result<(), Failure> {
-    let env = environment(&args.charts, &args.vessel, &args.grid, ctx)?;
+    let env = environment(&args.charts, &args.vessel, &args.zones, &args.grid, ctx)?;
     let (from, to) = (args.endpoints.from, args.endpoints.to);
     let table = {
         let _spinner = ctx.spinner("planning with every algorithm");

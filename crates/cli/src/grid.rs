@@ -11,10 +11,11 @@ use encroute::export::grid_png::{auto_scale, write_grid_png};
 use encroute::fault::Classify;
 use encroute::grid::{Frame, GridError, NavGrid};
 use encroute::output::AtomicFiles;
-use serde_json::json;
+use serde_json::{json, Value};
 
 use crate::common::{millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use crate::zone_args::{zones_json, zones_text, ZoneArgs};
 use encroute::numbers::thousands;
 
 /// Options of `plan grid`.
@@ -34,6 +35,8 @@ pub struct GridCmdArgs {
     charts: ChartArgs,
     #[command(flatten)]
     vessel: VesselArgs,
+    #[command(flatten)]
+    zones: ZoneArgs,
     #[command(flatten)]
     grid: GridArgs,
     /// Draw the grid to this PNG: blocked cells buff, cells next to blocked ones amber (darker
@@ -80,8 +83,8 @@ fn frame_text(grid: &NavGrid) -> String {
 
 /// Runs `plan grid`.
 pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
+    let vessel = args.zones.apply(args.vessel.profile())?;
     let opened = args.charts.open(ctx)?;
-    let vessel = args.vessel.profile();
     let spec = args.grid.spec();
     let start = Instant::now();
     let grid = {
@@ -111,7 +114,7 @@ pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        let doc = json!({
+        let mut doc = json!({
             "width": grid.width(),
             "height": grid.height(),
             "cells": grid.len(),
@@ -125,6 +128,9 @@ pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
             "build_ms": build_time.as_secs_f64() * 1000.0,
             "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         });
+        if let (false, Value::Object(m)) = (vessel.zones.is_empty(), &mut doc) {
+            m.insert("zones".into(), zones_json(&vessel.zones, Some(&grid)));
+        }
         writeln!(out, "{doc}").or_exit(Exit::Output)?;
     } else {
         let text = format!(
@@ -149,6 +155,8 @@ pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
             millis(build_time),
         );
         out.write_all(text.as_bytes()).or_exit(Exit::Output)?;
+        out.write_all(zones_text(&vessel.zones, Some(&grid)).as_bytes())
+            .or_exit(Exit::Output)?;
         for p in &written {
             ctx.note(format!("wrote {}", p.display()));
         }

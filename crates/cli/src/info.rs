@@ -1,6 +1,7 @@
 //! `plan info`: what is in a chart — cells, editions and updates, scale, extent, features per
 //! class, and the problems met while decoding.
 
+use crate::zone_args::{zones_extent_json, zones_extent_text, ZoneArgs};
 use std::collections::BTreeMap;
 use std::io::Write;
 
@@ -56,6 +57,8 @@ pub struct InfoArgs {
     /// smaller-scale cell, metres.
     #[arg(long, value_name = "M", value_parser = metres, default_value_t = DEFAULT_RECONCILE_M, requires = "draft")]
     reconcile_distance: f64,
+    #[command(flatten)]
+    zones: ZoneArgs,
 }
 
 fn is_catalog(p: &std::path::Path) -> bool {
@@ -132,9 +135,11 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
         .charts
         .iter()
         .any(|p| p.is_dir() || is_catalog(p));
-    if portfolio && !args.features && args.draft.is_none() {
+    let no_zones = args.zones.avoid_area.is_empty() && args.zones.within.is_empty();
+    if portfolio && !args.features && args.draft.is_none() && no_zones {
         return crate::portfolio_info::run(&args.charts.charts, args.json, args.problems, ctx);
     }
+    let zones = args.zones.apply(VesselProfile::default())?.zones;
     let opened = args.charts.open(ctx)?;
     let chart = &opened.chart;
     let (per_cell, total) = class_counts(chart);
@@ -172,6 +177,9 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
         if let (Some(list), Value::Object(map)) = (&unmatched, &mut doc) {
             map.insert("unmatched".into(), unmatched_json(args, list));
         }
+        if let (false, Value::Object(map)) = (zones.is_empty(), &mut doc) {
+            map.insert("zones".into(), zones_extent_json(&zones, chart.bbox()));
+        }
         serde_json::to_writer_pretty(&mut out, &doc).or_exit(Exit::Output)?;
         writeln!(out).or_exit(Exit::Output)?;
     } else {
@@ -180,6 +188,8 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
         if let Some(list) = &unmatched {
             write_unmatched(&mut out, args, list).or_exit(Exit::Output)?;
         }
+        out.write_all(zones_extent_text(&zones, chart.bbox()).as_bytes())
+            .or_exit(Exit::Output)?;
     }
     out.flush().or_exit(Exit::Output)?;
     ctx.note(format!("decoded in {}", millis(opened.elapsed)));

@@ -33,6 +33,7 @@ mod info;
 mod portfolio_info;
 mod route;
 mod voyage;
+mod zone_args;
 
 use common::Context;
 use failure::Failure;

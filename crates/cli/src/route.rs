@@ -23,6 +23,7 @@ use serde_json::{json, Value};
 
 use crate::common::{metres, millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use crate::zone_args::{zones_json, zones_text, ZoneArgs};
 use encroute::numbers::thousands;
 
 /// Options of `plan route`.
@@ -47,6 +48,8 @@ pub struct RouteArgs {
     pub endpoints: EndpointArgs,
     #[command(flatten)]
     pub vessel: VesselArgs,
+    #[command(flatten)]
+    pub zones: ZoneArgs,
     #[command(flatten)]
     pub grid: GridArgs,
     /// The search algorithm.
@@ -153,14 +156,16 @@ impl RouteArgs {
 pub fn environment(
     charts: &ChartArgs,
     vessel: &VesselArgs,
+    zones: &ZoneArgs,
     grid: &GridArgs,
     ctx: &Context,
 ) -> Result<Environment, Failure> {
+    let profile = zones.apply(vessel.profile())?;
     let opened = charts.open(ctx)?;
     let start = Instant::now();
     let env = {
         let _spinner = ctx.spinner("building the grid");
-        Environment::new(opened.chart, vessel.profile(), grid.spec()).map_err(|e| match e {
+        Environment::new(opened.chart, profile, grid.spec()).map_err(|e| match e {
             Error::Grid(g) => grid_failure(g),
             other => Failure::new(Exit::Grid, other),
         })?
@@ -236,6 +241,9 @@ pub fn planner_failure(p: PlanError, charts_extent: Option<String>) -> Failure {
         (PlanError::NoPath { .. }, _) => format!(
             "{p}; choose a goal in the same waters, or check the draft, clearances and cell size"
         ),
+        (PlanError::NoPathInZones { .. }, _) => {
+            format!("{p}; check the zones, the draft, clearances and cell size")
+        }
         (PlanError::InvalidOption { .. }, _) => return Failure::usage(p),
         _ => p.to_string(),
     };
@@ -486,7 +494,7 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
         return crate::voyage::run(args, ctx);
     }
     let options = args.options();
-    let env = environment(&args.charts, &args.vessel, &args.grid, ctx)?;
+    let env = environment(&args.charts, &args.vessel, &args.zones, &args.grid, ctx)?;
     let (from, to) = (args.endpoints.from, args.endpoints.to);
     let route = {
         let _spinner = ctx.spinner(format!("searching ({})", options.algorithm));
@@ -514,11 +522,14 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        let doc = with_check_json(args, route_json(&env, &report, &written), check.as_ref());
+        let mut doc = with_check_json(args, route_json(&env, &report, &written), check.as_ref());
+        with_zones_json(&mut doc, &env.vessel().zones, Some(env.grid()));
         writeln!(out, "{doc}").or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
         out.write_all(route_text(&route, &report).as_bytes())
+            .or_exit(Exit::Output)?;
+        out.write_all(zones_text(&env.vessel().zones, Some(env.grid())).as_bytes())
             .or_exit(Exit::Output)?;
         print_check(&mut out, args, check.as_ref())?;
     }
@@ -527,6 +538,13 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
         ctx.note(format!("wrote {}", p.display()));
     }
     Ok(())
+}
+
+/// Adds `"zones"` ([`zones_json`]) to a JSON report when there is any zone.
+pub fn with_zones_json(doc: &mut Value, zones: &encroute::grid::Zones, grid: Option<&NavGrid>) {
+    if let (false, Value::Object(map)) = (zones.is_empty(), doc) {
+        map.insert("zones".into(), zones_json(zones, grid));
+    }
 }
 
 #[cfg(test)]

@@ -19,8 +19,9 @@ use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::route::{
     grid_failure, grid_json_of, planner_failure, print_check, refuse_unclean, route_name,
-    route_text, with_check_json, RouteArgs,
+    route_text, with_check_json, with_zones_json, RouteArgs,
 };
+use crate::zone_args::zones_text;
 use encroute::numbers::thousands;
 
 /// Opens the portfolio of the charts given, saying how the index was made.
@@ -29,7 +30,7 @@ pub fn open(args: &RouteArgs, ctx: &Context) -> Result<PortfolioEnvironment, Fai
         let _spinner = ctx.spinner("indexing the charts");
         Encroute::portfolio(args.charts.charts.iter().cloned())
             .options(PortfolioOptions::default())
-            .vessel(args.vessel.profile())
+            .vessel(args.zones.apply(args.vessel.profile())?)
             .build()
             .map_err(failure)?
     };
@@ -92,11 +93,18 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        let doc = route_json(&env, &route, &report, &written);
-        writeln!(out, "{}", with_check_json(args, doc, check.as_ref())).or_exit(Exit::Output)?;
+        let mut doc = with_check_json(
+            args,
+            route_json(&env, &route, &report, &written),
+            check.as_ref(),
+        );
+        with_zones_json(&mut doc, &env.vessel().zones, None);
+        writeln!(out, "{doc}").or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
         out.write_all(route_text(&flat, &report).as_bytes())
+            .or_exit(Exit::Output)?;
+        out.write_all(zones_text(&env.vessel().zones, None).as_bytes())
             .or_exit(Exit::Output)?;
         print_check(&mut out, args, check.as_ref())?;
     }
