@@ -225,8 +225,12 @@ impl Chart {
 
     /// Builds the navigability grid of `vessel`: square cells of `cell` metres (default 50)
     /// or, with `cell_deg`, cells of that many degrees; over the charts' coverage or the box
-    /// `bbox = (west, south, east, north)` in degrees.
-    #[pyo3(signature = (vessel, cell = None, *, cell_deg = None, bbox = None, memory_limit = None))]
+    /// `bbox = (west, south, east, north)` in degrees. `avoid` and `within` are keep-out and
+    /// keep-in zones: shapely polygons or multipolygons (anything with `__geo_interface__`)
+    /// or GeoJSON dicts (a Feature with properties `name` and `clearance` in metres, or a bare
+    /// Polygon or MultiPolygon geometry).
+    #[pyo3(signature = (vessel, cell = None, *, cell_deg = None, bbox = None, memory_limit = None, avoid = None, within = None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature: each keyword is an argument
     fn grid(
         &self,
         py: Python<'_>,
@@ -235,6 +239,8 @@ impl Chart {
         cell_deg: Option<f64>,
         bbox: Option<(f64, f64, f64, f64)>,
         memory_limit: Option<u64>,
+        avoid: Option<Vec<Bound<'_, PyAny>>>,
+        within: Option<Vec<Bound<'_, PyAny>>>,
     ) -> PyResult<Grid> {
         let mut spec = match (cell, cell_deg) {
             (Some(_), Some(_)) => {
@@ -249,7 +255,7 @@ impl Chart {
         if let Some(bytes) = memory_limit {
             spec = spec.with_memory_limit(bytes);
         }
-        let profile = vessel.profile.clone();
+        let profile = crate::zones::with_zones(py, vessel.profile.clone(), avoid, within)?;
         let chart = Arc::clone(&self.inner);
         let grid = detached(py, {
             let profile = profile.clone();

@@ -12,6 +12,9 @@ use crate::Error;
 /// class, RCID and cell name (0, 0, `""` for `"outside"`), and the numbers its kind compares.
 pub(crate) type ReasonState = (Vec<f64>, String, u16, u32, String, Vec<f64>);
 
+/// Between the names of the keep-in zones of one pickled reason (ASCII unit separator).
+const NAME_SEP: &str = "\u{1f}";
+
 /// One reason as pickled by version 2: class, RCID, cell name and the sentence.
 pub(crate) type SentenceState = (u16, u32, String, String);
 
@@ -25,6 +28,24 @@ pub(crate) fn reason_state(cause: &BlockCause) -> Result<ReasonState, Error> {
     }
     match c {
         BlockCause::OutsideCoverage => Ok((within, "outside".into(), 0, 0, String::new(), vec![])),
+        // A zone: its name (the keep-in zones' names joined by NAME_SEP) where a danger's
+        // cell name goes, and its clearance.
+        BlockCause::KeepOut { name, clearance } => Ok((
+            within,
+            "keep-out".into(),
+            0,
+            0,
+            name.clone(),
+            vec![*clearance],
+        )),
+        BlockCause::OutsideKeepIn { names, clearance } => Ok((
+            within,
+            "keep-in".into(),
+            0,
+            0,
+            names.join(NAME_SEP),
+            vec![*clearance],
+        )),
         BlockCause::Danger {
             class,
             rcid,
@@ -106,6 +127,18 @@ pub(crate) fn reason_from_state(state: ReasonState) -> Result<BlockCause, Error>
     };
     let mut cause = if kind == "outside" {
         BlockCause::OutsideCoverage
+    } else if let ("keep-out" | "keep-in", &[clearance]) = (kind.as_str(), values.as_slice()) {
+        if kind == "keep-out" {
+            BlockCause::KeepOut {
+                name: cell_name,
+                clearance,
+            }
+        } else {
+            BlockCause::OutsideKeepIn {
+                names: cell_name.split(NAME_SEP).map(str::to_owned).collect(),
+                clearance,
+            }
+        }
     } else {
         let class = ObjectClass(class);
         let what = rule_of(class).ok_or_else(bad)?.what;

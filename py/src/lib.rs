@@ -24,6 +24,7 @@ mod grid;
 mod grid_state;
 mod portfolio;
 mod route;
+mod zones;
 
 /// Everything a binding can fail with, each mapped to one Python exception class.
 #[derive(Debug)]

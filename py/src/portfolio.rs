@@ -293,8 +293,9 @@ impl Portfolio {
     /// Plans a route from `start` to `goal` (`(lat, lon)`) for `vessel`, decoding only the
     /// cells it needs. `cell=None` plans each window at the resolution its largest-scale chart
     /// calls for; a number fixes the windows' cells to that many metres. `algorithm`,
-    /// `weights`, `smooth` and `snap` as for `Grid.plan`.
-    #[pyo3(signature = (start, goal, vessel, algorithm = "improved-astar", *, weights = None, smooth = true, snap = None, cell = None))]
+    /// `weights`, `smooth` and `snap` as for `Grid.plan`; `avoid` and `within` keep-out and
+    /// keep-in zones as for `Chart.grid`.
+    #[pyo3(signature = (start, goal, vessel, algorithm = "improved-astar", *, weights = None, smooth = true, snap = None, cell = None, avoid = None, within = None))]
     #[allow(clippy::too_many_arguments)] // the Python signature: each keyword is an argument
     fn plan(
         &self,
@@ -307,6 +308,8 @@ impl Portfolio {
         smooth: bool,
         snap: Option<f64>,
         cell: Option<f64>,
+        avoid: Option<Vec<Bound<'_, PyAny>>>,
+        within: Option<Vec<Bound<'_, PyAny>>>,
     ) -> PyResult<PortfolioRoute> {
         let mut options = PlanOptions::new(self::algorithm(algorithm)?);
         options.weights = weights.unwrap_or(options.weights);
@@ -324,7 +327,8 @@ impl Portfolio {
             ))
             .into());
         }
-        let profile = vessel.profile.clone();
+        let profile = crate::zones::with_zones(py, vessel.profile.clone(), avoid, within)?;
+        let profile_kept = profile.clone();
         let shared = Arc::clone(&self.shared);
         let (env, route) = detached(py, move || {
             let env = shared.env(cell, &profile)?;
@@ -332,7 +336,7 @@ impl Portfolio {
             let route = with_vessel(&env, &profile, |e| e.plan(from, to, &options))?;
             Ok((env, route))
         })?;
-        Ok(PortfolioRoute::new(route, env, vessel.profile.clone()))
+        Ok(PortfolioRoute::new(route, env, profile_kept))
     }
 
     fn __len__(&self, py: Python<'_>) -> usize {

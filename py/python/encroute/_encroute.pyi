@@ -10,6 +10,9 @@ import numpy.typing as npt
 _Path = Union[str, "os.PathLike[str]"]
 _LatLon = tuple[float, float]
 _Bbox = tuple[float, float, float, float]
+# A keep-out or keep-in zone: a shapely (multi)polygon, anything with __geo_interface__, or a
+# GeoJSON dict (Feature with properties name and clearance, or a Polygon/MultiPolygon).
+_Zone = Any
 
 __all__ = [
     "ALGORITHMS",
@@ -83,6 +86,8 @@ class Chart:
         cell_deg: Optional[float] = None,
         bbox: Optional[_Bbox] = None,
         memory_limit: Optional[int] = None,
+        avoid: Optional[Sequence[_Zone]] = None,
+        within: Optional[Sequence[_Zone]] = None,
     ) -> Grid: ...
     def check(
         self,
@@ -336,6 +341,8 @@ class Portfolio:
         smooth: bool = True,
         snap: Optional[float] = None,
         cell: Optional[float] = None,
+        avoid: Optional[Sequence[_Zone]] = None,
+        within: Optional[Sequence[_Zone]] = None,
     ) -> PortfolioRoute: ...
     def __len__(self) -> int: ...
 
