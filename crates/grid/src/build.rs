@@ -34,6 +34,8 @@
 //! zone, and no step 7.
 
 mod apply;
+mod factors;
+mod quality;
 mod reach;
 mod runs;
 mod sources;
@@ -42,6 +44,7 @@ mod zones;
 use encroute_s57::Chart;
 use rayon::prelude::*;
 
+use crate::costs::RuleCosts;
 use crate::coverage;
 use crate::danger_set::DangerSet;
 use crate::error::GridError;
@@ -159,8 +162,13 @@ pub(crate) fn conservative(
     let runs = runs::rasterise(&job, &dangers, Mode::Conservative);
     drop(dangers);
     drop(owned);
-    let mut cells = apply::cells(&runs, &coarsest, w, outside);
+    let zoc = vessel
+        .zoc_margin
+        .then(|| quality::levels(&job, &reach, &coarsest));
+    let mut cells = apply::cells(&runs, &coarsest, zoc.as_deref(), w, outside);
     drop(runs);
+    drop(zoc);
+    let mut factors = factors::areas(&job, vessel, &reach, &coarsest);
     drop(coarsest);
     zones::apply(
         &mut cells,
@@ -172,7 +180,14 @@ pub(crate) fn conservative(
     if vessel.clearance > 0.0 {
         apply::dilate(&mut cells, &mut reasons, vessel, &job.lay);
     }
-    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)
+    if vessel.comfort > 0.0 {
+        apply::comfort(&cells, &mut factors, vessel, &job.lay);
+    }
+    let costs = match factors {
+        Some(f) => RuleCosts::none().with_factors(f, w, h)?,
+        None => RuleCosts::none(),
+    };
+    NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)?.with_rule_costs(costs)
 }
 
 /// Builds the grid of an optimistic coarse search level: one that never loses a passage a
@@ -246,7 +261,7 @@ pub(crate) fn optimistic(
     let runs = runs::rasterise(&job, &dangers, Mode::Optimistic);
     drop(dangers);
     drop(owned);
-    let mut cells = apply::cells(&runs, &finest, w, outside);
+    let mut cells = apply::cells(&runs, &finest, None, w, outside);
     zones::apply(
         &mut cells,
         &mut reasons,
