@@ -34,6 +34,7 @@ mod portfolio_info;
 mod route;
 mod rules;
 mod voyage;
+mod zone_args;
 
 use common::Context;
 use failure::Failure;

@@ -70,6 +70,10 @@
 //! their names, categories, ORIENT, INFORM/TXTDSC, names), and [`lane_heading`] classifies a
 //! course against a traffic lane's direction (along, across, against: COLREG Rule 10).
 //!
+//! [`zones`]: the operator's keep-out and keep-in zones ([`VesselProfile::with_keep_out`],
+//! [`VesselProfile::with_keep_in`]), which block cells with their own reasons
+//! ([`BlockCause::KeepOut`], [`BlockCause::OutsideKeepIn`]) in every build.
+//!
 //! Exports: [`NavGrid::blocked_mask`], [`NavGrid::weights`], [`NavGrid::neighbour_counts`] and
 //! [`NavGrid::geo_transform`] give what a PNG or NumPy writer needs.
 #![deny(missing_docs)]
@@ -92,6 +96,7 @@ mod raster;
 pub mod region;
 pub mod vessel;
 pub mod zoc;
+pub mod zones;
 
 pub use areas::{
     lane_heading, special_area, special_areas, AreaKind, AreaRule, LaneHeading, Restriction,
@@ -114,3 +119,4 @@ pub use policy::{AreaAction, AreaPolicy, AreaSelector, PolicyError, AREA_POLICY,
 pub use projection::LocalProjection;
 pub use region::{CellSize, GridSpec, Region};
 pub use vessel::VesselProfile;
+pub use zones::{RingProblem, Zone, ZoneKind, ZoneProblem, Zones};

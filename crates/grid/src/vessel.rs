@@ -1,8 +1,10 @@
 //! The vessel a grid is built for: how deep it goes, how tall it is, how far it keeps from
-//! dangers and which restricted areas it respects.
+//! dangers, which restricted areas it respects and the zones its operator keeps it out of or
+//! in.
 
 use crate::error::{InputKind, VesselLength};
 use crate::policy::AreaPolicy;
+use crate::zones::{Zone, ZoneKind, Zones};
 
 /// The vessel: draft, clearances and the rules it sails by. All lengths are metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,6 +34,8 @@ pub struct VesselProfile {
     /// grows smoothly as its distance to the nearest blocked cell falls below this
     /// ([`crate::comfort`]).
     pub comfort: f64,
+    /// The operator's keep-out and keep-in zones ([`crate::zones`]); none by default.
+    pub zones: Zones,
 }
 
 impl Default for VesselProfile {
@@ -54,6 +58,7 @@ impl VesselProfile {
             areas: AreaPolicy::new(),
             zoc_margin: false,
             comfort: 0.0,
+            zones: Zones::default(),
         }
     }
 
@@ -72,6 +77,18 @@ impl VesselProfile {
     /// The same vessel with an air draft (metres).
     pub fn with_air_draft(mut self, air_draft: f64) -> Self {
         self.air_draft = Some(air_draft);
+        self
+    }
+
+    /// The same vessel with one more keep-out zone ([`Zones::avoid`]).
+    pub fn with_keep_out(mut self, zone: Zone) -> Self {
+        self.zones.avoid.push(zone);
+        self
+    }
+
+    /// The same vessel with one more keep-in zone ([`Zones::within`]).
+    pub fn with_keep_in(mut self, zone: Zone) -> Self {
+        self.zones.within.push(zone);
         self
     }
 
@@ -99,10 +116,12 @@ impl VesselProfile {
         self.draft + self.ukc
     }
 
-    /// Checks that every length is finite and not negative.
+    /// Checks that every length is finite and not negative, and every zone usable
+    /// ([`Zone::check`]).
     ///
     /// # Errors
-    /// The first length that is negative or not finite (its `Display` is one sentence).
+    /// The first length that is negative or not finite, or the first zone with a problem
+    /// ([`InputKind::Zone`], naming it); its `Display` is one sentence.
     pub fn validate(&self) -> Result<(), InputKind> {
         let lengths = [
             (VesselLength::Draft, Some(self.draft)),
@@ -116,6 +135,19 @@ impl VesselProfile {
                 if !(value.is_finite() && value >= 0.0) {
                     return Err(InputKind::VesselLength { length, value });
                 }
+            }
+        }
+        let kinds = [
+            (ZoneKind::KeepOut, &self.zones.avoid),
+            (ZoneKind::KeepIn, &self.zones.within),
+        ];
+        for (kind, zones) in kinds {
+            for zone in zones {
+                zone.check().map_err(|problem| InputKind::Zone {
+                    kind,
+                    name: zone.name.clone(),
+                    problem,
+                })?;
             }
         }
         Ok(())
