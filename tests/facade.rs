@@ -28,7 +28,11 @@ const KENT_ISLAND: LonLat = LonLat::new(-76.30, 38.93);
 const KENT_POINT: LonLat = LonLat::new(-76.37, 38.84);
 
 fn vessel() -> VesselProfile {
-    VesselProfile::new(2.5).with_ukc(0.5)
+    // No area policy: these tests hold the paper's claims about its method (Table 1, a
+    // smoothed route of few waypoints), which the policy's priced areas would change.
+    VesselProfile::new(2.5)
+        .with_ukc(0.5)
+        .with_areas(encroute::grid::AreaPolicy::off())
 }
 
 fn bay(cell: CellSize) -> Environment {
@@ -247,7 +251,9 @@ fn many_routes_on_one_grid_and_a_new_vessel_on_one_chart() {
         first.waypoints,
         env.plan(FROM, TO, &options).unwrap().waypoints
     );
-    assert!((first.cost - back.cost).abs() <= 1e-6 * first.cost);
+    // A move costs by the cell it enters, and the area policy's factors differ from cell to
+    // cell, so the two directions may differ a little (by where each enters a priced area).
+    assert!((first.cost - back.cost).abs() <= 1e-2 * first.cost);
 
     // A deeper vessel on the same decoded chart blocks more, never less.
     let mut deeper = env.clone();

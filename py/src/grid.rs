@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use encroute::grid::{
     AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, LocalProjection,
-    NavGrid, ShapeKind, TooLargeKind, VesselProfile,
+    NavGrid, RuleCosts, ShapeKind, TooLargeKind, VesselProfile,
 };
 use encroute::planner::{Algorithm, LonLat, PlanOptions, Planner};
 use encroute::s57;
@@ -109,8 +109,8 @@ impl Vessel {
     /// distance in metres.
     #[new]
     #[pyo3(signature = (draft, ukc = 0.0, clearance = 0.0, air_draft = None, *,
-                        unknown_depth_dangerous = true, avoid_areas = Vec::new(),
-                        allow_areas = Vec::new(), prefer_areas = Vec::new(),
+                        unknown_depth_dangerous = true, avoid_areas = None,
+                        allow_areas = None, prefer_areas = None,
                         zoc_margin = false, comfort = 0.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -119,13 +119,17 @@ impl Vessel {
         clearance: f64,
         air_draft: Option<f64>,
         unknown_depth_dangerous: bool,
-        avoid_areas: Vec<String>,
-        allow_areas: Vec<String>,
-        prefer_areas: Vec<String>,
+        avoid_areas: Option<Vec<String>>,
+        allow_areas: Option<Vec<String>>,
+        prefer_areas: Option<Vec<String>>,
         zoc_margin: bool,
         comfort: f64,
     ) -> PyResult<Self> {
-        let areas = area_policy(&avoid_areas, &allow_areas, &prefer_areas)?;
+        let areas = area_policy(
+            &avoid_areas.unwrap_or_default(),
+            &allow_areas.unwrap_or_default(),
+            &prefer_areas.unwrap_or_default(),
+        )?;
         let mut profile = VesselProfile::new(length("draft", draft)?)
             .with_ukc(length("ukc", ukc)?)
             .with_clearance(length("clearance", clearance)?);
@@ -398,6 +402,11 @@ const GRID_STATE_VERSION: u32 = 3;
 /// per cell), reason index per cell (`u32` little-endian, 0 = none), reasons (a list of
 /// [`ReasonState`]; version 2: of [`SentenceState`]), vessel, and the caller's own weights
 /// (`f32` little-endian per cell) or `None` for the paper's.
+/// The rules' costs of a pickled grid (the second argument of `Grid._restore`, absent from
+/// pickles of versions 2 and 3): cost factors and lane directions, `f32` little-endian per
+/// cell (NaN outside lanes), each `None` when the grid has none.
+type RulesState = (Option<Py<PyBytes>>, Option<Py<PyBytes>>);
+
 type GridState = (
     u32,
     (String, Vec<f64>),
@@ -687,7 +696,10 @@ impl Grid {
 
     /// The pickled form: frame, shape, mask, reasons, vessel and custom weights (not the
     /// chart).
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (GridState,))> {
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (GridState, RulesState))> {
         let py = slf.py();
         let this = slf.get();
         let g = &this.grid;
@@ -716,13 +728,23 @@ impl Grid {
             this.vessel.clone().map(|profile| Vessel { profile }),
             custom,
         );
+        let f32s = |v: &[f32]| {
+            let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+            PyBytes::new(py, &bytes).unbind()
+        };
+        let costs = g.rule_costs();
+        let rules: RulesState = (
+            costs.factors().map(f32s),
+            costs.lane_directions().as_deref().map(f32s),
+        );
         let restore = slf.get_type().getattr("_restore")?;
-        Ok((restore, (state,)))
+        Ok((restore, (state, rules)))
     }
 
     /// Rebuilds a grid from its pickled form (used by pickle).
     #[staticmethod]
-    fn _restore(py: Python<'_>, state: GridState) -> PyResult<Self> {
+    #[pyo3(signature = (state, rules = None))]
+    fn _restore(py: Python<'_>, state: GridState, rules: Option<RulesState>) -> PyResult<Self> {
         let (version, (kind, values), (w, h), mask, reason_of, reasons, vessel, custom) = state;
         let reasons: Vec<BlockCause> = match version {
             GRID_STATE_VERSION => reasons
@@ -746,12 +768,15 @@ impl Grid {
                 .into())
             }
         };
-        let custom: Option<Vec<f32>> = custom.map(|b| {
+        let f32s = |b: Py<PyBytes>| -> Vec<f32> {
             b.as_bytes(py)
                 .chunks_exact(4)
                 .map(|c| <[u8; 4]>::try_from(c).map_or(f32::NAN, f32::from_le_bytes))
                 .collect()
-        });
+        };
+        let custom: Option<Vec<f32>> = custom.map(f32s);
+        let (factors, lanes) = rules.unwrap_or((None, None));
+        let (factors, lanes) = (factors.map(f32s), lanes.map(f32s));
         let frame = frame_from_state(&kind, &values)?;
         let mask: Vec<bool> = mask.as_bytes(py).iter().map(|&b| b != 0).collect();
         let reason_of: Vec<u32> = reason_of
@@ -761,10 +786,18 @@ impl Grid {
             .collect();
         let grid = detached(py, move || {
             let grid = NavGrid::from_parts(frame, w, h, &mask, Some(&reason_of), reasons)?;
-            Ok(match custom {
+            let grid = match custom {
                 Some(weights) => grid.with_weights(weights)?,
                 None => grid,
-            })
+            };
+            let mut costs = RuleCosts::none();
+            if let Some(f) = factors {
+                costs = costs.with_factors(f, w, h)?;
+            }
+            if let Some(l) = lanes {
+                costs = costs.with_lanes(&l, w, h)?;
+            }
+            Ok(grid.with_rule_costs(costs)?)
         })?;
         Ok(Self::new(grid, None, vessel.map(|v| v.profile)))
     }

@@ -55,8 +55,10 @@ pub struct RouteArgs {
     /// The search algorithm.
     #[arg(long, default_value_t = Algorithm::ImprovedAStar, value_parser = algorithm_parser())]
     algorithm: Algorithm,
-    /// Safety weights on or off (default: on for improved-astar and theta-star, off for
-    /// dijkstra and astar).
+    /// The paper's safety weights on or off (default: on for improved-astar and theta-star,
+    /// off for dijkstra and astar). The rules' costs apply either way: a move into a cell
+    /// costs its length × the safety weight (1 when off) × the area policy's factor × the
+    /// comfort factor × the traffic lane's factor.
     #[arg(long, value_enum, value_name = "on|off")]
     weights: Option<OnOff>,
     /// Keep every cell of the search's path instead of smoothing it into few waypoints.

@@ -90,6 +90,7 @@ fn a_keep_out_file_moves_the_route_and_the_report_names_it() {
             "50",
             "--avoid-area",
             &zone,
+            "-q",
         ],
         5,
     );

@@ -196,6 +196,17 @@ impl RuleCosts {
         (l != NO_LANE).then(|| f32::from(l) / LANE_UNIT)
     }
 
+    /// The traffic direction of every cell (degrees, NaN outside lanes) as
+    /// [`with_lanes`](Self::with_lanes) takes it back, when some cell lies in a lane.
+    pub fn lane_directions(&self) -> Option<Vec<f32>> {
+        let lanes = self.lanes.as_ref()?;
+        Some(
+            (0..lanes.len())
+                .map(|i| self.lane(i).unwrap_or(f32::NAN))
+                .collect(),
+        )
+    }
+
     /// Whether any cell lies in a lane.
     pub fn has_lanes(&self) -> bool {
         self.lanes.is_some()

@@ -247,11 +247,16 @@ fn class_label(c: ObjectClass) -> String {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct AreaPolicy {
     overrides: Vec<(AreaSelector, AreaAction)>,
+    /// No area rule at all ([`AreaPolicy::off`]).
+    off: bool,
 }
 
 impl fmt::Display for AreaPolicy {
     /// `"the defaults"`, or the overrides: `"avoid MARCUL, allow RESTRN=7, prefer FAIRWY"`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.off {
+            return f.write_str("off");
+        }
         if self.overrides.is_empty() {
             return f.write_str("the defaults");
         }
@@ -281,6 +286,15 @@ impl AreaPolicy {
     /// The defaults, no override.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// No area rule at all: no area blocks and none is priced (the paper's setting, where only
+    /// the danger table decides).
+    pub fn off() -> Self {
+        Self {
+            overrides: Vec::new(),
+            off: true,
+        }
     }
 
     /// Keeps out of what `sel` names.
@@ -341,6 +355,9 @@ impl AreaPolicy {
     /// What the policy decides for `f`: the strongest of its class's action and those of its
     /// RESTRN values; `None` when it is as open water.
     pub fn decide(&self, f: &Feature) -> Option<Decision> {
+        if self.off {
+            return None;
+        }
         let restrn = f.attr_list(AttributeCode::RESTRN);
         let mut blocked: Option<DangerCause> = None;
         let mut factors: Vec<f32> = Vec::new();

@@ -61,5 +61,5 @@ pub use improved_astar::{improved_astar, improved_heuristic, pilot_quantity};
 pub use metrics::{measure, Metrics, METRES_PER_NM};
 pub use plan::{nearest_free, plan, Algorithm, PlanOptions, Planner, Route, Snap};
 pub use search::{grid_path_cost, GridPath, SearchSpace, MAX_CELLS};
-pub use smooth::smooth;
+pub use smooth::{smooth, RULES_SLACK};
 pub use theta_star::{line_of_sight, segment_cost, theta_star};

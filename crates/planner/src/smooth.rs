@@ -24,12 +24,15 @@
 //!    path wherever a chord clips a corner of a cell beside a danger (measured on US4MD81M at
 //!    50 m: 47 waypoints instead of 6, 0.12 NM longer, no fewer hazards), and
 //! 6. on a grid with rule costs ([`NavGrid::rule_costs`]: cost factors, traffic lanes), never
-//!    runs against a lane (more than 90° off its traffic) in a cell it crosses, and costs no
-//!    more under the rules' model: each metre times the cell's cost factor and its lane
-//!    factor for the leg's bearing (times the caller's weight on a cost map, as in rule 5;
-//!    the paper's weights stay out for the reason given there). So a shortcut never cuts
-//!    across a lane the search crossed at right angles, nor through a costlier area the
-//!    search went round.
+//!    enters a cell whose cost factor is larger than the largest factor of the cells the
+//!    replaced legs touch (as rule 2 for the safety weights: a shortcut never runs through a
+//!    costlier area the search went round, but may clip the corner of an area the path
+//!    already touches), never runs against a lane (more than 90° off its traffic) in a cell it
+//!    crosses, and costs at most [`RULES_SLACK`] more under the rules' model: each metre
+//!    times the cell's cost factor and its lane factor for the leg's bearing (times the
+//!    caller's weight on a cost map, as in rule 5; the paper's weights stay out for the
+//!    reason given there). So a shortcut never cuts across a lane the search crossed at right
+//!    angles, nor through an area the search went round.
 //!
 //! Then each kept interior waypoint may move up to [`NUDGE_CELLS`] cells (Chebyshev) when that
 //! takes its two legs away from dangers: the move is made only when the two new legs obey
@@ -54,6 +57,12 @@ use encroute_grid::NavGrid;
 use crate::metrics::segment_box_distance;
 use crate::search::Moves;
 use crate::supercover::walk;
+
+/// How much dearer under the rules' costs (rule 6) a shortcut may be than the legs it
+/// replaces: a chord that clips the corner of a priced area's cell costs a little more than
+/// the zigzag round it, and refusing it keeps the zigzag (on US4MD81M at 50 m, 80 waypoints
+/// instead of 17 with no slack).
+pub const RULES_SLACK: f64 = 0.02;
 
 /// How far (in cells, Chebyshev distance) the hazard pass may move a waypoint.
 pub const NUDGE_CELLS: usize = 2;
@@ -90,9 +99,16 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     let legs = path.len() - 1;
     let step = moves.dx.min(moves.dy);
     let priced = grid.custom_weights().is_some() || !grid.rule_costs().is_none();
+    let costs = grid.rule_costs();
+    let slack = if costs.is_none() {
+        1.0
+    } else {
+        1.0 + RULES_SLACK
+    };
     // Per leg: the largest weight it touches and its clearance; per nearby danger: the legs it
     // is near (in order); the weighted length of the input up to each waypoint (rule 5).
     let mut leg_weight = vec![1.0f64; legs];
+    let mut leg_factor = vec![0.0f64; legs];
     let mut leg_clear = vec![step; legs];
     let mut cost_to = vec![0.0f64; path.len()];
     let mut input_len = 0.0;
@@ -103,15 +119,16 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
             near.entry(b).or_default().push(k as u32);
         }
         leg_weight[k] = l.weight;
+        leg_factor[k] = l.factor;
         leg_clear[k] = l.clear;
         cost_to[k + 1] = cost_to[k] + l.cost;
         input_len += l.len;
     }
-    let shortcut_ok = |i: usize, j: usize, wlimit: f64, clear_needed: f64| -> bool {
+    let shortcut_ok = |i: usize, j: usize, wlimit: f64, flimit: f64, clear_needed: f64| -> bool {
         let len = moves.dist(path[i] as usize, path[j] as usize);
         let (pa, pb) = (moves.pos(path[i] as usize), moves.pos(path[j] as usize));
         let budget = if priced {
-            cost_to[j] - cost_to[i]
+            (cost_to[j] - cost_to[i]) * slack
         } else {
             f64::INFINITY
         };
@@ -126,7 +143,7 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
             };
             cost += l * c;
             let w = moves.weight(grid, cell);
-            if w > wlimit || cost > budget {
+            if w > wlimit || f64::from(costs.factor(cell)) > flimit || cost > budget {
                 return false;
             }
             let mut fine = true;
@@ -152,13 +169,16 @@ pub fn smooth(grid: &NavGrid, path: &[u32]) -> Vec<u32> {
     while i < legs {
         let mut j = i + 1;
         let mut wmax = leg_weight[i];
+        let mut fmax = leg_factor[i];
         let mut cmin = leg_clear[i];
         while j < legs {
             let w2 = wmax.max(leg_weight[j]);
+            let f2 = fmax.max(leg_factor[j]);
             let c2 = cmin.min(leg_clear[j]);
-            if shortcut_ok(i, j + 1, w2, c2) {
+            if shortcut_ok(i, j + 1, w2, f2, c2) {
                 j += 1;
                 wmax = w2;
+                fmax = f2;
                 cmin = c2;
             } else {
                 break;
@@ -218,6 +238,8 @@ struct Leg {
     /// infinite).
     blocked: bool,
     weight: f64,
+    /// The largest rule cost factor of a free cell it touches.
+    factor: f64,
     clear: f64,
     len: f64,
     /// Cost under rules 5–6: each metre times the caller's weight and the rule factor of the
@@ -234,6 +256,7 @@ fn leg(grid: &NavGrid, moves: &Moves, a: u32, b: u32) -> Leg {
         hazards: Vec::new(),
         blocked: false,
         weight: 1.0,
+        factor: 0.0,
         clear: moves.dx.min(moves.dy),
         len: moves.dist(a as usize, b as usize),
         cost: 0.0,
@@ -244,6 +267,7 @@ fn leg(grid: &NavGrid, moves: &Moves, a: u32, b: u32) -> Leg {
             l.blocked = true;
         } else {
             l.weight = l.weight.max(moves.weight(grid, cell));
+            l.factor = l.factor.max(f64::from(grid.rule_costs().factor(cell)));
             match metre_cost(grid, moves, cell, part, bearing) {
                 Some(c) => l.cost += part * c,
                 None => l.blocked = true,
@@ -273,7 +297,8 @@ fn union(a: &[u32], b: &[u32]) -> Vec<u32> {
 }
 
 /// The hazard pass (see the module doc): moves interior waypoints up to [`NUDGE_CELLS`] cells
-/// when that strictly shrinks the hazards of their two legs without breaking rules 1, 2, 4.
+/// when that strictly shrinks the hazards of their two legs without breaking rules 1, 2, 4
+/// and 6's factor limit.
 /// Among the moves that do, the one leaving the fewest hazards wins, then the shortest; no
 /// move makes the route longer than `max_len` metres or its weighted length more than
 /// `max_cost`.
@@ -304,6 +329,7 @@ fn nudge(grid: &NavGrid, moves: &Moves, route: &mut [u32], max_len: f64, max_cos
                 continue;
             }
             let wmax = l1.weight.max(l2.weight);
+            let fmax = l1.factor.max(l2.factor);
             let cmin = l1.clear.min(l2.clear);
             let (r, c) = (m as usize / width, m as usize % width);
             let mut best: Option<(usize, f64, u32, f64)> = None;
@@ -320,6 +346,7 @@ fn nudge(grid: &NavGrid, moves: &Moves, route: &mut [u32], max_len: f64, max_cos
                     let after = total - (l1.len + l2.len) + (n1.len + n2.len);
                     let after_cost = total_cost - (l1.cost + l2.cost) + (n1.cost + n2.cost);
                     if n1.weight.max(n2.weight) > wmax
+                        || n1.factor.max(n2.factor) > fmax
                         || n1.clear.min(n2.clear) < cmin
                         || after > max_len
                         || after_cost > max_cost

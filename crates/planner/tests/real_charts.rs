@@ -25,9 +25,12 @@ fn chesapeake() -> &'static Chart {
     CHART.get_or_init(|| encroute_s57::open(data("US4MD81M/US4MD81M.000")).expect("US4MD81M"))
 }
 
-/// Safety depth 3 m: draft 2.5 m plus under-keel clearance 0.5 m.
+/// Safety depth 3 m: draft 2.5 m plus under-keel clearance 0.5 m; no area policy, as in the
+/// paper (only the danger table decides), so Table 1's claims are about its method alone.
 fn vessel() -> VesselProfile {
-    VesselProfile::new(2.5).with_ukc(0.5)
+    VesselProfile::new(2.5)
+        .with_ukc(0.5)
+        .with_areas(encroute_grid::AreaPolicy::off())
 }
 
 fn grid_deg() -> &'static NavGrid {
@@ -353,4 +356,64 @@ fn alaska_route_crosses_from_us5ak5si_into_us5ak5sj() {
             r.metrics.potential_hazards, r.metrics.min_clearance_m
         );
     }
+}
+
+/// The distance in metres from the centre of `cell` to the nearest centre of a blocked cell,
+/// looked for up to `radius` cells away (`radius` cells' width beyond).
+fn distance_to_blocked(grid: &NavGrid, cell: encroute_grid::Cell, radius: i64) -> f64 {
+    let (cw, ch) = grid.cell_size_m();
+    let mut best = f64::INFINITY;
+    for dr in -radius..=radius {
+        for dc in -radius..=radius {
+            let (r, c) = (i64::from(cell.row) + dr, i64::from(cell.col) + dc);
+            if r < 0 || c < 0 || r >= i64::from(grid.height()) || c >= i64::from(grid.width()) {
+                continue;
+            }
+            let i = r as usize * grid.width() as usize + c as usize;
+            if grid.is_blocked(i) {
+                best = best.min((dc as f64 * cw).hypot(dr as f64 * ch));
+            }
+        }
+    }
+    best.min(radius as f64 * cw)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+#[test]
+fn the_comfort_distance_keeps_the_main_route_further_from_dangers_for_little_length() {
+    let plain = grid_50m();
+    let comfort = build(
+        chesapeake(),
+        &vessel().with_comfort(300.0),
+        &GridSpec::metres(50.0),
+    )
+    .unwrap();
+    let opts = PlanOptions::new(Algorithm::ImprovedAStar);
+    let a = plan(plain, START, GOAL, &opts).unwrap();
+    let b = plan(&comfort, START, GOAL, &opts).unwrap();
+    // Distances measured on the same (plain) grid, along every cell of each search path.
+    // Where the comfort distance can matter: the path cells within twice its reach of a
+    // blocked cell (the rest of the pair is open water kilometres wide).
+    let away = |r: &Route| {
+        let near: Vec<f64> = r
+            .path
+            .iter()
+            .map(|&c| distance_to_blocked(plain, c, 60))
+            .filter(|&d| d < 600.0)
+            .collect();
+        median(near)
+    };
+    let (da, db) = (away(&a), away(&b));
+    let (la, lb) = (a.metrics.distance_nm, b.metrics.distance_nm);
+    eprintln!("comfort 300 m: median distance {da:.0} m -> {db:.0} m, {la:.3} NM -> {lb:.3} NM");
+    assert!(
+        db > da * 1.2,
+        "median distance to the nearest blocked cell {da} -> {db} m"
+    );
+    // The documented bound: at most 2 % longer on this pair.
+    assert!(lb < la * 1.02, "{la} NM -> {lb} NM");
 }

@@ -180,9 +180,9 @@ class Vessel:
         air_draft: Optional[float] = None,
         *,
         unknown_depth_dangerous: bool = True,
-        avoid_areas: Sequence[str] = [],
-        allow_areas: Sequence[str] = [],
-        prefer_areas: Sequence[str] = [],
+        avoid_areas: Optional[Sequence[str]] = None,
+        allow_areas: Optional[Sequence[str]] = None,
+        prefer_areas: Optional[Sequence[str]] = None,
         zoc_margin: bool = False,
         comfort: float = 0.0,
     ) -> Vessel: ...
@@ -279,7 +279,7 @@ class Grid:
     ) -> list[dict[str, Any]]: ...
     def __reduce__(self) -> tuple[Any, tuple[Any]]: ...
     @staticmethod
-    def _restore(state: Any) -> Grid: ...
+    def _restore(state: Any, rules: Any = None) -> Grid: ...
     def __len__(self) -> int: ...
 
 @final

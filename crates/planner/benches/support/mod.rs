@@ -38,7 +38,9 @@ pub fn us4md81m() -> PathBuf {
 pub fn bay_grid(chart: &Chart, size: f64) -> Result<NavGrid, GridError> {
     build(
         chart,
-        &VesselProfile::new(2.5).with_ukc(0.5),
+        &VesselProfile::new(2.5)
+            .with_ukc(0.5)
+            .with_areas(encroute_grid::AreaPolicy::off()),
         &GridSpec::metres(size),
     )
 }
