@@ -37,8 +37,12 @@ fn rect([w, s, e, n]: [f64; 4]) -> Polygon {
     }
 }
 
+/// No area policy: these tests measure what the zones do to a route, which the policy's
+/// priced areas (the military practice areas beside the channel) would also move.
 fn vessel() -> VesselProfile {
-    VesselProfile::new(2.5).with_ukc(0.5)
+    VesselProfile::new(2.5)
+        .with_ukc(0.5)
+        .with_areas(encroute::grid::AreaPolicy::off())
 }
 
 fn env(vessel: VesselProfile) -> Environment {
