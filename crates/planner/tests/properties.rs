@@ -610,9 +610,14 @@ proptest! {
             }
             let t = theta_star(&grid, &mut space, s, g, weighted);
             let best = directional_reference(&grid, s, g, weighted, true);
-            prop_assert_eq!(t.is_some(), best.is_some(), "theta* and the integrated grid disagree on reachability");
-            if let (Some(t), Some(best)) = (t, best) {
+            // Theta* reaches wherever the grid does (a closed neighbour's grid move is always
+            // among its choices); it may reach more where lanes of different directions meet:
+            // a grid move is judged in both its cells, a segment in each cell it crosses with its
+            // own bearing. Such a path is checked leg by leg below.
+            prop_assert!(t.is_some() || best.is_none(), "the integrated grid reaches the goal and theta* does not");
+            if let Some(t) = t {
                 let pic = art(&grid, &t.cells, s, g);
+                let best = best.unwrap_or(f64::INFINITY);
                 prop_assert!(t.cost <= best * (1.0 + 1e-9), "theta* {} above the integrated grid optimum {best}\n{pic}", t.cost);
                 let mut sum = 0.0;
                 for pair in t.cells.windows(2) {
