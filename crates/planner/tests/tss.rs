@@ -387,7 +387,15 @@ fn theta_star_crosses_a_lane_of_any_orientation_as_near_the_right_angle_as_the_g
                 .atan2(-(qr - pr) * dy)
                 .to_degrees()
                 .rem_euclid(360.0);
-            let in_lane = [p, q].iter().any(|&k| g.rule_costs().lane(k).is_some());
+            // A leg is in the lane when an end is, or when it spans the lane from one side
+            // to the other (a smoothed chord need not stop inside it).
+            let side = |col: f64, row: f64| {
+                let x = (col + 0.5 - f64::from(w) / 2.0) * dx;
+                let y = -(row + 0.5 - f64::from(h) / 2.0) * dy;
+                (x * c - y * s).signum()
+            };
+            let in_lane = [p, q].iter().any(|&k| g.rule_costs().lane(k).is_some())
+                || side(pc, pr) != side(qc, qr);
             if in_lane && p != q {
                 crossed = true;
                 let off = (90.0 - deviation(orient, bearing)).abs();
