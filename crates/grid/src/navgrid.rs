@@ -324,6 +324,15 @@ impl NavGrid {
         self.cells.get(index).is_none_or(|&c| c & BLOCKED_BIT != 0)
     }
 
+    /// True when the cell at `index` and all 8 of its neighbours are navigable (so it lies
+    /// off the grid's edge and carries the paper's weight 1). One read of the cell's word.
+    #[inline]
+    pub fn is_open(&self, index: usize) -> bool {
+        self.cells
+            .get(index)
+            .is_some_and(|&c| c & (BLOCKED_BIT | COUNT_MASK) == 0)
+    }
+
     /// Number of blocked cells among the 8 neighbours of `index` (outside counts as blocked).
     #[inline]
     pub fn blocked_neighbours(&self, index: usize) -> u8 {

@@ -3,6 +3,9 @@
 //! `cargo run --release -p encroute-planner --example speed -- improved-astar 50 5`.
 //! The algorithm may also be `pathfinding-astar` or `pathfinding-dijkstra`: the `pathfinding`
 //! crate on the same grid with the same weighted move costs (and the improved A* heuristic).
+//! It may also be `fast-landmarks` (the fast search after `Planner::with_landmarks(8)`, whose
+//! cost is printed apart) or `route-from` (one cost-to-go field per goal, then the path from
+//! the start read off it; the fields' time is printed apart).
 //! A fourth argument names a directory to dump the grid into for `benches/scipy_dijkstra.py`.
 
 #[path = "../benches/support/mod.rs"]
@@ -32,8 +35,10 @@ fn main() -> Result<(), Box<dyn Error>> {
         .first()
         .map_or("improved-astar", |s| s.as_str())
         .to_string();
-    let peer = name.starts_with("pathfinding-");
-    let algorithm: Algorithm = if peer {
+    let peer = name.starts_with("pathfinding-") || name == "route-from";
+    let algorithm: Algorithm = if name == "fast-landmarks" {
+        Algorithm::Fast
+    } else if peer {
         Algorithm::ImprovedAStar
     } else {
         name.parse()?
@@ -44,6 +49,39 @@ fn main() -> Result<(), Box<dyn Error>> {
     let grid = bay_grid(&chart, size)?;
     let pairs = endpoints(&grid)?;
     let mut planner = Planner::new(&grid);
+    if name == "fast-landmarks" {
+        let (c0, t0) = (cpu_seconds(), Instant::now());
+        planner = planner.with_landmarks(8);
+        let l = planner.landmarks().map_or(0, |l| l.memory_bytes());
+        println!(
+            "landmarks: 8 in {:.0} ms CPU, {:.0} ms wall, {:.1} MB ({:.1} bytes per cell)",
+            (cpu_seconds() - c0) * 1e3,
+            t0.elapsed().as_secs_f64() * 1e3,
+            l as f64 / 1e6,
+            l as f64 / grid.len() as f64
+        );
+    }
+    let fields: Vec<_> = if name == "route-from" {
+        let (c0, t0) = (cpu_seconds(), Instant::now());
+        let options = encroute_planner::PlanOptions::new(Algorithm::Fast);
+        let f: Vec<_> = pairs
+            .iter()
+            .map(|&(_, g)| {
+                let at = grid.center_of(grid.cell(g));
+                planner.field_to(at, &options).expect("goal on the grid")
+            })
+            .collect();
+        println!(
+            "fields: {} in {:.0} ms CPU, {:.0} ms wall, {:.1} bytes per cell each",
+            f.len(),
+            (cpu_seconds() - c0) * 1e3,
+            t0.elapsed().as_secs_f64() * 1e3,
+            f[0].memory_bytes() as f64 / grid.len() as f64
+        );
+        f
+    } else {
+        Vec::new()
+    };
     if let Some(dir) = args.get(3) {
         // Dump the grid for `benches/scipy_dijkstra.py`: weights (f32, infinity = blocked,
         // row-major), and the shape, cell size, pairs and our optimal weighted costs.
@@ -68,8 +106,10 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut expanded = 0;
     let (c0, t0) = (cpu_seconds(), Instant::now());
     for _ in 0..reps {
-        for &(s, g) in &pairs {
-            if name == "pathfinding-astar" {
+        for (k, &(s, g)) in pairs.iter().enumerate() {
+            if let Some(f) = fields.get(k) {
+                expanded += f.path_from(s).map_or(0, |p| p.expanded);
+            } else if name == "pathfinding-astar" {
                 let (gs, gg) = (pos(&grid, s), pos(&grid, g));
                 let r = pathfinding::directed::astar::astar(
                     &s,

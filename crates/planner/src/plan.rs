@@ -8,9 +8,11 @@ use encroute_grid::{Cell, NavGrid};
 use encroute_s57::LonLat;
 
 use crate::error::{Compass, Endpoint, NearestFree, OptionKind, PlanError};
+use crate::field::Field;
+use crate::landmarks::Landmarks;
 use crate::metrics::{self, Metrics};
 use crate::search::{GridPath, SearchSpace, MAX_CELLS};
-use crate::{astar, dijkstra, improved_astar, smooth, theta_star};
+use crate::{astar, dijkstra, fast, improved_astar, smooth, theta_star};
 
 /// A search algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -23,15 +25,20 @@ pub enum Algorithm {
     ImprovedAStar,
     /// Lazy Theta*, any-angle, with integrated segment costs (`"theta-star"`).
     ThetaStar,
+    /// The fast exact search: A* with the octile distance pruning symmetric paths where the
+    /// grid is uniform (`"fast"`, [`fast`](crate::fast::fast)); the cost of a weighted
+    /// Dijkstra, with weights and smoothing on by default like the improved A*.
+    Fast,
 }
 
 impl Algorithm {
     /// All algorithms, in the order of the paper's Table 1 (then the any-angle search).
-    pub const ALL: [Algorithm; 4] = [
+    pub const ALL: [Algorithm; 5] = [
         Algorithm::Dijkstra,
         Algorithm::AStar,
         Algorithm::ImprovedAStar,
         Algorithm::ThetaStar,
+        Algorithm::Fast,
     ];
 
     /// The name used on the command line and in reports.
@@ -41,13 +48,17 @@ impl Algorithm {
             Algorithm::AStar => "astar",
             Algorithm::ImprovedAStar => "improved-astar",
             Algorithm::ThetaStar => "theta-star",
+            Algorithm::Fast => "fast",
         }
     }
 
     /// Whether the algorithm uses safety weights and smoothing by default: as in the paper's
     /// Table 1, on for the improved A* (and Theta*), off for Dijkstra and A*.
     pub fn default_weights(self) -> bool {
-        matches!(self, Algorithm::ImprovedAStar | Algorithm::ThetaStar)
+        matches!(
+            self,
+            Algorithm::ImprovedAStar | Algorithm::ThetaStar | Algorithm::Fast
+        )
     }
 }
 
@@ -142,20 +153,75 @@ pub struct Route {
     pub metrics: Metrics,
 }
 
-/// A planner bound to one grid, reusing its search buffers across routes.
+/// A planner bound to one grid, reusing its search buffers across routes, optionally with
+/// landmark fields that speed up every later [`Algorithm::Fast`] search.
 #[derive(Debug)]
 pub struct Planner<'g> {
     grid: &'g NavGrid,
     space: SearchSpace,
+    landmarks: Option<Landmarks>,
 }
 
 impl<'g> Planner<'g> {
-    /// A planner for `grid`. The buffers (12 bytes per cell) are allocated on first use.
+    /// A planner for `grid`. The buffers (12 bytes per cell, 13 for the fast search) are
+    /// allocated on first use.
     pub fn new(grid: &'g NavGrid) -> Self {
         Self {
             grid,
             space: SearchSpace::new(),
+            landmarks: None,
         }
+    }
+
+    /// This planner with `k` landmarks chosen on its grid and their fields computed for the
+    /// weighted cost model (the fast search's default; [`Landmarks::new`] for the other):
+    /// every later [`Algorithm::Fast`] search with weights uses the larger of the octile
+    /// distance and the landmark bound, the same optimal cost with fewer cells expanded.
+    /// The paper's algorithms keep their own heuristics. Costs 2 Dijkstra sweeps of the
+    /// water per landmark and 8 bytes per cell per landmark ([`Landmarks::memory_bytes`]).
+    pub fn with_landmarks(self, k: usize) -> Self {
+        let landmarks = Landmarks::new(self.grid, k, true);
+        self.with_landmark_fields(landmarks)
+    }
+
+    /// This planner with landmark fields computed before (for its grid: fields for a grid
+    /// of another size are never used).
+    pub fn with_landmark_fields(mut self, landmarks: Landmarks) -> Self {
+        self.landmarks = Some(landmarks);
+        self
+    }
+
+    /// The landmark fields, when the planner has them.
+    pub fn landmarks(&self) -> Option<&Landmarks> {
+        self.landmarks.as_ref()
+    }
+
+    /// The cost to `goal` from every cell that can reach it, computed once (one backward
+    /// Dijkstra sweep of the water; 5 bytes per cell kept), from which
+    /// [`Field::route_from`] reads the optimal route from any start in time proportional to
+    /// the route. `options` give the weight mode, the smoothing and the snapping of the
+    /// routes (the goal is snapped here); the algorithm is recorded in them, the routes are
+    /// those of an exact grid search.
+    ///
+    /// # Errors
+    /// As [`Planner::plan`] for the goal: [`PlanError::TooLarge`],
+    /// [`PlanError::InvalidOption`], [`PlanError::OutsideGrid`], [`PlanError::Blocked`].
+    pub fn field_to(
+        &mut self,
+        goal: LonLat,
+        options: &PlanOptions,
+    ) -> Result<Field<'g>, PlanError> {
+        let grid = self.grid;
+        check(grid, options)?;
+        let mut snaps = Vec::new();
+        let g = resolve(grid, Endpoint::Goal, goal, options.snap, &mut snaps)?;
+        Ok(Field::compute(
+            grid,
+            &mut self.space,
+            g,
+            options,
+            snaps.pop(),
+        ))
     }
 
     /// The grid.
@@ -182,6 +248,10 @@ impl<'g> Planner<'g> {
             Algorithm::AStar => astar::astar(g, s, start, goal, weights),
             Algorithm::ImprovedAStar => improved_astar::improved_astar(g, s, start, goal, weights),
             Algorithm::ThetaStar => theta_star::theta_star(g, s, start, goal, weights),
+            Algorithm::Fast => match &self.landmarks {
+                Some(l) => fast::fast_with_landmarks(g, s, (start, goal), weights, l),
+                None => fast::fast(g, s, start, goal, weights),
+            },
         }
     }
 
@@ -201,32 +271,14 @@ impl<'g> Planner<'g> {
         options: &PlanOptions,
     ) -> Result<Route, PlanError> {
         let grid = self.grid;
-        if grid.len() > MAX_CELLS {
-            return Err(PlanError::TooLarge {
-                cells: grid.len(),
-                max: MAX_CELLS,
-            });
-        }
-        if let Some(s) = options.snap {
-            if !(s.is_finite() && s >= 0.0) {
-                return Err(PlanError::InvalidOption {
-                    kind: OptionKind::Snap { metres: s },
-                });
-            }
-        }
+        check(grid, options)?;
         let mut snaps = Vec::new();
         let s = resolve(grid, Endpoint::Start, start, options.snap, &mut snaps)?;
         let g = resolve(grid, Endpoint::Goal, goal, options.snap, &mut snaps)?;
         let t0 = Instant::now();
         let found = self.search(options.algorithm, s, g, options.weights);
         let search_time = t0.elapsed();
-        let found = found.ok_or_else(|| {
-            let (start, goal) = (grid.center_of(grid.cell(s)), grid.center_of(grid.cell(g)));
-            match crate::error::zone_reasons(grid) {
-                zones if zones.is_empty() => PlanError::NoPath { start, goal },
-                zones => PlanError::NoPathInZones { start, goal, zones },
-            }
-        })?;
+        let found = found.ok_or_else(|| no_path(grid, s, g))?;
         let waypoints = if options.smooth {
             smooth::smooth(grid, &found.cells)
         } else {
@@ -259,8 +311,33 @@ pub fn plan(
     Planner::new(grid).plan(start, goal, options)
 }
 
+/// The grid's size and the options' snap distance, checked before any search.
+fn check(grid: &NavGrid, options: &PlanOptions) -> Result<(), PlanError> {
+    if grid.len() > MAX_CELLS {
+        return Err(PlanError::TooLarge {
+            cells: grid.len(),
+            max: MAX_CELLS,
+        });
+    }
+    match options.snap {
+        Some(s) if !(s.is_finite() && s >= 0.0) => Err(PlanError::InvalidOption {
+            kind: OptionKind::Snap { metres: s },
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The error for cells `s` and `g` in separate waters, naming the user's zones if any.
+pub(crate) fn no_path(grid: &NavGrid, s: usize, g: usize) -> PlanError {
+    let (start, goal) = (grid.center_of(grid.cell(s)), grid.center_of(grid.cell(g)));
+    match crate::error::zone_reasons(grid) {
+        zones if zones.is_empty() => PlanError::NoPath { start, goal },
+        zones => PlanError::NoPathInZones { start, goal, zones },
+    }
+}
+
 /// The flat index of an endpoint's cell, snapped if blocked and allowed.
-fn resolve(
+pub(crate) fn resolve(
     grid: &NavGrid,
     which: Endpoint,
     at: LonLat,

@@ -358,6 +358,9 @@ pub struct SearchSpace {
     pub(crate) parent: Vec<u32>,
     pub(crate) heap: OpenList,
     pub(crate) touched: Vec<u32>,
+    /// The fast search's arrival directions (a bit per move), sized on its first use; it
+    /// writes a cell's byte whenever it first reaches it, so nothing is reset.
+    pub(crate) dirs: Vec<u8>,
 }
 
 impl SearchSpace {
@@ -379,6 +382,7 @@ impl SearchSpace {
             + self.parent.capacity() * std::mem::size_of::<u32>()
             + self.heap.memory_bytes()
             + self.touched.capacity() * std::mem::size_of::<u32>()
+            + self.dirs.capacity()
     }
 
     /// Resets what the previous search touched and sizes the buffers for `n` cells; `step`

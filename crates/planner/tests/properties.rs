@@ -8,7 +8,8 @@ use std::collections::BTreeSet;
 
 use encroute_grid::{Frame, NavGrid, RuleCosts};
 use encroute_planner::{
-    astar, dijkstra, improved_astar, metrics, segment_cost, smooth, theta_star, SearchSpace,
+    astar, dijkstra, fast, fast_with_landmarks, improved_astar, metrics, segment_cost, smooth,
+    theta_star, Algorithm, Landmarks, PlanOptions, Planner, SearchSpace,
 };
 use proptest::prelude::*;
 
@@ -254,10 +255,11 @@ proptest! {
         let d = dijkstra(&grid, &mut space, s, g, true);
         let a = astar(&grid, &mut space, s, g, true);
         let ia = improved_astar(&grid, &mut space, s, g, true);
+        let f = fast(&grid, &mut space, s, g, true);
         match want {
-            None => prop_assert!(d.is_none() && a.is_none() && ia.is_none()),
+            None => prop_assert!(d.is_none() && a.is_none() && ia.is_none() && f.is_none()),
             Some(cost) => {
-                for (name, p) in [("dijkstra", d), ("astar", a), ("improved-astar", ia)] {
+                for (name, p) in [("dijkstra", d), ("astar", a), ("improved-astar", ia), ("fast", f)] {
                     let p = p.unwrap();
                     let pic = art(&grid, &p.cells, s, g);
                     prop_assert!(close(p.cost, cost), "{name}: cost {} vs reference {cost}\n{pic}", p.cost);
@@ -292,14 +294,15 @@ proptest! {
             let d = dijkstra(&grid, &mut space, s, g, weighted);
             let a = astar(&grid, &mut space, s, g, weighted);
             let ia = improved_astar(&grid, &mut space, s, g, weighted);
+            let f = fast(&grid, &mut space, s, g, weighted);
             let pic = art(&grid, &[], s, g);
             match want {
                 None => {
-                    prop_assert!(d.is_none() && a.is_none() && ia.is_none(), "found a path where none exists\n{pic}");
+                    prop_assert!(d.is_none() && a.is_none() && ia.is_none() && f.is_none(), "found a path where none exists\n{pic}");
                 }
                 Some(cost) => {
-                    let (d, a, ia) = (d.unwrap(), a.unwrap(), ia.unwrap());
-                    for (name, p) in [("dijkstra", &d), ("astar", &a), ("improved-astar", &ia)] {
+                    let (d, a, ia, f) = (d.unwrap(), a.unwrap(), ia.unwrap(), f.unwrap());
+                    for (name, p) in [("dijkstra", &d), ("astar", &a), ("improved-astar", &ia), ("fast", &f)] {
                         let pic = art(&grid, &p.cells, s, g);
                         prop_assert!(close(p.cost, cost), "{name} weighted={weighted}: cost {} vs reference {cost}\n{pic}", p.cost);
                         prop_assert!(check_grid_path(&grid, &p.cells, s, g).is_ok(), "{name}: {:?}\n{pic}", check_grid_path(&grid, &p.cells, s, g));
@@ -592,6 +595,8 @@ proptest! {
                 ("dijkstra", dijkstra(&grid, &mut space, s, g, weighted)),
                 ("astar", astar(&grid, &mut space, s, g, weighted)),
                 ("improved-astar", improved_astar(&grid, &mut space, s, g, weighted)),
+                ("fast", fast(&grid, &mut space, s, g, weighted)),
+                ("fast+landmarks", fast_with_landmarks(&grid, &mut space, (s, g), weighted, &Landmarks::new(&grid, 3, weighted))),
             ];
             for (name, p) in found {
                 let pic = art(&grid, p.as_ref().map_or(&[][..], |p| &p.cells), s, g);
@@ -607,6 +612,14 @@ proptest! {
                     }
                     (want, p) => prop_assert!(false, "{name} weighted={weighted}: reference {want:?}, found {:?}\n{pic}", p.map(|p| p.cost)),
                 }
+            }
+            // The cost-to-go field runs the directed costs backwards: the same optimum.
+            let options = PlanOptions { weights: weighted, smooth: false, snap: None, ..PlanOptions::new(Algorithm::Fast) };
+            let field = Planner::new(&grid).field_to(grid.center_of(grid.cell(g)), &options).expect("the goal is free");
+            match (want, field.path_from(s)) {
+                (None, None) => {}
+                (Some(cost), Some(p)) => prop_assert!(close(p.cost, cost), "route_from weighted={weighted}: cost {} vs reference {cost}\n{}", p.cost, art(&grid, &p.cells, s, g)),
+                (want, p) => prop_assert!(false, "route_from weighted={weighted}: reference {want:?}, found {:?}", p.map(|p| p.cost)),
             }
             let t = theta_star(&grid, &mut space, s, g, weighted);
             let best = directional_reference(&grid, s, g, weighted, true);
@@ -641,6 +654,129 @@ proptest! {
             let (before, after) = (rules_cost(&p.cells), rules_cost(&sm));
             let allowed = before * (1.0 + encroute_planner::RULES_SLACK) * (1.0 + 1e-9);
             prop_assert!(after <= allowed, "smoothing raised the rules' cost from {before} to {after}\n{pic}");
+        }
+    }
+}
+
+/// An island rectangle or a band of weights: row, column, height, width.
+type Rect = (u32, u32, u32, u32);
+
+/// Open water with islands, the setting where the fast search prunes: rectangles and single
+/// rocks on a grid large enough for uniform water (narrow gaps between islands and diagonals
+/// past blocked corners come from the random placement), optionally with bands of a
+/// caller's weights (a cost map whose bands are uniform inside and change at their edges).
+fn open_case() -> impl Strategy<Value = Option<(Case, Option<Vec<f32>>)>> {
+    let rect = (0u32..64, 0u32..64, 1u32..20, 1u32..20);
+    let band = (
+        (0u32..64, 0u32..64, 1u32..30, 1u32..30),
+        prop_oneof![Just(1.5f32), Just(3.0), Just(20.0), 1.0f32..5.0],
+    );
+    (
+        (8u32..64, 8u32..64, 0.003f64..0.007),
+        proptest::collection::vec(rect, 0..7),
+        proptest::collection::vec((0u32..64, 0u32..64), 0..30),
+        proptest::option::of(proptest::collection::vec(band, 1..5)),
+        (any::<u64>(), any::<u64>()),
+    )
+        .prop_map(|((w, h, dlat), rects, rocks, bands, (a, b))| {
+            let inside = |(r0, c0, rh, rw): Rect, r: u32, c: u32| {
+                (r0..r0 + rh).contains(&r) && (c0..c0 + rw).contains(&c)
+            };
+            let mask: Vec<bool> = (0..w * h)
+                .map(|i| {
+                    let (r, c) = (i / w, i % w);
+                    rects.iter().any(|&q| inside(q, r, c)) || rocks.contains(&(r, c))
+                })
+                .collect();
+            let weights = bands.map(|bands| {
+                (0..w * h)
+                    .map(|i| {
+                        let (r, c) = (i / w, i % w);
+                        bands
+                            .iter()
+                            .rev()
+                            .find(|&&(q, _)| inside(q, r, c))
+                            .map(|&(_, v)| v)
+                            .unwrap_or(1.0)
+                    })
+                    .collect()
+            });
+            let free: Vec<usize> = (0..mask.len()).filter(|&i| !mask[i]).collect();
+            if free.is_empty() {
+                return None;
+            }
+            let start = free[(a % free.len() as u64) as usize];
+            let goal = free[(b % free.len() as u64) as usize];
+            Some((
+                Case {
+                    w,
+                    h,
+                    mask,
+                    dlat,
+                    start,
+                    goal,
+                },
+                weights,
+            ))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+
+    #[test]
+    fn the_fast_search_is_exact_in_open_water(oc in open_case(), k in 1usize..6, starts in proptest::collection::vec(any::<u64>(), 1..6)) {
+        let Some((case, weights)) = oc else { return Ok(()); };
+        let mut grid = case.grid();
+        let custom = weights.is_some();
+        if let Some(w) = weights {
+            grid = grid.with_weights(w).expect("weights are at least 1");
+        }
+        let (s, g) = (case.start, case.goal);
+        let mut space = SearchSpace::new();
+        for weighted in [false, true] {
+            let model = if weighted { Model::Entered } else { Model::Length };
+            let want = reference(&grid, s, g, model);
+            let f = fast(&grid, &mut space, s, g, weighted);
+            let pic = art(&grid, f.as_ref().map_or(&[][..], |p| &p.cells), s, g);
+            match (want, f) {
+                (None, None) => {}
+                (Some(cost), Some(p)) => {
+                    prop_assert!(close(p.cost, cost), "fast weighted={weighted} custom={custom}: cost {} vs reference {cost}\n{pic}", p.cost);
+                    prop_assert!(check_grid_path(&grid, &p.cells, s, g).is_ok(), "fast: {:?}\n{pic}", check_grid_path(&grid, &p.cells, s, g));
+                    prop_assert!(close(encroute_planner::grid_path_cost(&grid, &p.cells, weighted), p.cost), "fast: reported cost is not the path's cost\n{pic}");
+                }
+                (want, f) => prop_assert!(false, "fast weighted={weighted}: reference {want:?}, found {:?}\n{pic}", f.map(|p| p.cost)),
+            }
+            // The landmark bound: the same optimum.
+            let landmarks = Landmarks::new(&grid, k, weighted);
+            prop_assert!(landmarks.cells().len() <= k);
+            let l = fast_with_landmarks(&grid, &mut space, (s, g), weighted, &landmarks);
+            prop_assert_eq!(l.is_some(), want.is_some(), "fast+landmarks reaches the goal exactly when the reference does");
+            if let (Some(l), Some(cost)) = (l, want) {
+                let pic = art(&grid, &l.cells, s, g);
+                prop_assert!(close(l.cost, cost), "fast+{k} landmarks weighted={weighted}: cost {} vs reference {cost}\n{pic}", l.cost);
+                prop_assert!(check_grid_path(&grid, &l.cells, s, g).is_ok(), "fast+landmarks: {:?}\n{pic}", check_grid_path(&grid, &l.cells, s, g));
+                prop_assert!(close(encroute_planner::grid_path_cost(&grid, &l.cells, weighted), l.cost), "fast+landmarks: reported cost is not the path's cost\n{pic}");
+            }
+            // The cost-to-go field: the optimum from random starts.
+            let options = PlanOptions { weights: weighted, smooth: false, snap: None, ..PlanOptions::new(Algorithm::Fast) };
+            let mut planner = Planner::new(&grid);
+            let field = planner.field_to(grid.center_of(grid.cell(g)), &options).expect("the goal is free");
+            let free: Vec<usize> = (0..grid.len()).filter(|&i| !grid.is_blocked(i)).collect();
+            for from in starts.iter().map(|&r| free[(r % free.len() as u64) as usize]).chain([s, g]) {
+                let want = reference(&grid, from, g, model);
+                let got = field.path_from(from);
+                prop_assert_eq!(got.is_some(), want.is_some(), "route_from reaches the goal from {} exactly when the reference does", from);
+                prop_assert_eq!(field.cost_to_go(from).is_some(), want.is_some());
+                if let (Some(p), Some(cost)) = (got, want) {
+                    let pic = art(&grid, &p.cells, from, g);
+                    prop_assert!(close(p.cost, cost), "route_from weighted={weighted}: cost {} vs reference {cost}\n{pic}", p.cost);
+                    prop_assert!(check_grid_path(&grid, &p.cells, from, g).is_ok(), "route_from: {:?}\n{pic}", check_grid_path(&grid, &p.cells, from, g));
+                    let approx = field.cost_to_go(from).unwrap_or(f64::NAN);
+                    prop_assert!(approx <= cost && approx >= cost * (1.0 - 1e-6) - 1e-6, "cost to go {approx} vs {cost}");
+                }
+            }
         }
     }
 }
