@@ -16,6 +16,7 @@
 //! down to an `f32` (4 bytes; a route's own cost is summed exactly along its cells). The
 //! sweep itself uses the planner's search buffers.
 
+use std::borrow::Borrow;
 use std::time::{Duration, Instant};
 
 use encroute_grid::{Cell, NavGrid};
@@ -23,7 +24,7 @@ use encroute_s57::LonLat;
 
 use crate::error::{Endpoint, PlanError};
 use crate::metrics;
-use crate::plan::{no_path, resolve, PlanOptions, Route, Snap};
+use crate::plan::{check, no_path, resolve, PlanOptions, Route, Snap};
 use crate::search::{grid_path_cost, Entry, GridPath, Moves, SearchSpace, NO_PARENT};
 use crate::smooth;
 
@@ -91,10 +92,11 @@ pub(crate) fn sweep(
 }
 
 /// The optimal cost to one goal from every cell that can reach it, and the move towards it;
-/// made by [`Planner::field_to`](crate::Planner::field_to).
+/// made by [`Planner::field_to`](crate::Planner::field_to) (borrowing the grid) or
+/// [`Field::new`] (with any handle on it, such as an `Arc<NavGrid>`).
 #[derive(Debug, Clone)]
-pub struct Field<'g> {
-    grid: &'g NavGrid,
+pub struct Field<G: Borrow<NavGrid>> {
+    grid: G,
     goal: usize,
     options: PlanOptions,
     goal_snap: Option<Snap>,
@@ -106,21 +108,37 @@ pub struct Field<'g> {
     elapsed: Duration,
 }
 
-impl<'g> Field<'g> {
+impl<G: Borrow<NavGrid>> Field<G> {
+    /// The field towards `goal` on the grid `grid` holds (see
+    /// [`Planner::field_to`](crate::Planner::field_to), which borrows the grid and reuses its
+    /// planner's buffers).
+    ///
+    /// # Errors
+    /// As [`Planner::field_to`](crate::Planner::field_to).
+    pub fn new(grid: G, goal: LonLat, options: &PlanOptions) -> Result<Self, PlanError> {
+        let g = grid.borrow();
+        check(g, options)?;
+        let mut snaps = Vec::new();
+        let at = resolve(g, Endpoint::Goal, goal, options.snap, &mut snaps)?;
+        let mut space = SearchSpace::new();
+        Ok(Self::compute(grid, &mut space, at, options, snaps.pop()))
+    }
+
     /// Sweeps `grid` backwards from the goal cell `goal` (flat index, free) with the search
     /// buffers `space`.
     pub(crate) fn compute(
-        grid: &'g NavGrid,
+        grid: G,
         space: &mut SearchSpace,
         goal: usize,
         options: &PlanOptions,
         goal_snap: Option<Snap>,
     ) -> Self {
         let t0 = Instant::now();
-        let reached = sweep(grid, space, goal, options.weights, true);
-        let w = grid.width() as usize;
-        let mut next = vec![NONE; grid.len()];
-        let mut cost = vec![f32::INFINITY; grid.len()];
+        let g = grid.borrow();
+        let reached = sweep(g, space, goal, options.weights, true);
+        let w = g.width() as usize;
+        let mut next = vec![NONE; g.len()];
+        let mut cost = vec![f32::INFINITY; g.len()];
         for &t in &space.touched {
             let u = t as usize;
             if !space.is_closed(u) {
@@ -152,7 +170,12 @@ impl<'g> Field<'g> {
 
     /// The goal's cell.
     pub fn goal(&self) -> Cell {
-        self.grid.cell(self.goal)
+        self.grid.borrow().cell(self.goal)
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &NavGrid {
+        self.grid.borrow()
     }
 
     /// The options routes from this field are made with (weights, smoothing, snapping).
@@ -189,7 +212,8 @@ impl<'g> Field<'g> {
     /// `None` when the goal cannot be reached from it.
     pub fn path_from(&self, index: usize) -> Option<GridPath> {
         self.cost_to_go(index)?;
-        let w = self.grid.width() as isize;
+        let grid = self.grid.borrow();
+        let w = grid.width() as isize;
         let mut cells = vec![index as u32];
         let mut at = index;
         while at != self.goal && cells.len() <= self.reached {
@@ -197,7 +221,7 @@ impl<'g> Field<'g> {
             at = (at as isize + dr * w + dc) as usize;
             cells.push(at as u32);
         }
-        let cost = grid_path_cost(self.grid, &cells, self.options.weights);
+        let cost = grid_path_cost(grid, &cells, self.options.weights);
         Some(GridPath {
             expanded: cells.len(),
             cells,
@@ -215,7 +239,7 @@ impl<'g> Field<'g> {
     /// [`Planner::plan`](crate::Planner::plan) (snapped if the options allow);
     /// [`PlanError::NoPath`] when the goal cannot be reached from it.
     pub fn route_from(&self, start: LonLat) -> Result<Route, PlanError> {
-        let grid = self.grid;
+        let grid = self.grid.borrow();
         let mut snaps = Vec::new();
         let s = resolve(grid, Endpoint::Start, start, self.options.snap, &mut snaps)?;
         snaps.extend(self.goal_snap);

@@ -2,6 +2,7 @@
 
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 use std::time::Instant;
 
 use encroute_grid::{Cell, NavGrid};
@@ -159,7 +160,7 @@ pub struct Route {
 pub struct Planner<'g> {
     grid: &'g NavGrid,
     space: SearchSpace,
-    landmarks: Option<Landmarks>,
+    landmarks: Option<Arc<Landmarks>>,
 }
 
 impl<'g> Planner<'g> {
@@ -181,19 +182,19 @@ impl<'g> Planner<'g> {
     /// water per landmark and 8 bytes per cell per landmark ([`Landmarks::memory_bytes`]).
     pub fn with_landmarks(self, k: usize) -> Self {
         let landmarks = Landmarks::new(self.grid, k, true);
-        self.with_landmark_fields(landmarks)
+        self.with_landmark_fields(Arc::new(landmarks))
     }
 
-    /// This planner with landmark fields computed before (for its grid: fields for a grid
-    /// of another size are never used).
-    pub fn with_landmark_fields(mut self, landmarks: Landmarks) -> Self {
+    /// This planner with landmark fields computed before, shared (for its grid: fields for
+    /// a grid of another size are never used).
+    pub fn with_landmark_fields(mut self, landmarks: Arc<Landmarks>) -> Self {
         self.landmarks = Some(landmarks);
         self
     }
 
     /// The landmark fields, when the planner has them.
     pub fn landmarks(&self) -> Option<&Landmarks> {
-        self.landmarks.as_ref()
+        self.landmarks.as_deref()
     }
 
     /// The cost to `goal` from every cell that can reach it, computed once (one backward
@@ -210,7 +211,7 @@ impl<'g> Planner<'g> {
         &mut self,
         goal: LonLat,
         options: &PlanOptions,
-    ) -> Result<Field<'g>, PlanError> {
+    ) -> Result<Field<&'g NavGrid>, PlanError> {
         let grid = self.grid;
         check(grid, options)?;
         let mut snaps = Vec::new();
@@ -312,7 +313,7 @@ pub fn plan(
 }
 
 /// The grid's size and the options' snap distance, checked before any search.
-fn check(grid: &NavGrid, options: &PlanOptions) -> Result<(), PlanError> {
+pub(crate) fn check(grid: &NavGrid, options: &PlanOptions) -> Result<(), PlanError> {
     if grid.len() > MAX_CELLS {
         return Err(PlanError::TooLarge {
             cells: grid.len(),
