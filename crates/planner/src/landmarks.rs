@@ -11,16 +11,23 @@
 //! ```
 //!
 //! The [fast search](crate::fast) uses the largest of these over all landmarks and the
-//! octile distance: admissible, and consistent up to rounding. The fields are stored as
-//! `f32`, `d(·, L)` rounded down and `d(L, ·)` rounded up, and the goal's own values are
-//! widened by one `f32` step the other way, so each bound stays a lower bound; the search
-//! opens a cell again should a cheaper path reach it after its expansion (possible only by
-//! that rounding, by millimetres), so it returns the exact optimum.
+//! octile distance. With exact fields each bound is admissible and consistent (`d(u, L) ≤
+//! cost(u → v) + d(v, L)`, likewise from `L`), and so is their maximum. The fields are
+//! stored as `f32`, `d(·, L)` rounded down and `d(L, ·)` rounded up, and the goal's own
+//! values are widened by one `f32` step the other way, so each bound stays a lower bound.
+//! Rounding could still make two neighbours' bounds differ by up to two `f32` steps (`ε`)
+//! more than the move between them costs; the bounds are therefore scaled by `1 − η` with
+//! `η = 2ε / c_min` (`c_min` the cheapest move of the grid, `ε` taken at the largest stored
+//! cost), which makes them consistent again: `(1 − η)(c + 2ε) ≤ c` for every move cost
+//! `c ≥ c_min`. On US4MD81M at 25 m `η` is about 0.2 %. A consistent heuristic closes every
+//! cell at its optimal cost, so the search never opens a cell twice for the rounding.
 //!
-//! Landmarks are chosen by farthest-point selection: the first is the cell farthest from a
-//! free cell near the grid's centre, each next one the cell whose cost from the landmarks
-//! so far is largest. Landmarks on the far ends of the water give tight bounds for routes
-//! that run towards or away from them.
+//! Landmarks are chosen by farthest-point selection in the largest body of water (the one a
+//! sweep from a free cell reaches most of): the first is the cell farthest from a free cell
+//! near the grid's centre, each next one the cell whose cost from the landmarks so far is
+//! largest. Landmarks on the far ends of the water give tight bounds for routes that run
+//! towards or away from them; a route in a smaller, separate water gets the octile distance
+//! alone.
 //!
 //! # Memory
 //! **8 bytes per cell per landmark** (two `f32` fields), interleaved so that the bounds of one
@@ -39,6 +46,8 @@ pub struct Landmarks {
     /// Per cell, per landmark: `d(cell, L)` rounded down, then `d(L, cell)` rounded up.
     bounds: Vec<f32>,
     len: usize,
+    /// `1 − η`: the scale that keeps the rounded bounds consistent.
+    scale: f64,
 }
 
 impl Landmarks {
@@ -52,7 +61,7 @@ impl Landmarks {
         let mut cells = Vec::new();
         let mut from: Vec<Vec<f32>> = Vec::new();
         let mut nearest = vec![f64::INFINITY; n];
-        if let Some(seed) = central_free_cell(grid) {
+        if let Some(seed) = largest_water(grid, &mut space, weighted) {
             sweep(grid, &mut space, seed, weighted, false);
             let mut pick = farthest(&space);
             while let Some(l) = pick {
@@ -81,11 +90,20 @@ impl Landmarks {
                 b[2 * l + 1] = f[v];
             }
         }
+        let largest = bounds
+            .iter()
+            .filter(|b| b.is_finite())
+            .fold(0.0f32, |a, &b| a.max(b));
+        let (dx, dy) = grid.cell_size_m();
+        let cheapest = dx.min(dy) * f64::from(grid.rule_costs().min_factor());
+        // Two f32 steps at the largest cost (2^-23 relative each), over the cheapest move.
+        let eta = 2.0 * f64::from(largest) * 2f64.powi(-23) * 2.0 / cheapest;
         Self {
             cells,
             weighted,
             bounds,
             len: n,
+            scale: (1.0 - eta).max(0.0),
         }
     }
 
@@ -122,6 +140,7 @@ impl Landmarks {
                 at_goal[2 * l + 1] = f64::from(step_down(b[2 * l + 1]));
             }
         }
+        let scale = self.scale;
         move |v: usize| {
             let Some(b) = self.bounds.get(v * 2 * k..(v + 1) * 2 * k) else {
                 return 0.0;
@@ -133,7 +152,7 @@ impl Landmarks {
                 h = h.max(f64::from(b[2 * l]) - at_goal[2 * l]);
                 h = h.max(at_goal[2 * l + 1] - f64::from(b[2 * l + 1]));
             }
-            h
+            h * scale
         }
     }
 }
@@ -204,6 +223,33 @@ fn farthest_of(nearest: &[f64]) -> Option<usize> {
         .filter(|(_, d)| d.is_finite())
         .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
         .map(|(i, _)| i)
+}
+
+/// A free cell of the largest body of water: sweeps from the free cell nearest the grid's
+/// centre, then from the first free cell no sweep has reached, until one sweep reaches at
+/// least half the free cells or every free cell has been reached; the seed of the sweep that
+/// reached most.
+fn largest_water(grid: &NavGrid, space: &mut SearchSpace, weighted: bool) -> Option<usize> {
+    let free = (0..grid.len()).filter(|&i| !grid.is_blocked(i)).count();
+    let mut seen = vec![false; grid.len()];
+    let mut best: Option<(usize, usize)> = None;
+    let mut seed = central_free_cell(grid);
+    let mut covered = 0;
+    while let Some(s) = seed {
+        let reached = sweep(grid, space, s, weighted, false);
+        for &t in &space.touched {
+            seen[t as usize] = true;
+        }
+        covered += reached;
+        if best.is_none_or(|(_, r)| reached > r) {
+            best = Some((s, reached));
+        }
+        if 2 * reached >= free || covered >= free {
+            break;
+        }
+        seed = (0..grid.len()).find(|&i| !seen[i] && !grid.is_blocked(i));
+    }
+    best.map(|(s, _)| s)
 }
 
 /// A free cell near the grid's centre: the first free cell on square rings around it.
