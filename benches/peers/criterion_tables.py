@@ -125,7 +125,8 @@ def grid_gdal_section(rows: list[dict[str, Any]]) -> str | None:
                            "blocked share (ours / GDAL)"], body)
 
 
-PLAN_ORDER = ["improved-astar", "astar", "dijkstra", "theta-star", "pathfinding-astar",
+PLAN_ORDER = ["improved-astar", "astar", "dijkstra", "theta-star", "fast", "fast-landmarks",
+              "field-to", "route-from", "route-from-smoothed", "pathfinding-astar",
               "pathfinding-dijkstra"]
 
 
@@ -227,6 +228,7 @@ def goals_section(benches: list[dict[str, Any]], gdal: list[dict[str, Any]]) -> 
                 f"same successors, costs and heuristic, both optimal (asserted in the bench); "
                 f"five pairs {doctools.ms(ia['median_s'])} ms vs {doctools.ms(p['median_s'])} ms"
                 + also))
+    rows += fast_goals(plan, peers)
     mem = doctools.RESULTS / "plan-bench.txt"
     if mem.exists():
         # "50m: 967 × 1481 cells; search buffers 12.00 bytes/cell before a search, 13.56 after …"
@@ -240,10 +242,51 @@ def goals_section(benches: list[dict[str, Any]], gdal: list[dict[str, Any]]) -> 
                              f"{after:.2f} B/cell", "met" if after <= 16 else
                              f"**missed** ({after / 16:.2f}× the limit)",
                              f"{float(m.group(2)):.2f} B/cell before the first search, "
-                             f"{after:.2f} after the improved A* on all five pairs"])
+                             f"{after:.2f} after every search of the bench (the fast "
+                             "search's byte of directions included)"])
     if not rows:
         return "No results yet: run `benches/run_all.sh`."
     return doctools.table(["goal (from the issues)", "measured", "verdict", "context"], rows)
+
+
+def fast_goals(plan: list[dict[str, Any]], peers: dict[str, Any]) -> list[list[str]]:
+    """The fast-search issue's goals: against scipy (side by side), the improved A* and
+    route_from (criterion)."""
+    rows: list[list[str]] = []
+    for s in peers.get("sizes", []):
+        summ = {r["tool"]: r for r in s["summary"]}
+        sc = summ.get("scipy dijkstra")
+        for tool, target in (("encroute fast", 10.0), ("encroute fast + 8 landmarks", 20.0)):
+            f = summ.get(tool)
+            if not (f and sc) or s["size_m"] == 100:
+                continue
+            r = sc["time_s"] / f["time_s"]
+            rs = (sc["time_s"] / f["search_s"]) if f.get("search_s") else float("nan")
+            rows.append(goal_row(
+                f"{s['size_m']:g} m: {tool.removeprefix('encroute ')} ≥ {target:g}× faster than "
+                "scipy dijkstra", f"{doctools.ratio(r)} (search only: {doctools.ratio(rs)})",
+                target, r, f"cost/opt: ours {f['rel_max']:.9f}; five pairs "
+                f"{doctools.ms(f['time_s'])} ms vs {doctools.ms(sc['time_s'])} ms"))
+    for s in sorted({b["size_m"] for b in plan if b["size_m"]}, reverse=True):
+        pick = {b["function"]: b for b in plan if b["size_m"] == s}
+        ia, f = pick.get("improved-astar"), pick.get("fast")
+        if ia and f and s != 100:
+            r = ia["median_s"] / f["median_s"]
+            rows.append(goal_row(f"{s:g} m: fast ≥ 5× faster than the improved A* (criterion)",
+                                 doctools.ratio(r), 5.0, r,
+                                 f"five pairs {doctools.ms(f['median_s'])} ms vs "
+                                 f"{doctools.ms(ia['median_s'])} ms, the same optimal cost"))
+        rf = pick.get("route-from")
+        if rf and s == 25:
+            per = rf["median_s"] / 5 * 1e3
+            rows.append([f"{s:g} m: `route_from` < 1 ms per route once the field exists",
+                         f"{per:.3f} ms", "met" if per < 1 else
+                         f"**missed** ({per:.2f} ms)",
+                         "the five paths read off their fields (criterion `route-from`); with "
+                         "smoothing and metrics (`route-from-smoothed`): "
+                         + (f"{pick['route-from-smoothed']['median_s'] / 5 * 1e3:.2f} ms"
+                            if pick.get("route-from-smoothed") else "–")])
+    return rows
 
 
 def run_summary(start_epoch: float, uptime_start: str) -> str:

@@ -441,11 +441,22 @@ def plan_all(grid: Grid, args: argparse.Namespace) -> tuple[list[Result], dict[s
     # encroute
     if grid.handle is not None:
         for algorithm, tool in (("improved-astar", "encroute improved A*"),
-                                ("astar", "encroute A*"), ("dijkstra", "encroute Dijkstra")):
+                                ("astar", "encroute A*"), ("dijkstra", "encroute Dijkstra"),
+                                ("fast", "encroute fast")):
             fn = encroute_planner(grid, algorithm)
             for k, (s, g) in enumerate(pairs):
                 record(tool, k, lambda: fn(s, g),
                        lambda tool, k, t, ts, r: route_result(tool, grid, k, t, ts, r, s, g))
+        # The fast search on a grid with 8 landmarks (computed once, like scipy's graph).
+        t = time.perf_counter()
+        marked = grid.handle.with_landmarks(8)
+        setup["encroute 8 landmarks"] = time.perf_counter() - t
+        for k, (s, g) in enumerate(pairs):
+            record("encroute fast + 8 landmarks", k,
+                   lambda: marked.plan(grid.center_of(*s), grid.center_of(*g), "fast",
+                                       smooth=False, weights=True),
+                   lambda tool, k, t, ts, r: route_result(tool, grid, k, t, ts, r, s, g))
+        del marked
     # scipy
     t = time.perf_counter()
     sg = ScipyGraph(grid)
@@ -619,8 +630,9 @@ def decode_all(args: argparse.Namespace, plan: Path | None) -> dict[str, Any]:
 # --------------------------------------------------------------------------------------------
 
 
-ORDER = ["encroute improved A*", "encroute A*", "encroute Dijkstra", "scipy dijkstra",
-         "skimage MCP_Geometric", "pyastar2d", "networkx astar_path"]
+ORDER = ["encroute improved A*", "encroute A*", "encroute Dijkstra", "encroute fast",
+         "encroute fast + 8 landmarks", "scipy dijkstra", "skimage MCP_Geometric", "pyastar2d",
+         "networkx astar_path"]
 
 
 def summarise(results: list[Result], size: float) -> list[dict[str, Any]]:

@@ -223,67 +223,24 @@ pub(crate) fn pruned(
         return None;
     }
     let moves = Moves::new(grid);
-    let costs = grid.rule_costs();
+    let w = moves.width;
     let ends = (start, goal);
-    if costs.is_none() && grid.custom_weights().is_none() {
-        let cost = |_: usize, j: usize, _: usize, len: f64| {
-            Some(if weighted {
-                len * moves.weight(grid, j)
-            } else {
-                len
-            })
-        };
-        if weighted {
-            let w = moves.width;
-            // Weight 1 in the whole 3 × 3 block: every cell of it has no blocked neighbour.
-            let clear = |i: usize| {
-                grid.is_open(i)
-                    && grid.is_open(i - w - 1)
-                    && grid.is_open(i - w)
-                    && grid.is_open(i - w + 1)
-                    && grid.is_open(i - 1)
-                    && grid.is_open(i + 1)
-                    && grid.is_open(i + w - 1)
-                    && grid.is_open(i + w)
-                    && grid.is_open(i + w + 1)
-            };
-            // A straight step `s` from a uniform cell into `z`: only the row (or column)
-            // beyond `z` is new (`z` is open, so its neighbours are inside the grid).
-            let ahead = |z: usize, s: usize| {
-                let across = if s == 1 || s == 1usize.wrapping_neg() {
-                    w
-                } else {
-                    1
-                };
-                let k = z.wrapping_add(s);
-                grid.is_open(k)
-                    && grid.is_open(k.wrapping_add(across))
-                    && grid.is_open(k.wrapping_sub(across))
-            };
-            return run(grid, space, ends, &moves, ((h, quick), cost, clear, ahead));
-        }
-        let clear = |i: usize| grid.is_open(i);
-        let ahead = |z: usize, _: usize| grid.is_open(z);
-        return run(grid, space, ends, &moves, ((h, quick), cost, clear, ahead));
-    }
-    let per_metre = |k: usize| {
-        let w = if weighted { moves.weight(grid, k) } else { 1.0 };
-        w * f64::from(costs.factor(k))
-    };
+    let costs = grid.rule_costs();
+    let rules = !costs.is_none();
     let cost = |i: usize, j: usize, dir: usize, len: f64| {
         let base = if weighted {
             len * moves.weight(grid, j)
         } else {
             len
         };
-        Some(base * moves.rule_factor(costs, i, j, dir)?)
-    };
-    let w = moves.width;
-    let clear = |i: usize| {
-        if !grid.is_open(i) {
-            return false;
+        if rules {
+            Some(base * moves.rule_factor(costs, i, j, dir)?)
+        } else {
+            Some(base)
         }
-        let c = per_metre(i);
+    };
+    // The 3 × 3 block of an open cell (its neighbours are inside the grid).
+    let block = |i: usize| {
         [
             i - w - 1,
             i - w,
@@ -295,8 +252,58 @@ pub(crate) fn pruned(
             i + w,
             i + w + 1,
         ]
-        .into_iter()
-        .all(|k| costs.lane(k).is_none() && per_metre(k) == c)
+    };
+    // The cells a straight step `s` into the open cell `z` adds to the block of the uniform
+    // cell it came from: the row (or column) beyond `z`.
+    let beyond = |z: usize, s: usize| {
+        let across = if s == 1 || s == 1usize.wrapping_neg() {
+            w
+        } else {
+            1
+        };
+        let k = z.wrapping_add(s);
+        [k, k.wrapping_add(across), k.wrapping_sub(across)]
+    };
+    // Every cell of `cells` has the factor of `i` and no lane.
+    let same_rules = |i: usize, cells: &[usize]| {
+        !rules || {
+            let f = costs.factor(i);
+            cells
+                .iter()
+                .all(|&k| costs.factor(k) == f && costs.lane(k).is_none())
+        }
+    };
+    if grid.custom_weights().is_none() {
+        if weighted {
+            // Weight 1 in the whole block: every cell of it has no blocked neighbour.
+            let clear = |i: usize| {
+                grid.is_open(i) && {
+                    let b = block(i);
+                    b.iter().all(|&k| grid.is_open(k)) && same_rules(i, &b)
+                }
+            };
+            let ahead = |z: usize, s: usize| {
+                let b = beyond(z, s);
+                b.iter().all(|&k| grid.is_open(k)) && same_rules(z, &b)
+            };
+            return run(grid, space, ends, &moves, ((h, quick), cost, clear, ahead));
+        }
+        let clear = |i: usize| grid.is_open(i) && same_rules(i, &block(i));
+        let ahead = |z: usize, s: usize| grid.is_open(z) && same_rules(z, &beyond(z, s));
+        return run(grid, space, ends, &moves, ((h, quick), cost, clear, ahead));
+    }
+    // A caller's weights: the whole block costs the same per metre.
+    let per_metre = |k: usize| {
+        let w = if weighted { moves.weight(grid, k) } else { 1.0 };
+        w * f64::from(costs.factor(k))
+    };
+    let clear = |i: usize| {
+        grid.is_open(i) && {
+            let c = per_metre(i);
+            block(i)
+                .into_iter()
+                .all(|k| costs.lane(k).is_none() && per_metre(k) == c)
+        }
     };
     let ahead = |z: usize, _: usize| clear(z);
     run(grid, space, ends, &moves, ((h, quick), cost, clear, ahead))

@@ -54,12 +54,25 @@ fn five_pairs_agree(spec: GridSpec, label: &str) {
             l.expanded,
             field.reached()
         );
-        for (name, c) in [("fast", f.cost), ("fast+landmarks", l.cost), ("route_from", r.cost)] {
-            assert!(same(c, d.cost), "{label} P{}: {name} {c} vs dijkstra {}", k + 1, d.cost);
+        for (name, c) in [
+            ("fast", f.cost),
+            ("fast+landmarks", l.cost),
+            ("route_from", r.cost),
+        ] {
+            assert!(
+                same(c, d.cost),
+                "{label} P{}: {name} {c} vs dijkstra {}",
+                k + 1,
+                d.cost
+            );
         }
         // Far fewer cells taken off the open list than Dijkstra (the runs record the rest).
         for (name, e) in [("fast", f.expanded), ("fast+landmarks", l.expanded)] {
-            assert!(e * 3 < d.expanded, "{label} P{}: {name} expanded {e}", k + 1);
+            assert!(
+                e * 3 < d.expanded,
+                "{label} P{}: {name} expanded {e}",
+                k + 1
+            );
         }
         assert_eq!(r.cells.first().copied(), Some(s as u32));
         assert_eq!(r.cells.last().copied(), Some(g as u32));

@@ -725,18 +725,42 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(600))]
 
     #[test]
-    fn the_fast_search_is_exact_in_open_water(oc in open_case(), k in 1usize..6, starts in proptest::collection::vec(any::<u64>(), 1..6)) {
+    fn the_fast_search_is_exact_in_open_water(
+        oc in open_case(),
+        k in 1usize..6,
+        starts in proptest::collection::vec(any::<u64>(), 1..6),
+        areas in proptest::option::of(proptest::collection::vec(((0u32..64, 0u32..64, 1u32..30, 1u32..30), prop_oneof![Just(0.9f32), Just(1.5), Just(3.0)]), 1..4)),
+        lanes in proptest::collection::vec((0u32..64, 0u32..64, 1u32..20, 1u32..20, lane_direction()), 0..3),
+    ) {
         let Some((case, weights)) = oc else { return Ok(()); };
         let mut grid = case.grid();
         let custom = weights.is_some();
         if let Some(w) = weights {
             grid = grid.with_weights(w).expect("weights are at least 1");
         }
+        // Areas of the rules' factors (uniform inside) and traffic lanes.
+        let factors: Vec<f32> = (0..case.w * case.h)
+            .map(|i| {
+                let (r, c) = (i / case.w, i % case.w);
+                areas.iter().flatten().rev()
+                    .find(|&&((r0, c0, rh, rw), _)| (r0..r0 + rh).contains(&r) && (c0..c0 + rw).contains(&c))
+                    .map_or(1.0, |&(_, f)| f)
+            })
+            .collect();
+        let ruled = areas.is_some() || !lanes.is_empty();
+        if ruled {
+            let costs = RuleCosts::none()
+                .with_factors(factors, case.w, case.h)
+                .and_then(|c| c.with_lanes(&paint(case.w, case.h, &lanes), case.w, case.h))
+                .expect("shapes match");
+            grid = grid.with_rule_costs(costs).expect("shapes match");
+        }
         let (s, g) = (case.start, case.goal);
         let mut space = SearchSpace::new();
         for weighted in [false, true] {
             let model = if weighted { Model::Entered } else { Model::Length };
-            let want = reference(&grid, s, g, model);
+            let exact = |from: usize| if ruled { directional_reference(&grid, from, g, weighted, false) } else { reference(&grid, from, g, model) };
+            let want = exact(s);
             let f = fast(&grid, &mut space, s, g, weighted);
             let pic = art(&grid, f.as_ref().map_or(&[][..], |p| &p.cells), s, g);
             match (want, f) {
@@ -765,7 +789,7 @@ proptest! {
             let field = planner.field_to(grid.center_of(grid.cell(g)), &options).expect("the goal is free");
             let free: Vec<usize> = (0..grid.len()).filter(|&i| !grid.is_blocked(i)).collect();
             for from in starts.iter().map(|&r| free[(r % free.len() as u64) as usize]).chain([s, g]) {
-                let want = reference(&grid, from, g, model);
+                let want = exact(from);
                 let got = field.path_from(from);
                 prop_assert_eq!(got.is_some(), want.is_some(), "route_from reaches the goal from {} exactly when the reference does", from);
                 prop_assert_eq!(field.cost_to_go(from).is_some(), want.is_some());
