@@ -376,6 +376,12 @@ impl SearchSpace {
         s
     }
 
+    /// Number of cells the last search reached (queued, expanded, or recorded by the fast
+    /// search's runs).
+    pub fn reached(&self) -> usize {
+        self.touched.len()
+    }
+
     /// Bytes currently held by the buffers (capacity, not length).
     pub fn memory_bytes(&self) -> usize {
         self.g.capacity() * std::mem::size_of::<f64>()
