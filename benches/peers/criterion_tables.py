@@ -244,6 +244,22 @@ def goals_section(benches: list[dict[str, Any]], gdal: list[dict[str, Any]]) -> 
                              f"{float(m.group(2)):.2f} B/cell before the first search, "
                              f"{after:.2f} after every search of the bench (the fast "
                              "search's byte of directions included)"])
+        # "50m: fast search buffers 13.6 bytes/cell after all pairs; 8 landmarks in 2.1 s,
+        # 64.00 bytes/cell; 5 fields in 1.0 s, 5.00 bytes/cell each"
+        fast = re.compile(r"^(\d+)m: fast search buffers ([\d.]+) bytes/cell after all pairs; "
+                          r"8 landmarks in ([\d.]+) s, ([\d.]+) bytes/cell; 5 fields in "
+                          r"([\d.]+) s, ([\d.]+) bytes/cell each")
+        for line in mem.read_text(errors="replace").splitlines():
+            m = fast.match(line)
+            if m:
+                b = float(m.group(2))
+                rows.append([f"{m.group(1)} m: fast search memory ≤ 16 bytes per cell",
+                             f"{b:.2f} B/cell", "met" if b <= 16 else
+                             f"**missed** ({b / 16:.2f}× the limit)",
+                             f"12 B of costs and parents + 1 B of directions + the open list; "
+                             f"8 landmarks: {float(m.group(4)):.0f} B/cell, built in "
+                             f"{float(m.group(3)):.1f} s; a field: {float(m.group(6)):.0f} B/cell, "
+                             f"{float(m.group(5)) / 5 * 1e3:.0f} ms each"])
     if not rows:
         return "No results yet: run `benches/run_all.sh`."
     return doctools.table(["goal (from the issues)", "measured", "verdict", "context"], rows)

@@ -340,8 +340,6 @@ fn run(
     let h0 = hf(start);
     space.heap.push(Entry::new(h0, h0, start));
     let mut expanded = 0usize;
-    // Row and column offsets of the straight moves N, S, W, E as index steps.
-    let straight = [w.wrapping_neg(), w, 1usize.wrapping_neg(), 1];
     let window = RUN_WINDOW * moves.dx.max(moves.dy);
     while let Some(e) = space.heap.pop(|j| space.g[j].is_sign_negative()) {
         let i = e.index();
@@ -362,48 +360,16 @@ fn run(
         if arrived != ALL && clear(i) {
             let limit = gi + hq(i) + window;
             let allowed = ALLOWED[usize::from(arrived)];
-            moves.for_each_move(grid, i, |j, _, _, len, dir| {
-                if allowed & (1 << dir) == 0 {
-                    return;
-                }
-                let Some(c) = cost(i, j, dir, len) else {
-                    return;
-                };
-                let step = j.wrapping_sub(i);
-                if dir < 4 {
-                    run_straight(
-                        space,
-                        (i, gi),
-                        (step, c, dir),
-                        (goal, limit),
-                        (&ahead, (&hf, &hq)),
-                    );
-                } else {
-                    // The straight parts of the diagonal: N or S, then W or E.
-                    let parts = [(dir - 4) / 2, 2 + (dir - 4) % 2];
-                    let part = |d: usize| {
-                        (
-                            straight[d],
-                            cost(
-                                i,
-                                i.wrapping_add(straight[d]),
-                                d,
-                                [moves.dy, moves.dy, moves.dx, moves.dx][d],
-                            )
-                            .unwrap_or(f64::INFINITY),
-                            d,
-                        )
-                    };
-                    run_diagonal(
-                        space,
-                        (i, gi),
-                        (step, c, dir),
-                        [part(parts[0]), part(parts[1])],
-                        (goal, limit),
-                        (&clear, &ahead, (&hf, &hq)),
-                    );
-                }
-            });
+            let ends = (goal, limit);
+            expand_runs(
+                grid,
+                space,
+                moves,
+                (i, gi, allowed),
+                ends,
+                (&cost, &clear, &ahead),
+                (&hf, &hq),
+            );
         } else {
             moves.for_each_move(grid, i, |j, _, _, len, dir| {
                 if let Some(c) = cost(i, j, dir, len) {
@@ -413,6 +379,58 @@ fn run(
         }
     }
     None
+}
+
+/// Expands the uniform cell `i` (cost `gi`) by the moves of `allowed`: a straight move as a
+/// straight run, a diagonal one as a diagonal run (see the [module](self)), each ending at
+/// `ends` (the goal, and the `f` limit of the runs' window).
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn expand_runs(
+    grid: &NavGrid,
+    space: &mut SearchSpace,
+    moves: &Moves,
+    (i, gi, allowed): (usize, f64, u8),
+    ends: (usize, f64),
+    (cost, clear, ahead): (
+        &impl Fn(usize, usize, usize, f64) -> Option<f64>,
+        &impl Fn(usize) -> bool,
+        &impl Fn(usize, usize) -> bool,
+    ),
+    hs: (&impl Fn(usize) -> f64, &impl Fn(usize) -> f64),
+) {
+    let w = moves.width;
+    // Index steps of the straight moves N, S, W, E, and their lengths.
+    let straight = [w.wrapping_neg(), w, 1usize.wrapping_neg(), 1];
+    let lengths = [moves.dy, moves.dy, moves.dx, moves.dx];
+    moves.for_each_move(grid, i, |j, _, _, len, dir| {
+        if allowed & (1 << dir) == 0 {
+            return;
+        }
+        let Some(c) = cost(i, j, dir, len) else {
+            return;
+        };
+        let step = j.wrapping_sub(i);
+        if dir < 4 {
+            run_straight(space, (i, gi), (step, c, dir), ends, (ahead, hs));
+            return;
+        }
+        // The straight parts of the diagonal: N or S, then W or E; uniform water prices them
+        // as from `i`.
+        let part = |d: usize| {
+            let c = cost(i, i.wrapping_add(straight[d]), d, lengths[d]);
+            (straight[d], c.unwrap_or(f64::INFINITY), d)
+        };
+        let parts = [part((dir - 4) / 2), part(2 + (dir - 4) % 2)];
+        run_diagonal(
+            space,
+            (i, gi),
+            (step, c, dir),
+            parts,
+            ends,
+            (clear, ahead, hs),
+        );
+    });
 }
 
 /// Follows the straight run from the uniform cell `i` (cost `gi`) in direction `dir` (index
