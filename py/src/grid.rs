@@ -6,7 +6,9 @@ use encroute::grid::{
     AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, LocalProjection,
     NavGrid, RuleCosts, ShapeKind, TooLargeKind, VesselProfile,
 };
-use encroute::planner::{Algorithm, LonLat, PlanOptions, Planner};
+use encroute::planner::{
+    self, Algorithm, Landmarks, LonLat, PlanError, PlanOptions, Planner, MAX_CELLS,
+};
 use encroute::s57;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyIndexError;
@@ -14,12 +16,17 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict};
 
+use crate::field::Field;
 use crate::grid_state::{
     reason_from_sentence, reason_from_state, reason_state, ReasonState, SentenceState,
 };
 use crate::route::{algorithm, metrics_dict, Route};
 use crate::{detached, Error};
 use encroute::comparison::Comparison;
+
+/// The most landmarks `Grid.with_landmarks` computes: each costs two sweeps of the water and
+/// 8 bytes per cell, and the bound gains little beyond a dozen or so.
+const MAX_LANDMARKS: i64 = 16;
 
 /// A vessel: draft, clearances and the rules it sails by. Lengths in metres.
 #[pyclass(module = "encroute", frozen, eq, from_py_object)]
@@ -267,6 +274,8 @@ pub(crate) struct Grid {
     pub(crate) grid: Arc<NavGrid>,
     pub(crate) chart: Option<Arc<s57::Chart>>,
     pub(crate) vessel: Option<VesselProfile>,
+    /// Landmark fields that speed up the `"fast"` search (`Grid.with_landmarks`).
+    landmarks: Option<Arc<Landmarks>>,
     blocked: PyOnceLock<Py<PyArray2<bool>>>,
     weights: PyOnceLock<Py<PyArray2<f32>>>,
 }
@@ -281,6 +290,7 @@ impl Grid {
             grid: Arc::new(grid),
             chart,
             vessel,
+            landmarks: None,
             blocked: PyOnceLock::new(),
             weights: PyOnceLock::new(),
         }
@@ -288,6 +298,15 @@ impl Grid {
 
     fn shape(&self) -> [usize; 2] {
         [self.grid.height() as usize, self.grid.width() as usize]
+    }
+
+    /// A planner on `grid` (this grid's, moved into a GIL-free closure) with this grid's
+    /// landmark fields, if any.
+    fn planner<'g>(grid: &'g NavGrid, landmarks: Option<Arc<Landmarks>>) -> Planner<'g> {
+        match landmarks {
+            Some(l) => Planner::new(grid).with_landmark_fields(l),
+            None => Planner::new(grid),
+        }
     }
 }
 
@@ -624,8 +643,11 @@ impl Grid {
     }
 
     /// Plans a route from `start` to `goal`, both `(lat, lon)`. `algorithm`: one of
-    /// `ALGORITHMS`; `smooth` and `weights` default to the paper's settings for it; `snap`
-    /// moves a blocked endpoint to navigable water at most that many metres away.
+    /// `ALGORITHMS` (`"dijkstra"`, `"astar"`, `"improved-astar"`, `"theta-star"`, and
+    /// `"fast"`: an exact search with the cost of a weighted Dijkstra in far fewer steps,
+    /// fewer still on a grid from `with_landmarks`); `smooth` and `weights` default to the
+    /// paper's settings for it (on for `"improved-astar"`, `"theta-star"` and `"fast"`);
+    /// `snap` moves a blocked endpoint to navigable water at most that many metres away.
     #[pyo3(signature = (start, goal, algorithm = "improved-astar", *, smooth = None, weights = None, snap = None))]
     #[allow(clippy::too_many_arguments)] // the Python signature: each keyword is an argument
     fn plan(
@@ -647,8 +669,9 @@ impl Grid {
         }
         options.snap = snap;
         let grid = Arc::clone(&self.grid);
+        let landmarks = self.landmarks.clone();
         let route = detached(py, move || {
-            Ok(Planner::new(&grid).plan(lonlat(start), lonlat(goal), &options)?)
+            Ok(Self::planner(&grid, landmarks).plan(lonlat(start), lonlat(goal), &options)?)
         })?;
         Ok(Route::new(
             route,
@@ -684,8 +707,15 @@ impl Grid {
             })
             .collect();
         let grid = Arc::clone(&self.grid);
+        let landmarks = self.landmarks.clone();
         let table = detached(py, move || {
-            Ok(Comparison::plan(&grid, lonlat(start), lonlat(goal), &rows)?)
+            // Comparison::plan with this grid's landmarks: one planner, the rows in order.
+            let mut planner = Self::planner(&grid, landmarks);
+            let rows = rows
+                .iter()
+                .map(|o| planner.plan(lonlat(start), lonlat(goal), o))
+                .collect::<Result<_, PlanError>>()?;
+            Ok(Comparison { rows })
         })?;
         table
             .reports()
@@ -694,8 +724,99 @@ impl Grid {
             .collect()
     }
 
+    /// The optimal cost to `goal` (`(lat, lon)`) from every cell that can reach it, computed
+    /// once (one backward Dijkstra sweep of the water; 5 bytes per cell kept), from which
+    /// `Field.route_from` reads the optimal route from any start: for a vessel put off its
+    /// track, or many vessels bound for one harbour. `weights` (default on: the paper's
+    /// safety weights) and `smooth` (default on) are those of `plan`; the routes report the
+    /// algorithm `"dijkstra"`, whose cost they have. `snap` moves a blocked goal, and later
+    /// each blocked start, to navigable water at most that many metres away. Raises as
+    /// `plan` does for the goal: `EndpointError` outside the grid or on a non-navigable cell.
+    #[pyo3(signature = (goal, *, weights = None, smooth = None, snap = None))]
+    fn field_to(
+        &self,
+        py: Python<'_>,
+        goal: (f64, f64),
+        weights: Option<bool>,
+        smooth: Option<bool>,
+        snap: Option<f64>,
+    ) -> PyResult<Field> {
+        let options = PlanOptions {
+            algorithm: Algorithm::Dijkstra,
+            weights: weights.unwrap_or(true),
+            smooth: smooth.unwrap_or(true),
+            snap,
+        };
+        let grid = Arc::clone(&self.grid);
+        let field = detached(py, move || {
+            Ok(planner::Field::new(grid, lonlat(goal), &options)?)
+        })?;
+        Ok(Field::new(
+            field,
+            Arc::clone(&self.grid),
+            self.chart.clone(),
+            self.vessel.clone(),
+        ))
+    }
+
+    /// This grid (the same cells, chart and vessel, shared, not copied) with `k` landmarks
+    /// (1 to 16) and their cost fields, computed for the cost model with (`weights`, the
+    /// default) or without the safety weights: every later `plan` and `compare` with
+    /// `"fast"` and the same `weights` uses them as a lower bound, for the same optimal cost
+    /// with fewer cells expanded. Costs 2 Dijkstra sweeps of the water and 8 bytes per cell
+    /// per landmark, once; worth it for a grid that plans many routes. Landmarks are not
+    /// pickled: a grid restored by pickle has none.
+    #[pyo3(signature = (k, weights = true))]
+    fn with_landmarks(&self, py: Python<'_>, k: i64, weights: bool) -> PyResult<Self> {
+        if !(1..=MAX_LANDMARKS).contains(&k) {
+            return Err(Error::Option(format!(
+                "the number of landmarks must be between 1 and {MAX_LANDMARKS}, not {k}"
+            ))
+            .into());
+        }
+        if self.grid.len() > MAX_CELLS {
+            return Err(Error::from(PlanError::TooLarge {
+                cells: self.grid.len(),
+                max: MAX_CELLS,
+            })
+            .into());
+        }
+        let k = k as usize; // 1 to MAX_LANDMARKS
+        let grid = Arc::clone(&self.grid);
+        let landmarks = detached(py, move || Ok(Landmarks::new(&grid, k, weights)))?;
+        Ok(Self {
+            grid: Arc::clone(&self.grid),
+            chart: self.chart.clone(),
+            vessel: self.vessel.clone(),
+            landmarks: Some(Arc::new(landmarks)),
+            blocked: PyOnceLock::new(),
+            weights: PyOnceLock::new(),
+        })
+    }
+
+    /// The landmarks of `with_landmarks` as the `(lat, lon)` of their cells' centres, or
+    /// `None` for a grid without them.
+    #[getter]
+    fn landmarks(&self) -> Option<Vec<(f64, f64)>> {
+        self.landmarks.as_ref().map(|l| {
+            l.cells()
+                .iter()
+                .map(|&i| {
+                    let p = self.grid.center_of(self.grid.cell(i));
+                    (p.lat, p.lon)
+                })
+                .collect()
+        })
+    }
+
+    /// Bytes the landmark fields keep (8 per cell per landmark), 0 without landmarks.
+    #[getter]
+    fn landmark_bytes(&self) -> usize {
+        self.landmarks.as_ref().map_or(0, |l| l.memory_bytes())
+    }
+
     /// The pickled form: frame, shape, mask, reasons, vessel and custom weights (not the
-    /// chart).
+    /// chart, nor the landmarks of `with_landmarks`: a restored grid has none).
     #[allow(clippy::type_complexity)]
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
@@ -808,8 +929,12 @@ impl Grid {
 
     fn __repr__(&self) -> String {
         let (dx, dy) = self.grid.cell_size_m();
+        let landmarks = match &self.landmarks {
+            Some(l) => format!(", {} landmarks", l.cells().len()),
+            None => String::new(),
+        };
         format!(
-            "<encroute.Grid {} × {} cells of {:.1} × {:.1} m, {} blocked>",
+            "<encroute.Grid {} × {} cells of {:.1} × {:.1} m, {} blocked{landmarks}>",
             self.grid.height(),
             self.grid.width(),
             dx,

@@ -20,6 +20,7 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 
 mod chart;
 mod convert;
+mod field;
 mod grid;
 mod grid_state;
 mod portfolio;
@@ -306,6 +307,7 @@ fn _encroute(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<chart::Problem>()?;
     m.add_class::<grid::Vessel>()?;
     m.add_class::<grid::Grid>()?;
+    m.add_class::<field::Field>()?;
     m.add_class::<route::Route>()?;
     m.add_class::<portfolio::Portfolio>()?;
     m.add_class::<portfolio::PortfolioRoute>()?;

@@ -23,6 +23,7 @@ __all__ = [
     "ExportError",
     "Feature",
     "FeatureIter",
+    "Field",
     "Geometry",
     "Grid",
     "GridError",
@@ -277,10 +278,44 @@ class Grid:
         *,
         snap: Optional[float] = None,
     ) -> list[dict[str, Any]]: ...
+    def field_to(
+        self,
+        goal: _LatLon,
+        *,
+        weights: Optional[bool] = None,
+        smooth: Optional[bool] = None,
+        snap: Optional[float] = None,
+    ) -> Field:
+        """The optimal cost to ``goal`` from every cell that can reach it, computed once;
+        ``Field.route_from`` reads the optimal route from any start off it."""
+    def with_landmarks(self, k: int, weights: bool = True) -> Grid:
+        """This grid (shared) with ``k`` landmarks (1 to 16) that speed up ``"fast"``
+        searches with the same ``weights``. Landmarks are not pickled."""
+    @property
+    def landmarks(self) -> Optional[list[_LatLon]]: ...
+    @property
+    def landmark_bytes(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[Any]]: ...
     @staticmethod
     def _restore(state: Any, rules: Any = None) -> Grid: ...
     def __len__(self) -> int: ...
+
+@final
+class Field:
+    """The optimal cost to one goal from every cell that can reach it (``Grid.field_to``)."""
+
+    def route_from(self, start: _LatLon) -> Route: ...
+    def cost_to_go(self, position: _LatLon) -> Optional[float]:
+        """The optimal cost to the goal (single precision, rounded down); ``None`` when the
+        goal cannot be reached from ``position``; ``EndpointError`` outside the grid."""
+    @property
+    def goal(self) -> _LatLon: ...
+    @property
+    def reached(self) -> int: ...
+    @property
+    def memory_bytes(self) -> int: ...
+    @property
+    def elapsed_s(self) -> float: ...
 
 @final
 class Route:
