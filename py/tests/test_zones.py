@@ -49,7 +49,11 @@ def test_a_geojson_dict_with_a_clearance_is_kept_at_that_distance(
         "properties": {"name": "exercise area", "clearance": 300},
         "geometry": shapely.geometry.mapping(ACROSS),
     }
-    zoned = chart.grid(vessel, cell=50, avoid=[feature])
+    # The zone's own effect: the military practice and restricted areas beside the channel
+    # are priced by the default area policy and would move the route 2.8 km off the zone.
+    priced = encroute.Vessel(draft=vessel.draft, ukc=vessel.ukc, clearance=vessel.clearance,
+                             allow_areas=["MIPARE", "RESTRN=8"])
+    zoned = chart.grid(priced, cell=50, avoid=[feature])
     route = line(zoned.plan(START, GOAL))
     near = metric(route).distance(metric(ACROSS))
     assert 300 * 0.995 <= near < 500, near
