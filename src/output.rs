@@ -3,7 +3,9 @@
 //! Each file is written to a temporary file in the directory it will live in, flushed and
 //! synced, and only then renamed over its final name (a rename within one file system is
 //! atomic). A group of files ([`AtomicFiles`]) is renamed only after every member was written,
-//! so a failure while writing any of them leaves none behind.
+//! so a failure while writing any of them leaves none behind; and a rename that fails takes
+//! back those of the group already renamed, so that a group (the files of several routes) is
+//! in place whole or not at all.
 //!
 //! ```
 //! use std::io::Write;
@@ -50,6 +52,17 @@ impl AtomicFiles {
     /// An empty group.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// How many files wait in the group to be renamed into place (a device or pipe written to
+    /// straight away is not one of them).
+    pub fn len(&self) -> usize {
+        self.pending.len()
+    }
+
+    /// Whether no file waits in the group.
+    pub fn is_empty(&self) -> bool {
+        self.pending.is_empty()
     }
 
     /// Writes one file of the group through a buffered writer given to `write`.
@@ -110,16 +123,27 @@ impl AtomicFiles {
         Ok(())
     }
 
-    /// Renames every file of the group to its final name, in the order written.
+    /// Renames every file of the group to its final name, in the order written. A directory
+    /// in the place of any of them fails the group before anything is renamed.
     ///
     /// # Errors
-    /// [`OutputError`] for the first rename that fails; the temporary files not yet renamed
-    /// are deleted.
+    /// [`OutputError`] for a final name held by a directory, or for the first rename that
+    /// fails: then the files of the group already renamed are removed (a file they replaced
+    /// is gone with them) and the temporary files not yet renamed are deleted.
     pub fn commit(self) -> Result<Vec<PathBuf>, OutputError> {
+        if let Some((_, path)) = self.pending.iter().find(|(_, p)| p.is_dir()) {
+            let why = io::Error::new(io::ErrorKind::IsADirectory, "a directory has that name");
+            return Err(OutputError::new(path, why));
+        }
         let mut done = Vec::with_capacity(self.pending.len());
         for (tmp, path) in self.pending {
-            tmp.persist(&path)
-                .map_err(|e| OutputError::new(&path, e.error))?;
+            if let Err(e) = tmp.persist(&path) {
+                for renamed in &done {
+                    // Best effort: the rename's error is the one to report.
+                    let _ = std::fs::remove_file(renamed);
+                }
+                return Err(OutputError::new(&path, e.error));
+            }
             done.push(path);
         }
         Ok(done)
@@ -182,11 +206,50 @@ mod tests {
             .write(&dir.path().join("b"), |w| w.write_all(b"2"))
             .unwrap();
         assert_eq!(names(dir.path()).len(), 2);
+        assert_eq!(files.len(), 2);
         assert!(!dir.path().join("a").exists());
         let done = files.commit().unwrap();
         assert_eq!(done.len(), 2);
         assert_eq!(names(dir.path()), ["a", "b"]);
         assert_eq!(std::fs::read(dir.path().join("b")).unwrap(), b"2");
+    }
+
+    #[test]
+    fn a_directory_in_the_way_fails_the_group_before_any_rename() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("b")).unwrap();
+        let mut files = AtomicFiles::new();
+        for name in ["a", "b"] {
+            files
+                .write(&dir.path().join(name), |w| w.write_all(b"1"))
+                .unwrap();
+        }
+        let err = files.commit().unwrap_err();
+        assert!(
+            err.to_string().contains("a directory has that name"),
+            "{err}"
+        );
+        assert_eq!(names(dir.path()), ["b"]);
+    }
+
+    #[test]
+    fn a_failed_rename_takes_back_the_files_already_renamed() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut files = AtomicFiles::new();
+        for name in ["a", "b", "c"] {
+            files
+                .write(&dir.path().join(name), |w| w.write_all(b"1"))
+                .unwrap();
+        }
+        // b's temporary file vanishes before the group is renamed: its rename fails.
+        let tmp_b = names(dir.path())
+            .into_iter()
+            .find(|n| n.starts_with(".b."))
+            .unwrap();
+        std::fs::remove_file(dir.path().join(tmp_b)).unwrap();
+        let err = files.commit().unwrap_err();
+        assert!(err.to_string().starts_with("cannot write"), "{err}");
+        assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
     }
 
     #[cfg(unix)]
