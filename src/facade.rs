@@ -4,7 +4,9 @@
 //! [`VesselProfile`] and the grid's cell size; [`EnvironmentBuilder::build`] decodes the charts
 //! and rasterises them into the vessel's [`NavGrid`] once, giving an [`Environment`]. Plan as
 //! many routes on it as needed: [`Environment::plan`] for one, [`Environment::planner`] for a
-//! reusable [`Planner`] that keeps its search buffers between routes, [`Environment::compare`]
+//! reusable [`Planner`] that keeps its search buffers between routes, [`Environment::field_to`]
+//! for many starts to one goal (one sweep, then each route in time proportional to its
+//! length), [`Environment::compare`]
 //! for the paper's Table 1 (every algorithm, with and without smoothing). When the vessel or
 //! the cell size changes, [`Environment::regrid`] builds a new grid from the decoded chart
 //! without reading the files again.
@@ -48,7 +50,7 @@ use std::time::{Duration, Instant};
 use encroute_grid::{
     CellSize, Danger, GridError, GridSpec, NavGrid, Region, VesselProfile, Zone, Zones,
 };
-use encroute_planner::{PlanError, PlanOptions, Planner, Route};
+use encroute_planner::{Field, PlanError, PlanOptions, Planner, Route};
 use encroute_s57::{Chart, LonLat, OpenOptions};
 
 pub use crate::comparison::Comparison;
@@ -395,6 +397,21 @@ impl Environment {
     /// a bad snap distance.
     pub fn plan(&self, from: LonLat, to: LonLat, options: &PlanOptions) -> Result<Route, Error> {
         Ok(self.planner().plan(from, to, options)?)
+    }
+
+    /// The optimal cost to `goal` from every cell that can reach it, in one backward sweep of
+    /// the water ([`Planner::field_to`]; the field keeps 5 bytes per cell), from which
+    /// [`Field::route_from`] reads the route from any start in time proportional to the route:
+    /// the cost of an exact grid search (Dijkstra, A*, the improved A*, the fast search) under
+    /// `options`' weights, with the smoothing and metrics of [`plan`](Self::plan). The way to
+    /// plan several starts to one goal.
+    ///
+    /// # Errors
+    /// [`Error::Plan`] for the goal, as [`plan`](Self::plan): [`PlanError::OutsideGrid`],
+    /// [`PlanError::Blocked`] (unless `options.snap` moves it), [`PlanError::InvalidOption`],
+    /// [`PlanError::TooLarge`].
+    pub fn field_to(&self, goal: LonLat, options: &PlanOptions) -> Result<Field<&NavGrid>, Error> {
+        Ok(self.planner().field_to(goal, options)?)
     }
 
     /// The paper's Table 1: every algorithm of [`Algorithm::ALL`], without and then with
