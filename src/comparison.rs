@@ -23,9 +23,10 @@ pub struct Comparison {
 }
 
 impl Comparison {
-    /// The rows of the paper's Table 1: every algorithm of [`Algorithm::ALL`], without and
-    /// then with smoothing, each with its default safety weights (on for the improved A* and
-    /// Theta*, off for Dijkstra and A*), endpoints moved at most `snap` metres
+    /// The rows of the paper's Table 1: every algorithm of [`Algorithm::ALL`] (the paper's,
+    /// then Theta* and the fast search), without and then with smoothing, each with its
+    /// default safety weights (on for the improved A*, Theta* and the fast search, off for
+    /// Dijkstra and A*), endpoints moved at most `snap` metres
     /// ([`PlanOptions::snap`]).
     pub fn table1(snap: Option<f64>) -> Vec<PlanOptions> {
         Algorithm::ALL

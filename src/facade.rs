@@ -414,9 +414,10 @@ impl Environment {
         Ok(self.planner().field_to(goal, options)?)
     }
 
-    /// The paper's Table 1: every algorithm of [`Algorithm::ALL`], without and then with
-    /// smoothing, each with its default safety weights (on for the improved A* and Theta*,
-    /// off for Dijkstra and A*); endpoints are not moved.
+    /// The paper's Table 1: every algorithm of [`Algorithm::ALL`] (the paper's, then Theta*
+    /// and the fast search: ten rows), without and then with smoothing, each with its default
+    /// safety weights (on for the improved A*, Theta* and the fast search, off for Dijkstra
+    /// and A*); endpoints are not moved.
     ///
     /// # Errors
     /// As [`plan`](Self::plan) (the first route that fails stops the comparison: every

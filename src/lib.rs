@@ -34,9 +34,9 @@
 //! assert!((34.8..37.0).contains(&route.metrics.distance_nm));
 //! println!("{:.1} NM in {} waypoints", route.metrics.distance_nm, route.waypoints.len());
 //!
-//! // The paper's Table 1: every algorithm, without and with smoothing.
+//! // The paper's Table 1: every algorithm (five), without and with smoothing.
 //! let table = env.compare(from, to)?;
-//! assert_eq!(table.rows.len(), 8);
+//! assert_eq!(table.rows.len(), 10);
 //! print!("{table}");
 //! # Ok::<(), encroute::Error>(())
 //! ```

@@ -183,7 +183,7 @@ fn table1_has_every_algorithm_with_and_without_smoothing() {
     for env in [bay_deg(), bay_50m()] {
         let grid = env.grid();
         let table = env.compare(FROM, TO).expect("the channel is navigable");
-        assert_eq!(table.rows.len(), 8);
+        assert_eq!(table.rows.len(), 2 * Algorithm::ALL.len());
         for (i, algorithm) in Algorithm::ALL.into_iter().enumerate() {
             for (j, smooth) in [false, true].into_iter().enumerate() {
                 let r = &table.rows[2 * i + j];
@@ -217,7 +217,7 @@ fn table1_has_every_algorithm_with_and_without_smoothing() {
         // The table prints a heading and one aligned line per route.
         let text = table.to_string();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 9, "{text}");
+        assert_eq!(lines.len(), 1 + 2 * Algorithm::ALL.len(), "{text}");
         assert!(lines[0].starts_with("algorithm") && lines[0].contains("potential hazards"));
         let width = lines[0].chars().count();
         assert!(lines.iter().all(|l| l.chars().count() == width), "{text}");

@@ -144,7 +144,7 @@ def test_table1_holds_the_papers_claims(demo: Path) -> None:
     assert len(tables) == 2  # 0.005° and 50 m
     for table in tables:
         rows = {(r["algorithm"], r["smoothed"]): r for r in table["rows"]}
-        assert len(rows) == 8
+        assert len(rows) == 10  # five algorithms, without and with smoothing
         improved = rows[("improved-astar", True)]
         astar = rows[("astar", False)]
         dijkstra = rows[("dijkstra", False)]

@@ -19,9 +19,9 @@ use crate::zone_args::ZoneArgs;
 /// Options of `plan compare`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-Rows: dijkstra, astar, improved-astar and theta-star, each without and with smoothing; safety
-weights as in the paper's Table 1 (on for improved-astar and theta-star, off for dijkstra and
-astar). Columns: sailing distance (geodesic, NM), route nodes (waypoints), nodes traversed
+Rows: dijkstra, astar, improved-astar, theta-star and fast, each without and with smoothing;
+safety weights as in the paper's Table 1 (on for improved-astar, theta-star and fast, off for
+dijkstra and astar). Columns: sailing distance (geodesic, NM), route nodes (waypoints), nodes traversed
 (cells expanded), potential hazards (blocked cells next to the route), turns, minimum
 clearance to a blocked cell (m) and search time (ms).
 

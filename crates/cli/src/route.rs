@@ -29,9 +29,9 @@ use encroute::numbers::thousands;
 /// Options of `plan route`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-Safety weights (the paper's eq. 1) are on by default for improved-astar and theta-star and off
-for dijkstra and astar, as in the paper's Table 1; --weights overrides. Every file asked for is
-written completely or not at all.
+Safety weights (the paper's eq. 1) are on by default for improved-astar, theta-star and fast
+and off for dijkstra and astar, as in the paper's Table 1; --weights overrides. Every file asked
+for is written completely or not at all.
 
 --json prints one object: distance_nm, route_nodes, nodes_traversed, potential_hazards, turns,
 total_turn_deg, min_clearance_m (null without any danger), cost, time_ms, algorithm, weights,
@@ -55,8 +55,8 @@ pub struct RouteArgs {
     /// The search algorithm.
     #[arg(long, default_value_t = Algorithm::ImprovedAStar, value_parser = algorithm_parser())]
     algorithm: Algorithm,
-    /// The paper's safety weights on or off (default: on for improved-astar and theta-star,
-    /// off for dijkstra and astar). The rules' costs apply either way: a move into a cell
+    /// The paper's safety weights on or off (default: on for improved-astar, theta-star and
+    /// fast, off for dijkstra and astar). The rules' costs apply either way: a move into a cell
     /// costs its length × the safety weight (1 when off) × the area policy's factor × the
     /// comfort factor × the traffic lane's factor.
     #[arg(long, value_enum, value_name = "on|off")]
@@ -111,7 +111,7 @@ pub struct EndpointArgs {
 
 /// The `--algorithm` values in the order `--help` lists them, each with its help line; the
 /// names and their parsing are the planner's ([`Algorithm::name`], `Algorithm::from_str`).
-const ALGORITHMS: [(Algorithm, &str); 4] = [
+const ALGORITHMS: [(Algorithm, &str); 5] = [
     (
         Algorithm::ImprovedAStar,
         "The paper's improved A*: safety weights and pilot quantity",
@@ -121,6 +121,10 @@ const ALGORITHMS: [(Algorithm, &str); 4] = [
     (
         Algorithm::ThetaStar,
         "Theta*: any-angle search with integrated segment costs",
+    ),
+    (
+        Algorithm::Fast,
+        "Fast exact search: the optimal cost of a weighted Dijkstra, pruning symmetric paths in open water",
     ),
 ];
 
@@ -595,6 +599,8 @@ mod tests {
         assert!(o.weights && !o.smooth);
         let o = parse(&["--algorithm", "theta-star", "--snap", "200"]).unwrap();
         assert!(o.weights && o.snap == Some(200.0));
+        let o = parse(&["--algorithm", "fast"]).unwrap();
+        assert!(o.algorithm == Algorithm::Fast && o.weights && o.smooth);
         assert!(parse(&["--algorithm", "bfs"]).is_err());
         // Names are matched exactly, as clap matches value names.
         assert!(parse(&["--algorithm", "Dijkstra"]).is_err());

@@ -340,10 +340,10 @@ fn compare_prints_table1_and_json_rows() {
         .position(|l| l.starts_with("algorithm"))
         .expect("a table heading");
     let rows = &lines[head + 1..];
-    assert_eq!(rows.len(), 8, "{text}");
-    for (row, name) in rows
-        .chunks(2)
-        .zip(["dijkstra", "astar", "improved-astar", "theta-star"])
+    assert_eq!(rows.len(), 10, "{text}");
+    for (row, name) in
+        rows.chunks(2)
+            .zip(["dijkstra", "astar", "improved-astar", "theta-star", "fast"])
     {
         assert!(
             row[0].starts_with(name) && row[0].contains(" off "),
@@ -357,7 +357,7 @@ fn compare_prints_table1_and_json_rows() {
     with_json.push("--json");
     let doc = json(&ok(&with_json));
     let rows = doc["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 8);
+    assert_eq!(rows.len(), 10);
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r["smoothed"], i % 2 == 1);
         for key in [
@@ -373,6 +373,13 @@ fn compare_prints_table1_and_json_rows() {
     assert_eq!(rows[4]["algorithm"], "improved-astar");
     assert_eq!(rows[4]["weights"], true);
     assert_eq!(rows[0]["weights"], false);
+    assert_eq!(rows[9]["algorithm"], "fast");
+    assert_eq!(rows[9]["weights"], true);
+    let cost = |i: usize| rows[i]["cost"].as_f64().unwrap();
+    assert!(
+        (cost(8) - cost(4)).abs() <= 1e-9 * cost(4),
+        "fast and the improved A* find the same optimal weighted cost"
+    );
     assert_eq!(doc["grid"]["width"], 111);
 }
 
@@ -409,7 +416,7 @@ fn plan_alone_runs_the_demo_and_writes_every_file() {
     assert_eq!(tables[0]["grid"]["cell"]["degrees"][0], 0.005);
     assert_eq!(tables[1]["grid"]["cell"]["metres"], 50.0);
     for t in tables {
-        assert_eq!(t["rows"].as_array().unwrap().len(), 8);
+        assert_eq!(t["rows"].as_array().unwrap().len(), 10);
     }
     // The route written is the improved A* row at 50 m.
     let route: Value =
