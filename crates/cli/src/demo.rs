@@ -21,7 +21,8 @@ use encroute::fault::Classify;
 
 use crate::compare::{rows_json, table_title};
 use crate::failure::{Exit, Failure, OrExit};
-use crate::route::{grid_json, plan_failure, Outputs};
+use crate::outputs::Outputs;
+use crate::route::{grid_json, plan_failure};
 
 /// Off the Chesapeake Bay Bridge.
 pub const FROM: LonLat = LonLat::new(-76.370, 38.990);
@@ -168,11 +169,11 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
     });
     let mut files = AtomicFiles::new();
     Outputs {
-        geojson: Some(&geojson),
-        gpx: Some(&gpx),
-        rtz: Some(&rtz),
-        mcap: Some(&mcap),
-        png: Some(&png),
+        geojson: Some(geojson),
+        gpx: Some(gpx),
+        rtz: Some(rtz),
+        mcap: Some(mcap),
+        png: Some(png),
     }
     .add_to(&mut files, &env, route, &meta, ctx)?;
     files

@@ -68,6 +68,14 @@ impl Failure {
         Self::msg(Exit::Usage, message)
     }
 
+    /// The same failure headed by `context` (`start 2 of 3: …`), with the same exit code.
+    pub fn context(self, context: impl fmt::Display + Send + Sync + 'static) -> Self {
+        Self {
+            exit: self.exit,
+            error: self.error.context(context),
+        }
+    }
+
     /// True when the failure is a closed pipe on stdout (e.g. `plan features … | head`): the
     /// reader has what it wanted, so `plan` ends quietly.
     pub fn is_broken_pipe(&self) -> bool {

@@ -30,6 +30,8 @@ mod failure;
 mod features;
 mod grid;
 mod info;
+mod multi_route;
+mod outputs;
 mod portfolio_info;
 mod route;
 mod rules;
@@ -72,8 +74,8 @@ enum Command {
     /// Build the navigability grid for a vessel; report it and optionally draw it (PNG) or
     /// export it (NumPy).
     Grid(grid::GridCmdArgs),
-    /// Plan a route between two positions for a vessel; print it and write it as GeoJSON,
-    /// GPX, RTZ, MCAP or PNG.
+    /// Plan a route between two positions for a vessel (or from several starts to one goal);
+    /// print it and write it as GeoJSON, GPX, RTZ, MCAP or PNG.
     Route(route::RouteArgs),
     /// The paper's Table 1: every algorithm, without and with smoothing, between two
     /// positions.

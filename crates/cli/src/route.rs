@@ -1,8 +1,10 @@
 //! `plan route`: one route from `--from` to `--to` for a vessel, printed as text or JSON and
-//! written as GeoJSON, GPX, RTZ, MCAP and PNG on request (all files or none).
+//! written as GeoJSON, GPX, RTZ, MCAP and PNG on request (all files or none). Several `--from`
+//! are planned by [`crate::multi_route`], a grid that follows the charts by
+//! [`crate::voyage`].
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
@@ -10,11 +12,10 @@ use clap::{Args, ValueEnum};
 use encroute::check::RouteCheck;
 use encroute::check_report::{check_json, check_text};
 use encroute::coords::{format_dm, position_arg};
-use encroute::export::{geojson, gpx, mcap, png, rtz, waypoint_name, RouteMeta};
+use encroute::export::{waypoint_name, RouteMeta};
 use encroute::facade::{covers_charts, Environment};
 use encroute::fault::Classify;
 use encroute::grid::{Frame, GridError, NavGrid, VesselProfile};
-use encroute::output::AtomicFiles;
 use encroute::planner::{Algorithm, PlanError, PlanOptions, Position, Route};
 use encroute::report::RouteReport;
 use encroute::s57::LonLat;
@@ -23,6 +24,7 @@ use serde_json::{json, Value};
 
 use crate::common::{metres, millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use crate::outputs::Outputs;
 use crate::zone_args::{zones_json, zones_text, ZoneArgs};
 use encroute::numbers::thousands;
 
@@ -37,15 +39,27 @@ for is written completely or not at all.
 total_turn_deg, min_clearance_m (null without any danger), cost, time_ms, algorithm, weights,
 smoothed, snaps, waypoints ([{name, lat, lon}]), grid and files.
 
+Several starts to one goal: repeat --from. Every route is planned and checked before any file
+is written; each file option writes one file per route, numbered before its extension
+(--out bay.geojson: bay-1.geojson, bay-2.geojson, ...), all of them or none. On one grid,
+dijkstra, astar, improved-astar and fast read every route off one cost-to-go field of the goal
+(one sweep, then each route in time proportional to its length, at the algorithm's optimal
+cost; nodes_traversed counts the cells followed, time_ms the reading); theta-star and a grid
+that follows the charts plan each start on its own. The text has one block per route, headed
+'route 1 of 3: from ... to ...', then 'field: N cells reached in T ms, 5 bytes per cell';
+--json prints {\"field\": {\"reached\", \"time_ms\", \"bytes\"} or null, \"routes\": [one object per
+route, as above]}. A start that cannot be used fails the command, naming it (start 2 of 3).
+
 Examples:
   plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --to 38.410,-76.349 --draft 2.5 --ukc 0.5
   plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from \"38°59.4'N 76°22.2'W\" --to \"38°24.6'N 76°20.9'W\" --draft 2.5 --out bay.geojson --gpx bay.gpx --png bay.png
-  plan route tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --from 59.585,-151.420 --to 59.610,-151.255 --draft 2 --cell 25 --json")]
+  plan route tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --from 59.585,-151.420 --to 59.610,-151.255 --draft 2 --cell 25 --json
+  plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --from 38.700,-76.420 --to 38.410,-76.349 --draft 2.5 --cell 50 --algorithm fast --out bay.geojson")]
 pub struct RouteArgs {
     #[command(flatten)]
     pub charts: ChartArgs,
     #[command(flatten)]
-    pub endpoints: EndpointArgs,
+    pub endpoints: StartsArgs,
     #[command(flatten)]
     pub vessel: VesselArgs,
     #[command(flatten)]
@@ -84,7 +98,8 @@ pub struct RouteArgs {
     /// Draw the chart, the blocked and risky cells, the grid path and the route to a PNG.
     #[arg(long, value_name = "FILE")]
     pub png: Option<PathBuf>,
-    /// The route's name in the files (default: from the endpoints).
+    /// The route's name in the files (default: from the endpoints; with several --from,
+    /// numbered: TEXT 1, TEXT 2, ...).
     #[arg(long, value_name = "TEXT")]
     pub name: Option<String>,
     /// Print the metrics and waypoints as one JSON object.
@@ -97,13 +112,31 @@ pub struct RouteArgs {
     pub check: bool,
 }
 
-/// Where the route begins and ends.
+/// Where the route of `plan compare` begins and ends.
 #[derive(Debug, Clone, Args)]
 pub struct EndpointArgs {
     /// Start position, LAT,LON in decimal degrees (38.99,-76.37) or degrees and minutes
     /// (38°59.4'N 76°22.2'W).
     #[arg(long, value_name = "LAT,LON", value_parser = position_arg, allow_hyphen_values = true)]
     pub from: LonLat,
+    /// Goal position, in the same forms as --from.
+    #[arg(long, value_name = "LAT,LON", value_parser = position_arg, allow_hyphen_values = true)]
+    pub to: LonLat,
+}
+
+/// Where the routes of `plan route` begin (one or more starts) and end.
+#[derive(Debug, Clone, Args)]
+pub struct StartsArgs {
+    /// Start position, LAT,LON in decimal degrees (38.99,-76.37) or degrees and minutes
+    /// (38°59.4'N 76°22.2'W). Repeat it for one route from each start to the goal.
+    #[arg(
+        long,
+        value_name = "LAT,LON",
+        value_parser = position_arg,
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub from: Vec<LonLat>,
     /// Goal position, in the same forms as --from.
     #[arg(long, value_name = "LAT,LON", value_parser = position_arg, allow_hyphen_values = true)]
     pub to: LonLat,
@@ -261,96 +294,6 @@ pub fn route_name(from: LonLat, to: LonLat) -> String {
     format!("{} to {}", Position(from), Position(to))
 }
 
-/// The files `route` writes, as one group (all or none).
-pub struct Outputs<'a> {
-    /// GeoJSON.
-    pub geojson: Option<&'a Path>,
-    /// GPX 1.1.
-    pub gpx: Option<&'a Path>,
-    /// RTZ 1.0.
-    pub rtz: Option<&'a Path>,
-    /// MCAP.
-    pub mcap: Option<&'a Path>,
-    /// PNG.
-    pub png: Option<&'a Path>,
-}
-
-impl Outputs<'_> {
-    /// Writes every file asked for, then renames them into place together.
-    pub fn write(
-        &self,
-        env: &Environment,
-        route: &Route,
-        meta: &RouteMeta,
-        ctx: &Context,
-    ) -> Result<Vec<PathBuf>, Failure> {
-        let mut files = AtomicFiles::new();
-        self.add_to(&mut files, env, route, meta, ctx)?;
-        files.commit().or_exit(Exit::Output)
-    }
-
-    /// Writes every file asked for into `files` (renamed into place when the group is
-    /// committed).
-    pub fn add_to(
-        &self,
-        files: &mut AtomicFiles,
-        env: &Environment,
-        route: &Route,
-        meta: &RouteMeta,
-        ctx: &Context,
-    ) -> Result<(), Failure> {
-        if let Some(p) = self.geojson {
-            files
-                .write(p, |w| geojson::write_route(w, route, meta))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = self.gpx {
-            files
-                .write(p, |w| gpx::write_gpx(w, route, meta))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = self.rtz {
-            // IEC 61174 names the route after the file.
-            let name = p
-                .file_stem()
-                .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned());
-            let options = rtz::RtzOptions::new(env.vessel().clearance);
-            files
-                .write(p, |w| rtz::write_rtz(w, route, &name, &options))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = self.mcap {
-            let _spinner = ctx.spinner("writing MCAP");
-            let dangers = env.dangers();
-            let scene = mcap::McapScene {
-                grid: env.grid(),
-                route,
-                chart: env.chart(),
-                dangers: &dangers,
-                meta,
-            };
-            files
-                .write(p, |w| mcap::write_mcap(w, &scene))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = self.png {
-            let _spinner = ctx.spinner("drawing PNG");
-            let scene = png::PngScene {
-                chart: env.chart(),
-                grid: env.grid(),
-                route,
-                meta,
-            };
-            files
-                .write(p, |w| {
-                    png::write_png(w, &scene, &png::PngOptions::default())
-                })
-                .or_exit(Exit::Output)?;
-        }
-        Ok(())
-    }
-}
-
 /// The grid in JSON: shape and cell size.
 pub fn grid_json(env: &Environment) -> Value {
     grid_json_of(env.grid(), env.vessel())
@@ -374,7 +317,20 @@ pub fn grid_json_of(g: &NavGrid, vessel: &VesselProfile) -> Value {
     })
 }
 
-/// The route as `--json` prints it.
+/// The route as `--json` prints it, with its check (`--check`) and the zones given.
+pub fn route_doc(
+    args: &RouteArgs,
+    env: &Environment,
+    report: &RouteReport,
+    check: Option<&RouteCheck>,
+    files: &[PathBuf],
+) -> Value {
+    let mut doc = with_check_json(args, route_json(env, report, files), check);
+    with_zones_json(&mut doc, &env.vessel().zones, Some(env.grid()));
+    doc
+}
+
+/// The route's report in JSON, with the grid and the files written.
 fn route_json(env: &Environment, report: &RouteReport, files: &[PathBuf]) -> Value {
     let mut doc = report.to_map();
     doc.insert("grid".into(), grid_json(env));
@@ -491,18 +447,23 @@ pub fn with_check_json(args: &RouteArgs, mut doc: Value, check: Option<&RouteChe
     doc
 }
 
+/// `--check`: the route's check as printed after the route (a blank line, then as `plan
+/// check` prints it); empty without `--check`.
+pub fn check_text_of(args: &RouteArgs, check: Option<&RouteCheck>) -> String {
+    match (args.check, check) {
+        (true, Some(c)) => format!("\n{}", check_text(c)),
+        _ => String::new(),
+    }
+}
+
 /// `--check`: the route's check after the route, as `plan check` prints it.
 pub fn print_check(
     out: &mut impl Write,
     args: &RouteArgs,
     check: Option<&RouteCheck>,
 ) -> Result<(), Failure> {
-    if let (true, Some(c)) = (args.check, check) {
-        out.write_all(b"\n").or_exit(Exit::Output)?;
-        out.write_all(check_text(c).as_bytes())
-            .or_exit(Exit::Output)?;
-    }
-    Ok(())
+    out.write_all(check_text_of(args, check).as_bytes())
+        .or_exit(Exit::Output)
 }
 
 /// Runs `plan route`.
@@ -510,9 +471,12 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     if args.grid.follows_charts() {
         return crate::voyage::run(args, ctx);
     }
+    let &[from] = args.endpoints.from.as_slice() else {
+        return crate::multi_route::run(args, ctx);
+    };
+    let to = args.endpoints.to;
     let options = args.options();
     let env = environment(&args.charts, &args.vessel, &args.zones, &args.grid, ctx)?;
-    let (from, to) = (args.endpoints.from, args.endpoints.to);
     let route = {
         let _spinner = ctx.spinner(format!("searching ({})", options.algorithm));
         env.plan(from, to, &options)
@@ -527,20 +491,12 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let report = RouteReport::of(&route).with_check_if(check.as_ref());
     let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
         .with_report(report.clone());
-    let outputs = Outputs {
-        geojson: args.out.as_deref(),
-        gpx: args.gpx.as_deref(),
-        rtz: args.rtz.as_deref(),
-        mcap: args.mcap.as_deref(),
-        png: args.png.as_deref(),
-    };
-    let written = outputs.write(&env, &route, &meta, ctx)?;
+    let written = Outputs::of(args).write(&env, &route, &meta, ctx)?;
 
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        let mut doc = with_check_json(args, route_json(&env, &report, &written), check.as_ref());
-        with_zones_json(&mut doc, &env.vessel().zones, Some(env.grid()));
+        let doc = route_doc(args, &env, &report, check.as_ref(), &written);
         writeln!(out, "{doc}").or_exit(Exit::Output)?;
     } else if !ctx.quiet {
         // -q: nothing but errors (and what was asked for explicitly: --json, files).
@@ -606,6 +562,29 @@ mod tests {
         assert!(parse(&["--algorithm", "Dijkstra"]).is_err());
         assert!(parse(&["--weights", "maybe"]).is_err());
         assert!(parse(&["--snap", "-3"]).is_err());
+    }
+
+    #[test]
+    fn from_is_repeatable_and_required() {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct T {
+            #[command(flatten)]
+            r: RouteArgs,
+        }
+        let parse = |from: &[&str]| {
+            let mut argv = vec!["t", "a.000", "--to", "38.41,-76.349", "--draft", "2"];
+            for f in from {
+                argv.extend(["--from", f]);
+            }
+            T::try_parse_from(argv).map(|t| t.r.endpoints.from)
+        };
+        let starts = parse(&["38.99,-76.37", "38°42'N 76°25.2'W"]).unwrap();
+        assert_eq!(starts.len(), 2);
+        assert!((starts[1].lat - 38.7).abs() < 1e-9 && (starts[1].lon + 76.42).abs() < 1e-9);
+        assert_eq!(parse(&["38.99,-76.37"]).unwrap().len(), 1);
+        assert!(parse(&[]).is_err());
+        assert!(parse(&["38.99,-76.37", "north,west"]).is_err());
     }
 
     #[test]

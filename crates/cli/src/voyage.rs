@@ -1,22 +1,30 @@
 //! `plan route` on a portfolio: without `--cell`, `--cell-deg` or `--bbox`, the charts given
 //! are opened as a portfolio (indexed, cached), the route decodes only the cells it needs and
-//! is planned at the resolution each chart calls for.
+//! is planned at the resolution each chart calls for. Several `--from` are planned one after
+//! the other with the steps of [`crate::multi_route`].
 
 use std::io::Write;
+use std::path::PathBuf;
 use std::time::Instant;
 
-use encroute::export::{geojson, gpx, rtz, RouteMeta};
+use encroute::check::RouteCheck;
+use encroute::export::RouteMeta;
 use encroute::fault::Classify;
 use encroute::output::AtomicFiles;
-use encroute::planner::Route;
 use encroute::portfolio::PortfolioOptions;
 use encroute::report::RouteReport;
+use encroute::s57::LonLat;
 use encroute::voyage::{PortfolioRoute, Progress};
 use encroute::{Encroute, Error, PortfolioEnvironment};
 use serde_json::{json, Value};
 
 use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
+use crate::multi_route::{
+    commit_by_route, finish, note_written, print, route_failure, start_failure, text_of, Planned,
+    Printed,
+};
+use crate::outputs::Outputs;
 use crate::route::{
     grid_failure, grid_json_of, planner_failure, print_check, refuse_unclean, route_name,
     route_text, with_check_json, with_zones_json, RouteArgs,
@@ -59,8 +67,98 @@ pub fn failure(e: Error) -> Failure {
 /// Runs `plan route` on a portfolio.
 pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     let env = open(args, ctx)?;
+    let &[from] = args.endpoints.from.as_slice() else {
+        return run_several(args, &env, ctx);
+    };
+    let to = args.endpoints.to;
+    let route = plan(&env, args, from, ctx).map_err(failure)?;
+    let check = check(&env, &route, ctx)?;
+    refuse_unclean(args, check.as_ref(), ctx)?;
+    let flat = route.to_route();
+    let report = RouteReport::of(&flat).with_check_if(check.as_ref());
+    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
+        .with_report(report.clone());
+    let mut files = AtomicFiles::new();
+    add_to(&mut files, &Outputs::of(args), &env, &route, &meta, ctx)?;
+    let written = files.commit().or_exit(Exit::Output)?;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.json {
+        let doc = route_doc(args, &env, &route, &report, check.as_ref(), &written);
+        writeln!(out, "{doc}").or_exit(Exit::Output)?;
+    } else if !ctx.quiet {
+        // -q: nothing but errors (and what was asked for explicitly: --json, files).
+        out.write_all(route_text(&flat, &report).as_bytes())
+            .or_exit(Exit::Output)?;
+        out.write_all(zones_text(&env.vessel().zones, None).as_bytes())
+            .or_exit(Exit::Output)?;
+        print_check(&mut out, args, check.as_ref())?;
+    }
+    out.flush().or_exit(Exit::Output)?;
+    for p in &written {
+        ctx.note(format!("wrote {}", p.display()));
+    }
+    Ok(())
+}
+
+/// `plan route` on a portfolio with several starts: each planned and checked on its own
+/// before any file is written, the files of all as one group ([`crate::multi_route`]).
+fn run_several(args: &RouteArgs, env: &PortfolioEnvironment, ctx: &Context) -> Result<(), Failure> {
+    let n = args.endpoints.from.len();
+    let mut planned = Vec::with_capacity(n);
+    for (i, &from) in args.endpoints.from.iter().enumerate() {
+        let route = plan(env, args, from, ctx).map_err(|e| start_failure((i, n), e, failure))?;
+        let check = check(env, &route, ctx).map_err(|f| route_failure(i, n, f))?;
+        let flat = route.to_route();
+        planned.push((route, finish(args, (i, n), from, flat, check, ctx)?));
+    }
+    let written = write_several(args, env, &planned, ctx)?;
+    let printed: Vec<Printed> = planned
+        .iter()
+        .zip(&written)
+        .map(|((route, p), files)| Printed {
+            from: p.from,
+            json: route_doc(args, env, route, &p.report, p.check.as_ref(), files),
+            text: text_of(args, p),
+        })
+        .collect();
+    print(
+        args,
+        ctx,
+        &printed,
+        &zones_text(&env.vessel().zones, None),
+        None,
+    )?;
+    note_written(ctx, &written);
+    Ok(())
+}
+
+/// Writes the files of every route, numbered, as one group; the files of each route.
+fn write_several(
+    args: &RouteArgs,
+    env: &PortfolioEnvironment,
+    planned: &[(PortfolioRoute, Planned)],
+    ctx: &Context,
+) -> Result<Vec<Vec<PathBuf>>, Failure> {
+    let outputs = Outputs::of(args);
+    let mut files = AtomicFiles::new();
+    let mut ends = Vec::with_capacity(planned.len());
+    for (i, (route, p)) in planned.iter().enumerate() {
+        let numbered = outputs.numbered(i + 1);
+        add_to(&mut files, &numbered, env, route, &p.meta, ctx)?;
+        ends.push(files.len());
+    }
+    commit_by_route(files, &ends)
+}
+
+/// Plans the route from `from` to the goal, saying what it does, then how it went.
+fn plan(
+    env: &PortfolioEnvironment,
+    args: &RouteArgs,
+    from: LonLat,
+    ctx: &Context,
+) -> Result<PortfolioRoute, Error> {
     let options = args.options();
-    let (from, to) = (args.endpoints.from, args.endpoints.to);
     let start = Instant::now();
     let route = {
         let spinner = ctx.spinner(format!("planning ({})", options.algorithm));
@@ -76,43 +174,34 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
                 ),
             })
         };
-        env.plan_with(from, to, &options, &report)
-            .map_err(failure)?
+        env.plan_with(from, args.endpoints.to, &options, &report)?
     };
     ctx.note(summary(&route, start.elapsed()));
-    let check = {
-        let _spinner = ctx.spinner("checking the route against the charts");
-        env.check_planned(&route).map_err(failure)?
-    };
-    refuse_unclean(args, check.as_ref(), ctx)?;
-    let report = RouteReport::of(&route.to_route()).with_check_if(check.as_ref());
-    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
-        .with_report(report.clone());
-    let flat = route.to_route();
-    let written = write(args, &env, &route, &flat, &meta, ctx)?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    if args.json {
-        let mut doc = with_check_json(
-            args,
-            route_json(&env, &route, &report, &written),
-            check.as_ref(),
-        );
-        with_zones_json(&mut doc, &env.vessel().zones, None);
-        writeln!(out, "{doc}").or_exit(Exit::Output)?;
-    } else if !ctx.quiet {
-        // -q: nothing but errors (and what was asked for explicitly: --json, files).
-        out.write_all(route_text(&flat, &report).as_bytes())
-            .or_exit(Exit::Output)?;
-        out.write_all(zones_text(&env.vessel().zones, None).as_bytes())
-            .or_exit(Exit::Output)?;
-        print_check(&mut out, args, check.as_ref())?;
-    }
-    out.flush().or_exit(Exit::Output)?;
-    for p in &written {
-        ctx.note(format!("wrote {}", p.display()));
-    }
-    Ok(())
+    Ok(route)
+}
+
+/// The route's check against the charts.
+fn check(
+    env: &PortfolioEnvironment,
+    route: &PortfolioRoute,
+    ctx: &Context,
+) -> Result<Option<RouteCheck>, Failure> {
+    let _spinner = ctx.spinner("checking the route against the charts");
+    env.check_planned(route).map_err(failure)
+}
+
+/// The route as `--json` prints it, with its check (`--check`) and the zones given.
+fn route_doc(
+    args: &RouteArgs,
+    env: &PortfolioEnvironment,
+    route: &PortfolioRoute,
+    report: &RouteReport,
+    check: Option<&RouteCheck>,
+    files: &[PathBuf],
+) -> Value {
+    let mut doc = with_check_json(args, route_json(env, route, report, files), check);
+    with_zones_json(&mut doc, &env.vessel().zones, None);
+    doc
 }
 
 /// "1 chart cell", "27 chart cells".
@@ -154,51 +243,26 @@ fn summary(route: &PortfolioRoute, elapsed: std::time::Duration) -> String {
     )
 }
 
-/// Writes every file asked for, all or none: GeoJSON, GPX and RTZ from the route, PNG and
-/// MCAP on an overview grid of the route's box.
-fn write(
-    args: &RouteArgs,
+/// Writes the files of `outputs` into `files`: PNG and MCAP on an overview grid of the
+/// route's box, then GeoJSON, GPX and RTZ from the route.
+fn add_to(
+    files: &mut AtomicFiles,
+    outputs: &Outputs,
     env: &PortfolioEnvironment,
     route: &PortfolioRoute,
-    flat: &Route,
     meta: &RouteMeta,
     ctx: &Context,
-) -> Result<Vec<std::path::PathBuf>, Failure> {
-    let mut files = AtomicFiles::new();
-    if args.png.is_some() || args.mcap.is_some() {
+) -> Result<(), Failure> {
+    if outputs.png.is_some() || outputs.mcap.is_some() {
         let overview = {
             let _spinner = ctx.spinner("building the overview grid");
             env.overview(route).map_err(failure)?
         };
-        let outputs = crate::route::Outputs {
-            geojson: None,
-            gpx: None,
-            rtz: None,
-            mcap: args.mcap.as_deref(),
-            png: args.png.as_deref(),
-        };
-        outputs.add_to(&mut files, &overview.0, &overview.1, meta, ctx)?;
+        outputs
+            .drawn()
+            .add_to(files, &overview.0, &overview.1, meta, ctx)?;
     }
-    if let Some(p) = args.out.as_deref() {
-        files
-            .write(p, |w| geojson::write_route(w, flat, meta))
-            .or_exit(Exit::Output)?;
-    }
-    if let Some(p) = args.gpx.as_deref() {
-        files
-            .write(p, |w| gpx::write_gpx(w, flat, meta))
-            .or_exit(Exit::Output)?;
-    }
-    if let Some(p) = args.rtz.as_deref() {
-        let name = p
-            .file_stem()
-            .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned());
-        let options = rtz::RtzOptions::new(env.vessel().clearance);
-        files
-            .write(p, |w| rtz::write_rtz(w, flat, &name, &options))
-            .or_exit(Exit::Output)?;
-    }
-    files.commit().or_exit(Exit::Output)
+    outputs.add_route_files(files, &route.to_route(), meta, env.vessel().clearance)
 }
 
 /// The route as `--json` prints it: the keys of a single-grid route, with `grid` the first
@@ -207,7 +271,7 @@ fn route_json(
     env: &PortfolioEnvironment,
     route: &PortfolioRoute,
     report: &RouteReport,
-    files: &[std::path::PathBuf],
+    files: &[PathBuf],
 ) -> Value {
     let mut doc = report.to_map();
     let windows: Vec<Value> = route

@@ -1,0 +1,201 @@
+//! The files `plan route` writes for a route (GeoJSON, GPX, RTZ, MCAP, PNG), and their
+//! numbered names when one run writes several routes (`bay.geojson` → `bay-1.geojson`, …).
+//! Every file of a run goes into one [`AtomicFiles`] group: all are in place or none is.
+
+use std::path::{Path, PathBuf};
+
+use encroute::export::{geojson, gpx, mcap, png, rtz, RouteMeta};
+use encroute::facade::Environment;
+use encroute::output::AtomicFiles;
+use encroute::planner::Route;
+
+use crate::common::Context;
+use crate::failure::{Exit, Failure, OrExit};
+use crate::route::RouteArgs;
+
+/// The files written for one route, as one group (all or none).
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// GeoJSON.
+    pub geojson: Option<PathBuf>,
+    /// GPX 1.1.
+    pub gpx: Option<PathBuf>,
+    /// RTZ 1.0.
+    pub rtz: Option<PathBuf>,
+    /// MCAP.
+    pub mcap: Option<PathBuf>,
+    /// PNG.
+    pub png: Option<PathBuf>,
+}
+
+impl Outputs {
+    /// The files `plan route` was asked for.
+    pub fn of(args: &RouteArgs) -> Self {
+        Self {
+            geojson: args.out.clone(),
+            gpx: args.gpx.clone(),
+            rtz: args.rtz.clone(),
+            mcap: args.mcap.clone(),
+            png: args.png.clone(),
+        }
+    }
+
+    /// The files of route `n` (from 1) of a run with several routes: each name with `-n`
+    /// before its extension.
+    pub fn numbered(&self, n: usize) -> Self {
+        let number = |p: &Option<PathBuf>| p.as_deref().map(|p| numbered_path(p, n));
+        Self {
+            geojson: number(&self.geojson),
+            gpx: number(&self.gpx),
+            rtz: number(&self.rtz),
+            mcap: number(&self.mcap),
+            png: number(&self.png),
+        }
+    }
+
+    /// Writes every file asked for, then renames them into place together.
+    pub fn write(
+        &self,
+        env: &Environment,
+        route: &Route,
+        meta: &RouteMeta,
+        ctx: &Context,
+    ) -> Result<Vec<PathBuf>, Failure> {
+        let mut files = AtomicFiles::new();
+        self.add_to(&mut files, env, route, meta, ctx)?;
+        files.commit().or_exit(Exit::Output)
+    }
+
+    /// Writes every file asked for into `files` (renamed into place when the group is
+    /// committed): the route files from the route, MCAP and PNG with `env`'s grid and chart.
+    pub fn add_to(
+        &self,
+        files: &mut AtomicFiles,
+        env: &Environment,
+        route: &Route,
+        meta: &RouteMeta,
+        ctx: &Context,
+    ) -> Result<(), Failure> {
+        self.add_route_files(files, route, meta, env.vessel().clearance)?;
+        if let Some(p) = &self.mcap {
+            let _spinner = ctx.spinner("writing MCAP");
+            let dangers = env.dangers();
+            let scene = mcap::McapScene {
+                grid: env.grid(),
+                route,
+                chart: env.chart(),
+                dangers: &dangers,
+                meta,
+            };
+            files
+                .write(p, |w| mcap::write_mcap(w, &scene))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = &self.png {
+            let _spinner = ctx.spinner("drawing PNG");
+            let scene = png::PngScene {
+                chart: env.chart(),
+                grid: env.grid(),
+                route,
+                meta,
+            };
+            files
+                .write(p, |w| {
+                    png::write_png(w, &scene, &png::PngOptions::default())
+                })
+                .or_exit(Exit::Output)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the files made from the route alone (GeoJSON, GPX, RTZ with `clearance` as
+    /// each leg's cross-track distance) into `files`.
+    pub fn add_route_files(
+        &self,
+        files: &mut AtomicFiles,
+        route: &Route,
+        meta: &RouteMeta,
+        clearance: f64,
+    ) -> Result<(), Failure> {
+        if let Some(p) = &self.geojson {
+            files
+                .write(p, |w| geojson::write_route(w, route, meta))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = &self.gpx {
+            files
+                .write(p, |w| gpx::write_gpx(w, route, meta))
+                .or_exit(Exit::Output)?;
+        }
+        if let Some(p) = &self.rtz {
+            // IEC 61174 names the route after the file.
+            let name = p
+                .file_stem()
+                .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned());
+            let options = rtz::RtzOptions::new(clearance);
+            files
+                .write(p, |w| rtz::write_rtz(w, route, &name, &options))
+                .or_exit(Exit::Output)?;
+        }
+        Ok(())
+    }
+
+    /// Only the files drawn on a grid (MCAP, PNG).
+    pub fn drawn(&self) -> Self {
+        Self {
+            mcap: self.mcap.clone(),
+            png: self.png.clone(),
+            ..Self::default()
+        }
+    }
+}
+
+/// `path` with `-n` before its extension: `bay.geojson` → `bay-2.geojson`, `out/bay` →
+/// `out/bay-2`. A path that names no file (`..`, `/`) is kept as it is, for writing it to
+/// fail with its name.
+pub fn numbered_path(path: &Path, n: usize) -> PathBuf {
+    let Some(stem) = path.file_stem() else {
+        return path.to_path_buf();
+    };
+    let mut name = stem.to_os_string();
+    name.push(format!("-{n}"));
+    if let Some(ext) = path.extension() {
+        name.push(".");
+        name.push(ext);
+    }
+    path.with_file_name(name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_go_before_the_extension() {
+        let n = |p: &str, k| numbered_path(Path::new(p), k);
+        assert_eq!(n("bay.geojson", 1), Path::new("bay-1.geojson"));
+        assert_eq!(
+            n("out/Bay_South.rtz", 12),
+            Path::new("out/Bay_South-12.rtz")
+        );
+        assert_eq!(n("/tmp/route", 2), Path::new("/tmp/route-2"));
+        assert_eq!(n("a.b.png", 3), Path::new("a.b-3.png"));
+        assert_eq!(n(".hidden", 1), Path::new(".hidden-1"));
+        assert_eq!(n("..", 1), Path::new(".."));
+    }
+
+    #[test]
+    fn numbered_and_drawn_keep_the_files_asked_for() {
+        let o = Outputs {
+            geojson: Some("r.geojson".into()),
+            png: Some("r.png".into()),
+            ..Outputs::default()
+        };
+        let two = o.numbered(2);
+        assert_eq!(two.geojson.as_deref(), Some(Path::new("r-2.geojson")));
+        assert_eq!(two.png.as_deref(), Some(Path::new("r-2.png")));
+        assert!(two.gpx.is_none() && two.rtz.is_none() && two.mcap.is_none());
+        let drawn = o.drawn();
+        assert!(drawn.geojson.is_none() && drawn.png.is_some());
+    }
+}
