@@ -361,7 +361,7 @@ def route_result(tool: str, grid: Grid, pair: int, t: float, ts: list[float], ro
     if tuple(path[0]) != s or tuple(path[-1]) != g:
         raise RuntimeError(f"{tool}: route runs {tuple(path[0])}→{tuple(path[-1])}, asked {s}→{g}")
     return Result(tool, grid.size_m, pair, t, ts, check_path(grid, path),
-                  expanded=int(m["nodes_traversed"]), search_s=float(m["search_time_ms"]) / 1e3,
+                  expanded=int(m["nodes_traversed"]), search_s=float(m["time_ms"]) / 1e3,
                   reported_cost=float(route.cost))
 
 
