@@ -170,10 +170,17 @@ def find_plan(explicit: str | None) -> Path:
     )
 
 
+NO_AREA_POLICY = ["MARCUL", "PRDARE", "OFSPLF", "TSEZNE", "TSELNE", "MIPARE", "ISTZNE",
+                  "CTNARE", "ACHARE", "ACHBRT", "PRCARE", "TSSCRS", "DMPGRD", "SPLARE", "SUBTLN",
+                  "CBLARE", "PIPARE", "RESTRN=7", "RESTRN=14", "RESTRN=8"]
+
+
 def grid_via_package(chart: Any, size: float) -> Grid:
     import encroute
 
-    vessel = encroute.Vessel(draft=DRAFT, ukc=UKC)
+    # The paper's setting: no area policy (every class and RESTRN value it blocks or prices
+    # allowed), so the grid's costs are the weights the peers get.
+    vessel = encroute.Vessel(draft=DRAFT, ukc=UKC, allow_areas=NO_AREA_POLICY)
     t = time.perf_counter()
     g = chart.grid(vessel, cell=size)
     build = time.perf_counter() - t

@@ -1,13 +1,13 @@
 //! `Vessel` and `Grid`: the vessel profile and its navigability grid, with NumPy arrays.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use encroute::grid::{
     AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, LocalProjection,
     NavGrid, RuleCosts, ShapeKind, TooLargeKind, VesselProfile,
 };
 use encroute::planner::{
-    self, Algorithm, Landmarks, LonLat, PlanError, PlanOptions, Planner, MAX_CELLS,
+    self, Algorithm, Landmarks, LonLat, PlanError, PlanOptions, Planner, SearchSpace, MAX_CELLS,
 };
 use encroute::s57;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
@@ -268,6 +268,10 @@ impl Vessel {
     }
 }
 
+/// How many routes' search buffers a grid keeps for the next routes (one per thread planning
+/// on it at once; a buffer holds 12–14 bytes per cell).
+const SPACES: usize = 2;
+
 /// A navigability grid for one vessel: NumPy arrays, the geo-transform and planning.
 #[pyclass(module = "encroute", frozen)]
 pub(crate) struct Grid {
@@ -276,6 +280,8 @@ pub(crate) struct Grid {
     pub(crate) vessel: Option<VesselProfile>,
     /// Landmark fields that speed up the `"fast"` search (`Grid.with_landmarks`).
     landmarks: Option<Arc<Landmarks>>,
+    /// Search buffers of earlier routes, reused (see [`Grid::planner`]).
+    spaces: Arc<Mutex<Vec<SearchSpace>>>,
     blocked: PyOnceLock<Py<PyArray2<bool>>>,
     weights: PyOnceLock<Py<PyArray2<f32>>>,
 }
@@ -291,6 +297,7 @@ impl Grid {
             chart,
             vessel,
             landmarks: None,
+            spaces: Arc::default(),
             blocked: PyOnceLock::new(),
             weights: PyOnceLock::new(),
         }
@@ -301,11 +308,31 @@ impl Grid {
     }
 
     /// A planner on `grid` (this grid's, moved into a GIL-free closure) with this grid's
-    /// landmark fields, if any.
-    fn planner<'g>(grid: &'g NavGrid, landmarks: Option<Arc<Landmarks>>) -> Planner<'g> {
+    /// landmark fields, if any, and search buffers from `spaces` (a route's buffers cost 12–14
+    /// bytes per cell to allocate and clear: more than a fast search on open water).
+    fn planner<'g>(
+        grid: &'g NavGrid,
+        landmarks: Option<Arc<Landmarks>>,
+        spaces: &Mutex<Vec<SearchSpace>>,
+    ) -> Planner<'g> {
+        let space = spaces
+            .lock()
+            .ok()
+            .and_then(|mut s| s.pop())
+            .unwrap_or_default();
+        let planner = Planner::new(grid).with_space(space);
         match landmarks {
-            Some(l) => Planner::new(grid).with_landmark_fields(l),
-            None => Planner::new(grid),
+            Some(l) => planner.with_landmark_fields(l),
+            None => planner,
+        }
+    }
+
+    /// Gives a planner's buffers back to `spaces`, keeping at most [`SPACES`] of them.
+    fn give_back(planner: Planner<'_>, spaces: &Mutex<Vec<SearchSpace>>) {
+        if let Ok(mut s) = spaces.lock() {
+            if s.len() < SPACES {
+                s.push(planner.into_space());
+            }
         }
     }
 }
@@ -670,8 +697,12 @@ impl Grid {
         options.snap = snap;
         let grid = Arc::clone(&self.grid);
         let landmarks = self.landmarks.clone();
+        let spaces = Arc::clone(&self.spaces);
         let route = detached(py, move || {
-            Ok(Self::planner(&grid, landmarks).plan(lonlat(start), lonlat(goal), &options)?)
+            let mut planner = Self::planner(&grid, landmarks, &spaces);
+            let route = planner.plan(lonlat(start), lonlat(goal), &options);
+            Self::give_back(planner, &spaces);
+            Ok(route?)
         })?;
         Ok(Route::new(
             route,
@@ -708,14 +739,16 @@ impl Grid {
             .collect();
         let grid = Arc::clone(&self.grid);
         let landmarks = self.landmarks.clone();
+        let spaces = Arc::clone(&self.spaces);
         let table = detached(py, move || {
             // Comparison::plan with this grid's landmarks: one planner, the rows in order.
-            let mut planner = Self::planner(&grid, landmarks);
+            let mut planner = Self::planner(&grid, landmarks, &spaces);
             let rows = rows
                 .iter()
                 .map(|o| planner.plan(lonlat(start), lonlat(goal), o))
-                .collect::<Result<_, PlanError>>()?;
-            Ok(Comparison { rows })
+                .collect::<Result<_, PlanError>>();
+            Self::give_back(planner, &spaces);
+            Ok(Comparison { rows: rows? })
         })?;
         table
             .reports()
@@ -789,6 +822,7 @@ impl Grid {
             chart: self.chart.clone(),
             vessel: self.vessel.clone(),
             landmarks: Some(Arc::new(landmarks)),
+            spaces: Arc::default(),
             blocked: PyOnceLock::new(),
             weights: PyOnceLock::new(),
         })

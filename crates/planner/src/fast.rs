@@ -119,7 +119,8 @@ const ALLOWED: [u8; 256] = {
 const TIE: f64 = 1e-9;
 
 /// How far, in cells' length of `f`, a run goes beyond the `f` of the cell it left before it
-/// queues its cell (measured fastest of 2, 4, 8, 16 and 32 on US4MD81M at 50 m).
+/// queues its cell (measured fastest of 1, 2, 4, 8 and 16 on US4MD81M at 50 m; unbounded
+/// runs took twice as long).
 pub const RUN_WINDOW: f64 = 8.0;
 
 /// The octile distance to the goal, in metres, times a scale (the grid's least cost per

@@ -225,6 +225,20 @@ impl<'g> Planner<'g> {
         ))
     }
 
+    /// This planner with the search buffers of an earlier one ([`into_space`](Self::into_space)):
+    /// a caller planning many routes on one grid from several places (the Python bindings)
+    /// keeps buffers in a pool instead of allocating and clearing 12–14 bytes per cell for
+    /// each route.
+    pub fn with_space(mut self, space: SearchSpace) -> Self {
+        self.space = space;
+        self
+    }
+
+    /// The planner's search buffers, for [`with_space`](Self::with_space).
+    pub fn into_space(self) -> SearchSpace {
+        self.space
+    }
+
     /// The grid.
     pub fn grid(&self) -> &'g NavGrid {
         self.grid
