@@ -458,18 +458,10 @@ fn run_straight(
         // neighbours are inside the grid
         let z = prev.wrapping_add(step);
         g += c;
-        if space.g[z] != f64::INFINITY {
-            relax(space, (prev, z), g, bit, h);
+        let uniform = || ahead(z, step);
+        if !enter(space, (prev, z, g, bit), (goal, limit), uniform, (h, hq)) {
             return;
         }
-        space.reach(z, g, prev as u32);
-        space.dirs[z] = bit;
-        if z == goal || g + hq(z) > limit || !ahead(z, step) {
-            let hz = h(z);
-            space.heap.push(Entry::new(g + hz, hz, z));
-            return;
-        }
-        space.close(z);
         prev = z;
     }
 }
@@ -495,23 +487,47 @@ fn run_diagonal(
     loop {
         let z = prev.wrapping_add(step);
         g += c;
-        if space.g[z] != f64::INFINITY {
-            relax(space, (prev, z), g, bit, h);
+        if !enter(
+            space,
+            (prev, z, g, bit),
+            (goal, limit),
+            || clear(z),
+            (h, hq),
+        ) {
             return;
         }
-        space.reach(z, g, prev as u32);
-        space.dirs[z] = bit;
-        if z == goal || g + hq(z) > limit || !clear(z) {
-            let hz = h(z);
-            space.heap.push(Entry::new(g + hz, hz, z));
-            return;
-        }
-        space.close(z);
         for part in parts {
             run_straight(space, (z, g), part, (goal, limit), (ahead, (h, hq)));
         }
         prev = z;
     }
+}
+
+/// One step of a run from `prev` into `z` at cost `g` by the move with bit `bit`: a cell
+/// reached before is offered the cost like any move, a new one is recorded; a new cell that
+/// is the goal, lies past the window's `limit` or is not `uniform` is queued. True when the
+/// run goes on from `z` (recorded as expanded).
+#[inline(always)]
+fn enter(
+    space: &mut SearchSpace,
+    (prev, z, g, bit): (usize, usize, f64, u8),
+    (goal, limit): (usize, f64),
+    uniform: impl FnOnce() -> bool,
+    (h, hq): (&impl Fn(usize) -> f64, &impl Fn(usize) -> f64),
+) -> bool {
+    if space.g[z] != f64::INFINITY {
+        relax(space, (prev, z), g, bit, h);
+        return false;
+    }
+    space.reach(z, g, prev as u32);
+    space.dirs[z] = bit;
+    if z == goal || g + hq(z) > limit || !uniform() {
+        let hz = h(z);
+        space.heap.push(Entry::new(g + hz, hz, z));
+        return false;
+    }
+    space.close(z);
+    true
 }
 
 /// Offers cell `j` the cost `ng` by the move with bit `bit` from `i`: a first or strictly

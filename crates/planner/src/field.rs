@@ -25,23 +25,12 @@ use encroute_s57::LonLat;
 use crate::error::{Endpoint, PlanError};
 use crate::metrics;
 use crate::plan::{check, no_path, resolve, PlanOptions, Route, Snap};
-use crate::search::{grid_path_cost, Entry, GridPath, Moves, SearchSpace, NO_PARENT};
+use crate::search::{grid_path_cost, Entry, GridPath, Moves, SearchSpace, NO_PARENT, STEPS};
 use crate::smooth;
 
 /// The move index (in the order of the search's moves: N, S, W, E, NW, NE, SW, SE) of the
 /// reverse of each move.
 const OPPOSITE: [usize; 8] = [1, 0, 3, 2, 7, 6, 5, 4];
-/// Row and column steps of the moves, in the same order.
-const STEPS: [(isize, isize); 8] = [
-    (-1, 0),
-    (1, 0),
-    (0, -1),
-    (0, 1),
-    (-1, -1),
-    (-1, 1),
-    (1, -1),
-    (1, 1),
-];
 /// The move of a cell that cannot reach the goal (or is the goal).
 const NONE: u8 = u8::MAX;
 
@@ -148,12 +137,12 @@ impl<G: Borrow<NavGrid>> Field<G> {
             let v = space.parent[u];
             if v != NO_PARENT {
                 let v = v as usize;
-                let step = (
-                    (v / w) as isize - (u / w) as isize,
-                    (v % w) as isize - (u % w) as isize,
+                let (dr, dc) = (
+                    (v / w) as i64 - (u / w) as i64,
+                    (v % w) as i64 - (u % w) as i64,
                 );
                 // cannot fail: a parent is one of the 8 neighbours
-                next[u] = STEPS.iter().position(|&s| s == step).unwrap_or(0) as u8;
+                next[u] = Moves::dir_of(dr, dc).unwrap_or(0) as u8;
             }
         }
         Self {
@@ -213,12 +202,12 @@ impl<G: Borrow<NavGrid>> Field<G> {
     pub fn path_from(&self, index: usize) -> Option<GridPath> {
         self.cost_to_go(index)?;
         let grid = self.grid.borrow();
-        let w = grid.width() as isize;
+        let w = grid.width() as i64;
         let mut cells = vec![index as u32];
         let mut at = index;
         while at != self.goal && cells.len() <= self.reached {
             let (dr, dc) = *STEPS.get(usize::from(self.next[at]))?;
-            at = (at as isize + dr * w + dc) as usize;
+            at = (at as i64 + dr * w + dc) as usize;
             cells.push(at as u32);
         }
         let cost = grid_path_cost(grid, &cells, self.options.weights);

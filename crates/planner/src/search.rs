@@ -475,7 +475,7 @@ pub(crate) struct Moves {
 }
 
 /// Row and column steps of the 8 moves, in the order of [`Moves::bearing`].
-const STEPS: [(i64, i64); 8] = [
+pub(crate) const STEPS: [(i64, i64); 8] = [
     (-1, 0),
     (1, 0),
     (0, -1),
