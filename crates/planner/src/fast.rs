@@ -168,9 +168,6 @@ pub fn fast(
     goal: usize,
     weighted: bool,
 ) -> Option<GridPath> {
-    if grid.len() > MAX_CELLS || start >= grid.len() || goal >= grid.len() {
-        return None;
-    }
     let moves = Moves::new(grid);
     let octile = Octile::new(&moves, goal, f64::from(grid.rule_costs().min_factor()));
     let h = |_: usize, r: usize, c: usize| octile.at(r, c);
@@ -190,9 +187,6 @@ pub fn fast_with_landmarks(
 ) -> Option<GridPath> {
     if landmarks.weighted() != weighted || landmarks.grid_cells() != grid.len() {
         return fast(grid, space, start, goal, weighted);
-    }
-    if grid.len() > MAX_CELLS || start >= grid.len() || goal >= grid.len() {
-        return None;
     }
     let moves = Moves::new(grid);
     let octile = Octile::new(&moves, goal, f64::from(grid.rule_costs().min_factor()));
