@@ -498,6 +498,19 @@ impl Environment {
             _ => true,
         })
     }
+
+    /// What to tell the user when [`plan`](Self::plan) failed with `e`: the planner's sentence
+    /// and what to do ([`crate::advice::plan_error_sentence`]), saying where the charts are
+    /// when an endpoint lies outside them.
+    pub fn plan_error_sentence(&self, e: &PlanError) -> String {
+        let extent = covers_charts(&self.spec).then(|| {
+            self.chart
+                .bbox()
+                .map(|b| format!(" (they cover {})", crate::advice::extent_text(&b)))
+                .unwrap_or_default()
+        });
+        crate::advice::plan_error_sentence(e, extent.as_deref())
+    }
 }
 
 /// The grid spec's cell size in words: `50 m` or `0.005°`.

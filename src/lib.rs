@@ -79,6 +79,7 @@ pub use chart_error::describe_chart_error;
 pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, Timings};
 pub use voyage::{PortfolioEnvironment, PortfolioRoute};
 
+pub mod advice;
 pub mod chart_error;
 pub mod check_report;
 pub mod comparison;
@@ -86,6 +87,7 @@ pub mod coords;
 pub mod export;
 pub mod facade;
 pub mod fault;
+pub mod grid_info;
 pub mod import;
 pub mod numbers;
 pub mod output;

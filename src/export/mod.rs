@@ -43,6 +43,7 @@ use encroute_s57::LonLat;
 
 pub mod features_geojson;
 mod font;
+pub mod formats;
 pub mod geojson;
 pub mod gpx;
 pub mod grid_npy;

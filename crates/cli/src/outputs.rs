@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use encroute::export::{geojson, gpx, mcap, png, rtz, RouteMeta};
+use encroute::export::formats::{self, RouteFormat};
+use encroute::export::RouteMeta;
 use encroute::facade::Environment;
 use encroute::output::AtomicFiles;
 use encroute::planner::Route;
@@ -67,7 +68,8 @@ impl Outputs {
     }
 
     /// Writes every file asked for into `files` (renamed into place when the group is
-    /// committed): the route files from the route, MCAP and PNG with `env`'s grid and chart.
+    /// committed): the route files from the route, MCAP and PNG with `env`'s grid and chart,
+    /// each as [`formats::write_drawn`] writes it.
     pub fn add_to(
         &self,
         files: &mut AtomicFiles,
@@ -76,32 +78,14 @@ impl Outputs {
         meta: &RouteMeta,
         ctx: &Context,
     ) -> Result<(), Failure> {
-        self.add_route_files(files, route, meta, env.vessel().clearance)?;
-        if let Some(p) = &self.mcap {
-            let _spinner = ctx.spinner("writing MCAP");
-            let dangers = env.dangers();
-            let scene = mcap::McapScene {
-                grid: env.grid(),
-                route,
-                chart: env.chart(),
-                dangers: &dangers,
-                meta,
-            };
+        for (format, path) in self.paths() {
+            let _spinner = format
+                .is_drawn()
+                .then(|| ctx.spinner(format!("writing {}", format.name().to_uppercase())));
+            let rtz_name = rtz_name(path, meta);
             files
-                .write(p, |w| mcap::write_mcap(w, &scene))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = &self.png {
-            let _spinner = ctx.spinner("drawing PNG");
-            let scene = png::PngScene {
-                chart: env.chart(),
-                grid: env.grid(),
-                route,
-                meta,
-            };
-            files
-                .write(p, |w| {
-                    png::write_png(w, &scene, &png::PngOptions::default())
+                .write(path, |w| {
+                    formats::write_drawn(w, format, env, route, meta, &rtz_name)
                 })
                 .or_exit(Exit::Output)?;
         }
@@ -109,7 +93,8 @@ impl Outputs {
     }
 
     /// Writes the files made from the route alone (GeoJSON, GPX, RTZ with `clearance` as
-    /// each leg's cross-track distance) into `files`.
+    /// each leg's cross-track distance) into `files`; MCAP and PNG are left to [`add_to`]
+    /// (Self::add_to).
     pub fn add_route_files(
         &self,
         files: &mut AtomicFiles,
@@ -117,27 +102,28 @@ impl Outputs {
         meta: &RouteMeta,
         clearance: f64,
     ) -> Result<(), Failure> {
-        if let Some(p) = &self.geojson {
+        for (format, path) in self.paths().filter(|(f, _)| !f.is_drawn()) {
+            let rtz_name = rtz_name(path, meta);
             files
-                .write(p, |w| geojson::write_route(w, route, meta))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = &self.gpx {
-            files
-                .write(p, |w| gpx::write_gpx(w, route, meta))
-                .or_exit(Exit::Output)?;
-        }
-        if let Some(p) = &self.rtz {
-            // IEC 61174 names the route after the file.
-            let name = p
-                .file_stem()
-                .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned());
-            let options = rtz::RtzOptions::new(clearance);
-            files
-                .write(p, |w| rtz::write_rtz(w, route, &name, &options))
+                .write(path, |w| {
+                    formats::write_plain(w, format, route, meta, &rtz_name, clearance)
+                })
                 .or_exit(Exit::Output)?;
         }
         Ok(())
+    }
+
+    /// The files asked for, each with its format, in the order of [`RouteFormat::ALL`].
+    fn paths(&self) -> impl Iterator<Item = (RouteFormat, &PathBuf)> {
+        [
+            (RouteFormat::GeoJson, &self.geojson),
+            (RouteFormat::Gpx, &self.gpx),
+            (RouteFormat::Rtz, &self.rtz),
+            (RouteFormat::Mcap, &self.mcap),
+            (RouteFormat::Png, &self.png),
+        ]
+        .into_iter()
+        .filter_map(|(f, p)| p.as_ref().map(|p| (f, p)))
     }
 
     /// Only the files drawn on a grid (MCAP, PNG).
@@ -148,6 +134,13 @@ impl Outputs {
             ..Self::default()
         }
     }
+}
+
+/// The RTZ route's name: IEC 61174 names a route after its file (`bay.rtz`: `bay`); the
+/// route's name when the path names no file.
+fn rtz_name(path: &Path, meta: &RouteMeta) -> String {
+    path.file_stem()
+        .map_or_else(|| meta.name.clone(), |s| s.to_string_lossy().into_owned())
 }
 
 /// `path` with `-n` before its extension: `bay.geojson` → `bay-2.geojson`, `out/bay` →

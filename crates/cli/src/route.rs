@@ -9,13 +9,14 @@ use std::time::Instant;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, ValueEnum};
+use encroute::advice::plan_error_sentence;
 use encroute::check::RouteCheck;
 use encroute::check_report::{check_json, check_text};
 use encroute::coords::{format_dm, position_arg};
 use encroute::export::{waypoint_name, RouteMeta};
-use encroute::facade::{covers_charts, Environment};
+use encroute::facade::Environment;
 use encroute::fault::Classify;
-use encroute::grid::{Frame, GridError, NavGrid, VesselProfile};
+use encroute::grid::{GridError, NavGrid, VesselProfile};
 use encroute::planner::{Algorithm, PlanError, PlanOptions, Position, Route};
 use encroute::report::RouteReport;
 use encroute::s57::LonLat;
@@ -225,68 +226,27 @@ pub fn grid_failure(e: GridError) -> Failure {
     Failure::new(exit, anyhow::Error::new(e).context("cannot build the grid"))
 }
 
-/// The charts' extent in words: `38.347 N to 39.053 N, 76.622 W to 75.998 W`.
-fn extent_text(env: &Environment) -> Option<String> {
-    let [w, s, e, n] = env.chart().bbox()?.to_array();
-    let lon = |v: f64| format!("{:.3} {}", v.abs(), if v < 0.0 { 'W' } else { 'E' });
-    let lat = |v: f64| format!("{:.3} {}", v.abs(), if v < 0.0 { 'S' } else { 'N' });
-    Some(format!(
-        "{} to {}, {} to {}",
-        lat(s),
-        lat(n),
-        lon(w),
-        lon(e)
-    ))
-}
-
-/// What to tell the user when no route can be planned: the planner's sentence and what to do.
+/// What to tell the user when no route can be planned: the planner's sentence and what to do
+/// ([`Environment::plan_error_sentence`]).
 pub fn plan_failure(env: &Environment, e: Error) -> Failure {
-    let Error::Plan(p) = e else {
-        return Failure::new(Exit::Internal, e);
-    };
-    let extent = covers_charts(env.spec()).then(|| {
-        extent_text(env)
-            .map(|x| format!(" (they cover {x})"))
-            .unwrap_or_default()
-    });
-    planner_failure(*p, extent)
+    match e {
+        Error::Plan(p) if matches!(*p, PlanError::InvalidOption { .. }) => Failure::usage(*p),
+        Error::Plan(p) => Failure::msg(Exit::Route, env.plan_error_sentence(&p)),
+        other => Failure::new(Exit::Internal, other),
+    }
 }
 
-/// The planner's sentence and what to do; `charts_extent` is `Some` (the extent in words, or
-/// empty) when the grid covers the charts given, so that "outside the grid" means outside the
-/// charts.
+/// The planner's sentence and what to do ([`encroute::advice::plan_error_sentence`]);
+/// `charts_extent` is `Some` (the extent in words, or empty) when the grid covers the charts
+/// given, so that "outside the grid" means outside the charts.
 pub fn planner_failure(p: PlanError, charts_extent: Option<String>) -> Failure {
-    let message = match (&p, charts_extent) {
-        (PlanError::OutsideGrid { which, at }, Some(extent)) => {
-            format!(
-                "{which} {} lies outside the charts{extent}; give a position on the charts or add the chart that covers it",
-                Position(*at)
-            )
-        }
-        (PlanError::OutsideGrid { .. }, None) => {
-            format!("{p}; give a position inside --bbox or leave --bbox out")
-        }
-        (
-            PlanError::Blocked {
-                nearest: Some(_), ..
-            },
-            _,
-        ) => {
-            format!("{p}; give a position in navigable water or allow moving it with --snap METRES")
-        }
-        (PlanError::Blocked { .. }, _) => {
-            format!("{p}; check the draft, clearances and charts")
-        }
-        (PlanError::NoPath { .. }, _) => format!(
-            "{p}; choose a goal in the same waters, or check the draft, clearances and cell size"
-        ),
-        (PlanError::NoPathInZones { .. }, _) => {
-            format!("{p}; check the zones, the draft, clearances and cell size")
-        }
-        (PlanError::InvalidOption { .. }, _) => return Failure::usage(p),
-        _ => p.to_string(),
-    };
-    Failure::msg(Exit::Route, message)
+    if matches!(p, PlanError::InvalidOption { .. }) {
+        return Failure::usage(p);
+    }
+    Failure::msg(
+        Exit::Route,
+        plan_error_sentence(&p, charts_extent.as_deref()),
+    )
 }
 
 /// The default name of a route: its endpoints.
@@ -299,22 +259,9 @@ pub fn grid_json(env: &Environment) -> Value {
     grid_json_of(env.grid(), env.vessel())
 }
 
-/// A grid built for `vessel` in JSON: shape, cell size, blocked cells, safety depth, clearance.
+/// A grid built for `vessel` in JSON ([`encroute::grid_info::grid_json`]).
 pub fn grid_json_of(g: &NavGrid, vessel: &VesselProfile) -> Value {
-    let (w, h) = g.cell_size_m();
-    let frame = match *g.frame() {
-        Frame::Degrees { dlon, dlat, .. } => json!({ "degrees": [dlon, dlat] }),
-        Frame::Metric { size, .. } => json!({ "metres": size }),
-    };
-    json!({
-        "width": g.width(),
-        "height": g.height(),
-        "cell": frame,
-        "cell_size_m": [w, h],
-        "blocked_cells": g.blocked_count(),
-        "safety_depth_m": vessel.safety_depth(),
-        "clearance_m": vessel.clearance,
-    })
+    encroute::grid_info::grid_json(g, vessel)
 }
 
 /// The route as `--json` prints it, with its check (`--check`) and the zones given.
