@@ -62,6 +62,19 @@ impl Comparison {
         Ok(Self { rows })
     }
 
+    /// The rows in JSON as `plan compare --json` prints them: each row's report with its
+    /// vector check ([`Environment::report`](crate::Environment::report)), without snaps,
+    /// waypoints and areas.
+    ///
+    /// # Errors
+    /// As [`Environment::report`](crate::Environment::report).
+    pub fn rows_json(&self, env: &crate::Environment) -> Result<serde_json::Value, Error> {
+        self.rows
+            .iter()
+            .map(|r| Ok(serde_json::Value::Object(env.report(r)?.metrics_map())))
+            .collect()
+    }
+
     /// The route of `algorithm` with or without smoothing.
     pub fn get(&self, algorithm: Algorithm, smooth: bool) -> Option<&Route> {
         self.rows

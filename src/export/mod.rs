@@ -41,6 +41,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use encroute_s57::LonLat;
 
+mod draw;
 pub mod features_geojson;
 mod font;
 pub mod formats;
@@ -53,6 +54,7 @@ pub mod npy;
 pub mod png;
 mod png_encode;
 pub mod rtz;
+pub mod tile;
 
 /// What every export says about the route besides its geometry.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,11 +70,11 @@ pub struct RouteMeta {
 }
 
 impl RouteMeta {
-    /// A route named `name`, planned now.
+    /// A route named `name`, planned now ([`creation_time`]: `SOURCE_DATE_EPOCH` when set).
     pub fn new(name: impl Into<String>) -> Self {
         Self {
             name: name.into(),
-            created: SystemTime::now(),
+            created: creation_time(),
             report: None,
         }
     }
@@ -88,6 +90,26 @@ impl RouteMeta {
         self.created = created;
         self
     }
+}
+
+/// When files made now say they were made: now, or the time `SOURCE_DATE_EPOCH` gives (whole
+/// seconds since 1970, the reproducible-builds convention) when it is set to such a number,
+/// so that two runs write the same bytes (`plan route` and `plan serve`'s downloads alike).
+pub fn creation_time() -> SystemTime {
+    std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok())
+        .and_then(|secs| UNIX_EPOCH.checked_add(Duration::from_secs(secs)))
+        .unwrap_or_else(SystemTime::now)
+}
+
+/// `plan route`'s default name of a route: its endpoints (`38.9900 N 76.3700 W to …`).
+pub fn route_name(from: LonLat, to: LonLat) -> String {
+    format!(
+        "{} to {}",
+        encroute_planner::Position(from),
+        encroute_planner::Position(to)
+    )
 }
 
 /// The short name of waypoint `index` (0-based) as chartplotters show it: `WP001`, `WP002`, …

@@ -52,15 +52,8 @@ pub struct CompareArgs {
 /// ([`Environment::report`]), without snaps, waypoints and areas.
 pub fn rows_json(env: &Environment, table: &Comparison) -> Result<Value, Failure> {
     table
-        .rows
-        .iter()
-        .map(|r| {
-            let report = env
-                .report(r)
-                .map_err(|e| Failure::msg(e.fault().into(), e))?;
-            Ok(Value::Object(report.metrics_map()))
-        })
-        .collect()
+        .rows_json(env)
+        .map_err(|e| Failure::msg(e.fault().into(), e))
 }
 
 /// The line above a table: grid and vessel.

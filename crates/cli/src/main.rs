@@ -1,9 +1,9 @@
 //! `plan`: the encroute command line.
 //!
-//! One module per subcommand (`info`, `features`, `grid`, `route`, `compare`, `demo`; `plan`
-//! alone runs the demo), each with its clap `Args` and a
-//! `run(&Args, &Context) -> Result<(), Failure>`; `main` only parses, runs and maps the error to
-//! one line on stderr and an exit code. To add a subcommand: a module with its `Args` and `run`,
+//! One module per subcommand (`info`, `features`, `grid`, `route`, `compare`, `check`, `serve`,
+//! `demo`; `plan` alone runs the demo), each with its clap `Args` and a `run(&Args, &Context)
+//! -> Result<(), Failure>`; `main` only parses, runs and maps the error to one line on stderr
+//! and an exit code. To add a subcommand: a module with its `Args` and `run`,
 //! a variant in [`Command`], an arm in [`run`].
 //!
 //! Exit codes:
@@ -35,6 +35,7 @@ mod outputs;
 mod portfolio_info;
 mod route;
 mod rules;
+mod serve;
 mod voyage;
 mod zone_args;
 
@@ -84,6 +85,9 @@ enum Command {
     /// as an ECDIS does: dangers in each leg's corridor, the governing chart, coverage and
     /// the true clearance.
     Check(check::CheckArgs),
+    /// Serve the charts in a web browser: plan by clicking start and goal, see the route
+    /// and its report, download it in every format.
+    Serve(serve::ServeArgs),
     /// The demo (what `plan` alone runs): the bundled Chesapeake Bay chart, Table 1 at 0.005°
     /// and 50 m cells, the route in every format in ./encroute-demo/.
     Demo(demo::DemoArgs),
@@ -101,6 +105,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         Some(Command::Route(args)) => route::run(args, &ctx),
         Some(Command::Compare(args)) => compare::run(args, &ctx),
         Some(Command::Demo(args)) => demo::run(args, &ctx),
+        Some(Command::Serve(args)) => serve::run(args, &ctx),
         Some(Command::Check(args)) => {
             let clean = check::run(args, &ctx)?;
             return Ok(if clean { 0 } else { check::EXIT_NOT_CLEAN });

@@ -17,7 +17,7 @@ use encroute::export::{waypoint_name, RouteMeta};
 use encroute::facade::Environment;
 use encroute::fault::Classify;
 use encroute::grid::{GridError, NavGrid, VesselProfile};
-use encroute::planner::{Algorithm, PlanError, PlanOptions, Position, Route};
+use encroute::planner::{Algorithm, PlanError, PlanOptions, Route};
 use encroute::report::RouteReport;
 use encroute::s57::LonLat;
 use encroute::Error;
@@ -251,7 +251,7 @@ pub fn planner_failure(p: PlanError, charts_extent: Option<String>) -> Failure {
 
 /// The default name of a route: its endpoints.
 pub fn route_name(from: LonLat, to: LonLat) -> String {
-    format!("{} to {}", Position(from), Position(to))
+    encroute::export::route_name(from, to)
 }
 
 /// The grid in JSON: shape and cell size.

@@ -1,0 +1,133 @@
+//! `POST /api/plan` and `POST /api/compare`: a route, or Table 1, on the vessel's cached
+//! grid.
+
+use std::sync::Arc;
+
+use axum::body::Bytes;
+use axum::extract::State;
+use axum::Json;
+use encroute::export::RouteMeta;
+use encroute::facade::Environment;
+use encroute::fault::Classify;
+use encroute::planner::{Route, METRES_PER_NM};
+use encroute::report::RouteReport;
+use encroute::s57::LonLat;
+use encroute::Error;
+use geographiclib_rs::{Geodesic, InverseGeodesic};
+use serde_json::{json, Value};
+
+use super::grid::grid_doc;
+use crate::error::ApiError;
+use crate::request::{json_body, Plan, PlanRequest};
+use crate::state::Served;
+
+/// A route planned and checked: what a response or a download is made of.
+pub struct Planned {
+    /// The grid it was planned on.
+    pub env: Arc<Environment>,
+    /// The route.
+    pub route: Route,
+    /// Its report with the vector check.
+    pub report: RouteReport,
+    /// Whether the grid was cached.
+    pub cached: bool,
+}
+
+impl Planned {
+    /// The route's name and report for the files (`plan route`'s default name: the
+    /// endpoints).
+    pub fn meta(&self, plan: &Plan) -> RouteMeta {
+        let name = plan
+            .name
+            .clone()
+            .unwrap_or_else(|| encroute::export::route_name(plan.from, plan.to));
+        RouteMeta::new(name).with_report(self.report.clone())
+    }
+}
+
+/// Plans and checks `plan` on the server's grid for its vessel (on a blocking thread).
+///
+/// # Errors
+/// The grid's or the planner's failure in the CLI's words.
+pub fn planned(s: &Served, plan: &Plan) -> Result<Planned, ApiError> {
+    let (env, cached) = s.grids.get(&s.chart, &plan.grid)?;
+    let route = env
+        .plan(plan.from, plan.to, &plan.options)
+        .map_err(|e| plan_error(&env, e))?;
+    let check = env.check_planned(&route).map_err(|e| ApiError::of(&e))?;
+    let report = RouteReport::of(&route).with_check_if(check.as_ref());
+    Ok(Planned {
+        env,
+        route,
+        report,
+        cached,
+    })
+}
+
+/// A planning failure in the words of `plan route`.
+fn plan_error(env: &Environment, e: Error) -> ApiError {
+    match &e {
+        Error::Plan(p) => ApiError::plan(p, env.plan_error_sentence(p)),
+        other => ApiError::classified(other.fault(), encroute::fault::one_line(other)),
+    }
+}
+
+/// The route as `plan route --json` prints it (no files), with `"legs_table"` (each leg's
+/// true course and geodesic length) and `"grid"` saying whether it was cached.
+pub async fn plan(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<Value>, ApiError> {
+    let plan = json_body::<PlanRequest>(&body)?.checked()?;
+    let state = s.clone();
+    let doc = s
+        .jobs
+        .run(move || planned(&state, &plan).map(|p| route_doc(&p)))
+        .await?;
+    Ok(Json(doc))
+}
+
+fn route_doc(p: &Planned) -> Value {
+    let mut doc = p.report.to_map();
+    doc.insert("grid".into(), grid_doc(&p.env, p.cached, 0.0));
+    doc.insert("files".into(), json!([]));
+    doc.insert("legs_table".into(), legs_table(&p.route.waypoints));
+    Value::Object(doc)
+}
+
+/// Each leg: its number (from 1), true course at its start in degrees, and geodesic length
+/// in nautical miles and metres on WGS-84.
+pub fn legs_table(waypoints: &[LonLat]) -> Value {
+    let g = Geodesic::wgs84();
+    let legs: Vec<Value> = waypoints
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| {
+            let (s12, azi1, _, _): (f64, f64, f64, f64) =
+                g.inverse(w[0].lat, w[0].lon, w[1].lat, w[1].lon);
+            json!({ "leg": i + 1, "course_deg": azi1.rem_euclid(360.0),
+                    "distance_nm": s12 / METRES_PER_NM, "distance_m": s12 })
+        })
+        .collect();
+    json!(legs)
+}
+
+/// The paper's Table 1 for the pair, as `plan compare --json` prints it.
+pub async fn compare(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<Value>, ApiError> {
+    let plan = json_body::<PlanRequest>(&body)?.checked()?;
+    let state = s.clone();
+    let doc = s
+        .jobs
+        .run(move || {
+            let (env, _) = state.grids.get(&state.chart, &plan.grid)?;
+            let table = env
+                .compare_with(plan.from, plan.to, plan.options.snap)
+                .map_err(|e| plan_error(&env, e))?;
+            let rows = table.rows_json(&env).map_err(|e| ApiError::of(&e))?;
+            Ok(json!({
+                "from": { "lat": plan.from.lat, "lon": plan.from.lon },
+                "to": { "lat": plan.to.lat, "lon": plan.to.lon },
+                "grid": encroute::grid_info::grid_json(env.grid(), env.vessel()),
+                "rows": rows,
+            }))
+        })
+        .await?;
+    Ok(Json(doc))
+}
