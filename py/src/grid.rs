@@ -1,13 +1,13 @@
 //! `Vessel` and `Grid`: the vessel profile and its navigability grid, with NumPy arrays.
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use encroute::grid::{
     AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, LocalProjection,
     NavGrid, RuleCosts, ShapeKind, TooLargeKind, VesselProfile,
 };
 use encroute::planner::{
-    self, Algorithm, Landmarks, LonLat, PlanError, PlanOptions, Planner, SearchSpace, MAX_CELLS,
+    self, Algorithm, Landmarks, LonLat, PlanError, PlanOptions, Planner, SpacePool, MAX_CELLS,
 };
 use encroute::s57;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
@@ -281,7 +281,7 @@ pub(crate) struct Grid {
     /// Landmark fields that speed up the `"fast"` search (`Grid.with_landmarks`).
     landmarks: Option<Arc<Landmarks>>,
     /// Search buffers of earlier routes, reused (see [`Grid::planner`]).
-    spaces: Arc<Mutex<Vec<SearchSpace>>>,
+    spaces: Arc<SpacePool>,
     blocked: PyOnceLock<Py<PyArray2<bool>>>,
     weights: PyOnceLock<Py<PyArray2<f32>>>,
 }
@@ -297,7 +297,7 @@ impl Grid {
             chart,
             vessel,
             landmarks: None,
-            spaces: Arc::default(),
+            spaces: Arc::new(SpacePool::new(SPACES)),
             blocked: PyOnceLock::new(),
             weights: PyOnceLock::new(),
         }
@@ -308,31 +308,17 @@ impl Grid {
     }
 
     /// A planner on `grid` (this grid's, moved into a GIL-free closure) with this grid's
-    /// landmark fields, if any, and search buffers from `spaces` (a route's buffers cost 12–14
-    /// bytes per cell to allocate and clear: more than a fast search on open water).
+    /// landmark fields, if any, and search buffers from `spaces` (give them back with
+    /// [`SpacePool::give_back`]).
     fn planner<'g>(
         grid: &'g NavGrid,
         landmarks: Option<Arc<Landmarks>>,
-        spaces: &Mutex<Vec<SearchSpace>>,
+        spaces: &SpacePool,
     ) -> Planner<'g> {
-        let space = spaces
-            .lock()
-            .ok()
-            .and_then(|mut s| s.pop())
-            .unwrap_or_default();
-        let planner = Planner::new(grid).with_space(space);
+        let planner = spaces.planner(grid);
         match landmarks {
             Some(l) => planner.with_landmark_fields(l),
             None => planner,
-        }
-    }
-
-    /// Gives a planner's buffers back to `spaces`, keeping at most [`SPACES`] of them.
-    fn give_back(planner: Planner<'_>, spaces: &Mutex<Vec<SearchSpace>>) {
-        if let Ok(mut s) = spaces.lock() {
-            if s.len() < SPACES {
-                s.push(planner.into_space());
-            }
         }
     }
 }
@@ -701,7 +687,7 @@ impl Grid {
         let route = detached(py, move || {
             let mut planner = Self::planner(&grid, landmarks, &spaces);
             let route = planner.plan(lonlat(start), lonlat(goal), &options);
-            Self::give_back(planner, &spaces);
+            spaces.give_back(planner);
             Ok(route?)
         })?;
         Ok(Route::new(
@@ -747,7 +733,7 @@ impl Grid {
                 .iter()
                 .map(|o| planner.plan(lonlat(start), lonlat(goal), o))
                 .collect::<Result<_, PlanError>>();
-            Self::give_back(planner, &spaces);
+            spaces.give_back(planner);
             Ok(Comparison { rows: rows? })
         })?;
         table
@@ -822,7 +808,7 @@ impl Grid {
             chart: self.chart.clone(),
             vessel: self.vessel.clone(),
             landmarks: Some(Arc::new(landmarks)),
-            spaces: Arc::default(),
+            spaces: Arc::new(SpacePool::new(SPACES)),
             blocked: PyOnceLock::new(),
             weights: PyOnceLock::new(),
         })

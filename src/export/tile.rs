@@ -4,7 +4,8 @@
 //! - [`chart_tile`]: the chart shaded as an ECDIS shades it for the vessel: drying areas in
 //!   green, water shallower than the safety depth in blue, deeper water in pale blue to
 //!   white, depth contours, land in buff with its coastline, dangers as on the route picture
-//!   ([`super::png`]), and the edge of the charts' coverage (M_COVR) dashed;
+//!   ([`super::png`]) from zoom [`DANGERS_FROM_ZOOM`], and the edge of the charts' coverage
+//!   (M_COVR) dashed;
 //! - [`grid_tile`]: the grid's blocked cells (magenta) and risky free cells (orange, the
 //!   paper's n > 0) on a transparent tile, to lay over the chart.
 //!
@@ -35,6 +36,10 @@ pub const TILE_SIDE: u32 = 256;
 pub const MAX_ZOOM: u8 = 20;
 /// The latitude where Web Mercator ends (the map is square).
 pub const MAX_LAT: f64 = 85.051_128_779_806_6;
+
+/// The zoom from which dangers are drawn (about 1:270,000 on a screen): below it their marks
+/// would cover the water, as an ECDIS leaves them out at small display scales.
+pub const DANGERS_FROM_ZOOM: u8 = 11;
 
 /// Drying areas (DRVAL1 below 0), as an ECDIS shades them.
 pub const DRYING: [u8; 3] = [163, 196, 140];
@@ -146,7 +151,9 @@ pub fn chart_tile(chart: &Chart, safety_depth: f64, id: TileId) -> io::Result<Ve
         draw_depths(&mut pm, &id, chart, &|d| safety_shade(d, safety_depth));
         draw_contours(&mut pm, &id, chart);
         draw_land(&mut pm, &id, chart);
-        draw_dangers(&mut pm, &id, chart);
+        if id.z >= DANGERS_FROM_ZOOM {
+            draw_dangers(&mut pm, &id, chart);
+        }
         draw_coverage(&mut pm, &id, chart);
     }
     encode(pm)

@@ -5,14 +5,24 @@
 use std::sync::{Arc, Mutex, OnceLock};
 
 use encroute::facade::Environment;
+use encroute::planner::SpacePool;
 use encroute::s57::Chart;
 use serde_json::{json, Value};
 
 use crate::error::ApiError;
 use crate::request::{GridKey, GridRequest};
 
+/// A grid and the search buffers of the routes planned on it.
+#[derive(Debug)]
+pub struct Grid {
+    /// The charts and the vessel's grid.
+    pub env: Environment,
+    /// Search buffers, one per worker at most: a route does not allocate its own.
+    pub spaces: SpacePool,
+}
+
 /// A grid, or why it could not be built (kept, so that a refused grid is refused at once).
-type Built = Result<Arc<Environment>, ApiError>;
+type Built = Result<Arc<Grid>, ApiError>;
 
 #[derive(Debug)]
 struct Entry {
@@ -27,15 +37,18 @@ struct Entry {
 pub struct GridCache {
     capacity: usize,
     memory_limit: u64,
+    workers: usize,
     entries: Mutex<(u64, Vec<Entry>)>,
 }
 
 impl GridCache {
-    /// A cache of at most `capacity` grids, each built within `memory_limit` bytes.
-    pub fn new(capacity: usize, memory_limit: u64) -> Self {
+    /// A cache of at most `capacity` grids, each built within `memory_limit` bytes, each
+    /// planned on by at most `workers` threads at once.
+    pub fn new(capacity: usize, memory_limit: u64, workers: usize) -> Self {
         Self {
             capacity: capacity.max(1),
             memory_limit,
+            workers,
             entries: Mutex::new((0, Vec::new())),
         }
     }
@@ -46,11 +59,7 @@ impl GridCache {
     /// # Errors
     /// Why the grid cannot be built, in the CLI's words (a grid too large for the memory
     /// limit says how much it would need).
-    pub fn get(
-        &self,
-        chart: &Chart,
-        request: &GridRequest,
-    ) -> Result<(Arc<Environment>, bool), ApiError> {
+    pub fn get(&self, chart: &Chart, request: &GridRequest) -> Result<(Arc<Grid>, bool), ApiError> {
         let slot = self.slot(request);
         let cached = slot.get().is_some();
         let built = slot.get_or_init(|| {
@@ -59,7 +68,12 @@ impl GridCache {
                 request.vessel(),
                 request.spec(self.memory_limit),
             )
-            .map(Arc::new)
+            .map(|env| {
+                Arc::new(Grid {
+                    env,
+                    spaces: SpacePool::new(self.workers),
+                })
+            })
             .map_err(|e| {
                 let mut e = ApiError::of(&e);
                 e.message = format!("cannot build the grid: {}", e.message);
@@ -109,9 +123,9 @@ impl GridCache {
                     None => json!({ "vessel": vessel, "state": "building" }),
                     Some(Err(err)) => json!({ "vessel": vessel, "state": "refused",
                                               "error": err.message }),
-                    Some(Ok(env)) => json!({ "vessel": vessel, "state": "ready",
-                                             "cells": env.grid().len(),
-                                             "blocked_cells": env.grid().blocked_count() }),
+                    Some(Ok(g)) => json!({ "vessel": vessel, "state": "ready",
+                                           "cells": g.env.grid().len(),
+                                           "blocked_cells": g.env.grid().blocked_count() }),
                 }
             })
             .collect();

@@ -40,8 +40,11 @@ pub fn serve(
     let chart = s57::open_any(&config.charts, &OpenOptions::new())
         .map_err(|e| ServeError::Chart(encroute::describe_chart_error(&e)))?;
     let state = Served::new(chart, config);
+    // The work runs on `workers` blocking threads, never more: the same threads (and their
+    // allocator arenas) serve every request, so memory stays flat under load.
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
+        .max_blocking_threads(config.workers.max(1))
         .build()?;
     runtime.block_on(async move {
         let listener = tokio::net::TcpListener::bind(addr)

@@ -60,7 +60,11 @@ impl Served {
         Arc::new(Self {
             chart: Arc::new(chart),
             paths: config.charts.clone(),
-            grids: GridCache::new(config.grids_cached, config.grid_memory_limit),
+            grids: GridCache::new(
+                config.grids_cached,
+                config.grid_memory_limit,
+                config.workers,
+            ),
             tiles: TileCache::new(config.tiles_cached),
             jobs: Jobs::new(config.workers),
         })

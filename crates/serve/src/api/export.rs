@@ -30,12 +30,14 @@ pub async fn export(
             let p = planned(&state, &plan)?;
             let meta = p.meta(&plan);
             let mut bytes = Vec::new();
-            write_drawn(&mut bytes, format, &p.env, &p.route, &meta, &plan.file).map_err(|e| {
-                ApiError::classified(
-                    encroute::fault::Fault::Output,
-                    format!("cannot write the route as {}: {e}", format.name()),
-                )
-            })?;
+            write_drawn(&mut bytes, format, &p.grid.env, &p.route, &meta, &plan.file).map_err(
+                |e| {
+                    ApiError::classified(
+                        encroute::fault::Fault::Output,
+                        format!("cannot write the route as {}: {e}", format.name()),
+                    )
+                },
+            )?;
             Ok((bytes, plan.file))
         })
         .await?;

@@ -22,8 +22,12 @@ pub async fn grid(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<Valu
         .jobs
         .run(move || {
             let start = Instant::now();
-            let (env, cached) = state.grids.get(&state.chart, &request)?;
-            Ok(grid_doc(&env, cached, start.elapsed().as_secs_f64() * 1e3))
+            let (g, cached) = state.grids.get(&state.chart, &request)?;
+            Ok(grid_doc(
+                &g.env,
+                cached,
+                start.elapsed().as_secs_f64() * 1e3,
+            ))
         })
         .await?;
     Ok(Json(doc))

@@ -17,6 +17,7 @@ use geographiclib_rs::{Geodesic, InverseGeodesic};
 use serde_json::{json, Value};
 
 use super::grid::grid_doc;
+use crate::cache::Grid;
 use crate::error::ApiError;
 use crate::request::{json_body, Plan, PlanRequest};
 use crate::state::Served;
@@ -24,7 +25,7 @@ use crate::state::Served;
 /// A route planned and checked: what a response or a download is made of.
 pub struct Planned {
     /// The grid it was planned on.
-    pub env: Arc<Environment>,
+    pub grid: Arc<Grid>,
     /// The route.
     pub route: Route,
     /// Its report with the vector check.
@@ -50,14 +51,16 @@ impl Planned {
 /// # Errors
 /// The grid's or the planner's failure in the CLI's words.
 pub fn planned(s: &Served, plan: &Plan) -> Result<Planned, ApiError> {
-    let (env, cached) = s.grids.get(&s.chart, &plan.grid)?;
-    let route = env
-        .plan(plan.from, plan.to, &plan.options)
-        .map_err(|e| plan_error(&env, e))?;
+    let (grid, cached) = s.grids.get(&s.chart, &plan.grid)?;
+    let env = &grid.env;
+    let mut planner = grid.spaces.planner(env.grid());
+    let route = planner.plan(plan.from, plan.to, &plan.options);
+    grid.spaces.give_back(planner);
+    let route = route.map_err(|p| ApiError::plan(&p, env.plan_error_sentence(&p)))?;
     let check = env.check_planned(&route).map_err(|e| ApiError::of(&e))?;
     let report = RouteReport::of(&route).with_check_if(check.as_ref());
     Ok(Planned {
-        env,
+        grid,
         route,
         report,
         cached,
@@ -86,7 +89,7 @@ pub async fn plan(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<Valu
 
 fn route_doc(p: &Planned) -> Value {
     let mut doc = p.report.to_map();
-    doc.insert("grid".into(), grid_doc(&p.env, p.cached, 0.0));
+    doc.insert("grid".into(), grid_doc(&p.grid.env, p.cached, 0.0));
     doc.insert("files".into(), json!([]));
     doc.insert("legs_table".into(), legs_table(&p.route.waypoints));
     Value::Object(doc)
@@ -116,11 +119,12 @@ pub async fn compare(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<V
     let doc = s
         .jobs
         .run(move || {
-            let (env, _) = state.grids.get(&state.chart, &plan.grid)?;
+            let (grid, _) = state.grids.get(&state.chart, &plan.grid)?;
+            let env = &grid.env;
             let table = env
                 .compare_with(plan.from, plan.to, plan.options.snap)
-                .map_err(|e| plan_error(&env, e))?;
-            let rows = table.rows_json(&env).map_err(|e| ApiError::of(&e))?;
+                .map_err(|e| plan_error(env, e))?;
+            let rows = table.rows_json(env).map_err(|e| ApiError::of(&e))?;
             Ok(json!({
                 "from": { "lat": plan.from.lat, "lon": plan.from.lon },
                 "to": { "lat": plan.to.lat, "lon": plan.to.lon },

@@ -53,11 +53,11 @@ pub async fn grid(
     let request = query::<GridRequest>(raw.as_deref())?.checked()?;
     let key = TileKey::Grid(request.key(), id.z, id.x, id.y);
     cached(&s, key, move |state| {
-        let (env, _) = state
+        let (g, _) = state
             .grids
             .get(&state.chart, &request)
             .map_err(|e| std::io::Error::other(e.message))?;
-        grid_tile(env.grid(), id)
+        grid_tile(g.env.grid(), id)
     })
     .await
 }
