@@ -19,6 +19,7 @@ import subprocess
 import time
 
 import gpxpy
+from mcap.reader import make_reader
 import pyogrio.raw
 import shapely
 import pytest
@@ -129,12 +130,23 @@ def test_downloads_are_the_bytes_plan_route_writes(server, tmp_path):
         if fmt == "geojson":
             assert without_timing(json.loads(data)) == without_timing(json.loads(written))
         elif fmt == "mcap":
-            # The route's metrics ride in the MCAP too, search time included: equal in size.
-            assert data[:8] == written[:8] == b"\x89MCAP0\r\n" and abs(len(data) - len(written)) < 64
+            # The route's metrics ride in the MCAP too, search time included: every message
+            # equal but for the time, read by the official reader.
+            assert mcap_messages(data) == mcap_messages(written)
         else:
             assert data == written, fmt
     gpx = gpxpy.parse(io.StringIO(server.request("POST", "/api/export/gpx", body())[2].decode()))
     assert len(gpx.routes[0].points) == len(plan_route_json("--from", FROM, "--to", TO, *vessel_args(VESSEL))["waypoints"])
+
+
+def mcap_messages(data: bytes):
+    out = []
+    for schema, channel, message in make_reader(io.BytesIO(data)).iter_messages():
+        payload = json.loads(message.data)
+        if isinstance(payload.get("geojson"), str):
+            payload["geojson"] = json.loads(payload["geojson"])
+        out.append((channel.topic, schema.name, message.log_time, without_timing(payload)))
+    return out
 
 
 def test_table_1_equals_plan_compare(server):
