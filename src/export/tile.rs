@@ -91,7 +91,7 @@ impl TileId {
 
     /// The tiles across the world at this zoom.
     fn count(self) -> f64 {
-        f64::from(1u32 << self.z)
+        2f64.powi(i32::from(self.z))
     }
 
     /// The tile's extent in degrees.

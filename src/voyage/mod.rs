@@ -37,6 +37,7 @@
 //! local projection, so routes of any length work.
 
 mod coarse;
+mod json;
 mod route;
 mod windows;
 

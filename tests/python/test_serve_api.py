@@ -295,3 +295,31 @@ def test_concurrent_requests_are_answered_as_one_at_a_time(server):
         rss.append(server.rss_kib())
     # Memory is flat once the grid is built and the workers have run: no round grows it.
     assert max(rss[1:]) < rss[0] * 1.05 + 16_000, rss
+
+
+def test_a_portfolio_route_follows_the_charts_as_plan_route_does(tmp_path):
+    """`plan serve` on a directory of several regions: a route without a cell size is planned
+    through the portfolio's windows, as `plan route DIR` without --cell plans it."""
+    noaa = ROOT / "tests/data/noaa"
+    frm, to = "59.585,-151.420", "59.610,-151.255"
+    s = Server(noaa, env={"SOURCE_DATE_EPOCH": EPOCH})
+    try:
+        status, api = s.json("POST", "/api/plan", {"from": frm, "to": to, "vessel": {"draft": 2}})
+        assert status == 200, api
+        gpx_status, _, gpx = s.request("POST", "/api/export/gpx", {"from": frm, "to": to, "vessel": {"draft": 2}})
+        _, info = s.json("GET", "/api/info")
+    finally:
+        assert s.stop() == 0
+    assert {c["name"] for c in info["cells"]} >= {"US4MD81M", "US5AK5SI", "US5AK5SJ"}
+    run = subprocess.run(
+        [plan_binary(), "route", str(noaa), "--from", frm, "--to", to, "--draft", "2", "--json", "-q",
+         "--gpx", str(tmp_path / "route.gpx")],
+        cwd=ROOT, capture_output=True, text=True, env={"SOURCE_DATE_EPOCH": EPOCH, "PATH": "/usr/bin:/bin"},
+    )
+    assert run.returncode == 0, run.stderr
+    cli = json.loads(run.stdout)
+    assert api["waypoints"] == cli["waypoints"]
+    assert api["distance_nm"] == cli["distance_nm"]
+    assert api["portfolio"]["cells_used"] == cli["portfolio"]["cells_used"] <= 3
+    assert [w["cell_m"] for w in api["portfolio"]["windows"]] == [w["cell_m"] for w in cli["portfolio"]["windows"]]
+    assert gpx_status == 200 and gpx == (tmp_path / "route.gpx").read_bytes()

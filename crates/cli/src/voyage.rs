@@ -16,7 +16,7 @@ use encroute::report::RouteReport;
 use encroute::s57::LonLat;
 use encroute::voyage::{PortfolioRoute, Progress};
 use encroute::{Encroute, Error, PortfolioEnvironment};
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
@@ -26,8 +26,8 @@ use crate::multi_route::{
 };
 use crate::outputs::Outputs;
 use crate::route::{
-    grid_failure, grid_json_of, planner_failure, print_check, refuse_unclean, route_name,
-    route_text, with_check_json, with_zones_json, RouteArgs,
+    grid_failure, planner_failure, print_check, refuse_unclean, route_name, route_text,
+    with_check_json, with_zones_json, RouteArgs,
 };
 use crate::zone_args::zones_text;
 use encroute::numbers::thousands;
@@ -265,42 +265,15 @@ fn add_to(
     outputs.add_route_files(files, &route.to_route(), meta, env.vessel().clearance)
 }
 
-/// The route as `--json` prints it: the keys of a single-grid route, with `grid` the first
-/// window's and `portfolio` saying which cells and windows were used.
+/// The route as `--json` prints it ([`PortfolioEnvironment::route_json`]) with the files
+/// written.
 fn route_json(
     env: &PortfolioEnvironment,
     route: &PortfolioRoute,
     report: &RouteReport,
     files: &[PathBuf],
 ) -> Value {
-    let mut doc = report.to_map();
-    let windows: Vec<Value> = route
-        .windows()
-        .iter()
-        .map(|w| {
-            json!({
-                "cell_m": w.cell_m,
-                "width": w.width,
-                "height": w.height,
-                "charts": w.charts,
-                "waypoints": w.waypoints,
-                "bbox": w.bbox.to_array(),
-            })
-        })
-        .collect();
-    if let Some(first) = route.legs.first() {
-        doc.insert("grid".into(), grid_json_of(&first.grid, env.vessel()));
-    }
-    doc.insert(
-        "portfolio".into(),
-        json!({
-            "cells_indexed": env.portfolio().cells().len(),
-            "cells_used": route.cells_used,
-            "coarse": route.coarse.as_ref().map(|c| json!({ "cell_m": c.cell_m, "cells": c.cells })),
-            "windows": windows,
-            "time_ms": route.elapsed.as_secs_f64() * 1000.0,
-        }),
-    );
+    let mut doc = env.route_json(route, report);
     doc.insert(
         "files".into(),
         files.iter().map(|p| p.display().to_string()).collect(),

@@ -1,12 +1,15 @@
-//! The grids the server has built, one per vessel profile and cell size, the most recently
-//! used kept: moving the goal replans on the cached grid without rebuilding it. A grid asked
-//! for by several requests at once is built once; the others wait for it.
+//! What the server builds per vessel, kept for the next requests, the most recently used
+//! first: grids (one per vessel profile and cell size) and portfolios (one per vessel, for
+//! routes that follow the charts' own scales). Moving the goal replans without rebuilding;
+//! what several requests ask for at once is built once, the others wait for it.
 
 use std::sync::{Arc, Mutex, OnceLock};
 
 use encroute::facade::Environment;
 use encroute::planner::SpacePool;
 use encroute::s57::Chart;
+use encroute::voyage::PortfolioEnvironment;
+use encroute::Encroute;
 use serde_json::{json, Value};
 
 use crate::error::ApiError;
@@ -21,70 +24,51 @@ pub struct Grid {
     pub spaces: SpacePool,
 }
 
-/// A grid, or why it could not be built (kept, so that a refused grid is refused at once).
-type Built = Result<Arc<Grid>, ApiError>;
+/// A value, or why it could not be built (kept, so that a refused grid is refused at once).
+type Built<V> = Result<Arc<V>, ApiError>;
 
 #[derive(Debug)]
-struct Entry {
+struct Entry<V> {
     key: GridKey,
     request: GridRequest,
-    built: Arc<OnceLock<Built>>,
+    built: Arc<OnceLock<Built<V>>>,
     used: u64,
 }
 
-/// The cache.
+/// At most `capacity` values, by the request that made them.
 #[derive(Debug)]
-pub struct GridCache {
+pub struct Cache<V> {
     capacity: usize,
-    memory_limit: u64,
-    workers: usize,
-    entries: Mutex<(u64, Vec<Entry>)>,
+    entries: Mutex<(u64, Vec<Entry<V>>)>,
 }
 
-impl GridCache {
-    /// A cache of at most `capacity` grids, each built within `memory_limit` bytes, each
-    /// planned on by at most `workers` threads at once.
-    pub fn new(capacity: usize, memory_limit: u64, workers: usize) -> Self {
+impl<V> Cache<V> {
+    /// A cache of at most `capacity` values.
+    pub fn new(capacity: usize) -> Self {
         Self {
             capacity: capacity.max(1),
-            memory_limit,
-            workers,
             entries: Mutex::new((0, Vec::new())),
         }
     }
 
-    /// The grid of `request` on `chart`, built now if it is not cached (call it on a
+    /// The value of `request`, built by `build` now if it is not cached (call it on a
     /// blocking thread); `true` when it was cached.
     ///
     /// # Errors
-    /// Why the grid cannot be built, in the CLI's words (a grid too large for the memory
-    /// limit says how much it would need).
-    pub fn get(&self, chart: &Chart, request: &GridRequest) -> Result<(Arc<Grid>, bool), ApiError> {
+    /// Why it cannot be built (kept for the next request of the same value).
+    pub fn get(
+        &self,
+        request: &GridRequest,
+        build: impl FnOnce() -> Result<V, ApiError>,
+    ) -> Result<(Arc<V>, bool), ApiError> {
         let slot = self.slot(request);
         let cached = slot.get().is_some();
-        let built = slot.get_or_init(|| {
-            Environment::new(
-                chart.clone(),
-                request.vessel(),
-                request.spec(self.memory_limit),
-            )
-            .map(|env| {
-                Arc::new(Grid {
-                    env,
-                    spaces: SpacePool::new(self.workers),
-                })
-            })
-            .map_err(|e| {
-                let mut e = ApiError::of(&e);
-                e.message = format!("cannot build the grid: {}", e.message);
-                e
-            })
-        });
-        built.clone().map(|env| (env, cached))
+        let built = slot.get_or_init(|| build().map(Arc::new));
+        built.clone().map(|v| (v, cached))
     }
 
-    /// The slot of `request`, made (and the least recently used grid dropped) if new.
-    fn slot(&self, request: &GridRequest) -> Arc<OnceLock<Built>> {
+    /// The slot of `request`, made (and the least recently used value dropped) if new.
+    fn slot(&self, request: &GridRequest) -> Arc<OnceLock<Built<V>>> {
         let key = request.key();
         let mut guard = self.entries.lock().unwrap_or_else(|p| p.into_inner());
         let (clock, entries) = &mut *guard;
@@ -108,10 +92,11 @@ impl GridCache {
         built
     }
 
-    /// The grids cached: each one's vessel, state, cells and blocked cells.
-    pub fn status(&self) -> Value {
+    /// What is cached: each value's vessel, its state (`building`, `refused` with the
+    /// error, `ready` with `describe`'s fields).
+    pub fn status(&self, describe: impl Fn(&V) -> Value) -> Value {
         let guard = self.entries.lock().unwrap_or_else(|p| p.into_inner());
-        let grids: Vec<Value> = guard
+        let items: Vec<Value> = guard
             .1
             .iter()
             .map(|e| {
@@ -121,14 +106,56 @@ impl GridCache {
                                      "cell_deg": r.cell_deg });
                 match e.built.get() {
                     None => json!({ "vessel": vessel, "state": "building" }),
-                    Some(Err(err)) => json!({ "vessel": vessel, "state": "refused",
-                                              "error": err.message }),
-                    Some(Ok(g)) => json!({ "vessel": vessel, "state": "ready",
-                                           "cells": g.env.grid().len(),
-                                           "blocked_cells": g.env.grid().blocked_count() }),
+                    Some(Err(err)) => {
+                        json!({ "vessel": vessel, "state": "refused", "error": err.message })
+                    }
+                    Some(Ok(v)) => {
+                        json!({ "vessel": vessel, "state": "ready", "value": describe(v) })
+                    }
                 }
             })
             .collect();
-        json!(grids)
+        json!(items)
     }
+}
+
+/// Builds the grid of `request` on `chart` within `memory_limit` bytes, with buffers for
+/// `workers` routes at once.
+///
+/// # Errors
+/// Why the grid cannot be built, in the CLI's words (a grid too large for the memory limit
+/// says how much it would need).
+pub fn build_grid(
+    chart: &Chart,
+    request: &GridRequest,
+    memory_limit: u64,
+    workers: usize,
+) -> Result<Grid, ApiError> {
+    let env = Environment::new(chart.clone(), request.vessel(), request.spec(memory_limit))
+        .map_err(|e| {
+            let mut e = ApiError::of(&e);
+            e.message = format!("cannot build the grid: {}", e.message);
+            e
+        })?;
+    Ok(Grid {
+        env,
+        spaces: SpacePool::new(workers),
+    })
+}
+
+/// Indexes the portfolio of `paths` for the vessel of `request` (its cell size is not
+/// used: the route follows the charts), each window within `memory_limit` bytes.
+///
+/// # Errors
+/// Why the charts cannot be indexed, in the CLI's words.
+pub fn build_portfolio(
+    paths: &[std::path::PathBuf],
+    request: &GridRequest,
+    memory_limit: u64,
+) -> Result<PortfolioEnvironment, ApiError> {
+    Encroute::portfolio(paths.iter().cloned())
+        .vessel(request.vessel())
+        .memory_limit(memory_limit)
+        .build()
+        .map_err(|e| ApiError::of(&e))
 }

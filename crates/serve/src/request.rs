@@ -27,7 +27,7 @@ pub struct GridRequest {
     /// Air draft, metres (none: overhead obstructions are ignored).
     #[serde(default)]
     pub air_draft: Option<f64>,
-    /// Cell size in metres (default 50).
+    /// Cell size in metres (none: a route follows the charts' scales, a grid has 50 m).
     #[serde(default)]
     pub cell_m: Option<f64>,
     /// Cell size in degrees instead.
@@ -61,6 +61,13 @@ impl GridRequest {
             (None, None) => {}
         }
         Ok(self)
+    }
+
+    /// True when no cell size is given: a route follows the charts' own scales (the
+    /// portfolio's windows), as `plan route` without `--cell`; a grid alone (`/api/grid`,
+    /// tiles, Table 1) has 50 m cells, as `plan grid`.
+    pub fn follows_charts(&self) -> bool {
+        self.cell_m.is_none() && self.cell_deg.is_none()
     }
 
     /// The vessel (with the default area policy, as `plan route`).

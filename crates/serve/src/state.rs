@@ -5,9 +5,12 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use encroute::s57::Chart;
+use encroute::voyage::PortfolioEnvironment;
 
-use crate::cache::GridCache;
+use crate::cache::{build_grid, build_portfolio, Cache, Grid};
+use crate::error::ApiError;
 use crate::jobs::Jobs;
+use crate::request::GridRequest;
 use crate::tile_cache::TileCache;
 
 /// How the server is set up (`plan serve`'s options).
@@ -47,7 +50,13 @@ pub struct Served {
     /// The paths they were read from, as given.
     pub paths: Vec<PathBuf>,
     /// Grids by vessel profile and cell size.
-    pub grids: GridCache,
+    pub grids: Cache<Grid>,
+    /// Portfolios by vessel, for routes that follow the charts' own scales.
+    pub portfolios: Cache<PortfolioEnvironment>,
+    /// The most memory one grid may need while it is built, bytes.
+    pub memory_limit: u64,
+    /// Pieces of work at once.
+    pub workers: usize,
     /// Tiles drawn.
     pub tiles: TileCache,
     /// The pool of work.
@@ -60,13 +69,43 @@ impl Served {
         Arc::new(Self {
             chart: Arc::new(chart),
             paths: config.charts.clone(),
-            grids: GridCache::new(
-                config.grids_cached,
-                config.grid_memory_limit,
-                config.workers,
-            ),
+            grids: Cache::new(config.grids_cached),
+            portfolios: Cache::new(config.grids_cached),
+            memory_limit: config.grid_memory_limit,
+            workers: config.workers,
             tiles: TileCache::new(config.tiles_cached),
             jobs: Jobs::new(config.workers),
         })
+    }
+}
+
+impl Served {
+    /// The grid of `request` (built now if it is not cached; on a blocking thread) and
+    /// whether it was cached.
+    ///
+    /// # Errors
+    /// Why it cannot be built.
+    pub fn grid(&self, request: &GridRequest) -> Result<(Arc<Grid>, bool), ApiError> {
+        self.grids.get(request, || {
+            build_grid(&self.chart, request, self.memory_limit, self.workers)
+        })
+    }
+
+    /// The portfolio of the charts served for the vessel of `request` (indexed now if it is
+    /// not cached; on a blocking thread).
+    ///
+    /// # Errors
+    /// Why the charts cannot be indexed.
+    pub fn portfolio(&self, request: &GridRequest) -> Result<Arc<PortfolioEnvironment>, ApiError> {
+        let vessel_only = GridRequest {
+            cell_m: None,
+            cell_deg: None,
+            ..request.clone()
+        };
+        self.portfolios
+            .get(&vessel_only, || {
+                build_portfolio(&self.paths, &vessel_only, self.memory_limit)
+            })
+            .map(|(p, _)| p)
     }
 }

@@ -7,9 +7,10 @@ use axum::body::Bytes;
 use axum::extract::{Path, State};
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
-use encroute::export::formats::{write_drawn, RouteFormat};
+use encroute::export::formats::{write_drawn, write_plain, RouteFormat};
+use encroute::fault::Fault;
 
-use super::plan::planned;
+use super::plan::{planned, Planned};
 use crate::error::ApiError;
 use crate::request::{json_body, PlanRequest};
 use crate::state::Served;
@@ -28,16 +29,7 @@ pub async fn export(
         .jobs
         .run(move || {
             let p = planned(&state, &plan)?;
-            let meta = p.meta(&plan);
-            let mut bytes = Vec::new();
-            write_drawn(&mut bytes, format, &p.grid.env, &p.route, &meta, &plan.file).map_err(
-                |e| {
-                    ApiError::classified(
-                        encroute::fault::Fault::Output,
-                        format!("cannot write the route as {}: {e}", format.name()),
-                    )
-                },
-            )?;
+            let bytes = written(&p, format, &plan)?;
             Ok((bytes, plan.file))
         })
         .await?;
@@ -50,4 +42,39 @@ pub async fn export(
         bytes,
     )
         .into_response())
+}
+
+/// The route written as `format`, as `plan route` writes it: on its grid, or for a portfolio
+/// route MCAP and PNG on an overview grid of the route's box.
+fn written(
+    p: &Planned,
+    format: RouteFormat,
+    plan: &crate::request::Plan,
+) -> Result<Vec<u8>, ApiError> {
+    let meta = p.meta(plan);
+    let mut bytes = Vec::new();
+    let done = match p {
+        Planned::Grid { grid, route, .. } => {
+            write_drawn(&mut bytes, format, &grid.env, route, &meta, &plan.file)
+        }
+        Planned::Portfolio { env, route, .. } if format.is_drawn() => {
+            let (overview, on_grid) = env.overview(route).map_err(|e| ApiError::of(&e))?;
+            write_drawn(&mut bytes, format, &overview, &on_grid, &meta, &plan.file)
+        }
+        Planned::Portfolio { env, route, .. } => write_plain(
+            &mut bytes,
+            format,
+            &route.to_route(),
+            &meta,
+            &plan.file,
+            env.vessel().clearance,
+        ),
+    };
+    done.map_err(|e| {
+        ApiError::classified(
+            Fault::Output,
+            format!("cannot write the route as {}: {e}", format.name()),
+        )
+    })?;
+    Ok(bytes)
 }

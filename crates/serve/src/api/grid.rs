@@ -22,7 +22,7 @@ pub async fn grid(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<Valu
         .jobs
         .run(move || {
             let start = Instant::now();
-            let (g, cached) = state.grids.get(&state.chart, &request)?;
+            let (g, cached) = state.grid(&request)?;
             Ok(grid_doc(
                 &g.env,
                 cached,

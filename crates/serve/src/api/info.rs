@@ -36,7 +36,9 @@ pub async fn info(State(s): State<Arc<Served>>) -> Json<Value> {
 pub async fn status(State(s): State<Arc<Served>>) -> Json<Value> {
     Json(json!({
         "jobs": s.jobs.status(),
-        "grids": s.grids.status(),
+        "grids": s.grids.status(|g| json!({ "cells": g.env.grid().len(),
+                                            "blocked_cells": g.env.grid().blocked_count() })),
+        "portfolios": s.portfolios.status(|p| json!({ "cells_indexed": p.portfolio().cells().len() })),
         "tiles_cached": s.tiles.len(),
     }))
 }

@@ -54,8 +54,7 @@ pub async fn grid(
     let key = TileKey::Grid(request.key(), id.z, id.x, id.y);
     cached(&s, key, move |state| {
         let (g, _) = state
-            .grids
-            .get(&state.chart, &request)
+            .grid(&request)
             .map_err(|e| std::io::Error::other(e.message))?;
         grid_tile(g.env.grid(), id)
     })
