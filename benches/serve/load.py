@@ -39,6 +39,28 @@ def strip(doc):
     return {k: v for k, v in doc.items() if k not in ("time_ms", "grid")}
 
 
+def tile_times(server) -> dict:
+    """Chart tiles over the bay at zooms 11 to 13, drawn (first ask) and from the cache."""
+    import math
+
+    def tile(lat, lon, z):
+        n = 2 ** z
+        return int((lon + 180) / 360 * n), int((1 - math.asinh(math.tan(math.radians(lat))) / math.pi) / 2 * n)
+
+    paths = []
+    for z in (11, 12, 13):
+        (x0, y0), (x1, y1) = tile(39.05, -76.62, z), tile(38.35, -76.0, z)
+        paths += [f"/tiles/chart/{z}/{x}/{y}.png?safety_depth=3" for x in range(x0, x1 + 1) for y in range(y0, y1 + 1)]
+    paths = paths[:120]
+    out = {"tiles": len(paths)}
+    for name in ("tile_drawn_ms", "tile_cached_ms"):
+        t0 = time.perf_counter()
+        for p in paths:
+            assert server.request("GET", p)[0] == 200
+        out[name] = round((time.perf_counter() - t0) * 1000 / len(paths), 2)
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--requests", type=int, default=500)
@@ -74,6 +96,7 @@ def main() -> None:
                 wrong += 1
         lat = sorted(a[3] * 1000 for a in answers)
         valid_n = sum(1 for a in answers if a[0] in VALID)
+        tiles = tile_times(server)
         result = {
             "requests": args.requests, "concurrency": args.concurrency, "valid": valid_n,
             "failed": failed, "wrong": wrong, "wall_s": round(wall, 2),
@@ -84,6 +107,7 @@ def main() -> None:
             "rss_after_grid_mib": round(rss_grid / 1024, 1), "rss_after_reference_mib": round(rss_warm / 1024, 1),
             "rss_end_mib": round(server.rss_kib() / 1024, 1),
             "jobs": server.json("GET", "/api/status")[1]["jobs"],
+            **tiles,
         }
     finally:
         server.stop()

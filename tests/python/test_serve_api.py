@@ -271,6 +271,7 @@ def test_a_client_that_goes_away_leaves_no_work_running(server):
         time.sleep(0.2)
     assert jobs["running"] == 0 and jobs["queued"] == 0, jobs
     assert jobs["failed"] == 0
+    print("jobs after the clients went away:", jobs)
 
 
 def test_concurrent_requests_are_answered_as_one_at_a_time(server):

@@ -39,6 +39,21 @@ impl Drop for Count<'_> {
     }
 }
 
+/// Counts a request abandoned when its future is dropped while it waits for a permit.
+struct Waiting<'a> {
+    jobs: &'a Jobs,
+    _queued: Count<'a>,
+    served: bool,
+}
+
+impl Drop for Waiting<'_> {
+    fn drop(&mut self) {
+        if !self.served {
+            self.jobs.abandoned.fetch_add(1, Ordering::SeqCst);
+        }
+    }
+}
+
 /// Marks the request abandoned when its future is dropped before the work's answer arrived.
 struct Abandon(Option<Arc<AtomicBool>>);
 
@@ -76,12 +91,14 @@ impl Jobs {
         let gone = Arc::new(AtomicBool::new(false));
         let mut abandon = Abandon(Some(gone.clone()));
         let permit = {
-            let _queued = Count::enter(&self.queued);
-            self.permits
-                .clone()
-                .acquire_owned()
-                .await
-                .map_err(|_| ApiError::unavailable("the server is stopping"))?
+            let mut waiting = Waiting {
+                jobs: self,
+                _queued: Count::enter(&self.queued),
+                served: false,
+            };
+            let permit = self.permits.clone().acquire_owned().await;
+            waiting.served = true;
+            permit.map_err(|_| ApiError::unavailable("the server is stopping"))?
         };
         let jobs = Arc::clone(self);
         let handle = tokio::task::spawn_blocking(move || {
@@ -153,6 +170,7 @@ mod tests {
         // The client goes away while its request waits for the permit.
         let _ = tokio::time::timeout(std::time::Duration::from_millis(50), waiting).await;
         assert_eq!(jobs.status()["queued"], 0);
+        assert_eq!(jobs.status()["abandoned"], 1);
         tx.send(()).unwrap();
         busy.await.unwrap().unwrap();
         assert_eq!(jobs.status()["done"], 1);
