@@ -5,7 +5,9 @@
 //! atomic). A group of files ([`AtomicFiles`]) is renamed only after every member was written,
 //! so a failure while writing any of them leaves none behind; and a rename that fails takes
 //! back those of the group already renamed, so that a group (the files of several routes) is
-//! in place whole or not at all.
+//! in place whole or not at all. A directory of files (a rosbag2 bag) joins a group the same
+//! way ([`AtomicFiles::write_dir`]): written whole into a temporary sibling directory, renamed
+//! into place with the rest.
 //!
 //! ```
 //! use std::io::Write;
@@ -19,7 +21,7 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use tempfile::NamedTempFile;
+use tempfile::{NamedTempFile, TempDir};
 
 /// An output file that could not be written: which, and why.
 #[derive(Debug, thiserror::Error)]
@@ -45,7 +47,53 @@ impl OutputError {
 /// [`commit`](Self::commit). Dropping the group without committing deletes the temporary files.
 #[derive(Debug, Default)]
 pub struct AtomicFiles {
-    pending: Vec<(NamedTempFile, PathBuf)>,
+    pending: Vec<(Pending, PathBuf)>,
+}
+
+/// A member of a group waiting to be renamed: a file or a whole directory.
+#[derive(Debug)]
+enum Pending {
+    File(NamedTempFile),
+    Dir(TempDir),
+}
+
+/// The directory `path` will live in (`.` for a bare name).
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// The temporary name's prefix for `path`: `.NAME.`.
+fn temp_prefix(path: &Path) -> Result<std::ffi::OsString, OutputError> {
+    let file_name = path.file_name().ok_or_else(|| {
+        OutputError::new(
+            path,
+            io::Error::new(io::ErrorKind::InvalidInput, "the path does not name a file"),
+        )
+    })?;
+    let mut prefix = std::ffi::OsString::from(".");
+    prefix.push(file_name);
+    prefix.push(".");
+    Ok(prefix)
+}
+
+/// Whether `path` may become a directory written whole: it does not exist, or is an empty
+/// directory.
+fn free_for_dir(path: &Path) -> io::Result<()> {
+    let taken = |why: &str| io::Error::new(io::ErrorKind::AlreadyExists, why.to_string());
+    match std::fs::read_dir(path) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        Ok(mut entries) => match entries.next() {
+            None => Ok(()),
+            Some(_) => Err(taken("a directory that is not empty has that name")),
+        },
+        Err(_) if path.exists() && !path.is_dir() => {
+            Err(taken("a file that is not a directory has that name"))
+        }
+        Err(e) => Err(e),
+    }
 }
 
 impl AtomicFiles {
@@ -86,19 +134,8 @@ impl AtomicFiles {
             write(&mut w).map_err(|e| OutputError::new(path, e))?;
             return w.flush().map_err(|e| OutputError::new(path, e));
         }
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        let file_name = path.file_name().ok_or_else(|| {
-            OutputError::new(
-                path,
-                io::Error::new(io::ErrorKind::InvalidInput, "the path does not name a file"),
-            )
-        })?;
-        let mut prefix = std::ffi::OsString::from(".");
-        prefix.push(file_name);
-        prefix.push(".");
+        let dir = parent_of(path);
+        let prefix = temp_prefix(path)?;
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
         // Temporary files are private (0600) by default; the finished file gets the mode any
@@ -119,7 +156,36 @@ impl AtomicFiles {
         tmp.as_file()
             .sync_all()
             .map_err(|e| OutputError::new(path, e))?;
-        self.pending.push((tmp, path.to_path_buf()));
+        self.pending.push((Pending::File(tmp), path.to_path_buf()));
+        Ok(())
+    }
+
+    /// Writes a directory of the group: `write` fills a new temporary directory beside `path`
+    /// (given its path), which [`commit`](Self::commit) renames to `path`.
+    ///
+    /// # Errors
+    /// [`OutputError`] naming `path` when `path` is a file or a directory that is not empty,
+    /// the temporary directory cannot be created (the parent is missing or not writable), or
+    /// `write` fails; the temporary directory is then removed with all it holds.
+    pub fn write_dir<F>(&mut self, path: &Path, write: F) -> Result<(), OutputError>
+    where
+        F: FnOnce(&Path) -> io::Result<()>,
+    {
+        free_for_dir(path).map_err(|e| OutputError::new(path, e))?;
+        let prefix = temp_prefix(path)?;
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".tmp");
+        // As for files: the finished directory gets the mode any new directory gets.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o777));
+        }
+        let tmp = builder
+            .tempdir_in(parent_of(path))
+            .map_err(|e| OutputError::new(path, e))?;
+        write(tmp.path()).map_err(|e| OutputError::new(path, e))?;
+        self.pending.push((Pending::Dir(tmp), path.to_path_buf()));
         Ok(())
     }
 
@@ -131,22 +197,48 @@ impl AtomicFiles {
     /// fails: then the files of the group already renamed are removed (a file they replaced
     /// is gone with them) and the temporary files not yet renamed are deleted.
     pub fn commit(self) -> Result<Vec<PathBuf>, OutputError> {
-        if let Some((_, path)) = self.pending.iter().find(|(_, p)| p.is_dir()) {
-            let why = io::Error::new(io::ErrorKind::IsADirectory, "a directory has that name");
-            return Err(OutputError::new(path, why));
-        }
-        let mut done = Vec::with_capacity(self.pending.len());
-        for (tmp, path) in self.pending {
-            if let Err(e) = tmp.persist(&path) {
-                for renamed in &done {
-                    // Best effort: the rename's error is the one to report.
-                    let _ = std::fs::remove_file(renamed);
-                }
-                return Err(OutputError::new(&path, e.error));
+        for (pending, path) in &self.pending {
+            let in_the_way = match pending {
+                Pending::File(_) => path.is_dir().then(|| {
+                    io::Error::new(io::ErrorKind::IsADirectory, "a directory has that name")
+                }),
+                Pending::Dir(_) => free_for_dir(path).err(),
+            };
+            if let Some(why) = in_the_way {
+                return Err(OutputError::new(path, why));
             }
-            done.push(path);
         }
-        Ok(done)
+        let mut done: Vec<(PathBuf, bool)> = Vec::with_capacity(self.pending.len());
+        for (pending, path) in self.pending {
+            let is_dir = matches!(pending, Pending::Dir(_));
+            if let Err(e) = persist(pending, &path) {
+                for (renamed, was_dir) in &done {
+                    // Best effort: the rename's error is the one to report.
+                    let _ = if *was_dir {
+                        std::fs::remove_dir_all(renamed)
+                    } else {
+                        std::fs::remove_file(renamed)
+                    };
+                }
+                return Err(OutputError::new(&path, e));
+            }
+            done.push((path, is_dir));
+        }
+        Ok(done.into_iter().map(|(p, _)| p).collect())
+    }
+}
+
+/// Renames one member of a group to `path`; a directory that cannot be renamed is removed
+/// (when its [`TempDir`] is dropped).
+fn persist(pending: Pending, path: &Path) -> io::Result<()> {
+    match pending {
+        Pending::File(tmp) => tmp.persist(path).map(|_| ()).map_err(|e| e.error),
+        Pending::Dir(tmp) => {
+            // An empty directory in the way is replaced by the rename (checked before).
+            std::fs::rename(tmp.path(), path)?;
+            let _ = tmp.keep();
+            Ok(())
+        }
     }
 }
 
@@ -277,5 +369,48 @@ mod tests {
         assert!(err
             .to_string()
             .starts_with("cannot write /nonexistent-dir-encroute/x.png"));
+    }
+
+    #[test]
+    fn a_directory_is_written_whole_or_not_at_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let bag = dir.path().join("bag");
+        let mut files = AtomicFiles::new();
+        files
+            .write_dir(&bag, |d| std::fs::write(d.join("metadata.yaml"), b"x"))
+            .unwrap();
+        assert!(!bag.exists());
+        files.commit().unwrap();
+        assert_eq!(names(&bag), ["metadata.yaml"]);
+        assert_eq!(names(dir.path()), ["bag"]);
+
+        // Not empty now: refused, nothing new left.
+        let mut files = AtomicFiles::new();
+        let err = files.write_dir(&bag, |_| Ok(())).unwrap_err();
+        assert!(err.to_string().contains("not empty"), "{err}");
+        // A failing writer leaves no temporary directory.
+        let other = dir.path().join("other");
+        let err = files
+            .write_dir(&other, |d| {
+                std::fs::write(d.join("half"), b"x")?;
+                Err(io::Error::other("disk full"))
+            })
+            .unwrap_err();
+        assert!(err.to_string().contains("other"), "{err}");
+        drop(files);
+        assert_eq!(names(dir.path()), ["bag"]);
+    }
+
+    #[test]
+    fn an_empty_directory_is_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let bag = dir.path().join("bag");
+        std::fs::create_dir(&bag).unwrap();
+        let mut files = AtomicFiles::new();
+        files
+            .write_dir(&bag, |d| std::fs::write(d.join("a"), b"1"))
+            .unwrap();
+        files.commit().unwrap();
+        assert_eq!(names(&bag), ["a"]);
     }
 }
