@@ -1,6 +1,7 @@
 //! Every writer, each in a format that a reader we did not write accepts. Routes: GeoJSON
 //! (RFC 7946, [`geojson`]), GPX 1.1 ([`gpx`]), RTZ 1.0 for ECDIS (IEC 61174, [`rtz`]), MCAP for
-//! Foxglove ([`mod@mcap`]) and a PNG picture of the chart with the route ([`mod@png`]). Charts:
+//! Foxglove ([`mod@mcap`]), a rosbag2 bag of standard ROS 2 messages with the grid
+//! ([`ros2`]) and a PNG picture of the chart with the route ([`mod@png`]). Charts:
 //! their features as GeoJSON, streamed ([`features_geojson`], whose geometry writer the route
 //! exports' dangers use too). Grids: NumPy arrays with a JSON sidecar ([`grid_npy`], on the
 //! `.npy` format writer [`npy`]) and a PNG ([`grid_png`], encoded as the route picture is).
@@ -51,6 +52,7 @@ pub mod mcap;
 pub mod npy;
 pub mod png;
 mod png_encode;
+pub mod ros2;
 pub mod rtz;
 
 /// What every export says about the route besides its geometry.
