@@ -174,6 +174,7 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
         rtz: Some(rtz),
         mcap: Some(mcap),
         png: Some(png),
+        ros2: None,
     }
     .add_to(&mut files, &env, route, &meta, ctx)?;
     files

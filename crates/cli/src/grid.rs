@@ -8,6 +8,7 @@ use std::time::Instant;
 use clap::Args;
 use encroute::export::grid_npy::write_npy;
 use encroute::export::grid_png::{auto_scale, write_grid_png};
+use encroute::export::ros2::{add_bag, Ros2Bag};
 use encroute::fault::Classify;
 use encroute::grid::{Frame, GridError, NavGrid};
 use encroute::output::AtomicFiles;
@@ -15,6 +16,7 @@ use serde_json::{json, Value};
 
 use crate::common::{millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use crate::ros2_args::Ros2Args;
 use crate::zone_args::{zones_json, zones_text, ZoneArgs};
 use encroute::numbers::thousands;
 
@@ -25,11 +27,16 @@ use encroute::numbers::thousands;
 the paper's safety weight, inf where blocked), both shaped (rows, columns) with row 0 at the
 north edge, and PREFIX.json with the geo-transform (frame, corners, cell size, projection).
 
+--ros2-bag DIR writes a rosbag2 bag with /grid (nav_msgs/msg/OccupancyGrid in a local ENU
+frame at --ros2-origin, default the centre of the grid's projection): 0 free, 100 blocked, -1
+outside the charts' coverage, a free cell of safety weight w > 1 round(99 ln w / ln 65).
+
 Examples:
   plan grid tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2.5 --png bay.png
   plan grid tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2.5 --ukc 0.5 --clearance 30 --cell 25 --npy bay
   plan grid tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --draft 3 --cell-deg 0.001
-  plan grid tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2 --bbox 38.9,-76.5,39.0,-76.35")]
+  plan grid tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2 --bbox 38.9,-76.5,39.0,-76.35
+  plan grid tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2.5 --ukc 0.5 --cell 50 --ros2-bag bay_grid")]
 pub struct GridCmdArgs {
     #[command(flatten)]
     charts: ChartArgs,
@@ -50,6 +57,8 @@ pub struct GridCmdArgs {
     /// Write PREFIX.blocked.npy, PREFIX.weights.npy and PREFIX.json (see below).
     #[arg(long, value_name = "PREFIX")]
     npy: Option<PathBuf>,
+    #[command(flatten)]
+    ros2: Ros2Args,
     /// Print the summary as one JSON object.
     #[arg(long)]
     json: bool,
@@ -108,6 +117,14 @@ pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
     }
     if let Some(prefix) = &args.npy {
         write_npy(&mut files, prefix, &grid).or_exit(Exit::Output)?;
+    }
+    if let Some((dir, options)) = args.ros2.bag() {
+        let bag = Ros2Bag {
+            route: None,
+            grid: Some(&grid),
+            options: &options,
+        };
+        add_bag(&mut files, &dir, &bag).or_exit(Exit::Output)?;
     }
     let written = files.commit().or_exit(Exit::Output)?;
 

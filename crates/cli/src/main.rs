@@ -33,6 +33,7 @@ mod info;
 mod multi_route;
 mod outputs;
 mod portfolio_info;
+mod ros2_args;
 mod route;
 mod rules;
 mod voyage;

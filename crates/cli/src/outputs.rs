@@ -1,9 +1,10 @@
-//! The files `plan route` writes for a route (GeoJSON, GPX, RTZ, MCAP, PNG), and their
+//! The files `plan route` writes for a route (GeoJSON, GPX, RTZ, MCAP, PNG, a ROS 2 bag), and their
 //! numbered names when one run writes several routes (`bay.geojson` → `bay-1.geojson`, …).
 //! Every file of a run goes into one [`AtomicFiles`] group: all are in place or none is.
 
 use std::path::{Path, PathBuf};
 
+use encroute::export::ros2::{add_bag, Ros2Bag, Ros2Options};
 use encroute::export::{geojson, gpx, mcap, png, rtz, RouteMeta};
 use encroute::facade::Environment;
 use encroute::output::AtomicFiles;
@@ -26,6 +27,8 @@ pub struct Outputs {
     pub mcap: Option<PathBuf>,
     /// PNG.
     pub png: Option<PathBuf>,
+    /// A rosbag2 bag (a directory) and how it is framed.
+    pub ros2: Option<(PathBuf, Ros2Options)>,
 }
 
 impl Outputs {
@@ -37,6 +40,7 @@ impl Outputs {
             rtz: args.rtz.clone(),
             mcap: args.mcap.clone(),
             png: args.png.clone(),
+            ros2: args.ros2.bag(),
         }
     }
 
@@ -50,6 +54,10 @@ impl Outputs {
             rtz: number(&self.rtz),
             mcap: number(&self.mcap),
             png: number(&self.png),
+            ros2: self
+                .ros2
+                .as_ref()
+                .map(|(dir, o)| (numbered_path(dir, n), o.clone())),
         }
     }
 
@@ -105,6 +113,15 @@ impl Outputs {
                 })
                 .or_exit(Exit::Output)?;
         }
+        if let Some((dir, options)) = &self.ros2 {
+            let _spinner = ctx.spinner("writing the ROS 2 bag");
+            let bag = Ros2Bag {
+                route: Some(route),
+                grid: Some(env.grid()),
+                options,
+            };
+            add_bag(files, dir, &bag).or_exit(Exit::Output)?;
+        }
         Ok(())
     }
 
@@ -140,11 +157,12 @@ impl Outputs {
         Ok(())
     }
 
-    /// Only the files drawn on a grid (MCAP, PNG).
+    /// Only the files drawn on a grid (MCAP, PNG, the ROS 2 bag).
     pub fn drawn(&self) -> Self {
         Self {
             mcap: self.mcap.clone(),
             png: self.png.clone(),
+            ros2: self.ros2.clone(),
             ..Self::default()
         }
     }
@@ -195,6 +213,12 @@ mod tests {
         assert_eq!(two.geojson.as_deref(), Some(Path::new("r-2.geojson")));
         assert_eq!(two.png.as_deref(), Some(Path::new("r-2.png")));
         assert!(two.gpx.is_none() && two.rtz.is_none() && two.mcap.is_none());
+        let bag = Outputs {
+            ros2: Some(("out/bay".into(), Ros2Options::default())),
+            ..Outputs::default()
+        };
+        let bag = bag.numbered(3).drawn().ros2.unwrap().0;
+        assert_eq!(bag, Path::new("out/bay-3"));
         let drawn = o.drawn();
         assert!(drawn.geojson.is_none() && drawn.png.is_some());
     }

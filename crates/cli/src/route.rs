@@ -1,5 +1,5 @@
 //! `plan route`: one route from `--from` to `--to` for a vessel, printed as text or JSON and
-//! written as GeoJSON, GPX, RTZ, MCAP and PNG on request (all files or none). Several `--from`
+//! written as GeoJSON, GPX, RTZ, MCAP, PNG and a ROS 2 bag on request (all files or none). Several `--from`
 //! are planned by [`crate::multi_route`], a grid that follows the charts by
 //! [`crate::voyage`].
 
@@ -25,6 +25,7 @@ use serde_json::{json, Value};
 use crate::common::{metres, millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::outputs::Outputs;
+use crate::ros2_args::Ros2Args;
 use crate::zone_args::{zones_json, zones_text, ZoneArgs};
 use encroute::numbers::thousands;
 
@@ -54,7 +55,8 @@ Examples:
   plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --to 38.410,-76.349 --draft 2.5 --ukc 0.5
   plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from \"38°59.4'N 76°22.2'W\" --to \"38°24.6'N 76°20.9'W\" --draft 2.5 --out bay.geojson --gpx bay.gpx --png bay.png
   plan route tests/data/noaa/US5AK5SI/US5AK5SI.000 tests/data/noaa/US5AK5SJ/US5AK5SJ.000 --from 59.585,-151.420 --to 59.610,-151.255 --draft 2 --cell 25 --json
-  plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --from 38.700,-76.420 --to 38.410,-76.349 --draft 2.5 --cell 50 --algorithm fast --out bay.geojson")]
+  plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --from 38.700,-76.420 --to 38.410,-76.349 --draft 2.5 --cell 50 --algorithm fast --out bay.geojson
+  plan route tests/data/noaa/US4MD81M/US4MD81M.000 --from 38.990,-76.370 --to 38.410,-76.349 --draft 2.5 --ukc 0.5 --cell 50 --ros2-bag bay_bag --stamp 2026-12-20T21:00:00Z")]
 pub struct RouteArgs {
     #[command(flatten)]
     pub charts: ChartArgs,
@@ -98,6 +100,8 @@ pub struct RouteArgs {
     /// Draw the chart, the blocked and risky cells, the grid path and the route to a PNG.
     #[arg(long, value_name = "FILE")]
     pub png: Option<PathBuf>,
+    #[command(flatten)]
+    pub ros2: Ros2Args,
     /// The route's name in the files (default: from the endpoints; with several --from,
     /// numbered: TEXT 1, TEXT 2, ...).
     #[arg(long, value_name = "TEXT")]
