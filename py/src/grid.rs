@@ -640,6 +640,25 @@ impl Grid {
         self.vessel.clone().map(|profile| Vessel { profile })
     }
 
+    /// Writes a rosbag2 bag (MCAP, CDR) to the directory `dir` (new or empty) with `/grid`
+    /// (nav_msgs/msg/OccupancyGrid in a local ENU frame named `frame_id`, at `origin`
+    /// `(lat, lon)`, default the centre of the grid's projection); with `tf_parent`,
+    /// `/tf_static` from that frame to the ENU frame (identity). `stamp`: seconds since 1970 or
+    /// RFC 3339 (default now). A grid in degrees is refused (`ExportError`).
+    #[pyo3(signature = (dir, *, frame_id = "map".to_string(), origin = None, stamp = None, tf_parent = None))]
+    fn write_ros2_bag<'py>(
+        &self,
+        py: Python<'py>,
+        dir: std::path::PathBuf,
+        frame_id: String,
+        origin: Option<(f64, f64)>,
+        stamp: Option<Bound<'py, PyAny>>,
+        tf_parent: Option<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let options = crate::ros2::options(frame_id, origin, stamp.as_ref(), tf_parent)?;
+        crate::ros2::write(py, dir, None, Some(Arc::clone(&self.grid)), options)
+    }
+
     /// The `(row, col)` of the cell holding a position, or `None` outside the grid.
     fn cell_of(&self, lat: f64, lon: f64) -> Option<(u32, u32)> {
         self.grid

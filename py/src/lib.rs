@@ -24,6 +24,7 @@ mod field;
 mod grid;
 mod grid_state;
 mod portfolio;
+mod ros2;
 mod route;
 mod zones;
 

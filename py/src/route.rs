@@ -336,6 +336,27 @@ impl Route {
             .mcap(py, grid, self.chart_or_empty(), path, name)
     }
 
+    /// Writes a rosbag2 bag (MCAP, CDR) to the directory `dir` (new or empty): `/route`
+    /// (nav_msgs/msg/Path in a local ENU frame named `frame_id`, at `origin` `(lat, lon)`,
+    /// default the route's start), `/route/geo` (geographic_msgs/msg/GeoPath) and `/grid`
+    /// (nav_msgs/msg/OccupancyGrid); with `tf_parent`, `/tf_static` from that frame to the
+    /// ENU frame (identity). `stamp`: seconds since 1970 or RFC 3339 (default now). Returns
+    /// the origin, the topics and where the grid lies.
+    #[pyo3(signature = (dir, *, frame_id = "map".to_string(), origin = None, stamp = None, tf_parent = None))]
+    fn write_ros2_bag<'py>(
+        &self,
+        py: Python<'py>,
+        dir: PathBuf,
+        frame_id: String,
+        origin: Option<(f64, f64)>,
+        stamp: Option<Bound<'py, PyAny>>,
+        tf_parent: Option<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let options = crate::ros2::options(frame_id, origin, stamp.as_ref(), tf_parent)?;
+        let grid = Arc::clone(&self.grid);
+        crate::ros2::write(py, dir, Some(Arc::clone(&self.route)), Some(grid), options)
+    }
+
     /// Writes a PNG picture of the chart, the grid and the route (`size`: the map's longer
     /// side in pixels).
     #[pyo3(signature = (path, name = "encroute route", *, size = 1400))]
