@@ -2,7 +2,8 @@
 //!
 //! The facade over the workspace: the decoder ([`s57`]), the navigability grid ([`grid`]) and
 //! the planner ([`planner`]), plus every writer in [`export`]: routes as GeoJSON, GPX, RTZ,
-//! MCAP and PNG, chart features as GeoJSON ([`export::features_geojson`]), grids as NumPy
+//! MCAP and PNG, routes and grids as rosbag2 bags of standard ROS 2 messages
+//! ([`export::ros2`]), chart features as GeoJSON ([`export::features_geojson`]), grids as NumPy
 //! arrays ([`export::npy`], [`export::grid_npy`]) and as PNG ([`export::grid_png`]); positions
 //! as mariners write them ([`coords`]), and output files that are never left half-written
 //! ([`output`]). Routes from elsewhere (GeoJSON, GPX, RTZ) are read into the route check's
