@@ -157,6 +157,11 @@ impl Outputs {
         Ok(())
     }
 
+    /// Whether any file is drawn on a grid (MCAP, PNG, the ROS 2 bag).
+    pub fn needs_grid(&self) -> bool {
+        self.mcap.is_some() || self.png.is_some() || self.ros2.is_some()
+    }
+
     /// Only the files drawn on a grid (MCAP, PNG, the ROS 2 bag).
     pub fn drawn(&self) -> Self {
         Self {
@@ -217,6 +222,7 @@ mod tests {
             ros2: Some(("out/bay".into(), Ros2Options::default())),
             ..Outputs::default()
         };
+        assert!(bag.needs_grid() && !Outputs::default().needs_grid());
         let bag = bag.numbered(3).drawn().ros2.unwrap().0;
         assert_eq!(bag, Path::new("out/bay-3"));
         let drawn = o.drawn();

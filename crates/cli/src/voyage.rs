@@ -243,8 +243,8 @@ fn summary(route: &PortfolioRoute, elapsed: std::time::Duration) -> String {
     )
 }
 
-/// Writes the files of `outputs` into `files`: PNG and MCAP on an overview grid of the
-/// route's box, then GeoJSON, GPX and RTZ from the route.
+/// Writes the files of `outputs` into `files`: PNG, MCAP and the ROS 2 bag on an overview grid
+/// of the route's box, then GeoJSON, GPX and RTZ from the route.
 fn add_to(
     files: &mut AtomicFiles,
     outputs: &Outputs,
@@ -253,7 +253,7 @@ fn add_to(
     meta: &RouteMeta,
     ctx: &Context,
 ) -> Result<(), Failure> {
-    if outputs.png.is_some() || outputs.mcap.is_some() {
+    if outputs.needs_grid() {
         let overview = {
             let _spinner = ctx.spinner("building the overview grid");
             env.overview(route).map_err(failure)?

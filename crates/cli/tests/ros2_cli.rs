@@ -68,6 +68,34 @@ fn plan_route_writes_a_bag() {
 }
 
 #[test]
+fn a_route_that_follows_the_charts_writes_its_bag_on_the_overview_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let bag = dir.path().join("voyage");
+    let args = [
+        "route",
+        MD,
+        "--from",
+        "38.990,-76.370",
+        "--to",
+        "38.410,-76.349",
+        "--draft",
+        "2.5",
+        "--ros2-bag",
+        s(&bag),
+        "-q",
+    ];
+    ok(&args);
+    let yaml = std::fs::read_to_string(bag.join("metadata.yaml")).unwrap();
+    assert!(
+        yaml.contains(
+            "  message_count: 3
+"
+        ),
+        "{yaml}"
+    );
+}
+
+#[test]
 fn plan_grid_writes_a_bag_of_the_grid() {
     let dir = tempfile::tempdir().unwrap();
     let bag = dir.path().join("grid");
