@@ -645,17 +645,18 @@ impl Grid {
     /// `(lat, lon)`, default the centre of the grid's projection); with `tf_parent`,
     /// `/tf_static` from that frame to the ENU frame (identity). `stamp`: seconds since 1970 or
     /// RFC 3339 (default now). A grid in degrees is refused (`ExportError`).
-    #[pyo3(signature = (dir, *, frame_id = "map".to_string(), origin = None, stamp = None, tf_parent = None))]
+    #[pyo3(signature = (dir, *, frame_id = "map", origin = None, stamp = None, tf_parent = None))]
     fn write_ros2_bag<'py>(
         &self,
         py: Python<'py>,
         dir: std::path::PathBuf,
-        frame_id: String,
+        frame_id: &str,
         origin: Option<(f64, f64)>,
         stamp: Option<Bound<'py, PyAny>>,
         tf_parent: Option<String>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let options = crate::ros2::options(frame_id, origin, stamp.as_ref(), tf_parent)?;
+        let options =
+            crate::ros2::options(frame_id.to_string(), origin, stamp.as_ref(), tf_parent)?;
         crate::ros2::write(py, dir, None, Some(Arc::clone(&self.grid)), options)
     }
 

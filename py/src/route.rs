@@ -342,17 +342,18 @@ impl Route {
     /// (nav_msgs/msg/OccupancyGrid); with `tf_parent`, `/tf_static` from that frame to the
     /// ENU frame (identity). `stamp`: seconds since 1970 or RFC 3339 (default now). Returns
     /// the origin, the topics and where the grid lies.
-    #[pyo3(signature = (dir, *, frame_id = "map".to_string(), origin = None, stamp = None, tf_parent = None))]
+    #[pyo3(signature = (dir, *, frame_id = "map", origin = None, stamp = None, tf_parent = None))]
     fn write_ros2_bag<'py>(
         &self,
         py: Python<'py>,
         dir: PathBuf,
-        frame_id: String,
+        frame_id: &str,
         origin: Option<(f64, f64)>,
         stamp: Option<Bound<'py, PyAny>>,
         tf_parent: Option<String>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let options = crate::ros2::options(frame_id, origin, stamp.as_ref(), tf_parent)?;
+        let options =
+            crate::ros2::options(frame_id.to_string(), origin, stamp.as_ref(), tf_parent)?;
         let grid = Arc::clone(&self.grid);
         crate::ros2::write(py, dir, Some(Arc::clone(&self.route)), Some(grid), options)
     }

@@ -191,6 +191,9 @@ impl Ros2Bag<'_> {
     /// [`io::ErrorKind::InvalidInput`] for a bad origin, a frame name that is empty or the
     /// same as the parent's, a route that is not a WGS-84 line, or a grid in degrees.
     pub fn topics(&self) -> io::Result<(Vec<Topic>, BagSummary)> {
+        if let Some(grid) = self.grid {
+            occupancy::metric_cell(grid)?;
+        }
         let origin = self.origin()?;
         self.check_frames()?;
         let enu = Enu::new(origin);

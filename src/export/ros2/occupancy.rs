@@ -101,11 +101,11 @@ fn lattice(grid: &NavGrid, enu: &Enu, k: u32) -> Vec<Pair> {
     out
 }
 
-/// The grid's placement in `enu` (see the [module docs](self)).
+/// The side of the grid's square cells in metres.
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidInput`] for a grid in degrees, or one without cells.
-pub fn place(grid: &NavGrid, enu: &Enu) -> io::Result<Placement> {
+pub fn metric_cell(grid: &NavGrid) -> io::Result<f64> {
     let Frame::Metric { size, .. } = *grid.frame() else {
         let (w, h) = grid.cell_size_m();
         return Err(super::super::invalid(format!(
@@ -115,6 +115,15 @@ pub fn place(grid: &NavGrid, enu: &Enu) -> io::Result<Placement> {
     if grid.is_empty() {
         return Err(super::super::invalid("the grid has no cells"));
     }
+    Ok(size)
+}
+
+/// The grid's placement in `enu` (see the [module docs](self)).
+///
+/// # Errors
+/// [`io::ErrorKind::InvalidInput`] for a grid in degrees, or one without cells.
+pub fn place(grid: &NavGrid, enu: &Enu) -> io::Result<Placement> {
+    let size = metric_cell(grid)?;
     let fit = lattice(grid, enu, FIT_POINTS);
     let n = fit.len() as f64;
     let mean = |f: &dyn Fn(&Pair) -> f64| fit.iter().map(f).sum::<f64>() / n;
