@@ -84,8 +84,12 @@ def main() -> None:
             return p, status, doc, time.perf_counter() - start
 
         t0 = time.perf_counter()
+        answers, rss_rounds = [], []
+        fifth = max(1, len(asks) // 5)
         with concurrent.futures.ThreadPoolExecutor(args.concurrency) as pool:
-            answers = list(pool.map(one, asks))
+            for k in range(0, len(asks), fifth):
+                answers += list(pool.map(one, asks[k:k + fifth]))
+                rss_rounds.append(round(server.rss_kib() / 1024, 1))
         wall = time.perf_counter() - t0
         wrong = failed = 0
         for p, status, doc, _ in answers:
@@ -105,6 +109,7 @@ def main() -> None:
             "p95_ms": round(lat[int(0.95 * (len(lat) - 1))], 1),
             "max_ms": round(lat[-1], 1), "grid_build_s": round(grid_s, 2),
             "rss_after_grid_mib": round(rss_grid / 1024, 1), "rss_after_reference_mib": round(rss_warm / 1024, 1),
+            "rss_by_fifth_mib": rss_rounds,
             "rss_end_mib": round(server.rss_kib() / 1024, 1),
             "jobs": server.json("GET", "/api/status")[1]["jobs"],
             **tiles,
