@@ -28,8 +28,7 @@ use crate::common::{millis, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::outputs::Outputs;
 use crate::route::{
-    check_text_of, environment, plan_failure, refuse_unclean, route_doc, route_name, route_text,
-    RouteArgs,
+    check_text_of, environment, plan_failure, refuse_unclean, route_doc, route_text, RouteArgs,
 };
 use crate::zone_args::zones_text;
 
@@ -228,7 +227,7 @@ pub fn finish(
     let report = RouteReport::of(&route).with_check_if(check.as_ref());
     let name = match &args.name {
         Some(name) => format!("{name} {}", i + 1),
-        None => route_name(from, args.endpoints.to),
+        None => encroute::export::route_name(from, args.endpoints.to),
     };
     let meta = RouteMeta::new(name).with_report(report.clone());
     Ok(Planned {

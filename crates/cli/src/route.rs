@@ -16,7 +16,7 @@ use encroute::coords::{format_dm, position_arg};
 use encroute::export::{waypoint_name, RouteMeta};
 use encroute::facade::Environment;
 use encroute::fault::Classify;
-use encroute::grid::{GridError, NavGrid, VesselProfile};
+use encroute::grid::{GridError, NavGrid};
 use encroute::planner::{Algorithm, PlanError, PlanOptions, Route};
 use encroute::report::RouteReport;
 use encroute::s57::LonLat;
@@ -253,19 +253,9 @@ pub fn planner_failure(p: PlanError, charts_extent: Option<String>) -> Failure {
     )
 }
 
-/// The default name of a route: its endpoints.
-pub fn route_name(from: LonLat, to: LonLat) -> String {
-    encroute::export::route_name(from, to)
-}
-
 /// The grid in JSON: shape and cell size.
 pub fn grid_json(env: &Environment) -> Value {
-    grid_json_of(env.grid(), env.vessel())
-}
-
-/// A grid built for `vessel` in JSON ([`encroute::grid_info::grid_json`]).
-pub fn grid_json_of(g: &NavGrid, vessel: &VesselProfile) -> Value {
-    encroute::grid_info::grid_json(g, vessel)
+    encroute::grid_info::grid_json(env.grid(), env.vessel())
 }
 
 /// The route as `--json` prints it, with its check (`--check`) and the zones given.
@@ -440,8 +430,12 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     };
     refuse_unclean(args, check.as_ref(), ctx)?;
     let report = RouteReport::of(&route).with_check_if(check.as_ref());
-    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
-        .with_report(report.clone());
+    let meta = RouteMeta::new(
+        args.name
+            .clone()
+            .unwrap_or_else(|| encroute::export::route_name(from, to)),
+    )
+    .with_report(report.clone());
     let written = Outputs::of(args).write(&env, &route, &meta, ctx)?;
 
     let stdout = std::io::stdout();

@@ -26,8 +26,8 @@ use crate::multi_route::{
 };
 use crate::outputs::Outputs;
 use crate::route::{
-    grid_failure, planner_failure, print_check, refuse_unclean, route_name, route_text,
-    with_check_json, with_zones_json, RouteArgs,
+    grid_failure, planner_failure, print_check, refuse_unclean, route_text, with_check_json,
+    with_zones_json, RouteArgs,
 };
 use crate::zone_args::zones_text;
 use encroute::numbers::thousands;
@@ -76,8 +76,12 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
     refuse_unclean(args, check.as_ref(), ctx)?;
     let flat = route.to_route();
     let report = RouteReport::of(&flat).with_check_if(check.as_ref());
-    let meta = RouteMeta::new(args.name.clone().unwrap_or_else(|| route_name(from, to)))
-        .with_report(report.clone());
+    let meta = RouteMeta::new(
+        args.name
+            .clone()
+            .unwrap_or_else(|| encroute::export::route_name(from, to)),
+    )
+    .with_report(report.clone());
     let mut files = AtomicFiles::new();
     add_to(&mut files, &Outputs::of(args), &env, &route, &meta, ctx)?;
     let written = files.commit().or_exit(Exit::Output)?;

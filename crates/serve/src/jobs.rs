@@ -4,7 +4,7 @@
 //! grid within the memory limit, one search on it), so nothing runs on after its client
 //! forever. A panic in the work is a 500, never the end of the server.
 
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use serde_json::{json, Value};
@@ -54,17 +54,6 @@ impl Drop for Waiting<'_> {
     }
 }
 
-/// Marks the request abandoned when its future is dropped before the work's answer arrived.
-struct Abandon(Option<Arc<AtomicBool>>);
-
-impl Drop for Abandon {
-    fn drop(&mut self) {
-        if let Some(flag) = self.0.take() {
-            flag.store(true, Ordering::SeqCst);
-        }
-    }
-}
-
 impl Jobs {
     /// At most `permits` pieces of work at once (at least one).
     pub fn new(permits: usize) -> Arc<Self> {
@@ -88,8 +77,6 @@ impl Jobs {
         T: Send + 'static,
         F: FnOnce() -> Result<T, ApiError> + Send + 'static,
     {
-        let gone = Arc::new(AtomicBool::new(false));
-        let mut abandon = Abandon(Some(gone.clone()));
         let permit = {
             let mut waiting = Waiting {
                 jobs: self,
@@ -103,18 +90,12 @@ impl Jobs {
         let jobs = Arc::clone(self);
         let handle = tokio::task::spawn_blocking(move || {
             let _permit = permit;
-            if gone.load(Ordering::SeqCst) {
-                jobs.abandoned.fetch_add(1, Ordering::SeqCst);
-                return Err(ApiError::unavailable("the client went away"));
-            }
             let _running = Count::enter(&jobs.running);
             let out = work();
             jobs.done.fetch_add(1, Ordering::SeqCst);
             out
         });
-        let out = handle.await;
-        abandon.0 = None;
-        out.unwrap_or_else(|_| {
+        handle.await.unwrap_or_else(|_| {
             self.failed.fetch_add(1, Ordering::SeqCst);
             Err(ApiError::internal(
                 "internal error (a bug in encroute; please report it with the request)",

@@ -2,7 +2,9 @@
 //! map from a tile's key to its PNG bytes, the least recently used dropped first.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
+
+use axum::body::Bytes;
 
 /// What a tile is of: the chart shaded for a safety depth, or a grid's overlay.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -14,7 +16,7 @@ pub enum TileKey {
 }
 
 /// A tile's PNG bytes and when it was last used (the cache's clock).
-type Held = (u64, Arc<Vec<u8>>);
+type Held = (u64, Bytes);
 
 /// The cache, holding at most `capacity` tiles.
 #[derive(Debug)]
@@ -33,7 +35,7 @@ impl TileCache {
     }
 
     /// The tile, if cached.
-    pub fn get(&self, key: &TileKey) -> Option<Arc<Vec<u8>>> {
+    pub fn get(&self, key: &TileKey) -> Option<Bytes> {
         let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
         let (clock, map) = &mut *guard;
         *clock += 1;
@@ -45,7 +47,7 @@ impl TileCache {
     }
 
     /// Keeps `png` for `key`, dropping the least recently used eighth when full.
-    pub fn put(&self, key: TileKey, png: Arc<Vec<u8>>) {
+    pub fn put(&self, key: TileKey, png: Bytes) {
         let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
         let (clock, map) = &mut *guard;
         *clock += 1;
@@ -78,7 +80,7 @@ mod tests {
     fn the_cache_stays_bounded_and_keeps_the_recent_tiles() {
         let c = TileCache::new(16);
         for i in 0..100u32 {
-            c.put(TileKey::Chart(0, 5, i, 0), Arc::new(vec![i as u8]));
+            c.put(TileKey::Chart(0, 5, i, 0), Bytes::from(vec![i as u8]));
             assert!(c.len() <= 16);
         }
         assert_eq!(c.get(&TileKey::Chart(0, 5, 99, 0)).unwrap()[0], 99);

@@ -108,15 +108,7 @@ fn pose(w: &mut CdrWriter, p: &Pose) {
 /// # Errors
 /// [`io::ErrorKind::InvalidInput`] for more than `u32::MAX` poses.
 pub fn path(h: &Header, poses: &[Pose]) -> io::Result<Vec<u8>> {
-    let mut w = CdrWriter::new();
-    header(&mut w, h);
-    w.sequence_len(poses.len())
-        .map_err(|n| too_long("the path", n))?;
-    for p in poses {
-        header(&mut w, h);
-        pose(&mut w, p);
-    }
-    Ok(w.into_bytes())
+    stamped(h, poses, pose)
 }
 
 /// A `geographic_msgs/msg/GeoPath`: every pose stamped with `h`.
@@ -124,18 +116,26 @@ pub fn path(h: &Header, poses: &[Pose]) -> io::Result<Vec<u8>> {
 /// # Errors
 /// [`io::ErrorKind::InvalidInput`] for more than `u32::MAX` poses.
 pub fn geo_path(h: &Header, poses: &[GeoPose]) -> io::Result<Vec<u8>> {
-    let mut w = CdrWriter::new();
-    header(&mut w, h);
-    w.sequence_len(poses.len())
-        .map_err(|n| too_long("the path", n))?;
-    for p in poses {
-        header(&mut w, h);
+    stamped(h, poses, |w, p| {
         for v in [p.latitude, p.longitude, p.altitude]
             .into_iter()
             .chain(p.orientation)
         {
             w.f64(v);
         }
+    })
+}
+
+/// A message of a header and a sequence of stamped poses (Path, GeoPath): every pose's header
+/// is `h`, its body written by `body`.
+fn stamped<P>(h: &Header, poses: &[P], body: impl Fn(&mut CdrWriter, &P)) -> io::Result<Vec<u8>> {
+    let mut w = CdrWriter::new();
+    header(&mut w, h);
+    w.sequence_len(poses.len())
+        .map_err(|n| too_long("the path", n))?;
+    for p in poses {
+        header(&mut w, h);
+        body(&mut w, p);
     }
     Ok(w.into_bytes())
 }

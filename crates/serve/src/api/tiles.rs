@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use axum::body::Bytes;
 use axum::extract::{Path, RawQuery, State};
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
@@ -73,7 +74,7 @@ where
             let png = s
                 .jobs
                 .run(move || {
-                    draw(&state).map(Arc::new).map_err(|e| {
+                    draw(&state).map(Bytes::from).map_err(|e| {
                         ApiError::classified(encroute::fault::Fault::Grid, e.to_string())
                     })
                 })
@@ -87,7 +88,7 @@ where
             (header::CONTENT_TYPE, "image/png"),
             (header::CACHE_CONTROL, "max-age=3600"),
         ],
-        png.as_ref().clone(),
+        png,
     )
         .into_response())
 }
