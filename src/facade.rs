@@ -387,6 +387,17 @@ impl Environment {
         Planner::new(&self.grid)
     }
 
+    /// What [`crate::batch::plan_each`] plans many pairs on: this grid, checked against this
+    /// chart for this vessel.
+    pub fn target(&self) -> crate::batch::Target<'_> {
+        crate::batch::Target {
+            grid: &self.grid,
+            charts: vec![&self.chart],
+            vessel: Some(&self.vessel),
+            landmarks: None,
+        }
+    }
+
     /// Plans one route from `from` to `to` (see [`Planner::plan`]).
     ///
     /// # Errors

@@ -57,6 +57,21 @@ impl Fault {
             Fault::Output => 6,
         }
     }
+
+    /// The kind's name in machine-readable answers (`plan serve`'s error bodies, `plan
+    /// batch`'s lines): `option`, `chart`, `grid`, `endpoint`, `no_route`, `output` or
+    /// `internal`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Fault::Option => "option",
+            Fault::Chart => "chart",
+            Fault::Grid => "grid",
+            Fault::Endpoint => "endpoint",
+            Fault::NoRoute => "no_route",
+            Fault::Output => "output",
+            Fault::Internal => "internal",
+        }
+    }
 }
 
 /// An error that knows what kind of failure it is.

@@ -81,6 +81,7 @@ pub use facade::{Comparison, Encroute, Environment, EnvironmentBuilder, Error, T
 pub use voyage::{PortfolioEnvironment, PortfolioRoute};
 
 pub mod advice;
+pub mod batch;
 pub mod chart_error;
 pub mod check_report;
 pub mod comparison;

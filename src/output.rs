@@ -171,6 +171,22 @@ impl AtomicFiles {
     where
         F: FnOnce(&Path) -> io::Result<()>,
     {
+        let tmp = self.stage_dir(path)?;
+        write(&tmp).map_err(|e| {
+            // The directory staged last is this one: it goes, with all it holds.
+            self.pending.pop();
+            OutputError::new(path, e)
+        })
+    }
+
+    /// Adds a directory to the group and returns the temporary directory beside `path` to
+    /// fill, for a caller that writes into it over a long run (`plan batch`'s GeoJSON files);
+    /// [`commit`](Self::commit) renames it to `path`, dropping the group removes it.
+    ///
+    /// # Errors
+    /// [`OutputError`] naming `path` when `path` is a file or a directory that is not empty,
+    /// or the temporary directory cannot be created (the parent is missing or not writable).
+    pub fn stage_dir(&mut self, path: &Path) -> Result<PathBuf, OutputError> {
         free_for_dir(path).map_err(|e| OutputError::new(path, e))?;
         let prefix = temp_prefix(path)?;
         let mut builder = tempfile::Builder::new();
@@ -184,9 +200,9 @@ impl AtomicFiles {
         let tmp = builder
             .tempdir_in(parent_of(path))
             .map_err(|e| OutputError::new(path, e))?;
-        write(tmp.path()).map_err(|e| OutputError::new(path, e))?;
+        let staged = tmp.path().to_path_buf();
         self.pending.push((Pending::Dir(tmp), path.to_path_buf()));
-        Ok(())
+        Ok(staged)
     }
 
     /// Renames every file of the group to its final name, in the order written. A directory

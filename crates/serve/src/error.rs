@@ -95,23 +95,9 @@ impl ApiError {
     pub fn body(&self) -> Value {
         let mut map = self.extra.clone();
         map.insert("error".into(), Value::String(self.message.clone()));
-        map.insert("kind".into(), json!(self.fault.map(kind_name)));
+        map.insert("kind".into(), json!(self.fault.map(Fault::name)));
         map.insert("exit".into(), json!(self.fault.map(Fault::exit_code)));
         Value::Object(map)
-    }
-}
-
-/// The name of a kind of failure in a response (`option`, `chart`, `grid`, `endpoint`,
-/// `no_route`, `output`, `internal`).
-pub fn kind_name(f: Fault) -> &'static str {
-    match f {
-        Fault::Option => "option",
-        Fault::Chart => "chart",
-        Fault::Grid => "grid",
-        Fault::Endpoint => "endpoint",
-        Fault::NoRoute => "no_route",
-        Fault::Output => "output",
-        _ => "internal",
     }
 }
 

@@ -1,0 +1,79 @@
+//! Planning many pairs on one grid over all cores.
+
+use std::sync::Arc;
+
+use encroute_grid::{NavGrid, VesselProfile};
+use encroute_planner::{Landmarks, PlanOptions, Route, SpacePool};
+use encroute_s57::{Chart, LonLat};
+use rayon::prelude::*;
+
+use crate::report::RouteReport;
+use crate::Error;
+
+/// What the routes of a batch are planned on: a grid, and the charts and vessel that make
+/// each route's report (the vector check's true clearance and the areas on the way).
+#[derive(Clone)]
+pub struct Target<'a> {
+    /// The grid searched.
+    pub grid: &'a NavGrid,
+    /// The charts the routes are checked against (none: the grid's figures alone).
+    pub charts: Vec<&'a Chart>,
+    /// The vessel of the check (`None`: the grid's figures alone).
+    pub vessel: Option<&'a VesselProfile>,
+    /// Landmark fields for the fast search, if the grid has them.
+    pub landmarks: Option<&'a Arc<Landmarks>>,
+}
+
+/// A route of a batch and its report, as `plan route` makes them.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    /// The route.
+    pub route: Route,
+    /// Its report: checked against the charts when the target has charts and a vessel.
+    pub report: RouteReport,
+}
+
+/// Plans every pair of `pairs` (start, goal) on `target` with `options`, in parallel on the
+/// current rayon pool (all cores, or the pool the caller installed), and returns one result
+/// per pair in the order given; `done` is called once after each pair (for a progress bar).
+/// Each thread keeps its search buffers from one route to the next.
+pub fn plan_each(
+    target: &Target<'_>,
+    pairs: &[(LonLat, LonLat)],
+    options: &PlanOptions,
+    done: &(dyn Fn() + Sync),
+) -> Vec<Result<Planned, Error>> {
+    let spaces = SpacePool::new(rayon::current_num_threads());
+    pairs
+        .par_iter()
+        .map(|&(from, to)| {
+            let result = plan_one(target, &spaces, from, to, options);
+            done();
+            result
+        })
+        .collect()
+}
+
+/// One route and its report, with buffers from `spaces`.
+fn plan_one(
+    target: &Target<'_>,
+    spaces: &SpacePool,
+    from: LonLat,
+    to: LonLat,
+    options: &PlanOptions,
+) -> Result<Planned, Error> {
+    let mut planner = spaces.planner(target.grid);
+    if let Some(l) = target.landmarks {
+        planner = planner.with_landmark_fields(Arc::clone(l));
+    }
+    let route = planner.plan(from, to, options);
+    spaces.give_back(planner);
+    let route = route?;
+    let report = match target.vessel {
+        Some(vessel) if !target.charts.is_empty() => {
+            RouteReport::checked(&route, &target.charts, vessel)?
+        }
+        _ => RouteReport::of(&route),
+    };
+    Ok(Planned { route, report })
+}
