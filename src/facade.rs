@@ -316,8 +316,24 @@ impl Environment {
     /// # Errors
     /// [`Error::Grid`] as [`encroute_grid::build`].
     pub fn new(chart: Chart, vessel: VesselProfile, spec: GridSpec) -> Result<Self, Error> {
+        Self::try_new(chart, vessel, spec).map_err(|failed| failed.1)
+    }
+
+    /// As [`new`](Self::new), giving the chart back with the error when the grid cannot be
+    /// built (to try another vessel or spec without decoding again).
+    ///
+    /// # Errors
+    /// The chart and [`Error::Grid`] as [`encroute_grid::build`].
+    pub fn try_new(
+        chart: Chart,
+        vessel: VesselProfile,
+        spec: GridSpec,
+    ) -> Result<Self, Box<(Chart, Error)>> {
         let start = Instant::now();
-        let grid = encroute_grid::build(&chart, &vessel, &spec)?;
+        let grid = match encroute_grid::build(&chart, &vessel, &spec) {
+            Ok(grid) => grid,
+            Err(e) => return Err(Box::new((chart, e.into()))),
+        };
         Ok(Self {
             chart,
             vessel,

@@ -1,6 +1,6 @@
 //! `plan`: the encroute command line.
 //!
-//! One module per subcommand (`info`, `features`, `grid`, `route`, `compare`, `check`, `serve`,
+//! One module per subcommand (`info`, `features`, `grid`, `route`, `compare`, `batch`, `check`, `serve`,
 //! `demo`; `plan` alone runs the demo), each with its clap `Args` and a `run(&Args, &Context)
 //! -> Result<(), Failure>`; `main` only parses, runs and maps the error to one line on stderr
 //! and an exit code. To add a subcommand: a module with its `Args` and `run`,
@@ -22,6 +22,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod batch;
 mod check;
 mod common;
 mod compare;
@@ -36,6 +37,7 @@ mod portfolio_info;
 mod ros2_args;
 mod route;
 mod rules;
+mod search_args;
 mod serve;
 mod voyage;
 mod zone_args;
@@ -86,6 +88,9 @@ enum Command {
     /// as an ECDIS does: dangers in each leg's corridor, the governing chart, coverage and
     /// the true clearance.
     Check(check::CheckArgs),
+    /// Plan the routes of a table of pairs (CSV or JSON lines) over all cores, one grid per
+    /// vessel: one JSON line per pair, in order, and each route's GeoJSON on request.
+    Batch(batch::BatchArgs),
     /// Serve the charts in a web browser: plan by clicking start and goal, see the route
     /// and its report, download it in every format.
     Serve(serve::ServeArgs),
@@ -105,6 +110,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         Some(Command::Grid(args)) => grid::run(args, &ctx),
         Some(Command::Route(args)) => route::run(args, &ctx),
         Some(Command::Compare(args)) => compare::run(args, &ctx),
+        Some(Command::Batch(args)) => batch::run(args, &ctx),
         Some(Command::Demo(args)) => demo::run(args, &ctx),
         Some(Command::Serve(args)) => serve::run(args, &ctx),
         Some(Command::Check(args)) => {

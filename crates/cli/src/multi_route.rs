@@ -111,7 +111,7 @@ fn reads_a_field(algorithm: Algorithm) -> bool {
 
 /// Runs `plan route` with several starts on one grid.
 pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
-    let options = args.options();
+    let options = args.search.options();
     let env = environment(&args.charts, &args.vessel, &args.zones, &args.grid, ctx)?;
     let (routes, field) = plan_all(&env, args, &options, ctx)?;
     let n = routes.len();

@@ -7,8 +7,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use encroute::advice::plan_error_sentence;
 use encroute::check::RouteCheck;
 use encroute::check_report::{check_json, check_text};
@@ -17,16 +16,17 @@ use encroute::export::{waypoint_name, RouteMeta};
 use encroute::facade::Environment;
 use encroute::fault::Classify;
 use encroute::grid::{GridError, NavGrid};
-use encroute::planner::{Algorithm, PlanError, PlanOptions, Route};
+use encroute::planner::{PlanError, Route};
 use encroute::report::RouteReport;
 use encroute::s57::LonLat;
 use encroute::Error;
 use serde_json::{json, Value};
 
-use crate::common::{metres, millis, ChartArgs, Context, GridArgs, VesselArgs};
+use crate::common::{millis, ChartArgs, Context, GridArgs, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::outputs::Outputs;
 use crate::ros2_args::Ros2Args;
+use crate::search_args::SearchArgs;
 use crate::zone_args::{zones_json, zones_text, ZoneArgs};
 use encroute::numbers::thousands;
 
@@ -69,22 +69,8 @@ pub struct RouteArgs {
     pub zones: ZoneArgs,
     #[command(flatten)]
     pub grid: GridArgs,
-    /// The search algorithm.
-    #[arg(long, default_value_t = Algorithm::ImprovedAStar, value_parser = algorithm_parser())]
-    algorithm: Algorithm,
-    /// The paper's safety weights on or off (default: on for improved-astar, theta-star and
-    /// fast, off for dijkstra and astar). The rules' costs apply either way: a move into a cell
-    /// costs its length × the safety weight (1 when off) × the area policy's factor × the
-    /// comfort factor × the traffic lane's factor.
-    #[arg(long, value_enum, value_name = "on|off")]
-    weights: Option<OnOff>,
-    /// Keep every cell of the search's path instead of smoothing it into few waypoints.
-    #[arg(long)]
-    no_smooth: bool,
-    /// Move an endpoint that lies on a danger to the nearest navigable water when it is at
-    /// most this many metres away (the output says so).
-    #[arg(long, value_name = "METRES", value_parser = metres)]
-    snap: Option<f64>,
+    #[command(flatten)]
+    pub search: SearchArgs,
     /// Write the route as GeoJSON (RFC 7946: a LineString with the metrics, and the waypoints).
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -145,55 +131,6 @@ pub struct StartsArgs {
     /// Goal position, in the same forms as --from.
     #[arg(long, value_name = "LAT,LON", value_parser = position_arg, allow_hyphen_values = true)]
     pub to: LonLat,
-}
-
-/// The `--algorithm` values in the order `--help` lists them, each with its help line; the
-/// names and their parsing are the planner's ([`Algorithm::name`], `Algorithm::from_str`).
-const ALGORITHMS: [(Algorithm, &str); 5] = [
-    (
-        Algorithm::ImprovedAStar,
-        "The paper's improved A*: safety weights and pilot quantity",
-    ),
-    (Algorithm::AStar, "A* with the Euclidean heuristic"),
-    (Algorithm::Dijkstra, "Dijkstra's algorithm"),
-    (
-        Algorithm::ThetaStar,
-        "Theta*: any-angle search with integrated segment costs",
-    ),
-    (
-        Algorithm::Fast,
-        "Fast exact search: the optimal cost of a weighted Dijkstra, pruning symmetric paths in open water",
-    ),
-];
-
-/// Parses `--algorithm`: one of [`ALGORITHMS`]' names, exactly as written.
-fn algorithm_parser() -> impl TypedValueParser<Value = Algorithm> {
-    PossibleValuesParser::new(ALGORITHMS.map(|(a, help)| PossibleValue::new(a.name()).help(help)))
-        .try_map(|name| name.parse::<Algorithm>().map_err(|e| e.to_string()))
-}
-
-/// `--weights` values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum OnOff {
-    /// On.
-    On,
-    /// Off.
-    Off,
-}
-
-impl RouteArgs {
-    /// The planner options these arguments describe.
-    pub fn options(&self) -> PlanOptions {
-        let algorithm = self.algorithm;
-        PlanOptions {
-            algorithm,
-            weights: self
-                .weights
-                .map_or(algorithm.default_weights(), |w| w == OnOff::On),
-            smooth: !self.no_smooth,
-            snap: self.snap,
-        }
-    }
 }
 
 /// Decodes the charts given and builds the grid: the environment `route` and `compare` plan on.
@@ -272,7 +209,7 @@ pub fn route_doc(
 }
 
 /// The route's report in JSON, with the grid and the files written.
-fn route_json(env: &Environment, report: &RouteReport, files: &[PathBuf]) -> Value {
+pub fn route_json(env: &Environment, report: &RouteReport, files: &[PathBuf]) -> Value {
     let mut doc = report.to_map();
     doc.insert("grid".into(), grid_json(env));
     doc.insert(
@@ -416,7 +353,7 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
         return crate::multi_route::run(args, ctx);
     };
     let to = args.endpoints.to;
-    let options = args.options();
+    let options = args.search.options();
     let env = environment(&args.charts, &args.vessel, &args.zones, &args.grid, ctx)?;
     let route = {
         let _spinner = ctx.spinner(format!("searching ({})", options.algorithm));
@@ -489,10 +426,10 @@ mod tests {
                 "2",
             ];
             argv.extend_from_slice(extra);
-            T::try_parse_from(argv).map(|t| t.r.options())
+            T::try_parse_from(argv).map(|t| t.r.search.options())
         };
         let o = parse(&[]).unwrap();
-        assert_eq!(o.algorithm, Algorithm::ImprovedAStar);
+        assert_eq!(o.algorithm, encroute::planner::Algorithm::ImprovedAStar);
         assert!(o.weights && o.smooth && o.snap.is_none());
         let o = parse(&["--algorithm", "dijkstra"]).unwrap();
         assert!(!o.weights);
@@ -501,7 +438,7 @@ mod tests {
         let o = parse(&["--algorithm", "theta-star", "--snap", "200"]).unwrap();
         assert!(o.weights && o.snap == Some(200.0));
         let o = parse(&["--algorithm", "fast"]).unwrap();
-        assert!(o.algorithm == Algorithm::Fast && o.weights && o.smooth);
+        assert!(o.algorithm == encroute::planner::Algorithm::Fast && o.weights && o.smooth);
         assert!(parse(&["--algorithm", "bfs"]).is_err());
         // Names are matched exactly, as clap matches value names.
         assert!(parse(&["--algorithm", "Dijkstra"]).is_err());
@@ -530,15 +467,5 @@ mod tests {
         assert_eq!(parse(&["38.99,-76.37"]).unwrap().len(), 1);
         assert!(parse(&[]).is_err());
         assert!(parse(&["38.99,-76.37", "north,west"]).is_err());
-    }
-
-    #[test]
-    fn the_algorithm_option_offers_every_algorithm_once() {
-        let mut listed: Vec<Algorithm> = ALGORITHMS.iter().map(|(a, _)| *a).collect();
-        let mut all = Algorithm::ALL.to_vec();
-        let key = |a: &Algorithm| a.name();
-        listed.sort_by_key(key);
-        all.sort_by_key(key);
-        assert_eq!(listed, all);
     }
 }

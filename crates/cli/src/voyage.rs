@@ -162,7 +162,7 @@ fn plan(
     from: LonLat,
     ctx: &Context,
 ) -> Result<PortfolioRoute, Error> {
-    let options = args.options();
+    let options = args.search.options();
     let start = Instant::now();
     let route = {
         let spinner = ctx.spinner(format!("planning ({})", options.algorithm));
