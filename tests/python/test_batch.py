@@ -19,12 +19,9 @@ import subprocess
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-import pyogrio.raw
 import pytest
-import shapely
+from pairs import CELL, water_points
 
-ROOT = Path(__file__).resolve().parents[2]
-CELL = ROOT / "tests" / "data" / "noaa" / "US4MD81M" / "US4MD81M.000"
 VESSEL = {"draft": "2.5", "ukc": "0.5"}
 BASE = ["--draft", "2.5", "--ukc", "0.5", "--cell", "50"]
 COLUMNS = ["id", "from_lat", "from_lon", "to_lat", "to_lon", "draft", "ukc", "clearance"]
@@ -37,26 +34,9 @@ def binary() -> str:
     return plan
 
 
-def deep_water() -> shapely.Geometry:
-    meta, _, wkb, fields = pyogrio.raw.read(CELL, layer="DEPARE")
-    drval1 = fields[list(meta["fields"]).index("DRVAL1")]
-    polys = [shapely.from_wkb(w) for w, d in zip(wkb, drval1) if w is not None and d is not None and d >= 6]
-    return shapely.union_all(polys)
-
-
-def draw_points(area: shapely.Geometry, n: int, rng: random.Random) -> list[tuple[float, float]]:
-    west, south, east, north = area.bounds
-    points: list[tuple[float, float]] = []
-    while len(points) < n:
-        lon, lat = rng.uniform(west, east), rng.uniform(south, north)
-        if area.contains(shapely.Point(lon, lat)):
-            points.append((round(lat, 5), round(lon, 5)))
-    return points
-
-
 def make_rows() -> list[dict[str, str]]:
     rng = random.Random(17)
-    water = draw_points(deep_water(), 260, rng)
+    water = water_points(260, rng)
     rows: list[dict[str, str]] = []
 
     def add(a: tuple[float, float], b: tuple[float, float], **vessel: str) -> None:
