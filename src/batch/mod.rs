@@ -4,7 +4,7 @@
 //! table or JSON lines of pairs (a bad row becomes a row with its error, never a stop),
 //! [`profiles`] groups the rows by the vessel they sail (one grid each, built once), and
 //! [`plan_each`] plans the pairs of one grid in parallel with rayon, each result in its
-//! pair's place.
+//! pair's place ([`plan_each_portfolio`]: each pair through a portfolio's windows).
 //!
 //! ```no_run
 //! use encroute::batch::{plan_each, read_pairs};
@@ -33,7 +33,7 @@ pub use pairs::{
     parse_pairs, read_pairs, Pair, PairRow, Pairs, PairsError, RowVessel, OPTIONAL_COLUMNS,
     REQUIRED_COLUMNS,
 };
-pub use plan::{plan_each, Planned, Target};
+pub use plan::{plan_each, plan_each_portfolio, Planned, PortfolioPlanned, Target};
 
 use encroute_grid::VesselProfile;
 

@@ -8,7 +8,8 @@ use encroute_s57::{Chart, LonLat};
 use rayon::prelude::*;
 
 use crate::report::RouteReport;
-use crate::Error;
+use crate::voyage::PortfolioRoute;
+use crate::{Error, PortfolioEnvironment};
 
 /// What the routes of a batch are planned on: a grid, and the charts and vessel that make
 /// each route's report (the vector check's true clearance and the areas on the way).
@@ -44,10 +45,47 @@ pub fn plan_each(
     done: &(dyn Fn() + Sync),
 ) -> Vec<Result<Planned, Error>> {
     let spaces = SpacePool::new(rayon::current_num_threads());
+    each(pairs, done, |from, to| {
+        plan_one(target, &spaces, from, to, options)
+    })
+}
+
+/// A route of a batch on a portfolio and its report, as `plan route DIR` makes them.
+#[derive(Debug)]
+pub struct PortfolioPlanned {
+    /// The route, window by window.
+    pub route: PortfolioRoute,
+    /// Its report, checked against every cell near it.
+    pub report: RouteReport,
+}
+
+/// As [`plan_each`] on a portfolio: each pair planned through the portfolio's windows at the
+/// resolution its charts call for ([`PortfolioEnvironment::plan`]) and checked
+/// ([`PortfolioEnvironment::report`]). Each route builds its own windows: memory grows with
+/// the threads, up to the portfolio's memory limit per route.
+pub fn plan_each_portfolio(
+    env: &PortfolioEnvironment,
+    pairs: &[(LonLat, LonLat)],
+    options: &PlanOptions,
+    done: &(dyn Fn() + Sync),
+) -> Vec<Result<PortfolioPlanned, Error>> {
+    each(pairs, done, |from, to| {
+        let route = env.plan(from, to, options)?;
+        let report = env.report(&route)?;
+        Ok(PortfolioPlanned { route, report })
+    })
+}
+
+/// `plan` of every pair, in parallel, in the pairs' order; `done` after each.
+fn each<R: Send>(
+    pairs: &[(LonLat, LonLat)],
+    done: &(dyn Fn() + Sync),
+    plan: impl Fn(LonLat, LonLat) -> Result<R, Error> + Sync,
+) -> Vec<Result<R, Error>> {
     pairs
         .par_iter()
         .map(|&(from, to)| {
-            let result = plan_one(target, &spaces, from, to, options);
+            let result = plan(from, to);
             done();
             result
         })

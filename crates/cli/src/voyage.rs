@@ -10,6 +10,7 @@ use std::time::Instant;
 use encroute::check::RouteCheck;
 use encroute::export::RouteMeta;
 use encroute::fault::Classify;
+use encroute::grid::VesselProfile;
 use encroute::output::AtomicFiles;
 use encroute::portfolio::PortfolioOptions;
 use encroute::report::RouteReport;
@@ -18,7 +19,7 @@ use encroute::voyage::{PortfolioRoute, Progress};
 use encroute::{Encroute, Error, PortfolioEnvironment};
 use serde_json::Value;
 
-use crate::common::{millis, Context};
+use crate::common::{millis, ChartArgs, Context};
 use crate::failure::{Exit, Failure, OrExit};
 use crate::multi_route::{
     commit_by_route, finish, note_written, print, route_failure, start_failure, text_of, Planned,
@@ -34,11 +35,21 @@ use encroute::numbers::thousands;
 
 /// Opens the portfolio of the charts given, saying how the index was made.
 pub fn open(args: &RouteArgs, ctx: &Context) -> Result<PortfolioEnvironment, Failure> {
+    open_portfolio(&args.charts, args.zones.apply(args.vessel.profile())?, ctx)
+}
+
+/// Opens `charts` as a portfolio for `vessel`, saying how the index was made (`plan route` and
+/// `plan batch` without a cell size).
+pub fn open_portfolio(
+    charts: &ChartArgs,
+    vessel: VesselProfile,
+    ctx: &Context,
+) -> Result<PortfolioEnvironment, Failure> {
     let env = {
         let _spinner = ctx.spinner("indexing the charts");
-        Encroute::portfolio(args.charts.charts.iter().cloned())
+        Encroute::portfolio(charts.charts.iter().cloned())
             .options(PortfolioOptions::default())
-            .vessel(args.zones.apply(args.vessel.profile())?)
+            .vessel(vessel)
             .build()
             .map_err(failure)?
     };

@@ -240,7 +240,18 @@ fn files_and_options_that_cannot_be_used_are_refused_in_one_sentence() {
         "good.csv",
         "id,from_lat,from_lon,to_lat,to_lon\na,38.99,-76.37,38.41,-76.349\n",
     );
-    let e = fails(&["batch", &good, "no-chart.000", "--draft", "2"], 3);
+    let e = fails(
+        &[
+            "batch",
+            &good,
+            "no-chart.000",
+            "--draft",
+            "2",
+            "--cell",
+            "50",
+        ],
+        3,
+    );
     assert!(e.contains("no-chart.000"), "{e}");
     // A directory that is not empty: nothing planned, nothing written, exit 6.
     std::fs::create_dir(&out_dir).unwrap();
@@ -252,6 +263,9 @@ fn files_and_options_that_cannot_be_used_are_refused_in_one_sentence() {
             MD,
             "--draft",
             "2",
+            "--cell",
+            "50",
+            "-q",
             "--geojson-dir",
             s(&out_dir),
         ],
@@ -263,4 +277,76 @@ fn files_and_options_that_cannot_be_used_are_refused_in_one_sentence() {
         files_in(dir.path()),
         ["good.csv", "routes", "short.csv", "twice.csv"]
     );
+}
+
+/// Runs `plan` with its own index cache directory.
+fn plan_cached(cache: &Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_plan"))
+        .args(args)
+        .env("ENCROUTE_CACHE_DIR", cache)
+        .current_dir(common::workspace_root())
+        .output()
+        .expect("the plan binary runs")
+}
+
+#[test]
+fn without_a_cell_size_the_rows_follow_the_portfolio_as_plan_route_does() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two regions 5,000 km apart (Maryland, Kachemak Bay): each pair uses its own cells.
+    let pairs = write(
+        dir.path(),
+        "pairs.csv",
+        "id,from_lat,from_lon,to_lat,to_lon,draft\n\
+         kachemak,59.585,-151.420,59.610,-151.255,2\n\
+         bay,38.990,-76.370,38.410,-76.349,\n\
+         nowhere,10,10,38.410,-76.349,\n",
+    );
+    let out = plan_cached(
+        dir.path(),
+        &["batch", &pairs, "tests/data/noaa", "--draft", "2.5", "-q"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let answers = lines(&out.stdout);
+    assert_eq!(answers.len(), 3);
+    let routes = [
+        ("59.585,-151.420", "59.610,-151.255", "2"),
+        ("38.990,-76.370", "38.410,-76.349", "2.5"),
+        ("10,10", "38.410,-76.349", "2.5"),
+    ];
+    for (answer, (from, to, draft)) in answers.iter().zip(routes) {
+        let one = plan_cached(
+            dir.path(),
+            &[
+                "route",
+                "tests/data/noaa",
+                "--from",
+                from,
+                "--to",
+                to,
+                "--draft",
+                draft,
+                "--json",
+                "-q",
+            ],
+        );
+        if one.status.success() {
+            let mut doc: Value = serde_json::from_slice(&one.stdout).unwrap();
+            doc["id"] = answer["id"].clone();
+            doc["line"] = answer["line"].clone();
+            assert!(timeless(answer) == timeless(&doc), "{from} to {to} differs");
+            assert!(doc["portfolio"]["cells_used"].as_u64().unwrap() >= 1);
+        } else {
+            let err = String::from_utf8_lossy(&one.stderr);
+            let sentence = err.trim_end().strip_prefix("plan: error: ").unwrap();
+            assert_eq!(answer["error"], sentence);
+            assert_eq!(answer["exit"], one.status.code().unwrap());
+        }
+    }
+    assert!(answers[0]["distance_nm"].as_f64().unwrap() > 4.0);
+    assert!(answers[1]["distance_nm"].as_f64().unwrap() > 30.0);
+    assert_eq!(answers[2]["kind"], "endpoint");
 }
