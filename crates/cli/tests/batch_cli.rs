@@ -142,6 +142,37 @@ fn every_row_is_answered_in_order_and_the_geojson_directory_is_whole() {
 }
 
 #[test]
+fn pairs_come_from_standard_input_with_a_dash() {
+    use std::io::Write;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_plan"))
+        .args(["batch", "-", MD, "--draft", "2.5", "--cell", "50", "-q"])
+        .current_dir(common::workspace_root())
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(ROWS.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let ids: Vec<Value> = lines(&out.stdout).iter().map(|a| a["id"].clone()).collect();
+    assert_eq!(
+        ids,
+        [
+            Value::from(1),
+            "land".into(),
+            "north".into(),
+            4.into(),
+            "deep".into()
+        ]
+    );
+}
+
+#[test]
 fn one_thread_and_two_give_the_same_lines() {
     let dir = tempfile::tempdir().unwrap();
     let pairs = write(dir.path(), "pairs.jsonl", ROWS);

@@ -14,10 +14,11 @@ mod portfolio;
 mod progress;
 
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
-use encroute::batch::{profiles, read_pairs, PairRow};
+use encroute::batch::{parse_pairs, profiles, read_pairs, PairRow, Pairs};
 use encroute::grid::VesselProfile;
 use encroute::s57::LonLat;
 use serde_json::Value;
@@ -58,10 +59,11 @@ file cannot be written. --geojson-dir writes the directory whole or not at all.
 Examples:
   plan batch pairs.csv tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2.5 --ukc 0.5 --cell 50 > routes.jsonl
   plan batch pairs.csv tests/data/noaa --draft 2.5 > routes.jsonl
+  generate-pairs | plan batch - tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2 --cell 50
   plan batch pairs.jsonl tests/data/noaa/US4MD81M/US4MD81M.000 --draft 2 --cell 50 --algorithm fast --threads 2 --geojson-dir routes")]
 pub struct BatchArgs {
     /// The pairs: a CSV table (id,from_lat,from_lon,to_lat,to_lon[,draft,ukc,clearance]) or
-    /// JSON lines with the same keys.
+    /// JSON lines with the same keys; `-` reads them from standard input.
     #[arg(value_name = "PAIRS")]
     pub pairs: PathBuf,
     #[command(flatten)]
@@ -86,7 +88,7 @@ pub struct BatchArgs {
 
 /// Runs `plan batch`.
 pub fn run(args: &BatchArgs, ctx: &Context) -> Result<(), Failure> {
-    let pairs = read_pairs(&args.pairs).map_err(Failure::usage)?;
+    let pairs = read(&args.pairs)?;
     let names = match &args.geojson_dir {
         Some(_) => Some(file_names(&pairs.rows)?),
         None => None,
@@ -109,6 +111,18 @@ pub fn run(args: &BatchArgs, ctx: &Context) -> Result<(), Failure> {
         ));
     }
     pool.install(|| run.all())
+}
+
+/// The rows of the pairs file, or of standard input for `-`.
+fn read(path: &Path) -> Result<Pairs, Failure> {
+    if path.as_os_str() != "-" {
+        return read_pairs(path).map_err(Failure::usage);
+    }
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .read_to_end(&mut bytes)
+        .map_err(|e| Failure::usage(format!("cannot read the pairs from standard input: {e}")))?;
+    parse_pairs(&bytes, "standard input").map_err(Failure::usage)
 }
 
 /// One run of the command over the rows of a file.
