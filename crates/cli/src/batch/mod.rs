@@ -197,9 +197,10 @@ fn file_names(rows: &[PairRow]) -> Result<Vec<Option<String>>, Failure> {
                 row.line
             )));
         }
-        if let Some(first) = seen.insert(id.clone(), row.line) {
+        // Some file systems do not tell "A.geojson" from "a.geojson".
+        if let Some(first) = seen.insert(id.to_ascii_lowercase(), row.line) {
             return Err(Failure::usage(format!(
-                "line {}: id \"{id}\" is also the id of line {first}; --geojson-dir writes one file per id, so every row needs its own",
+                "line {}: id \"{id}\" is also the id of line {first} (ids that differ only in case count as one); --geojson-dir writes one file per id, so every row needs its own",
                 row.line
             )));
         }
@@ -253,7 +254,7 @@ mod tests {
             "{e}"
         );
         let e = file_names(&rows(
-            "id,from_lat,from_lon,to_lat,to_lon\na,1,2,3,4\na,1,2,3,4\n",
+            "id,from_lat,from_lon,to_lat,to_lon\na,1,2,3,4\nA,1,2,3,4\n",
         ))
         .unwrap_err();
         assert!(e.to_string().contains("is also the id of line 2"), "{e}");
