@@ -329,7 +329,7 @@ impl RouteReport {
     }
 
     /// The metrics alone: the report without `snaps`, `waypoints`, `nearest_danger`, `areas`
-    /// and `legs`.
+    /// and `legs`; its keys are [`METRIC_KEYS`], whatever the route.
     pub fn metrics_map(&self) -> Map<String, Value> {
         let mut map = self.to_map();
         for key in ["snaps", "waypoints", "nearest_danger", "areas", "legs"] {
@@ -338,6 +338,24 @@ impl RouteReport {
         map
     }
 }
+
+/// The keys of [`RouteReport::metrics_map`], in its (sorted) order: the columns of a table of
+/// routes, known before any route is planned (a batch whose every pair failed still has them).
+pub const METRIC_KEYS: [&str; 13] = [
+    "algorithm",
+    "cost",
+    "distance_nm",
+    "grid_clearance_m",
+    "min_clearance_m",
+    "nodes_traversed",
+    "potential_hazards",
+    "route_nodes",
+    "smoothed",
+    "time_ms",
+    "total_turn_deg",
+    "turns",
+    "weights",
+];
 
 /// `Some(x)` when `x` is finite: JSON has no infinity.
 fn finite(x: f64) -> Option<f64> {
@@ -363,4 +381,43 @@ pub fn check_planned(
         .map_err(encroute_check::CheckError::from)?;
     let options = encroute_check::CheckOptions::new(vessel.clone());
     Ok(Some(encroute_check::check(charts, &legs, &options)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use encroute_grid::{Frame, NavGrid};
+    use encroute_planner::PlanOptions;
+
+    #[test]
+    fn metric_keys_are_the_keys_of_a_planned_routes_metrics() {
+        // Three by three cells of 0.01°, the middle one blocked: a route around it.
+        let frame = Frame::Degrees {
+            west: 0.0,
+            north: 0.03,
+            dlon: 0.01,
+            dlat: 0.01,
+        };
+        let mut blocked = [false; 9];
+        blocked[4] = true;
+        let grid = NavGrid::from_mask(frame, 3, 3, &blocked).unwrap();
+        let route = encroute_planner::plan(
+            &grid,
+            LonLat::new(0.005, 0.025),
+            LonLat::new(0.025, 0.005),
+            &PlanOptions::default(),
+        )
+        .unwrap();
+        let report = RouteReport::of(&route);
+        // With and without the optional figures: the keys do not depend on the route.
+        let keys: Vec<String> = report.metrics_map().keys().cloned().collect();
+        assert_eq!(keys, METRIC_KEYS);
+        let bare = RouteReport {
+            cost: None,
+            grid_clearance_m: None,
+            ..report
+        };
+        let keys: Vec<String> = bare.metrics_map().keys().cloned().collect();
+        assert_eq!(keys, METRIC_KEYS);
+    }
 }

@@ -30,8 +30,8 @@ mod pairs;
 mod plan;
 
 pub use pairs::{
-    parse_pairs, read_pairs, Pair, PairRow, Pairs, PairsError, RowVessel, OPTIONAL_COLUMNS,
-    REQUIRED_COLUMNS,
+    ends_from, parse_pairs, read_pairs, Pair, PairRow, Pairs, PairsError, RowVessel,
+    OPTIONAL_COLUMNS, REQUIRED_COLUMNS,
 };
 pub use plan::{plan_each, Planned, Target};
 

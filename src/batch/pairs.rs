@@ -287,8 +287,17 @@ fn note_unused<'a>(names: impl Iterator<Item = &'a str>, unused: &mut Vec<String
     }
 }
 
-/// The pair of a row whose numeric fields `field` reads (`None` for an empty one).
-fn pair_from(field: impl Fn(&str) -> Result<Option<f64>, String>) -> Result<Pair, String> {
+/// The start and goal of a row whose numeric fields `field` reads by the names of
+/// [`REQUIRED_COLUMNS`] (`Ok(None)` for an absent or empty one, `Err` with the sentence for
+/// one that is not a number), or what is wrong with them in one sentence: a position missing,
+/// a latitude beyond ±90° or a longitude beyond ±180° (NaN is neither). `plan batch`'s files
+/// and Python's `Grid.plan_many` rows are checked by this one function.
+///
+/// # Errors
+/// The first problem found, in the order of [`REQUIRED_COLUMNS`].
+pub fn ends_from(
+    field: impl Fn(&str) -> Result<Option<f64>, String>,
+) -> Result<(LonLat, LonLat), String> {
     let position = |lat: &str, lon: &str| -> Result<LonLat, String> {
         let need = |name: &str| field(name)?.ok_or_else(|| format!("{name} is missing"));
         let (y, x) = (need(lat)?, need(lon)?);
@@ -304,6 +313,15 @@ fn pair_from(field: impl Fn(&str) -> Result<Option<f64>, String>) -> Result<Pair
         }
         Ok(LonLat::new(x, y))
     };
+    Ok((
+        position("from_lat", "from_lon")?,
+        position("to_lat", "to_lon")?,
+    ))
+}
+
+/// The pair of a row whose numeric fields `field` reads (`None` for an empty one).
+fn pair_from(field: impl Fn(&str) -> Result<Option<f64>, String>) -> Result<Pair, String> {
+    let (from, to) = ends_from(&field)?;
     let length = |name: &str| -> Result<Option<f64>, String> {
         match field(name)? {
             Some(v) if !(v.is_finite() && v >= 0.0) => Err(format!(
@@ -313,8 +331,8 @@ fn pair_from(field: impl Fn(&str) -> Result<Option<f64>, String>) -> Result<Pair
         }
     };
     Ok(Pair {
-        from: position("from_lat", "from_lon")?,
-        to: position("to_lat", "to_lon")?,
+        from,
+        to,
         vessel: RowVessel {
             draft: length("draft")?,
             ukc: length("ukc")?,
