@@ -279,7 +279,7 @@ pub(crate) struct Grid {
     pub(crate) chart: Option<Arc<s57::Chart>>,
     pub(crate) vessel: Option<VesselProfile>,
     /// Landmark fields that speed up the `"fast"` search (`Grid.with_landmarks`).
-    landmarks: Option<Arc<Landmarks>>,
+    pub(crate) landmarks: Option<Arc<Landmarks>>,
     /// Search buffers of earlier routes, reused (see [`Grid::planner`]).
     spaces: Arc<SpacePool>,
     blocked: PyOnceLock<Py<PyArray2<bool>>>,
@@ -334,6 +334,25 @@ fn readonly_2d<'py, T: numpy::Element>(
     kw.set_item("write", false)?;
     a.call_method("setflags", (), Some(&kw))?;
     Ok(a)
+}
+
+/// The options of `plan` and `plan_many`: the paper's settings for `algorithm`, with the
+/// caller's `smooth`, `weights` and `snap`.
+fn plan_options(
+    algorithm: &str,
+    smooth: Option<bool>,
+    weights: Option<bool>,
+    snap: Option<f64>,
+) -> Result<PlanOptions, Error> {
+    let mut options = PlanOptions::new(crate::route::algorithm(algorithm)?);
+    if let Some(s) = smooth {
+        options.smooth = s;
+    }
+    if let Some(w) = weights {
+        options.weights = w;
+    }
+    options.snap = snap;
+    Ok(options)
 }
 
 /// `(lat, lon)` → [`LonLat`].
@@ -693,14 +712,7 @@ impl Grid {
         weights: Option<bool>,
         snap: Option<f64>,
     ) -> PyResult<Route> {
-        let mut options = PlanOptions::new(crate::route::algorithm(algorithm)?);
-        if let Some(s) = smooth {
-            options.smooth = s;
-        }
-        if let Some(w) = weights {
-            options.weights = w;
-        }
-        options.snap = snap;
+        let options = plan_options(algorithm, smooth, weights, snap)?;
         let grid = Arc::clone(&self.grid);
         let landmarks = self.landmarks.clone();
         let spaces = Arc::clone(&self.spaces);
@@ -716,6 +728,41 @@ impl Grid {
             self.chart.clone(),
             self.vessel.clone(),
         ))
+    }
+
+    /// Plans a route for each row of `pairs` at once, with the GIL released, on all cores
+    /// (rayon's pool) or on `threads` threads, and returns one record per row, in order: dicts
+    /// with the keys of `PLAN_MANY_COLUMNS` (always all of them, in that order), ready for
+    /// `pandas.DataFrame(records)`.
+    ///
+    /// `pairs`: an iterable of rows, each a mapping with `from_lat`, `from_lon`, `to_lat`,
+    /// `to_lon` and optionally `id` (e.g. `df.to_dict("records")`), or a sequence
+    /// `(id, from_lat, from_lon, to_lat, to_lon)`; a pandas DataFrame with those columns is
+    /// read as its records. A row without an `id` gets its position (0 = the first).
+    /// `algorithm`, `smooth`, `weights` and `snap` are those of `plan`.
+    ///
+    /// Errors are values, one per pair, not exceptions: the record of a pair that `plan`
+    /// would refuse has `error` (the message `plan` would raise), `kind` (the name of the
+    /// exception class, e.g. `"EndpointError"`) and `exit` (the command line's exit code for
+    /// it), and `None` for the metrics and `waypoints`; a row that cannot be read (a key
+    /// missing, not a number, a latitude beyond ±90°) is an `"OptionError"` record. A
+    /// successful record has the metrics of `Route.metrics`, `waypoints` as `(lat, lon)`
+    /// and `None` for `error`, `kind` and `exit`. Raises `TypeError` for a `pairs` that is not
+    /// iterable and `OptionError` for an unknown algorithm or `threads` below 1.
+    #[pyo3(signature = (pairs, algorithm = "improved-astar", *, smooth = None, weights = None, snap = None, threads = None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature: each keyword is an argument
+    fn plan_many<'py>(
+        &self,
+        py: Python<'py>,
+        pairs: &Bound<'py, PyAny>,
+        algorithm: &str,
+        smooth: Option<bool>,
+        weights: Option<bool>,
+        snap: Option<f64>,
+        threads: Option<i64>,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let options = plan_options(algorithm, smooth, weights, snap)?;
+        crate::many::plan_many(self, py, pairs, options, threads)
     }
 
     /// The paper's Table 1: one row per algorithm (default: all of `ALGORITHMS`, each with

@@ -23,6 +23,7 @@ mod convert;
 mod field;
 mod grid;
 mod grid_state;
+mod many;
 mod portfolio;
 mod ros2;
 mod route;
@@ -108,9 +109,12 @@ impl From<std::io::Error> for Error {
     }
 }
 
-impl From<Error> for PyErr {
-    fn from(e: Error) -> PyErr {
-        let (fault, message) = match &e {
+impl Error {
+    /// The kind of failure and the message the exception carries: one description of every
+    /// error, for the exception `From<Error> for PyErr` raises and for the error records of
+    /// `Grid.plan_many`.
+    pub(crate) fn describe(&self) -> (Fault, String) {
+        match self {
             // The command line's sentence: what is wrong with the path, and what to give.
             Error::Chart(e) => (e.fault(), encroute::describe_chart_error(e)),
             Error::Grid(e) => (e.fault(), one_line(e.as_ref())),
@@ -125,7 +129,13 @@ impl From<Error> for PyErr {
                 Fault::Internal,
                 format!("internal error (a bug in encroute, please report it): {m}"),
             ),
-        };
+        }
+    }
+}
+
+impl From<Error> for PyErr {
+    fn from(e: Error) -> PyErr {
+        let (fault, message) = e.describe();
         let kind = Kind::of(fault);
         Python::attach(|py| match exception(py, kind) {
             Ok(ty) => PyErr::from_type(ty, message),
@@ -161,6 +171,15 @@ impl Kind {
             _ => Kind::Internal,
         }
     }
+}
+
+/// The name of the exception class raised for a kind of failure (`"EndpointError"`).
+pub(crate) fn exception_name(fault: Fault) -> &'static str {
+    let kind = Kind::of(fault);
+    EXCEPTIONS
+        .iter()
+        .find(|(k, ..)| *k == kind)
+        .map_or("EncrouteError", |(_, name, ..)| name)
 }
 
 /// Name, base classes and doc of each exception class.
@@ -313,6 +332,7 @@ fn _encroute(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<portfolio::Portfolio>()?;
     m.add_class::<portfolio::PortfolioRoute>()?;
     m.add("ALGORITHMS", route::algorithm_names())?;
+    m.add("PLAN_MANY_COLUMNS", PyTuple::new(py, many::columns())?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -10,11 +10,14 @@ Open a chart, build the navigability grid of a vessel and plan a route::
     print(route.metrics["distance_nm"], route.waypoints)
 
 Decoding, rasterising and planning run in Rust with the GIL released, so threads plan in
-parallel. Every error is an :class:`EncrouteError`.
+parallel; :meth:`Grid.plan_many` plans a table of pairs over all cores at once, and
+``encroute.dask`` (the ``dask`` extra) over a Dask cluster. Every error is an
+:class:`EncrouteError`.
 """
 
 from ._encroute import (
     ALGORITHMS,
+    PLAN_MANY_COLUMNS,
     Chart,
     ChartError,
     EncrouteError,
@@ -39,6 +42,7 @@ from ._encroute import (
 
 __all__ = [
     "ALGORITHMS",
+    "PLAN_MANY_COLUMNS",
     "Chart",
     "ChartError",
     "EncrouteError",

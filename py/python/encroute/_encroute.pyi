@@ -1,7 +1,7 @@
 """Type stubs of the encroute extension module (Rust, pyo3)."""
 
 import os
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, Final, Literal, Optional, Union, final
 
 import numpy as np
@@ -16,6 +16,7 @@ _Zone = Any
 
 __all__ = [
     "ALGORITHMS",
+    "PLAN_MANY_COLUMNS",
     "Chart",
     "ChartError",
     "EncrouteError",
@@ -39,6 +40,7 @@ __all__ = [
 ]
 
 ALGORITHMS: Final[list[str]]
+PLAN_MANY_COLUMNS: Final[tuple[str, ...]]
 __version__: Final[str]
 
 class EncrouteError(Exception):
@@ -279,6 +281,21 @@ class Grid:
         weights: Optional[bool] = None,
         snap: Optional[float] = None,
     ) -> Route: ...
+    def plan_many(
+        self,
+        pairs: Iterable[Any],
+        algorithm: str = "improved-astar",
+        *,
+        smooth: Optional[bool] = None,
+        weights: Optional[bool] = None,
+        snap: Optional[float] = None,
+        threads: Optional[int] = None,
+    ) -> list[dict[str, Any]]:
+        """A route for each row of ``pairs`` (mappings with ``from_lat, from_lon, to_lat,
+        to_lon`` and optionally ``id``, ``(id, from_lat, from_lon, to_lat, to_lon)`` sequences,
+        or a DataFrame), planned with the GIL released on all cores or ``threads``: one record
+        per row with the keys of ``PLAN_MANY_COLUMNS``, ready for ``pandas.DataFrame``; a pair
+        that cannot be planned is a record with ``error``, ``kind`` and ``exit``."""
     def compare(
         self,
         start: _LatLon,
