@@ -12,7 +12,7 @@ use encroute::batch::{ends_from, plan_each, Planned, Target};
 use encroute::fault::Fault;
 use encroute::planner::{LonLat, PlanOptions};
 use encroute::report::METRIC_KEYS;
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyException, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyBytes, PyDict, PyMapping, PyString};
 
@@ -132,7 +132,17 @@ fn rows<'py>(py: Python<'py>, pairs: &Bound<'py, PyAny>) -> PyResult<Vec<Row<'py
     })?;
     let mut out = Vec::new();
     for (i, item) in items.enumerate() {
-        out.push(row(py, i, &item?)?);
+        out.push(match row(py, i, &item?) {
+            Ok(r) => r,
+            // A row whose own methods raise (`in`, `[]`, `len`) is that row's error; an
+            // interrupt (not an Exception) stops the call.
+            Err(e) if e.is_instance_of::<PyException>(py) => Row {
+                id: i.into_pyobject(py)?.into_any(),
+                given: [None, None, None, None],
+                ends: Err(format!("the row cannot be read: {e}")),
+            },
+            Err(e) => return Err(e),
+        });
     }
     Ok(out)
 }

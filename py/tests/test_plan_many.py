@@ -146,11 +146,16 @@ def test_sequences_and_default_ids(
     assert [r["id"] for r in as_tuples] == [r["id"] for r in rows[:8]]
     for a, b, c in zip(by_map, as_tuples, records[:8]):
         assert [without_time({**r, "id": None}) for r in (a, b)] == [without_time({**c, "id": None})] * 2
-    odd = grid.plan_many([(1, 2, 3), "38.99,-76.37", 7])
-    assert [r["kind"] for r in odd] == ["OptionError"] * 3
-    assert [r["id"] for r in odd] == [0, 1, 2]
+    class Broken(dict[str, float]):
+        def __contains__(self, key: object) -> bool:
+            raise RuntimeError("no keys today")
+
+    odd = grid.plan_many([(1, 2, 3), "38.99,-76.37", 7, Broken()])
+    assert [r["kind"] for r in odd] == ["OptionError"] * 4
+    assert [r["id"] for r in odd] == [0, 1, 2, 3]
     assert odd[0]["error"].startswith("a sequence row must have 5 items")
     assert odd[2]["error"].endswith("not int")
+    assert odd[3]["error"] == "the row cannot be read: RuntimeError: no keys today"
 
 
 def test_a_dataframe_is_read_as_its_records(
