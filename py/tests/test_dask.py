@@ -87,8 +87,11 @@ def test_a_shipped_grid_plans_what_its_unpickled_copy_plans(
     planned = got[got["error"].isna()]
     assert len(planned) >= 5 and (planned["distance_nm"] > 0).all()
     assert set(got["kind"].dropna()) <= {"EndpointError", "NoRouteError"}
-    # The dtypes the meta promised.
+    # The dtypes the meta promised, and None (not NaN) where an object column has no value,
+    # in every partition alike.
     assert routes.dtypes.to_dict() == got.dtypes.to_dict()
+    assert all(v is None for v in got.loc[got["kind"].isna(), "error"])
+    assert all(v is None for v in got.loc[got["kind"].notna(), "waypoints"])
 
 
 def test_chart_paths_build_one_grid_per_worker(

@@ -146,7 +146,9 @@ def _plan_partition(
 ) -> pd.DataFrame:
     """One partition's routes on ``grid``, with the partition's index."""
     records = grid.plan_many(_records(part), **options)
-    out = pd.DataFrame.from_records(records, columns=list(PLAN_MANY_COLUMNS), index=part.index)
+    # Objects first, so that None stays None in the object columns (pandas would make a column
+    # of strings and None one of strings and NaN), then each column to its dtype.
+    out = pd.DataFrame(records, columns=list(PLAN_MANY_COLUMNS), index=part.index, dtype=object)
     return out.astype(dtypes)
 
 
