@@ -24,6 +24,7 @@ start-up (not counted in any rate). Prints a Markdown table.
 from __future__ import annotations
 
 import argparse
+import gc
 import pickle
 import random
 import sys
@@ -56,6 +57,21 @@ def draw_pairs(
             if rec["error"] is None and len(kept) < n:
                 kept.append({**row, "id": len(kept)})
     return kept
+
+
+def settle(client: Any) -> None:
+    """Waits until the scheduler has let go of the last compute's partitions: computed again
+    at once, the same keys would be answered from its memory instead of planned."""
+    gc.collect()
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 30:
+        held = client.run_on_scheduler(
+            lambda dask_scheduler: sum("_plan_partition" in str(k) for k in dask_scheduler.tasks)
+        )
+        if not held:
+            return
+        time.sleep(0.05)
+    raise RuntimeError("the scheduler still holds the last compute's partitions after 30 s")
 
 
 def timed(work: Any) -> tuple[float, Any]:
@@ -104,7 +120,7 @@ def main() -> int:
         import pandas as pd
         from dask.distributed import Client, LocalCluster
 
-        import encroute.dask
+        from encroute.dask import plan_pairs
     except ImportError as e:
         overheads.append(f"Dask skipped: {e}")
     else:
@@ -114,7 +130,7 @@ def main() -> int:
                 lambda: LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
             )
             overheads.append(f"LocalCluster of {workers} worker process(es): started in {start_s:.2f} s")
-            with cluster, Client(cluster):
+            with cluster, Client(cluster) as client:
                 ddf = dd.from_pandas(df, npartitions=4 * workers)
                 modes: tuple[tuple[str, Any, dict[str, Any], tuple[str, str]], ...] = (
                     ("pickled grid", grid, {},
@@ -129,12 +145,14 @@ def main() -> int:
                         def once() -> Any:
                             nonlocal routes
                             if routes is None:
-                                routes = encroute.dask.plan_pairs(ddf, target, threads=1, **extra)
+                                routes = plan_pairs(ddf, target, threads=1, **extra)
                             return routes.compute()
 
                         s, got = timed(once)
                         assert got["error"].isna().all() and len(got) == n
                         rows.append((f"Dask plan_pairs, {workers} worker(s), {mode}, {run} compute", s, note))
+                        del got
+                        settle(client)
 
     print(f"{n} routes, US4MD81M at {args.cell:g} m, improved-astar; {sys.version.split()[0]}\n")
     print("| method | s | routes/s | note |")
