@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use encroute::batch::{ends_from, plan_each, Planned, Target};
+use encroute::batch::{ends_from, plan_each, Planned, Target, REQUIRED_COLUMNS};
 use encroute::fault::Fault;
 use encroute::planner::{LonLat, PlanOptions};
 use encroute::report::METRIC_KEYS;
@@ -20,8 +20,9 @@ use crate::convert::json_value;
 use crate::grid::Grid;
 use crate::{detached, exception_name, Error};
 
-/// The columns of a row as given, in the order of a sequence row after its id.
-const POSITION_KEYS: [&str; 4] = ["from_lat", "from_lon", "to_lat", "to_lon"];
+/// The columns of a row as given, in the order of a sequence row after its id: the facade's
+/// columns of a pairs file.
+const POSITION_KEYS: [&str; 4] = REQUIRED_COLUMNS;
 
 /// The keys of every record of `plan_many`, in order (`encroute.PLAN_MANY_COLUMNS`): the row's
 /// id and positions as given, the metrics of `Route.metrics`, then `waypoints`, `error`,
