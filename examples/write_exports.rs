@@ -65,7 +65,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .with_created(UNIX_EPOCH + Duration::from_secs(1_750_000_000))
         .with_report(report);
     let found = dangers(&chart, &vessel);
-    let rtz_options = rtz::RtzOptions::new(vessel.clearance);
+    let rtz_options =
+        rtz::RtzOptions::new(vessel.clearance).with_route_clearance(meta.clearance(&route));
 
     geojson::write_route_file(&out.join("route.geojson"), &route, &meta)?;
     gpx::write_gpx_file(&out.join("route.gpx"), &route, &meta)?;
@@ -83,6 +84,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         grid: &grid,
         route: &route,
         meta: &meta,
+        vessel: &vessel,
     };
     png::write_png_file(
         &out.join("route.png"),

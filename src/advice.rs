@@ -47,6 +47,10 @@ pub fn plan_error_sentence(p: &PlanError, charts_extent: Option<&str>) -> String
         (PlanError::NoPathInZones { .. }, _) => {
             format!("{p}; check the zones, the draft, clearances and cell size")
         }
+        // The explanation says what opens the way; when nothing does, the goal must move.
+        (PlanError::Explained(why), _) if why.way.is_empty() => {
+            format!("{p}; choose a goal in the same waters")
+        }
         _ => p.to_string(),
     }
 }

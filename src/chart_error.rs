@@ -29,6 +29,9 @@ pub const CHART_HINT: &str = "give S-57 base cells (.000, their updates beside t
 ///   followed by [`CHART_HINT`];
 /// - a path the caller should not have given (an update file `.001` as a base cell, a
 ///   directory without cells): the decoder's own message, which says so;
+/// - a path that is not a regular file (a device, a named pipe, a socket): `"cannot read
+///   <path>: it is a character device, not a regular file; "` followed by [`CHART_HINT`];
+/// - a file the system cannot read (permissions): the system's words;
 /// - anything else (a cell that is truncated or damaged after its first record, a refused
 ///   limit, unsupported content): the decoder's message, which names the file, record and
 ///   byte, followed by `"; the file is damaged or not an S-57 cell"`.
@@ -50,6 +53,12 @@ pub fn describe_chart_error(e: &Error) -> String {
             file.display()
         ),
         Error::InvalidInput { .. } => e.to_string(),
+        // A device, a pipe, a directory given as a file: not a chart.
+        Error::Io { source, .. } if source.kind() == std::io::ErrorKind::InvalidInput => {
+            format!("{e}; {CHART_HINT}")
+        }
+        // Permission denied, a read that failed: the system's words, not the data's fault.
+        Error::Io { .. } => e.to_string(),
         _ => format!("{e}; the file is damaged or not an S-57 cell"),
     };
     line.replace(['\n', '\r'], " ")

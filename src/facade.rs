@@ -279,7 +279,9 @@ impl EnvironmentBuilder {
         let chart = match self.source {
             Source::Decoded(chart) => *chart,
             Source::Paths(paths) if paths.is_empty() => return Err(Error::NoCharts),
-            Source::Paths(paths) => encroute_s57::open_any(&paths, &self.open_options)?,
+            Source::Paths(paths) => {
+                encroute_portfolio::open_in_force(&paths, &self.open_options)?.chart
+            }
         };
         let decode = start.elapsed();
         let mut vessel = self.vessel;
@@ -411,6 +413,7 @@ impl Environment {
             charts: vec![&self.chart],
             vessel: Some(&self.vessel),
             landmarks: None,
+            spec: Some(&self.spec),
         }
     }
 
@@ -420,10 +423,27 @@ impl Environment {
     /// [`Error::Plan`]: [`PlanError::OutsideGrid`] for an endpoint outside the grid (outside
     /// the charts, or outside the box gridded), [`PlanError::Blocked`] for an endpoint on a
     /// danger (or outside the charts' coverage) that `options.snap` does not allow to move,
-    /// [`PlanError::NoPath`] when the goal cannot be reached, [`PlanError::InvalidOption`] for
-    /// a bad snap distance.
+    /// [`PlanError::Explained`] when the goal cannot be reached (where the way nearest to open
+    /// is blocked, by what, and what opens it: see [`explained`](Self::explained)),
+    /// [`PlanError::InvalidOption`] for a bad snap distance.
     pub fn plan(&self, from: LonLat, to: LonLat, options: &PlanOptions) -> Result<Route, Error> {
-        Ok(self.planner().plan(from, to, options)?)
+        self.planner()
+            .plan(from, to, options)
+            .map_err(|e| Error::from(self.explained(e, options)))
+    }
+
+    /// `e`, a failure of [`plan`](Self::plan) with `options` (or of a [`planner`](Self::planner)
+    /// on this grid), explained when it says the endpoints are in separate waters:
+    /// [`PlanError::Explained`] with the way nearest to open, where and by what it is blocked,
+    /// and the vessel values that open it, checked by planning on a grid built for them from
+    /// this chart and spec ([`crate::no_route`]). Any other error is returned as it is.
+    pub fn explained(&self, e: PlanError, options: &PlanOptions) -> PlanError {
+        let charts = [&self.chart];
+        let rebuild = crate::no_route::Rebuild {
+            charts: &charts,
+            spec: &self.spec,
+        };
+        crate::no_route::explained(e, &self.grid, &self.vessel, Some(rebuild), options)
     }
 
     /// The optimal cost to `goal` from every cell that can reach it, in one backward sweep of

@@ -108,7 +108,9 @@ impl Classify for PlanError {
     fn fault(&self) -> Fault {
         match self {
             PlanError::OutsideGrid { .. } | PlanError::Blocked { .. } => Fault::Endpoint,
-            PlanError::NoPath { .. } | PlanError::NoPathInZones { .. } => Fault::NoRoute,
+            PlanError::NoPath { .. }
+            | PlanError::NoPathInZones { .. }
+            | PlanError::Explained(_) => Fault::NoRoute,
             PlanError::InvalidOption { .. } => Fault::Option,
             _ => Fault::Grid,
         }

@@ -91,6 +91,7 @@ pub mod facade;
 pub mod fault;
 pub mod grid_info;
 pub mod import;
+pub mod no_route;
 pub mod numbers;
 pub mod output;
 pub mod report;

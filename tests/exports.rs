@@ -155,6 +155,7 @@ fn write_all(chart: &Chart, grid: &NavGrid, route: &Route, vessel: &VesselProfil
         grid,
         route,
         meta: &meta,
+        vessel,
     };
     png::write_png_file(
         &p("route.png"),
@@ -412,5 +413,125 @@ fn the_demo_route_on_us4md81m_reads_back_in_every_format() {
     assert_eq!(
         grid_msg.channel.metadata["height"],
         grid.height().to_string()
+    );
+}
+
+/// The first number after `"clearance "` in `text`, as written (one decimal).
+fn stated_clearance(text: &str) -> String {
+    let i = text
+        .find("clearance ")
+        .unwrap_or_else(|| panic!("no clearance in {text:?}"))
+        + "clearance ".len();
+    let number: String = text[i..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.')
+        .collect();
+    assert!(
+        text[i + number.len()..].starts_with(" m"),
+        "not in metres: {text:?}"
+    );
+    number
+}
+
+/// The text of the first element named `tag` (GPX `desc`).
+fn xml_text(bytes: &[u8], tag: &str) -> String {
+    let mut reader = Reader::from_reader(bytes);
+    let mut buf = Vec::new();
+    let mut inside = false;
+    loop {
+        match reader.read_event_into(&mut buf).unwrap() {
+            Event::Start(e) if e.local_name().as_ref() == tag => inside = true,
+            Event::Text(t) if inside => return t.xml10_content().into_owned(),
+            Event::Eof => panic!("no <{tag}>"),
+            _ => {}
+        }
+        buf.clear();
+    }
+}
+
+#[test]
+fn every_format_states_the_same_true_clearance() {
+    use encroute::export::formats::{write_drawn, RouteFormat};
+    use encroute::grid::CellSize;
+    use encroute::Encroute;
+
+    let chart = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/noaa/US4MD81M/US4MD81M.000");
+    let env = Encroute::builder()
+        .chart(&chart)
+        .vessel(VesselProfile::new(2.5).with_ukc(0.5))
+        .cell(CellSize::Metres(100.0))
+        .build()
+        .unwrap();
+    let route = env
+        .plan(
+            LonLat::new(-76.370, 38.990),
+            LonLat::new(-76.349, 38.410),
+            &PlanOptions::default(),
+        )
+        .unwrap();
+    let report = env.report(&route).unwrap();
+    // The true clearance (to the nearest danger, on the chart's geometry) is not the grid's
+    // figure (to the nearest blocked cell): the outputs must say the first.
+    let true_m = report.min_clearance_m.unwrap();
+    let grid_m = report.grid_clearance_m.unwrap();
+    assert!(
+        format!("{true_m:.1}") != format!("{grid_m:.1}"),
+        "{true_m} {grid_m}"
+    );
+    let want = format!("{true_m:.1}");
+    let meta = RouteMeta::new("bay").with_report(report.clone());
+    let written = |format: RouteFormat| {
+        let mut out = Vec::new();
+        write_drawn(&mut out, format, &env, &route, &meta, "bay").unwrap();
+        out
+    };
+
+    // GeoJSON (and the MCAP's /route message, which is the same document): the number itself.
+    let geo: Value = serde_json::from_slice(&written(RouteFormat::GeoJson)).unwrap();
+    let props = &geo["features"][0]["properties"];
+    assert_eq!(props["min_clearance_m"].as_f64(), Some(true_m));
+    assert_eq!(props["grid_clearance_m"].as_f64(), Some(grid_m));
+    // GPX: the desc of the metadata and of the rte.
+    let gpx_desc = xml_text(&written(RouteFormat::Gpx), "desc");
+    assert_eq!(stated_clearance(&gpx_desc), want, "{gpx_desc}");
+    // RTZ: routeInfo's routeStatus.
+    let el = xml_elements(&written(RouteFormat::Rtz));
+    let status = &el[1].1["routeStatus"];
+    assert_eq!(stated_clearance(status), want, "{status}");
+    // PNG: the figures under the title, also kept as the picture's Description.
+    let png_bytes = written(RouteFormat::Png);
+    let reader = ::png::Decoder::new(std::io::Cursor::new(png_bytes))
+        .read_info()
+        .unwrap();
+    let text: BTreeMap<String, String> = reader
+        .info()
+        .utf8_text
+        .iter()
+        .map(|t| (t.keyword.clone(), t.get_text().unwrap()))
+        .collect();
+    assert_eq!(text["Title"], "bay");
+    let description = &text["Description"];
+    assert_eq!(stated_clearance(description), want, "{description}");
+    assert!(!description.contains("grid clearance"), "{description}");
+    // The reports: the route's summary and the check's text.
+    assert_eq!(stated_clearance(&report.clearance_line()), want);
+    let check = env.check_planned(&route).unwrap().unwrap();
+    let check_text = encroute::check_report::check_text(&check);
+    let line = check_text
+        .lines()
+        .find(|l| l.starts_with("clearance "))
+        .unwrap();
+    assert_eq!(stated_clearance(line), want, "{line}");
+
+    // Without the checked report, a writer states the grid's figure under its own name.
+    let bare = RouteMeta::new("bay");
+    let mut out = Vec::new();
+    write_drawn(&mut out, RouteFormat::Gpx, &env, &route, &bare, "bay").unwrap();
+    let desc = xml_text(&out, "desc");
+    assert!(
+        desc.contains(&format!(
+            "grid clearance {grid_m:.1} m (to the nearest blocked cell)"
+        )),
+        "{desc}"
     );
 }

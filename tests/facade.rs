@@ -370,7 +370,7 @@ fn endpoints_that_cannot_be_used_say_why() {
     // Water that the channel does not reach.
     let pond = isolated_water(env.grid(), FROM);
     match plan_error(env.plan(FROM, pond, &options)) {
-        e @ PlanError::NoPath { .. } => {
+        e @ PlanError::Explained(_) => {
             assert!(e.to_string().contains("separate waters"), "{e}")
         }
         other => panic!("expected no path, got {other:?}"),

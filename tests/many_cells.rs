@@ -51,6 +51,13 @@ fn three_hundred_and_seventy_two_cells_make_one_chart_and_one_grid() {
         },
     )
     .unwrap();
-    assert_eq!(portfolio.cells().len() + portfolio.cancelled().len(), 372);
-    assert_eq!(portfolio.cancelled().len(), 15);
+    // As a portfolio, one copy of each cell is in force: the first set's, the others are
+    // identical copies and superseded.
+    assert_eq!(portfolio.cells().len(), 119);
+    assert_eq!(portfolio.cancelled().len(), 5);
+    assert_eq!(portfolio.superseded().len(), 2 * 124);
+    assert!(portfolio
+        .cells()
+        .iter()
+        .all(|c| c.info.path.starts_with(&roots[0])));
 }

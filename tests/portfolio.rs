@@ -61,6 +61,8 @@ fn a_route_into_annapolis_harbour_is_planned_at_harbour_resolution() {
 
 #[test]
 fn the_repro_of_the_seam_between_three_lake_cells_plans() {
+    // US4NY24M is cancelled (its update 1 has EDTN 0): the builder leaves it out, as a
+    // portfolio does, and the route runs on the two cells in force.
     let cells: Vec<PathBuf> = ["US4NY2GH", "US4NY2GI", "US4NY24M"]
         .iter()
         .map(|c| repo(&format!("{LAKES}/{c}/{c}.000")))
@@ -79,6 +81,13 @@ fn the_repro_of_the_seam_between_three_lake_cells_plans() {
         )
         .unwrap();
     assert_eq!(env.blocked_leg(&route), None);
+    let names: Vec<&str> = env.chart().cells.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["US4NY2GH", "US4NY2GI"]);
+    assert!(env
+        .chart()
+        .problems
+        .iter()
+        .any(|p| p.to_string().contains("US4NY24M") && p.to_string().contains("cancel")));
     // Straight along the parallel, across the seam at 78° W (0.06° of longitude at 43.4° N
     // is 2.62 NM).
     assert!(route.metrics.distance_nm < 2.7, "{:?}", route.metrics);
@@ -275,4 +284,40 @@ fn routes_longer_than_a_projection_zone_across_the_west_coast_overview() {
             );
         }
     }
+}
+
+#[test]
+fn of_two_copies_of_a_cell_the_route_decodes_the_newer_only() {
+    // US4MD81M twice: as first issued in `a`, with its three updates in `b`.
+    let root = tempfile::tempdir().unwrap();
+    let (a, b) = (
+        root.path().join("a/US4MD81M"),
+        root.path().join("b/US4MD81M"),
+    );
+    for dir in [&a, &b] {
+        std::fs::create_dir_all(dir).unwrap();
+    }
+    for n in 0..=3 {
+        let name = format!("US4MD81M.00{n}");
+        let from = repo(&format!("tests/data/noaa/US4MD81M/{name}"));
+        if n == 0 {
+            std::fs::copy(&from, a.join(&name)).unwrap();
+        }
+        std::fs::copy(&from, b.join(&name)).unwrap();
+    }
+    let env = portfolio(&[root.path().to_path_buf()], vessel());
+    let p = env.portfolio();
+    assert_eq!(p.cells().len(), 1);
+    assert_eq!(p.cells()[0].info.path, b.join("US4MD81M.000"));
+    assert_eq!(p.superseded()[0].cell.info.path, a.join("US4MD81M.000"));
+    let (from, to) = (LonLat::new(-76.370, 38.990), LonLat::new(-76.349, 38.410));
+    let route = env.plan(from, to, &PlanOptions::default()).unwrap();
+    assert_eq!(route.cells_used, 1);
+    let decoded = p.charts(&[0]).unwrap();
+    assert_eq!(decoded[0].cells[0].update, 3);
+    assert_eq!(p.decoded_count(), 1);
+    let newer_only = portfolio(&[b], vessel())
+        .plan(from, to, &PlanOptions::default())
+        .unwrap();
+    assert_eq!(route.waypoints, newer_only.waypoints);
 }

@@ -142,14 +142,26 @@ fn a_zone_closing_the_channel_leaves_no_route_and_an_endpoint_inside_is_refused(
     let closed = Zone::new("closure", vec![rect([-76.60, 38.69, -76.20, 38.71])]);
     let e = env(vessel().with_keep_out(closed));
     let err = e.plan(FROM, TO, &PlanOptions::default()).unwrap_err();
+    // The planner's own error names the zones of the grid; the facade explains it: the way
+    // nearest to open crosses the zone, and leaving it out plans a route.
+    let bare = encroute::planner::plan(e.grid(), FROM, TO, &PlanOptions::default()).unwrap_err();
     assert!(
-        matches!(err.as_plan(), Some(PlanError::NoPathInZones { .. })),
+        bare.to_string().ends_with(
+            ": the endpoints are in separate waters on this grid, where keep-out zone 'closure' blocks cells"
+        ),
+        "{bare}"
+    );
+    let Some(PlanError::Explained(why)) = err.as_plan() else {
+        panic!("{err}")
+    };
+    assert_eq!(why.opening.leave_out, ["closure"], "{err}");
+    assert!(
+        why.opening.draft.is_none() && why.opening.allow.is_empty(),
         "{err}"
     );
     assert!(
-        err.to_string().ends_with(
-            ": the endpoints are in separate waters on this grid, where keep-out zone 'closure' blocks cells"
-        ),
+        err.to_string()
+            .contains(", which lies in keep-out zone 'closure'. Leaving out the keep-out zone 'closure' opens it: with it, a route of "),
         "{err}"
     );
 

@@ -83,7 +83,9 @@ impl Chart {
             return Err(Error::Option("no chart path given".into()).into());
         }
         let options = OpenOptions::new().apply_updates(apply_updates);
-        let chart = detached(py, move || Ok(s57::open_any(&paths, &options)?))?;
+        let chart = detached(py, move || {
+            Ok(encroute::portfolio::open_in_force(&paths, &options)?.chart)
+        })?;
         Ok(Self {
             inner: Arc::new(chart),
         })
@@ -168,10 +170,13 @@ impl Chart {
     /// `corridor`, else the vessel's clearance; `overlap` is `"best-scale"` or `"union"`;
     /// under best scale, dangers of smaller-scale cells with no danger of their class within
     /// `reconcile` metres in the larger-scale cell over them are listed for review.
+    /// `avoid` and `within` are keep-out and keep-in zones, as [`grid`](Self::grid) takes
+    /// them: a leg that enters a keep-out zone or leaves the keep-in zones (within a zone's
+    /// clearance) is a danger.
     /// Returns the report of `plan check --json` as a dict (each leg's `dangers`, `areas`,
-    /// `overhead`, `review`, `coverage`); its `findings` are flat records for
-    /// `pandas.DataFrame`.
-    #[pyo3(signature = (route, vessel, *, corridor = None, overlap = "best-scale", route_name = None, reconcile = 100.0))]
+    /// `overhead`, `review`, `coverage`, `zones`; `clean`, and `obeys_rules`: what
+    /// `plan check --rules` passes); its `findings` are flat records for `pandas.DataFrame`.
+    #[pyo3(signature = (route, vessel, *, corridor = None, overlap = "best-scale", route_name = None, reconcile = 100.0, avoid = None, within = None))]
     // The arguments are the Python method's keyword arguments, one each. `reconcile`'s default
     // is written out for Python's signature; the assertion beside the imports keeps it the
     // check's.
@@ -185,6 +190,8 @@ impl Chart {
         overlap: &str,
         route_name: Option<String>,
         reconcile: f64,
+        avoid: Option<Vec<Bound<'py, PyAny>>>,
+        within: Option<Vec<Bound<'py, PyAny>>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let legs = if let Ok(path) = route.extract::<PathBuf>() {
             let mut options = ImportOptions::default();
@@ -209,7 +216,8 @@ impl Chart {
                 .into())
             }
         };
-        let mut options = check::CheckOptions::new(vessel.profile.clone())
+        let profile = crate::zones::with_zones(py, vessel.profile.clone(), avoid, within)?;
+        let mut options = check::CheckOptions::new(profile)
             .with_overlap(overlap)
             .with_reconcile(reconcile);
         if let Some(c) = corridor {
@@ -261,11 +269,7 @@ impl Chart {
             let profile = profile.clone();
             move || Ok(build(&chart, &profile, &spec)?)
         })?;
-        Ok(Grid::new(
-            grid,
-            Some(Arc::clone(&self.inner)),
-            Some(profile),
-        ))
+        Ok(Grid::new(grid, Some(Arc::clone(&self.inner)), Some(profile)).with_spec(spec))
     }
 
     fn __len__(&self) -> usize {

@@ -3,9 +3,10 @@
 use std::sync::Arc;
 
 use encroute::grid::{
-    AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, LocalProjection,
-    NavGrid, RuleCosts, ShapeKind, TooLargeKind, VesselProfile,
+    AreaAction, AreaPolicy, AreaSelector, BlockCause, Cell, Frame, GridError, GridSpec,
+    LocalProjection, NavGrid, RuleCosts, ShapeKind, TooLargeKind, VesselProfile,
 };
+use encroute::no_route;
 use encroute::planner::{
     self, Algorithm, Landmarks, LonLat, PlanError, PlanOptions, Planner, SpacePool, MAX_CELLS,
 };
@@ -113,12 +114,13 @@ impl Vessel {
     /// `avoid_areas`, `allow_areas`, `prefer_areas`: overrides of the area policy (S-57 class
     /// acronyms or `"RESTRN=N"`; `prefer_areas` also `"routes"`). `zoc_margin`: raise the
     /// safety depth by each zone of confidence's depth uncertainty. `comfort`: comfort
-    /// distance in metres.
+    /// distance in metres. `turn_radius`: the radius of the wheel-over arc at each waypoint of
+    /// a smoothed route, metres, kept in free water (0: corners).
     #[new]
     #[pyo3(signature = (draft, ukc = 0.0, clearance = 0.0, air_draft = None, *,
                         unknown_depth_dangerous = true, avoid_areas = None,
                         allow_areas = None, prefer_areas = None,
-                        zoc_margin = false, comfort = 0.0))]
+                        zoc_margin = false, comfort = 0.0, turn_radius = 0.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         draft: f64,
@@ -131,6 +133,7 @@ impl Vessel {
         prefer_areas: Option<Vec<String>>,
         zoc_margin: bool,
         comfort: f64,
+        turn_radius: f64,
     ) -> PyResult<Self> {
         let areas = area_policy(
             &avoid_areas.unwrap_or_default(),
@@ -147,6 +150,7 @@ impl Vessel {
         profile.areas = areas;
         profile.zoc_margin = zoc_margin;
         profile.comfort = length("comfort", comfort)?;
+        profile.turn_radius = length("turn_radius", turn_radius)?;
         Ok(Self { profile })
     }
 
@@ -210,6 +214,12 @@ impl Vessel {
         self.profile.comfort
     }
 
+    /// Turn radius, metres (0 = none).
+    #[getter]
+    fn turn_radius(&self) -> f64 {
+        self.profile.turn_radius
+    }
+
     /// The safety depth: draft + under-keel clearance, metres.
     #[getter]
     fn safety_depth(&self) -> f64 {
@@ -231,6 +241,7 @@ impl Vessel {
         kw.set_item("prefer_areas", self.prefer_areas())?;
         kw.set_item("zoc_margin", self.profile.zoc_margin)?;
         kw.set_item("comfort", self.profile.comfort)?;
+        kw.set_item("turn_radius", self.profile.turn_radius)?;
         Ok((
             (
                 self.profile.draft,
@@ -250,7 +261,7 @@ impl Vessel {
         format!(
             "Vessel(draft={}, ukc={}, clearance={}, air_draft={air}, \
              unknown_depth_dangerous={}, avoid_areas={}, allow_areas={}, \
-             prefer_areas={}, zoc_margin={}, comfort={})",
+             prefer_areas={}, zoc_margin={}, comfort={}{turn})",
             p.draft,
             p.ukc,
             p.clearance,
@@ -263,7 +274,12 @@ impl Vessel {
             py_list(&self.allow_areas()),
             py_list(&self.prefer_areas()),
             if p.zoc_margin { "True" } else { "False" },
-            p.comfort
+            p.comfort,
+            turn = if p.turn_radius > 0.0 {
+                format!(", turn_radius={}", p.turn_radius)
+            } else {
+                String::new()
+            }
         )
     }
 }
@@ -278,6 +294,9 @@ pub(crate) struct Grid {
     pub(crate) grid: Arc<NavGrid>,
     pub(crate) chart: Option<Arc<s57::Chart>>,
     pub(crate) vessel: Option<VesselProfile>,
+    /// The spec the grid was built with from `chart` (`Chart.grid`): with it, why no route
+    /// exists is checked on a grid built for the vessel values that open the way.
+    pub(crate) spec: Option<GridSpec>,
     /// Landmark fields that speed up the `"fast"` search (`Grid.with_landmarks`).
     pub(crate) landmarks: Option<Arc<Landmarks>>,
     /// Search buffers of earlier routes, reused (see [`Grid::planner`]).
@@ -296,10 +315,44 @@ impl Grid {
             grid: Arc::new(grid),
             chart,
             vessel,
+            spec: None,
             landmarks: None,
             spaces: Arc::new(SpacePool::new(SPACES)),
             blocked: PyOnceLock::new(),
             weights: PyOnceLock::new(),
+        }
+    }
+
+    /// The same grid, built from its chart with `spec`.
+    pub(crate) fn with_spec(mut self, spec: GridSpec) -> Self {
+        self.spec = Some(spec);
+        self
+    }
+
+    /// `e` explained when it says the endpoints are in separate waters (for a grid that knows
+    /// its vessel), and checked on grids built for the opening when the grid knows its chart
+    /// and spec ([`encroute::no_route`]).
+    fn explained(
+        e: PlanError,
+        grid: &NavGrid,
+        chart: Option<&s57::Chart>,
+        vessel: Option<&VesselProfile>,
+        spec: Option<&GridSpec>,
+        options: &PlanOptions,
+    ) -> PlanError {
+        let Some(vessel) = vessel else {
+            return e;
+        };
+        match (chart, spec) {
+            (Some(chart), Some(spec)) => {
+                let charts = [chart];
+                let rebuild = no_route::Rebuild {
+                    charts: &charts,
+                    spec,
+                };
+                no_route::explained(e, grid, vessel, Some(rebuild), options)
+            }
+            _ => no_route::explained(e, grid, vessel, None, options),
         }
     }
 
@@ -716,11 +769,22 @@ impl Grid {
         let grid = Arc::clone(&self.grid);
         let landmarks = self.landmarks.clone();
         let spaces = Arc::clone(&self.spaces);
+        let (chart, vessel, spec) = (self.chart.clone(), self.vessel.clone(), self.spec);
         let route = detached(py, move || {
             let mut planner = Self::planner(&grid, landmarks, &spaces);
             let route = planner.plan(lonlat(start), lonlat(goal), &options);
             spaces.give_back(planner);
-            Ok(route?)
+            route.map_err(|e| {
+                let why = Self::explained(
+                    e,
+                    &grid,
+                    chart.as_deref(),
+                    vessel.as_ref(),
+                    spec.as_ref(),
+                    &options,
+                );
+                Error::from(why)
+            })
         })?;
         Ok(Route::new(
             route,
@@ -874,6 +938,7 @@ impl Grid {
             grid: Arc::clone(&self.grid),
             chart: self.chart.clone(),
             vessel: self.vessel.clone(),
+            spec: self.spec,
             landmarks: Some(Arc::new(landmarks)),
             spaces: Arc::new(SpacePool::new(SPACES)),
             blocked: PyOnceLock::new(),
@@ -992,6 +1057,7 @@ impl Grid {
             .chunks_exact(4)
             .map(|c| <[u8; 4]>::try_from(c).map_or(0, u32::from_le_bytes))
             .collect();
+        let turn_radius = vessel.as_ref().map_or(0.0, |v| v.profile.turn_radius);
         let grid = detached(py, move || {
             let grid = NavGrid::from_parts(frame, w, h, &mask, Some(&reason_of), reasons)?;
             let grid = match custom {
@@ -1005,7 +1071,7 @@ impl Grid {
             if let Some(l) = lanes {
                 costs = costs.with_lanes(&l, w, h)?;
             }
-            Ok(grid.with_rule_costs(costs)?)
+            Ok(grid.with_rule_costs(costs)?.with_turn_radius(turn_radius)?)
         })?;
         Ok(Self::new(grid, None, vessel.map(|v| v.profile)))
     }

@@ -138,10 +138,79 @@ impl From<Error> for PyErr {
         let (fault, message) = e.describe();
         let kind = Kind::of(fault);
         Python::attach(|py| match exception(py, kind) {
-            Ok(ty) => PyErr::from_type(ty, message),
+            Ok(ty) => {
+                let err = PyErr::from_type(ty, message);
+                match &e {
+                    Error::Plan(p) => match p.as_ref() {
+                        PlanError::Explained(why) => match explanation(py, &err, why) {
+                            Ok(()) => err,
+                            Err(failed) => failed,
+                        },
+                        _ => err,
+                    },
+                    _ => err,
+                }
+            }
             Err(err) => err,
         })
     }
+}
+
+/// The attributes [`explanation`] sets on a `NoRouteError`: `None` on the class, so that an
+/// error the planner did not explain (a grid made from arrays) has them too.
+const NO_ROUTE_ATTRIBUTES: [&str; 10] = [
+    "blocked",
+    "way",
+    "draft",
+    "clearance",
+    "air_draft",
+    "allow_areas",
+    "leave_out",
+    "opening",
+    "planned",
+    "distance_nm",
+];
+
+/// Sets why no route exists on the exception `err` (a `NoRouteError`): `blocked` (one dict
+/// per blocked stretch of the way nearest to open: `at`, `from`, `to` as `(lat, lon)`,
+/// `cells`, `cause`, `feature` `{class, rcid, cell}` or `None`, `opens`), `way` (its turning
+/// points), the vessel values that open it (`draft`, `clearance`, `air_draft`, `allow_areas`,
+/// `leave_out`; `None` or empty when unchanged), `opening` (all of them as a dict, with
+/// `changes` in words), and whether a route planned with them (`planned`, `distance_nm`).
+fn explanation(py: Python<'_>, err: &PyErr, why: &encroute::planner::Explanation) -> PyResult<()> {
+    let value = err.value(py);
+    let at = |p: s57::LonLat| (p.lat, p.lon);
+    let doc = encroute::no_route::explanation_json(why);
+    let blocked = pyo3::types::PyList::empty(py);
+    for (s, j) in why
+        .stretches
+        .iter()
+        .zip(doc["blocked"].as_array().into_iter().flatten())
+    {
+        let d = PyDict::new(py);
+        d.set_item("at", at(s.at))?;
+        d.set_item("from", at(s.from))?;
+        d.set_item("to", at(s.to))?;
+        d.set_item("cells", s.cells)?;
+        d.set_item("cause", s.cause.to_string())?;
+        d.set_item("feature", convert::json_value(py, &j["feature"])?)?;
+        d.set_item("opens", convert::json_value(py, &j["opens"])?)?;
+        blocked.append(d)?;
+    }
+    value.setattr("blocked", blocked)?;
+    let way: Vec<(f64, f64)> = why.way.iter().map(|&p| at(p)).collect();
+    value.setattr("way", way)?;
+    let o = &why.opening;
+    value.setattr("draft", o.draft)?;
+    value.setattr("clearance", o.clearance)?;
+    value.setattr("air_draft", o.air_draft)?;
+    let allow: Vec<String> = o.allow.iter().map(ToString::to_string).collect();
+    value.setattr("allow_areas", allow)?;
+    value.setattr("leave_out", o.leave_out.clone())?;
+    value.setattr("opening", convert::json_value(py, &doc["opening"])?)?;
+    value.setattr("planned", convert::json_value(py, &doc["planned"])?)?;
+    value.setattr("distance_nm", convert::json_value(py, &doc["distance_nm"])?)?;
+    Ok(())
 }
 
 /// The Python exception classes, in the order they are created (a base before its subclasses).
@@ -207,7 +276,12 @@ const EXCEPTIONS: [(Kind, &str, &[Base], &str); 8] = [
         Kind::NoRoute,
         "NoRouteError",
         &[Base::Kind(Kind::Encroute)],
-        "No route joins the endpoints (they are in separate waters).",
+        "No route joins the endpoints (they are in separate waters). When the grid knows its \
+         vessel, the message and the attributes say why: `blocked` (the stretches of the way \
+         nearest to open, each with `at`, `from`, `to`, `cells`, `cause`, `feature`, `opens`), \
+         `way`, the vessel values that open it (`draft`, `clearance`, `air_draft`, \
+         `allow_areas`, `leave_out`, all in `opening`) and whether a route planned with them \
+         (`planned`, `distance_nm`); otherwise these are None.",
     ),
     (
         Kind::Endpoint,
@@ -277,6 +351,11 @@ fn exception(py: Python<'_>, kind: Kind) -> PyResult<Bound<'_, PyType>> {
         let namespace = PyDict::new(py);
         namespace.set_item("__module__", "encroute")?;
         namespace.set_item("__doc__", doc)?;
+        if kind == Kind::NoRoute {
+            for a in NO_ROUTE_ATTRIBUTES {
+                namespace.set_item(a, py.None())?;
+            }
+        }
         let created =
             py.get_type::<PyType>()
                 .call1((name, PyTuple::new(py, base_types)?, namespace))?;

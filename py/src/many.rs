@@ -179,12 +179,14 @@ pub(crate) fn plan_many<'py>(
     let chart = grid.chart.clone();
     let vessel = grid.vessel.clone();
     let landmarks = grid.landmarks.clone();
+    let spec = grid.spec;
     let planned = detached(py, move || {
         let target = Target {
             grid: &nav,
             charts: chart.iter().map(|c| c.as_ref()).collect(),
             vessel: vessel.as_ref(),
             landmarks: landmarks.as_ref(),
+            spec: spec.as_ref(),
         };
         let run = || plan_each(&target, &ends, &options, &|| ());
         Ok(match threads {

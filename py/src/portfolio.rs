@@ -529,6 +529,13 @@ impl PortfolioRoute {
         snaps_list(py, &self.route.snaps)
     }
 
+    /// The radius of each waypoint's wheel-over arc, metres, as in `Route.turn_radii` (each
+    /// window's arcs fitted on its own grid; the joints between windows are corners).
+    #[getter]
+    fn turn_radii(&self) -> Option<Vec<f64>> {
+        self.route.turns.as_ref().map(|t| t.radii_m.clone())
+    }
+
     /// The first window whose part of the route leaves the free cells of its own grid, `None`
     /// when every leg stays in free cells (a check; it is always `None`).
     #[getter]
@@ -553,7 +560,8 @@ impl PortfolioRoute {
     /// The route as GPX 1.1, as `plan route DIR … --gpx` writes it.
     #[pyo3(signature = (name = "encroute route"))]
     fn to_gpx(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        self.exports.gpx(py, name)
+        let report = self.report(py)?;
+        self.exports.gpx(py, name, report)
     }
 
     /// The route as RTZ 1.0 for ECDIS, as `plan route DIR … --rtz` writes it (`xtd_m`
@@ -567,23 +575,32 @@ impl PortfolioRoute {
         turn_radius_m: Option<f64>,
         vessel_name: Option<String>,
     ) -> PyResult<String> {
+        let report = self.report(py)?;
         self.exports
-            .rtz(py, name, xtd_m, turn_radius_m, vessel_name)
+            .rtz(py, name, &report, xtd_m, turn_radius_m, vessel_name)
     }
 
     /// Writes an MCAP file for Foxglove, drawn on an overview grid of the route's box (built
     /// on first use, at the finest of the windows' cell sizes that fits).
     #[pyo3(signature = (path, name = "encroute route"))]
     fn write_mcap(&self, py: Python<'_>, path: PathBuf, name: &str) -> PyResult<()> {
+        let report = self.report(py)?;
         let o = self.overview(py)?;
-        o.exports
-            .mcap(py, Arc::clone(&o.grid), Arc::clone(&o.chart), path, name)
+        o.exports.mcap(
+            py,
+            Arc::clone(&o.grid),
+            Arc::clone(&o.chart),
+            path,
+            name,
+            report,
+        )
     }
 
     /// Writes a PNG picture of the route on the overview grid of its box (`size`: the map's
     /// longer side in pixels).
     #[pyo3(signature = (path, name = "encroute route", *, size = 1400))]
     fn to_png(&self, py: Python<'_>, path: PathBuf, name: &str, size: u32) -> PyResult<()> {
+        let report = self.report(py)?;
         let o = self.overview(py)?;
         o.exports.png(
             py,
@@ -592,6 +609,7 @@ impl PortfolioRoute {
             path,
             name,
             size,
+            report,
         )
     }
 

@@ -108,24 +108,26 @@ impl Exports {
         self.text(py, move |r, out| geojson::write_route(out, r, &meta))
     }
 
-    /// GPX 1.1, as `plan route --gpx` writes it.
-    pub(crate) fn gpx(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        let meta = RouteMeta::new(name);
+    /// GPX 1.1, as `plan route --gpx` writes it (with the clearance of `report`).
+    pub(crate) fn gpx(&self, py: Python<'_>, name: &str, report: RouteReport) -> PyResult<String> {
+        let meta = RouteMeta::new(name).with_report(report);
         self.text(py, move |r, out| gpx::write_gpx(out, r, &meta))
     }
 
     /// RTZ 1.0, as `plan route --rtz` writes it (cross-track distance: the hazard clearance
-    /// unless `xtd_m` is given).
+    /// unless `xtd_m` is given; the clearance of `report` in `routeStatus`).
     pub(crate) fn rtz(
         &self,
         py: Python<'_>,
         name: &str,
+        report: &RouteReport,
         xtd_m: Option<f64>,
         turn_radius_m: Option<f64>,
         vessel_name: Option<String>,
     ) -> PyResult<String> {
         let clearance = self.vessel.as_ref().map_or(0.0, |v| v.clearance);
-        let mut options = rtz::RtzOptions::new(xtd_m.unwrap_or(clearance));
+        let mut options = rtz::RtzOptions::new(xtd_m.unwrap_or(clearance))
+            .with_route_clearance(report.clearance());
         if let Some(t) = turn_radius_m {
             options.turn_radius_m = t;
         }
@@ -134,7 +136,8 @@ impl Exports {
         self.text(py, move |r, out| rtz::write_rtz(out, r, &name, &options))
     }
 
-    /// Writes an MCAP file: `grid`, the route on it, `chart`'s dangers for the vessel.
+    /// Writes an MCAP file: `grid`, the route on it, `chart`'s dangers for the vessel (its
+    /// route message the GeoJSON with `report`).
     pub(crate) fn mcap(
         &self,
         py: Python<'_>,
@@ -142,10 +145,11 @@ impl Exports {
         chart: Arc<s57::Chart>,
         path: PathBuf,
         name: &str,
+        report: RouteReport,
     ) -> PyResult<()> {
         let route = Arc::clone(&self.route);
         let vessel = self.vessel.clone().unwrap_or_default();
-        let meta = RouteMeta::new(name);
+        let meta = RouteMeta::new(name).with_report(report);
         detached(py, move || {
             let dangers = dangers(&chart, &vessel);
             let scene = mcap::McapScene {
@@ -160,7 +164,9 @@ impl Exports {
         Ok(())
     }
 
-    /// Writes a PNG picture of `chart`, `grid` and the route on it.
+    /// Writes a PNG picture of `chart`, `grid` and the route on it, with the vessel's areas
+    /// and zones and the clearance of `report`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn png(
         &self,
         py: Python<'_>,
@@ -169,15 +175,18 @@ impl Exports {
         path: PathBuf,
         name: &str,
         size: u32,
+        report: RouteReport,
     ) -> PyResult<()> {
         let route = Arc::clone(&self.route);
-        let meta = RouteMeta::new(name);
+        let vessel = self.vessel.clone().unwrap_or_default();
+        let meta = RouteMeta::new(name).with_report(report);
         detached(py, move || {
             let scene = png::PngScene {
                 chart: &chart,
                 grid: &grid,
                 route: &route,
                 meta: &meta,
+                vessel: &vessel,
             };
             let options = png::PngOptions { map_side: size };
             Ok(png::write_png_file(&path, &scene, &options)?)
@@ -295,6 +304,14 @@ impl Route {
         snaps_list(py, &self.route.snaps)
     }
 
+    /// The radius of each waypoint's wheel-over arc, metres (0 at the start and the goal),
+    /// when the vessel has a turn radius and the route was smoothed; `None` otherwise (the
+    /// waypoints are corners). `metrics` does not list it; the exports carry it.
+    #[getter]
+    fn turn_radii(&self) -> Option<Vec<f64>> {
+        self.route.turns.as_ref().map(|t| t.radii_m.clone())
+    }
+
     /// The route as a GeoJSON LineString mapping (lon, lat), for shapely.
     #[getter]
     fn __geo_interface__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -310,7 +327,7 @@ impl Route {
     /// The route as GPX 1.1 (a `rte` with one `rtept` per waypoint).
     #[pyo3(signature = (name = "encroute route"))]
     fn to_gpx(&self, py: Python<'_>, name: &str) -> PyResult<String> {
-        self.exports.gpx(py, name)
+        self.exports.gpx(py, name, self.report()?)
     }
 
     /// The route as RTZ 1.0 for ECDIS (IEC 61174). `xtd_m` (cross-track distance) defaults to
@@ -325,7 +342,7 @@ impl Route {
         vessel_name: Option<String>,
     ) -> PyResult<String> {
         self.exports
-            .rtz(py, name, xtd_m, turn_radius_m, vessel_name)
+            .rtz(py, name, &self.report()?, xtd_m, turn_radius_m, vessel_name)
     }
 
     /// Writes an MCAP file for Foxglove: the grid, the route, the dangers and the waypoints.
@@ -333,7 +350,7 @@ impl Route {
     fn write_mcap(&self, py: Python<'_>, path: PathBuf, name: &str) -> PyResult<()> {
         let grid = Arc::clone(&self.grid);
         self.exports
-            .mcap(py, grid, self.chart_or_empty(), path, name)
+            .mcap(py, grid, self.chart_or_empty(), path, name, self.report()?)
     }
 
     /// Writes a rosbag2 bag (MCAP, CDR) to the directory `dir` (new or empty): `/route`
@@ -363,8 +380,15 @@ impl Route {
     #[pyo3(signature = (path, name = "encroute route", *, size = 1400))]
     fn to_png(&self, py: Python<'_>, path: PathBuf, name: &str, size: u32) -> PyResult<()> {
         let grid = Arc::clone(&self.grid);
-        self.exports
-            .png(py, grid, self.chart_or_empty(), path, name, size)
+        self.exports.png(
+            py,
+            grid,
+            self.chart_or_empty(),
+            path,
+            name,
+            size,
+            self.report()?,
+        )
     }
 
     /// The name a chartplotter shows for waypoint `index` (0-based), e.g. `"WP001"`.

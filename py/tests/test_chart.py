@@ -152,3 +152,16 @@ def test_open_many_cells_a_directory_and_without_updates() -> None:
     assert base.info["cells"][0]["update"] == 0
     noupd = sum(1 for line in open(DATA / "gdal" / "US4MD81M.000-noupd.jsonl")) - 1
     assert len(base) == noupd
+
+
+def test_chart_open_reads_the_cells_in_force_as_a_portfolio_does() -> None:
+    # US4NY24M is cancelled by its update 1 (DSID EDTN 0): beside a cell in force it is left
+    # out, with the cancellation among the problems; alone it is refused saying why.
+    lakes = DATA / "noaa-great-lakes" / "ENC_ROOT"
+    cancelled, kept = lakes / "US4NY24M" / "US4NY24M.000", lakes / "US4NY2GH" / "US4NY2GH.000"
+    chart = encroute.Chart.open([cancelled, kept])
+    assert chart.cells == ["US4NY2GH"]
+    assert any("US4NY24M is cancelled by this update" in str(p) for p in chart.problems)
+    assert len(chart) == len(encroute.Chart.open(kept))
+    with pytest.raises(encroute.ChartError, match="is cancelled by an update from its producer"):
+        encroute.Chart.open(cancelled)

@@ -4,7 +4,6 @@ from pathlib import Path
 
 import pytest
 import shapely.geometry
-import shapely.ops
 import math
 
 import encroute
@@ -39,10 +38,10 @@ def test_a_wreck_in_the_corridor_is_found_at_the_distance_shapely_measures(
     east = a / math.sqrt(w) * math.cos(lat0) * math.pi / 180
     north = a * (1 - e2) / w**1.5 * math.pi / 180
 
-    def to_m(x, y, z=None):  # type: ignore[no-untyped-def]
-        return (x - lon0) * east, (y - 38.65) * north
-    leg = shapely.ops.transform(to_m, shapely.geometry.LineString([(lon, lat) for lat, lon in route]))
-    wreck_m = shapely.ops.transform(to_m, shapely.geometry.shape(feature))
+    def to_m(xy):  # type: ignore[no-untyped-def]
+        return (xy - (lon0, 38.65)) * (east, north)
+    leg = shapely.transform(shapely.geometry.LineString([(lon, lat) for lat, lon in route]), to_m)
+    wreck_m = shapely.transform(shapely.geometry.shape(feature), to_m)
     assert wreck["distance_m"] == pytest.approx(leg.distance(wreck_m), abs=1.0)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import encroute
-from conftest import LAND, MD, START
+from conftest import GOAL, LAND, MD, START
 
 PLAN = os.environ.get("ENCROUTE_PLAN")
 
@@ -90,6 +90,8 @@ def test_route_errors(grid: encroute.Grid) -> None:
     with pytest.raises(encroute.NoRouteError, match="separate waters") as e:
         walled.plan(walled.center_of(5, 2), walled.center_of(5, 17))
     assert not isinstance(e.value, encroute.EndpointError)
+    # A grid from arrays knows no causes: nothing says what would open it.
+    assert e.value.blocked is None and e.value.draft is None and e.value.planned is None
     # A blocked endpoint within the snap distance moves to the nearest navigable cell.
     lake = np.zeros((20, 20), dtype=bool)
     lake[5:8, 5:8] = True
@@ -99,6 +101,38 @@ def test_route_errors(grid: encroute.Grid) -> None:
     route = g.plan(g.center_of(6, 6), g.center_of(15, 15), snap=25.0)
     (snap,) = route.snaps
     assert snap["which"] == "start" and snap["distance_m"] == pytest.approx(20.0)
+
+
+def test_no_route_says_where_by_what_and_what_opens_it(chart: encroute.Chart) -> None:
+    # The README's careful vessel: with the zone-of-confidence margin the way down the bay
+    # is too shallow off the Choptank.
+    rules = dict(avoid_areas=["CBLARE", "RESTRN=8"], allow_areas=["MIPARE"], zoc_margin=True,
+                 comfort=200.0)
+    careful = encroute.Vessel(draft=2.5, ukc=0.5, **rules)
+    with pytest.raises(encroute.NoRouteError, match="separate waters") as e:
+        chart.grid(careful, cell=50).plan(START, GOAL)
+    err = e.value
+    assert not isinstance(err, encroute.EndpointError)
+    (shoal,) = err.blocked
+    assert shoal["feature"] == {"class": "DEPARE", "rcid": 4360, "cell": "US4MD81M"}
+    assert "(ZOC A2/B or worse) < safety depth 3 m" in shoal["cause"]
+    lat, lon = shoal["at"]
+    assert 38.6 < lat < 38.7 and -76.4 < lon < -76.3
+    assert shoal["cells"] > 1 and shoal["opens"] == "a draft of at most 2.02 m"
+    assert err.draft == 2.02 and err.clearance is None and err.air_draft is None
+    assert err.allow_areas == [] and err.leave_out == []
+    assert err.opening["changes"] == ["a draft of at most 2.02 m"]
+    assert err.way[0] == pytest.approx(START, abs=0.001) and len(err.way) > 2
+    assert err.planned is True and err.distance_nm > 30.0
+    assert "A draft of at most 2.02 m" in str(err)
+    # Given back, the draft plans the route the error measured.
+    route = chart.grid(encroute.Vessel(draft=err.draft, ukc=0.5, **rules), cell=50).plan(START, GOAL)
+    assert route.metrics["distance_nm"] == pytest.approx(err.distance_nm)
+    # The command line says the same.
+    assert str(err) == cli_error(
+        "route", str(MD), "--from", "38.990,-76.370", "--to", "38.410,-76.349", "--draft", "2.5",
+        "--ukc", "0.5", "--cell", "50", "--avoid", "CBLARE,RESTRN=8", "--allow", "MIPARE",
+        "--zoc-margin", "--comfort", "200", "-q")
 
 
 def test_option_errors(chart: encroute.Chart, grid: encroute.Grid, vessel: encroute.Vessel) -> None:

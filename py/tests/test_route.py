@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import threading
 import time
 import xml.etree.ElementTree as ET
@@ -122,6 +123,35 @@ def test_exports(grid: encroute.Grid, tmp_path: Path) -> None:
     header = png_path.read_bytes()[:24]
     assert header[:8] == b"\x89PNG\r\n\x1a\n"
     assert max(int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")) >= 600
+
+
+def stated_clearance(text: str) -> str:
+    """The number after "clearance " in `text`, as written."""
+    match = re.search(r"clearance ([0-9.]+) m", text)
+    assert match, text
+    return match.group(1)
+
+
+def test_every_export_states_the_true_clearance(grid: encroute.Grid, tmp_path: Path) -> None:
+    from PIL import Image
+
+    route = grid.plan(START, GOAL)
+    true_m = route.metrics["min_clearance_m"]
+    want = f"{true_m:.1f}"
+    # The grid's figure, to the nearest blocked cell, is another number under its own name.
+    assert f"{route.metrics['grid_clearance_m']:.1f}" != want
+    props = json.loads(route.to_geojson())["features"][0]["properties"]
+    assert props["min_clearance_m"] == true_m
+    ns = {"g": "http://www.topografix.com/GPX/1/1"}
+    desc = ET.fromstring(route.to_gpx()).find("g:metadata/g:desc", ns).text
+    assert stated_clearance(desc) == want, desc
+    rtz = ET.fromstring(route.to_rtz())
+    info = rtz.find("{http://www.cirm.org/RTZ/1/0}routeInfo")
+    assert stated_clearance(info.get("routeStatus")) == want
+    png_path = tmp_path / "route.png"
+    route.to_png(png_path, size=400)
+    with Image.open(png_path) as im:
+        assert stated_clearance(im.text["Description"]) == want, im.text
 
 
 def plans(grid: encroute.Grid) -> list[tuple[tuple[float, float], tuple[float, float], str]]:

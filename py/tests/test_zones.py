@@ -80,3 +80,28 @@ def test_bad_zones_raise_one_sentence(chart: encroute.Chart, vessel: encroute.Ve
     nan = {"type": "Polygon", "coordinates": [[[0, 0], [float("nan"), 0], [1, 1]]]}
     with pytest.raises(encroute.OptionError, match=r"^avoid\[0\]"):
         chart.grid(vessel, avoid=[nan])
+
+
+def test_chart_check_finds_the_zone_a_route_enters_where_shapely_does(
+    chart: encroute.Chart, vessel: encroute.Vessel, grid: encroute.Grid
+) -> None:
+    plain = grid.plan(START, GOAL)
+    report = chart.check(plain.waypoints, vessel, avoid=[ACROSS])
+    assert report["clean"] is False and report["obeys_rules"] is False
+    zones = [f for f in report["findings"] if f["kind"] == "zone"]
+    assert zones and all(f["severity"] == "danger" for f in zones)
+    first = next(f for f in zones if f["crossed"])
+    assert first["what"] == f"enters keep-out zone '{first['class']}'"
+    # Where the leg first meets the zone is where shapely's leg meets the box's edge.
+    meets = line(plain).intersection(ACROSS.exterior)
+    point = shapely.geometry.Point(first["lon"], first["lat"])
+    assert metric(point).distance(metric(meets)) < 1.0
+    # The route planned round the zone passes the check given the same zone.
+    around = chart.grid(vessel, cell=50, avoid=[ACROSS]).plan(START, GOAL)
+    again = chart.check(around.waypoints, vessel, avoid=[ACROSS])
+    assert again["obeys_rules"] is True
+    assert not [f for f in again["findings"] if f["kind"] == "zone"]
+    # Leaving a keep-in zone is found too.
+    north = box(-76.6, 38.70, -76.1, 39.1)
+    left = chart.check(plain.waypoints, vessel, within=[north])
+    assert any(f["kind"] == "zone" and f["crossed"] for f in left["findings"])

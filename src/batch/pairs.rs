@@ -117,15 +117,20 @@ impl std::error::Error for PairsError {
     }
 }
 
+/// The largest pairs file read, bytes (1 GiB: some ten million rows).
+pub const MAX_PAIRS_BYTES: u64 = 1 << 30;
+
 /// Reads a pairs file: JSON lines when its first character (after a byte-order mark and
 /// blanks) is `{`, a CSV table with a header otherwise.
 ///
 /// # Errors
 /// [`PairsError`] for a file that cannot be read or a table without a required column.
 pub fn read_pairs(path: &Path) -> Result<Pairs, PairsError> {
-    let bytes = std::fs::read(path).map_err(|source| PairsError::Read {
-        path: path.to_path_buf(),
-        source,
+    let bytes = encroute_s57::files::read_regular(path, MAX_PAIRS_BYTES).map_err(|source| {
+        PairsError::Read {
+            path: path.to_path_buf(),
+            source,
+        }
     })?;
     parse_pairs(&bytes, &path.display().to_string())
 }

@@ -2,8 +2,8 @@
 
 use std::sync::Arc;
 
-use encroute_grid::{NavGrid, VesselProfile};
-use encroute_planner::{Landmarks, PlanOptions, Route, SpacePool};
+use encroute_grid::{GridSpec, NavGrid, VesselProfile};
+use encroute_planner::{Landmarks, PlanError, PlanOptions, Route, SpacePool};
 use encroute_s57::{Chart, LonLat};
 use rayon::prelude::*;
 
@@ -23,6 +23,10 @@ pub struct Target<'a> {
     pub vessel: Option<&'a VesselProfile>,
     /// Landmark fields for the fast search, if the grid has them.
     pub landmarks: Option<&'a Arc<Landmarks>>,
+    /// The spec the grid was built with from `charts`: with it, a pair in separate waters is
+    /// explained as `plan route` explains it, the opening checked on a grid built for it
+    /// ([`crate::no_route`]); without it the explanation is not checked.
+    pub spec: Option<&'a GridSpec>,
 }
 
 /// A route of a batch and its report, as `plan route` makes them.
@@ -37,7 +41,9 @@ pub struct Planned {
 /// Plans every pair of `pairs` (start, goal) on `target` with `options`, in parallel on the
 /// current rayon pool (all cores, or the pool the caller installed), and returns one result
 /// per pair in the order given; `done` is called once after each pair (for a progress bar).
-/// Each thread keeps its search buffers from one route to the next.
+/// Each thread keeps its search buffers from one route to the next. A pair in separate
+/// waters fails with [`PlanError::Explained`] when the target has a vessel (the same
+/// sentence as `plan route`'s), else [`PlanError::NoPath`].
 pub fn plan_each(
     target: &Target<'_>,
     pairs: &[(LonLat, LonLat)],
@@ -60,9 +66,9 @@ pub struct PortfolioPlanned {
 }
 
 /// As [`plan_each`] on a portfolio: each pair planned through the portfolio's windows at the
-/// resolution its charts call for ([`PortfolioEnvironment::plan`]) and checked
-/// ([`PortfolioEnvironment::report`]). Each route builds its own windows: memory grows with
-/// the threads, up to the portfolio's memory limit per route.
+/// resolution its charts call for ([`PortfolioEnvironment::plan`], a pair in separate waters
+/// explained as there) and checked ([`PortfolioEnvironment::report`]). Each route builds its
+/// own windows: memory grows with the threads, up to the portfolio's memory limit per route.
 pub fn plan_each_portfolio(
     env: &PortfolioEnvironment,
     pairs: &[(LonLat, LonLat)],
@@ -92,6 +98,22 @@ fn each<R: Send>(
         .collect()
 }
 
+/// `e` explained as [`crate::Environment::explained`] does when it says the endpoints are in
+/// separate waters and the target knows the vessel (checked when it knows the spec too).
+fn explained(target: &Target<'_>, e: PlanError, options: &PlanOptions) -> PlanError {
+    let Some(vessel) = target.vessel else {
+        return e;
+    };
+    let rebuild = match (target.spec, target.charts.is_empty()) {
+        (Some(spec), false) => Some(crate::no_route::Rebuild {
+            charts: &target.charts,
+            spec,
+        }),
+        _ => None,
+    };
+    crate::no_route::explained(e, target.grid, vessel, rebuild, options)
+}
+
 /// One route and its report, with buffers from `spaces`.
 fn plan_one(
     target: &Target<'_>,
@@ -106,7 +128,7 @@ fn plan_one(
     }
     let route = planner.plan(from, to, options);
     spaces.give_back(planner);
-    let route = route?;
+    let route = route.map_err(|e| explained(target, e, options))?;
     let report = match target.vessel {
         Some(vessel) if !target.charts.is_empty() => {
             RouteReport::checked(&route, &target.charts, vessel)?

@@ -98,7 +98,7 @@ impl FromStr for RouteFormat {
 
 /// Writes `route` as `format` from the route alone: GeoJSON, GPX, or RTZ named `rtz_name`
 /// (`plan route` names it after its file) with `clearance_m` as each leg's cross-track
-/// distance.
+/// distance. Each states the route's clearance of `meta` ([`RouteMeta::clearance`]).
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidInput`] for MCAP and PNG (they need the grid: [`write_drawn`]) and
@@ -115,7 +115,9 @@ pub fn write_plain<W: Write>(
         RouteFormat::GeoJson => geojson::write_route(out, route, meta),
         RouteFormat::Gpx => gpx::write_gpx(out, route, meta),
         RouteFormat::Rtz => {
-            rtz::write_rtz(out, route, rtz_name, &rtz::RtzOptions::new(clearance_m))
+            let options =
+                rtz::RtzOptions::new(clearance_m).with_route_clearance(meta.clearance(route));
+            rtz::write_rtz(out, route, rtz_name, &options)
         }
         RouteFormat::Mcap | RouteFormat::Png => Err(invalid(format!(
             "a {} file is drawn on the grid the route was planned on, which was not given",
@@ -155,6 +157,7 @@ pub fn write_drawn<W: Write>(
                 grid: env.grid(),
                 route,
                 meta,
+                vessel: env.vessel(),
             };
             png::write_png(out, &scene, &png::PngOptions::default())
         }

@@ -11,8 +11,11 @@
 //! which, from and to as `{lat, lon}`, distance in metres, direction), and, when the route was
 //! checked against the charts ([`RouteMeta::report`](super::RouteMeta::report)), the true
 //! clearance `min_clearance_m` with its `nearest_danger` and the `areas` with special
-//! conditions on the way (`grid_clearance_m` is the grid's figure). Properties of a
-//! waypoint: `kind` (`"waypoint"`), `index` (0-based), `name` ([`waypoint_name`]).
+//! conditions on the way (`grid_clearance_m` is the grid's figure), and for a route planned
+//! with a turn radius its `turn_radius` (the radius asked for, the waypoints mended for the
+//! arcs and those whose arc is smaller). Properties of a waypoint: `kind` (`"waypoint"`),
+//! `index` (0-based), `name` ([`waypoint_name`]), and for a route planned with a turn radius
+//! `turn_radius_m`, the radius of its arc in metres (0 at the endpoints).
 //!
 //! [`dangers_collection`] writes the dangers of a chart for one vessel the same way (one
 //! Feature per danger with its class, record id, cell and reason), for maps and for the MCAP
@@ -59,9 +62,13 @@ pub fn route_collection(route: &Route, meta: &RouteMeta) -> io::Result<Value> {
     }));
     // One Point per waypoint of the route (a doubled single waypoint is still one Point).
     for (i, &p) in line.iter().take(route.waypoints.len()).enumerate() {
+        let mut properties = json!({ "kind": "waypoint", "index": i, "name": waypoint_name(i) });
+        if let Some(r) = crate::report::turn_radius_at(route, i) {
+            properties["turn_radius_m"] = json!(r);
+        }
         features.push(json!({
             "type": "Feature",
-            "properties": { "kind": "waypoint", "index": i, "name": waypoint_name(i) },
+            "properties": properties,
             "geometry": { "type": "Point", "coordinates": position(p) },
         }));
     }
@@ -168,6 +175,34 @@ mod tests {
         assert_eq!(p["min_clearance_m"], Value::Null);
         assert_eq!(features[3]["properties"]["name"], "WP003");
         assert_eq!(features[3]["geometry"]["type"], "Point");
+        assert!(features[1]["properties"].get("turn_radius_m").is_none());
+        assert!(p.get("turn_radius").is_none());
+    }
+
+    #[test]
+    fn a_route_planned_with_a_turn_radius_gives_each_point_its_own() {
+        let mut route = testing::route();
+        route.turns = Some(encroute_planner::Turns {
+            radius_m: 300.0,
+            radii_m: vec![0.0, 120.0, 0.0],
+            reduced: vec![encroute_planner::Reduced {
+                waypoint: 1,
+                radius_m: 120.0,
+                why: encroute_planner::ReducedWhy::Legs,
+            }],
+            mended: 1,
+        });
+        let v = route_collection(&route, &RouteMeta::new("r")).unwrap();
+        let f = v["features"].as_array().unwrap();
+        let radii: Vec<f64> = f[1..]
+            .iter()
+            .map(|p| p["properties"]["turn_radius_m"].as_f64().unwrap())
+            .collect();
+        assert_eq!(radii, [0.0, 120.0, 0.0]);
+        let t = &route_properties(&v).unwrap()["turn_radius"];
+        assert_eq!(t["radius_m"], 300.0);
+        assert_eq!(t["mended"], 1);
+        assert_eq!(t["reduced"][0]["waypoint"], "WP002");
     }
 
     #[test]

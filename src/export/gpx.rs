@@ -17,7 +17,10 @@
 //! ```
 //!
 //! Waypoint names are [`waypoint_name`]s (`WP001`…), at most 10 characters, as many
-//! chartplotters truncate longer ones. Element order follows the GPX 1.1 schema
+//! chartplotters truncate longer ones. A route planned with a turn radius
+//! ([`Route::turns`]) gives each `rtept` the radius of its arc in metres in its `extensions`,
+//! as `<encroute:turn_radius_m>` in the namespace [`ENCROUTE_GPX_NAMESPACE`] (GPX has no
+//! element of its own for it; readers that do not know it skip it, as the schema lets them). Element order follows the GPX 1.1 schema
 //! (`metadataType`: name, desc, time, bounds; `rteType`: name, desc, rtept; `wptType`: name).
 //! Text and attribute values are XML-escaped by `quick-xml`.
 
@@ -34,16 +37,15 @@ use crate::output::{write_atomic, OutputError};
 /// The GPX 1.1 namespace.
 pub const GPX_NAMESPACE: &str = "http://www.topografix.com/GPX/1/1";
 
-/// The one-line summary used as `desc`: distance, waypoints, algorithm, clearance.
-pub fn summary(route: &Route) -> String {
+/// The namespace of encroute's own GPX extension elements (`turn_radius_m`).
+pub const ENCROUTE_GPX_NAMESPACE: &str = "urn:x-encroute:gpx:1";
+
+/// The one-line summary used as `desc`: distance, waypoints, algorithm and the route's
+/// clearance as every output states it ([`RouteMeta::clearance`]).
+pub fn summary(route: &Route, meta: &RouteMeta) -> String {
     let m = &route.metrics;
-    let clearance = if m.min_clearance_m.is_finite() {
-        format!(", minimum clearance {:.0} m", m.min_clearance_m)
-    } else {
-        String::new()
-    };
     format!(
-        "{:.2} NM, {} waypoints, {} turns, planned by encroute ({}{}){clearance}. Not for navigation.",
+        "{:.2} NM, {} waypoints, {} turns, planned by encroute ({}{}), {}. Not for navigation.",
         m.distance_nm,
         route.waypoints.len(),
         m.turns,
@@ -53,6 +55,7 @@ pub fn summary(route: &Route) -> String {
         } else {
             ""
         },
+        meta.clearance(route),
     )
 }
 
@@ -66,7 +69,7 @@ pub fn summary(route: &Route) -> String {
 pub fn write_gpx<W: Write>(out: W, route: &Route, meta: &RouteMeta) -> io::Result<()> {
     let mut points = line_positions(&route.waypoints)?;
     points.truncate(route.waypoints.len());
-    let desc = summary(route);
+    let desc = summary(route, meta);
     let creator = concat!("encroute ", env!("CARGO_PKG_VERSION"));
     let (mut minlat, mut minlon, mut maxlat, mut maxlon) = (90.0f64, 180.0f64, -90.0f64, -180.0f64);
     for p in &points {
@@ -84,17 +87,21 @@ pub fn write_gpx<W: Write>(out: W, route: &Route, meta: &RouteMeta) -> io::Resul
 
     let mut w = Writer::new_with_indent(out, b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let mut attributes = vec![
+        ("version", "1.1"),
+        ("creator", creator),
+        ("xmlns", GPX_NAMESPACE),
+        ("xmlns:xsi", "http://www.w3.org/2001/XMLSchema-instance"),
+        (
+            "xsi:schemaLocation",
+            "http://www.topografix.com/GPX/1/1 http://www.topografix.com/GPX/1/1/gpx.xsd",
+        ),
+    ];
+    if route.turns.is_some() {
+        attributes.push(("xmlns:encroute", ENCROUTE_GPX_NAMESPACE));
+    }
     w.create_element("gpx")
-        .with_attributes([
-            ("version", "1.1"),
-            ("creator", creator),
-            ("xmlns", GPX_NAMESPACE),
-            ("xmlns:xsi", "http://www.w3.org/2001/XMLSchema-instance"),
-            (
-                "xsi:schemaLocation",
-                "http://www.topografix.com/GPX/1/1 http://www.topografix.com/GPX/1/1/gpx.xsd",
-            ),
-        ])
+        .with_attributes(attributes)
         .write_inner_content(|w| {
             w.create_element("metadata").write_inner_content(|w| {
                 text_element(w, "name", &meta.name)?;
@@ -115,9 +122,18 @@ pub fn write_gpx<W: Write>(out: W, route: &Route, meta: &RouteMeta) -> io::Resul
                 text_element(w, "desc", &desc)?;
                 for (i, p) in points.iter().enumerate() {
                     let (lat, lon) = (p.lat.to_string(), p.lon.to_string());
+                    let radius = crate::report::turn_radius_at(route, i);
                     w.create_element("rtept")
                         .with_attributes([("lat", lat.as_str()), ("lon", lon.as_str())])
-                        .write_inner_content(|w| text_element(w, "name", &waypoint_name(i)))?;
+                        .write_inner_content(|w| {
+                            text_element(w, "name", &waypoint_name(i))?;
+                            if let Some(r) = radius {
+                                w.create_element("extensions").write_inner_content(|w| {
+                                    text_element(w, "encroute:turn_radius_m", &r.to_string())
+                                })?;
+                            }
+                            Ok(())
+                        })?;
                 }
                 Ok(())
             })?;
@@ -166,5 +182,23 @@ mod tests {
             s.find("<time>").unwrap(),
         );
         assert!(n < d && d < t);
+        assert!(!s.contains("extensions") && !s.contains("encroute:"));
+    }
+
+    #[test]
+    fn a_route_planned_with_a_turn_radius_gives_each_point_its_own() {
+        let mut route = testing::route();
+        route.turns = Some(encroute_planner::Turns {
+            radius_m: 300.0,
+            radii_m: vec![0.0, 250.5, 0.0],
+            reduced: vec![],
+            mended: 0,
+        });
+        let mut out = Vec::new();
+        write_gpx(&mut out, &route, &RouteMeta::new("r")).unwrap();
+        let s = String::from_utf8(out).unwrap();
+        assert!(s.contains("xmlns:encroute=\"urn:x-encroute:gpx:1\""));
+        assert!(s.contains("<encroute:turn_radius_m>250.5</encroute:turn_radius_m>"));
+        assert_eq!(s.matches("<extensions>").count(), 3);
     }
 }

@@ -42,6 +42,8 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use encroute_s57::LonLat;
 
+use crate::report::ClearanceFigure;
+
 mod draw;
 pub mod features_geojson;
 mod font;
@@ -56,6 +58,7 @@ pub mod png;
 mod png_encode;
 pub mod ros2;
 pub mod rtz;
+mod rule_areas;
 pub mod tile;
 
 /// What every export says about the route besides its geometry.
@@ -85,6 +88,17 @@ impl RouteMeta {
     pub fn with_report(mut self, report: crate::report::RouteReport) -> Self {
         self.report = Some(report);
         self
+    }
+
+    /// The route's clearance as every file states it: its report's
+    /// ([`RouteReport::clearance`](crate::report::RouteReport::clearance), the true clearance
+    /// when the report was checked), else the grid's figure of `route` alone, under its own
+    /// name ([`ClearanceFigure::of_grid`]).
+    pub fn clearance(&self, route: &encroute_planner::Route) -> ClearanceFigure {
+        self.report.as_ref().map_or_else(
+            || ClearanceFigure::of_grid(route),
+            crate::report::RouteReport::clearance,
+        )
     }
 
     /// The same with a given creation time (for reproducible files).
@@ -215,6 +229,7 @@ pub(crate) mod testing {
             ],
             cost: 65_432.1,
             snaps: vec![],
+            turns: None,
             metrics: Metrics {
                 distance_nm: 34.5,
                 route_nodes: 3,

@@ -8,16 +8,26 @@
 //!   charts), depth contours, land (LNDARE) in buff with its coastline;
 //! - the grid: blocked water cells in translucent magenta, and free cells next to a blocked one
 //!   (the paper's n > 0, where the safety weight rises) in translucent orange;
+//! - the areas that shape the route beyond the dangers: those the vessel's rules keep out of,
+//!   price or prefer (caution, restricted and military areas, traffic schemes, …) and its
+//!   keep-out and keep-in zones, each in the colour of its kind and the line of its effect
+//!   (see `rule_areas.rs`);
 //! - dangers (wrecks, obstructions, rocks) as dark marks, area dangers outlined;
+//! - a scale bar in nautical miles and a north arrow;
 //! - the search's grid path as a thin dashed line, the smoothed route as a bold red line with a
-//!   white dot at each waypoint, the start (green) and the goal (red) labelled;
-//! - a scale bar in nautical miles, a north arrow, a title with the route's figures and a
-//!   legend, all labelled with a built-in bitmap font.
+//!   white dot at each waypoint (along the arcs of its turns, inside the corners, when it was
+//!   planned with a turn radius), the start (green) and the goal (red), labelled where the
+//!   labels are clear of the scale bar, the north arrow and each other;
+//! - a title with the route's figures (its clearance as every output states it) and a legend
+//!   of what the picture holds, all labelled with a built-in bitmap font.
+//!
+//! The file also says its title and figures in words: PNG text chunks `Title` and
+//! `Description`.
 
 use std::io::{self, Write};
 use std::path::Path;
 
-use encroute_grid::NavGrid;
+use encroute_grid::{NavGrid, VesselProfile};
 use encroute_planner::{Route, METRES_PER_NM};
 use encroute_s57::{Chart, LonLat, ObjectClass};
 use tiny_skia::{Color, PathBuilder, Pixmap, PixmapPaint, PremultipliedColorU8, Rect, Transform};
@@ -27,6 +37,7 @@ use super::draw::{
     circle, danger_mark, draw_contours, draw_dangers, draw_depths, draw_land, fill, paint,
     rect_path, rgb, stroke, Project,
 };
+use super::rule_areas::{self, draw_rule_areas, rule_areas, RuleArea, Style};
 use super::{font, invalid, png_encode, RouteMeta};
 use crate::output::{write_atomic, OutputError};
 
@@ -84,8 +95,11 @@ pub struct PngScene<'a> {
     pub grid: &'a NavGrid,
     /// The route.
     pub route: &'a Route,
-    /// Name (the title) and time.
+    /// Name (the title), time and the route's report (its clearance in the figures).
     pub meta: &'a RouteMeta,
+    /// The vessel the grid was built for: the areas its rules keep out of, price or prefer
+    /// and its keep-out and keep-in zones are drawn.
+    pub vessel: &'a VesselProfile,
 }
 
 /// The largest side of a map, pixels.
@@ -95,12 +109,109 @@ const MARGIN: f32 = 14.0;
 const TEXT: u32 = 2; // pixels per font pixel for labels
 const TITLE: u32 = 3; // pixels per font pixel for the title
 
-/// Draws the scene (see the [module docs](self)).
-///
-/// # Errors
-/// [`io::ErrorKind::InvalidInput`] for an empty grid or a map side of 0 or more than
-/// [`MAX_SIDE`].
-pub fn render(scene: &PngScene<'_>, options: &PngOptions) -> io::Result<Pixmap> {
+/// A rectangle on the picture, pixels: its left, top, width and height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PxRect {
+    x: f32,
+    y: f32,
+    w: f32,
+    h: f32,
+}
+
+impl PxRect {
+    /// The area the two rectangles share, square pixels (0 when apart or touching).
+    fn overlap(&self, o: &PxRect) -> f32 {
+        let w = (self.x + self.w).min(o.x + o.w) - self.x.max(o.x);
+        let h = (self.y + self.h).min(o.y + o.h) - self.y.max(o.y);
+        w.max(0.0) * h.max(0.0)
+    }
+
+    /// The smallest rectangle holding both.
+    fn union(&self, o: &PxRect) -> PxRect {
+        let (x, y) = (self.x.min(o.x), self.y.min(o.y));
+        let (r, b) = (
+            (self.x + self.w).max(o.x + o.w),
+            (self.y + self.h).max(o.y + o.h),
+        );
+        PxRect {
+            x,
+            y,
+            w: r - x,
+            h: b - y,
+        }
+    }
+
+    /// The same moved by (`dx`, `dy`).
+    #[cfg(test)]
+    fn offset(&self, dx: f32, dy: f32) -> PxRect {
+        PxRect {
+            x: self.x + dx,
+            y: self.y + dy,
+            ..*self
+        }
+    }
+}
+
+/// The scale bar: where it is drawn on the map and the box behind it.
+struct ScaleBar {
+    /// Left end and top of the bar.
+    x0: f32,
+    y0: f32,
+    /// Length, pixels.
+    len: f32,
+    /// Its label (`"5 NM"`).
+    label: String,
+    /// The white box behind bar and label.
+    bounds: PxRect,
+}
+
+/// The north arrow: its centre, true north as a unit vector in pixels, where its "N" goes and
+/// the box holding it all.
+struct NorthArrow {
+    cx: f32,
+    cy: f32,
+    dx: f32,
+    dy: f32,
+    n_at: (f32, f32),
+    bounds: PxRect,
+}
+
+/// A START or GOAL label: its marker's centre, its text's top-left corner and the box drawn
+/// behind it.
+struct Label {
+    text: &'static str,
+    colour: [u8; 3],
+    marker: (f32, f32),
+    at: (f32, f32),
+    bounds: PxRect,
+}
+
+/// Where everything of the picture goes, before anything is drawn.
+struct Layout<'a> {
+    map: Map<'a>,
+    map_w: u32,
+    map_h: u32,
+    /// The areas the vessel's rules act on, in drawing order.
+    areas: Vec<RuleArea<'a>>,
+    /// On the map: the scale bar (if the map has a scale), the north arrow, the labels.
+    scale_bar: Option<ScaleBar>,
+    north: NorthArrow,
+    labels: Vec<Label>,
+    /// The canvas: its size, the map's top-left corner on it, the title lines, the legend
+    /// (items, their places, the box they fill) and the footnote's top.
+    width: f32,
+    height: f32,
+    map_at: (f32, f32),
+    title: String,
+    subtitle: String,
+    legend: Vec<(Swatch, String)>,
+    legend_at: Vec<(f32, u32)>,
+    legend_box: PxRect,
+    footnote_y: f32,
+}
+
+/// Lays the scene out (see [`render`] for the errors).
+fn layout<'a>(scene: &PngScene<'a>, options: &PngOptions) -> io::Result<Layout<'a>> {
     let grid = scene.grid;
     if grid.is_empty() {
         return Err(invalid("the grid has no cells to draw"));
@@ -127,41 +238,102 @@ pub fn render(scene: &PngScene<'_>, options: &PngOptions) -> io::Result<Pixmap> 
     let map_h = ((grid.height() as f32 * sy).round() as u32).clamp(1, MAX_SIDE);
     let map = Map { grid, sx, sy };
 
-    let mut pm = pixmap(map_w, map_h)?;
-    pm.fill(rgb(NO_DEPTH));
-    draw_chart(&mut pm, &map, scene.chart);
-    draw_dangers(&mut pm, &map, scene.chart);
-    draw_route(&mut pm, &map, scene.route);
-    draw_scale_bar(&mut pm, &map);
-    draw_north_arrow(&mut pm, &map);
+    let scale_bar = scale_bar(&map, map_w, map_h);
+    let north = north_arrow(&map, map_w);
+    let mut obstacles: Vec<PxRect> = scale_bar.iter().map(|b| b.bounds).collect();
+    obstacles.push(north.bounds);
+    let labels = place_labels(&map, scene.route, (map_w, map_h), obstacles);
 
-    // The picture: title above, legend below.
+    let areas = rule_areas(scene.chart, scene.vessel);
     let title = scene.meta.name.clone();
-    let subtitle = subtitle(scene.route);
-    let legend = legend_items();
+    let subtitle = subtitle(scene.route, scene.meta);
+    let legend = legend_items(&areas);
     let min_w = font::text_width(&subtitle, TEXT).max(font::text_width(&title, TITLE)) as f32
         + 2.0 * MARGIN;
     let width = (map_w as f32 + 2.0 * MARGIN).max(min_w).max(760.0).ceil();
-    let (rows, legend_h) = legend_layout(&legend, width);
+    let (legend_at, legend_h) = legend_layout(&legend, width);
     let header =
         MARGIN + (font::HEIGHT * TITLE) as f32 + 10.0 + (font::HEIGHT * TEXT) as f32 + MARGIN;
     let footer = MARGIN + legend_h + 10.0 + (font::HEIGHT * TEXT) as f32 + MARGIN;
     let height = (header + map_h as f32 + footer).ceil();
-    let mut canvas = pixmap(width as u32, height as u32)?;
+    let map_at = (((width - map_w as f32) / 2.0).floor(), header.floor());
+    let top = map_at.1 + map_h as f32 + MARGIN;
+    Ok(Layout {
+        map,
+        map_w,
+        map_h,
+        areas,
+        scale_bar,
+        north,
+        labels,
+        width,
+        height,
+        map_at,
+        title,
+        subtitle,
+        legend,
+        legend_at,
+        legend_box: PxRect {
+            x: MARGIN,
+            y: top,
+            w: width - 2.0 * MARGIN,
+            h: legend_h,
+        },
+        footnote_y: top + legend_h + 10.0,
+    })
+}
+
+/// Draws the scene (see the [module docs](self)).
+///
+/// # Errors
+/// [`io::ErrorKind::InvalidInput`] for an empty grid or a map side of 0 or more than
+/// [`MAX_SIDE`].
+pub fn render(scene: &PngScene<'_>, options: &PngOptions) -> io::Result<Pixmap> {
+    draw(scene, &layout(scene, options)?)
+}
+
+/// Draws the scene as `layout` lays it out.
+fn draw(scene: &PngScene<'_>, layout: &Layout<'_>) -> io::Result<Pixmap> {
+    let map = &layout.map;
+    let mut pm = pixmap(layout.map_w, layout.map_h)?;
+    pm.fill(rgb(NO_DEPTH));
+    draw_chart(&mut pm, map, scene.chart);
+    draw_rule_areas(&mut pm, map, &layout.areas);
+    draw_dangers(&mut pm, map, scene.chart);
+    // The scale bar and the north arrow under the route: a marker is never hidden, and the
+    // labels keep clear of both.
+    if let Some(bar) = &layout.scale_bar {
+        draw_scale_bar(&mut pm, bar);
+    }
+    draw_north_arrow(&mut pm, &layout.north);
+    draw_route(&mut pm, map, scene.route);
+    for label in &layout.labels {
+        draw_label(&mut pm, label);
+    }
+
+    // The picture: title above, legend below.
+    let mut canvas = pixmap(layout.width as u32, layout.height as u32)?;
     canvas.fill(Color::from_rgba8(252, 252, 250, 255));
-    text(&mut canvas, MARGIN, MARGIN, &title, TITLE, [20, 20, 30]);
+    text(
+        &mut canvas,
+        MARGIN,
+        MARGIN,
+        &layout.title,
+        TITLE,
+        [20, 20, 30],
+    );
     text(
         &mut canvas,
         MARGIN,
         MARGIN + (font::HEIGHT * TITLE) as f32 + 10.0,
-        &subtitle,
+        &layout.subtitle,
         TEXT,
         [60, 60, 70],
     );
-    let mx = ((width - map_w as f32) / 2.0).floor();
+    let (mx, my) = layout.map_at;
     canvas.draw_pixmap(
         mx as i32,
-        header as i32,
+        my as i32,
         pm.as_ref(),
         &PixmapPaint::default(),
         Transform::identity(),
@@ -169,14 +341,19 @@ pub fn render(scene: &PngScene<'_>, options: &PngOptions) -> io::Result<Pixmap> 
     );
     if let Some(frame) = rect_path(
         mx - 0.5,
-        header.floor() - 0.5,
-        map_w as f32 + 1.0,
-        map_h as f32 + 1.0,
+        my - 0.5,
+        layout.map_w as f32 + 1.0,
+        layout.map_h as f32 + 1.0,
     ) {
         stroke(&mut canvas, &frame, [40, 40, 40], 1.0, None);
     }
-    let top = header.floor() + map_h as f32 + MARGIN;
-    draw_legend(&mut canvas, &legend, &rows, MARGIN, top);
+    draw_legend(
+        &mut canvas,
+        &layout.legend,
+        &layout.legend_at,
+        layout.legend_box.y,
+    );
+    let grid = scene.grid;
     let chart_names: Vec<&str> = scene.chart.cells.iter().map(|c| c.name.as_str()).collect();
     let (cw, ch) = grid.cell_size_m();
     let footnote = format!(
@@ -194,7 +371,7 @@ pub fn render(scene: &PngScene<'_>, options: &PngOptions) -> io::Result<Pixmap> 
     text(
         &mut canvas,
         MARGIN,
-        top + legend_h + 10.0,
+        layout.footnote_y,
         &footnote,
         TEXT,
         [120, 30, 30],
@@ -211,11 +388,17 @@ pub fn write_png<W: Write>(
     scene: &PngScene<'_>,
     options: &PngOptions,
 ) -> io::Result<()> {
-    let pm = render(scene, options)?;
+    let layout = layout(scene, options)?;
+    let pm = draw(scene, &layout)?;
     let (width, height) = (pm.width(), pm.height());
     // RGBA with straight alpha, as PNG stores it (tiny-skia keeps it premultiplied).
     let rgba = pm.take_demultiplied();
-    let mut writer = png_encode::writer(&mut out, width, height, ::png::ColorType::Rgba, None)?;
+    let text = [
+        ("Title", layout.title.as_str()),
+        ("Description", layout.subtitle.as_str()),
+    ];
+    let mut writer =
+        png_encode::writer_with_text(&mut out, width, height, ::png::ColorType::Rgba, None, &text)?;
     writer.write_image_data(&rgba).map_err(png_encode::error)?;
     writer.finish().map_err(png_encode::error)
 }
@@ -232,23 +415,22 @@ pub fn write_png_file(
     write_atomic(path, |w| write_png(w, scene, options))
 }
 
-/// The line under the title: the route's figures.
-fn subtitle(route: &Route) -> String {
+/// The line under the title, the route's figures: `"36.85 NM · 46 waypoints · 36 turns ·
+/// clearance 88.1 m · 0 hazard cells near · improved-astar with safety weights"`, with the
+/// route's clearance as every output states it ([`RouteMeta::clearance`]). The picture draws
+/// it in capitals; the PNG's `Description` text holds it as it is here.
+pub fn subtitle(route: &Route, meta: &RouteMeta) -> String {
     let m = &route.metrics;
-    let clearance = if m.min_clearance_m.is_finite() {
-        format!(" · MIN CLEARANCE {:.0} M", m.min_clearance_m)
-    } else {
-        String::new()
-    };
     format!(
-        "{:.2} NM · {} WAYPOINTS · {} TURNS{clearance} · {} HAZARD CELLS NEAR · {}{}",
+        "{:.2} NM · {} waypoints · {} turns · {} · {} hazard cells near · {}{}",
         m.distance_nm,
         route.waypoints.len(),
         m.turns,
+        meta.clearance(route),
         m.potential_hazards,
         route.options.algorithm,
         if route.options.weights {
-            " WITH SAFETY WEIGHTS"
+            " with safety weights"
         } else {
             ""
         }
@@ -375,10 +557,10 @@ fn draw_route(pm: &mut Pixmap, map: &Map<'_>, route: &Route) {
         stroke(pm, &path, [255, 255, 255], 3.0, None);
         stroke(pm, &path, GRID_PATH, 1.3, Some((5.0, 3.0)));
     }
-    // The smoothed route: bold with a white casing.
+    // The smoothed route: bold with a white casing, along the arcs of its turns.
     let pts: Vec<(f32, f32)> = route.waypoints.iter().filter_map(|&p| map.px(p)).collect();
     let mut pb = PathBuilder::new();
-    for (i, &(x, y)) in pts.iter().enumerate() {
+    for (i, &(x, y)) in sailed_px(map, route, &pts).iter().enumerate() {
         if i == 0 {
             pb.move_to(x, y);
         } else {
@@ -395,36 +577,161 @@ fn draw_route(pm: &mut Pixmap, map: &Map<'_>, route: &Route) {
             stroke(pm, &c, ROUTE, 2.0, None);
         }
     }
-    let (Some(&start), Some(&goal)) = (pts.first(), pts.last()) else {
-        return;
-    };
-    for (at, colour, label) in [(start, START, "START"), (goal, ROUTE, "GOAL")] {
+    for (at, colour, _) in endpoints(map, route) {
         let (x, y) = at;
-        if let Some(c) = circle(x, y, 8.0) {
+        if let Some(c) = circle(x, y, MARKER_R) {
             fill(pm, &c, colour, 255);
             stroke(pm, &c, [255, 255, 255], 2.5, None);
         }
         if let Some(c) = circle(x, y, 3.0) {
             fill(pm, &c, [255, 255, 255], 255);
         }
-        label_box(pm, x + 13.0, y - 7.0, label, colour);
     }
 }
 
-/// Text on a white box, kept inside the map.
-fn label_box(pm: &mut Pixmap, x: f32, y: f32, label: &str, colour: [u8; 3]) {
-    let (tw, th) = (
-        font::text_width(label, TEXT) as f32,
-        (font::HEIGHT * TEXT) as f32,
-    );
-    let (w, h) = (pm.width() as f32, pm.height() as f32);
-    let x = if x + tw + 6.0 > w { x - tw - 32.0 } else { x }.max(2.0);
-    let y = y.clamp(2.0, (h - th - 6.0).max(2.0));
-    if let Some(r) = rect_path(x - 3.0, y - 3.0, tw + 6.0, th + 6.0) {
-        fill(pm, &r, [255, 255, 255], 225);
-        stroke(pm, &r, colour, 1.0, None);
+/// The route's line in pixels: through the corners `pts`, or along the arcs of its turns when
+/// it was planned with a turn radius ([`Route::turns`]; pixels are square on the ground, so
+/// the arcs are the planner's).
+fn sailed_px(map: &Map<'_>, route: &Route, pts: &[(f32, f32)]) -> Vec<(f32, f32)> {
+    let Some(turns) = route
+        .turns
+        .as_ref()
+        .filter(|_| pts.len() == route.waypoints.len())
+    else {
+        return pts.to_vec();
+    };
+    let mpp = f64::from(map.metres_per_px());
+    let corners: Vec<[f64; 2]> = pts
+        .iter()
+        .map(|&(x, y)| [f64::from(x), f64::from(y)])
+        .collect();
+    let radii: Vec<f64> = turns.radii_m.iter().map(|r| r / mpp).collect();
+    encroute_grid::wheel_over::sailed(&corners, &radii, 2.0)
+        .into_iter()
+        .map(|p| (p[0] as f32, p[1] as f32))
+        .collect()
+}
+
+/// Radius of the START and GOAL markers, pixels.
+const MARKER_R: f32 = 8.0;
+/// Room between a marker's centre and its label, pixels.
+const LABEL_GAP: f32 = 13.0;
+/// Padding of a label's box around its text, pixels.
+const LABEL_PAD: f32 = 3.0;
+
+/// The route's start and goal on the map: pixel, colour and label.
+fn endpoints(map: &Map<'_>, route: &Route) -> Vec<((f32, f32), [u8; 3], &'static str)> {
+    let first = route.waypoints.first().and_then(|&p| map.px(p));
+    let last = route.waypoints.last().and_then(|&p| map.px(p));
+    match (first, last) {
+        (Some(s), Some(g)) => vec![(s, START, "START"), (g, ROUTE, "GOAL")],
+        _ => Vec::new(),
     }
-    text(pm, x, y, label, TEXT, colour);
+}
+
+/// How much farther a label may go from its marker, step by step, when every place nearer
+/// is taken, pixels (a leader line then joins them).
+const LABEL_FARTHER: [f32; 6] = [0.0, 12.0, 26.0, 42.0, 60.0, 90.0];
+
+/// Places the START and GOAL labels beside their markers, inside the map, clear of
+/// `obstacles` (the scale bar, the north arrow), the markers and the labels placed before
+/// it: to the right, the left, above, below or at a corner, in that order of preference,
+/// as near as a clear place is; where none is clear, where it overlaps least.
+fn place_labels(
+    map: &Map<'_>,
+    route: &Route,
+    (w, h): (u32, u32),
+    mut obstacles: Vec<PxRect>,
+) -> Vec<Label> {
+    let ends = endpoints(map, route);
+    let th = (font::HEIGHT * TEXT) as f32;
+    for &((x, y), _, _) in &ends {
+        let r = MARKER_R + 1.5;
+        obstacles.push(PxRect {
+            x: x - r,
+            y: y - r,
+            w: 2.0 * r,
+            h: 2.0 * r,
+        });
+    }
+    let (w, h) = (w as f32, h as f32);
+    let mut labels: Vec<Label> = Vec::new();
+    for ((x, y), colour, text) in ends {
+        let tw = font::text_width(text, TEXT) as f32;
+        let pad = LABEL_PAD + 2.0;
+        let boxed = |(tx, ty): (f32, f32)| {
+            let tx = tx.clamp(pad, (w - tw - pad).max(pad));
+            let ty = ty.clamp(pad, (h - th - pad).max(pad));
+            let bounds = PxRect {
+                x: tx - LABEL_PAD,
+                y: ty - LABEL_PAD,
+                w: tw + 2.0 * LABEL_PAD,
+                h: th + 2.0 * LABEL_PAD,
+            };
+            ((tx, ty), bounds)
+        };
+        let cost = |b: &PxRect| -> f32 { obstacles.iter().map(|o| b.overlap(o)).sum() };
+        let (mut at, mut bounds) = boxed((x + LABEL_GAP, y - th / 2.0));
+        let mut least = cost(&bounds);
+        'far: for farther in LABEL_FARTHER {
+            let g = LABEL_GAP + farther;
+            let d = g * std::f32::consts::FRAC_1_SQRT_2;
+            let candidates = [
+                (x + g, y - th / 2.0),
+                (x - g - tw, y - th / 2.0),
+                (x - tw / 2.0, y - g - th),
+                (x - tw / 2.0, y + g),
+                (x + d, y - d - th),
+                (x + d, y + d),
+                (x - d - tw, y - d - th),
+                (x - d - tw, y + d),
+            ];
+            for c in candidates {
+                if least == 0.0 {
+                    break 'far;
+                }
+                let (a, b) = boxed(c);
+                let k = cost(&b);
+                if k < least {
+                    (at, bounds, least) = (a, b, k);
+                }
+            }
+        }
+        obstacles.push(bounds);
+        labels.push(Label {
+            text,
+            colour,
+            marker: (x, y),
+            at,
+            bounds,
+        });
+    }
+    labels
+}
+
+/// A label: its text on a white box, joined to its marker by a leader line when the box had
+/// to go farther than beside it.
+fn draw_label(pm: &mut Pixmap, label: &Label) {
+    let b = label.bounds;
+    let (mx, my) = label.marker;
+    let (nx, ny) = (mx.clamp(b.x, b.x + b.w), my.clamp(b.y, b.y + b.h));
+    let far = (nx - mx).hypot(ny - my);
+    if far > LABEL_GAP + 2.0 {
+        // From the marker's rim to the box.
+        let k = (MARKER_R + 1.5) / far;
+        let mut pb = PathBuilder::new();
+        pb.move_to(mx + (nx - mx) * k, my + (ny - my) * k);
+        pb.line_to(nx, ny);
+        if let Some(p) = pb.finish() {
+            stroke(pm, &p, [255, 255, 255], 3.0, None);
+            stroke(pm, &p, label.colour, 1.2, None);
+        }
+    }
+    if let Some(r) = rect_path(b.x, b.y, b.w, b.h) {
+        fill(pm, &r, [255, 255, 255], 225);
+        stroke(pm, &r, label.colour, 1.0, None);
+    }
+    text(pm, label.at.0, label.at.1, label.text, TEXT, label.colour);
 }
 
 /// Draws `label` with its top-left corner at (x, y), `scale` pixels per font pixel.
@@ -468,19 +775,39 @@ fn nm_label(nm: f64) -> String {
     format!("{s} NM")
 }
 
-fn draw_scale_bar(pm: &mut Pixmap, map: &Map<'_>) {
+/// The scale bar of a map `w` × `h` pixels: in its lower left corner, at most 30 % of its width
+/// long; `None` when the map has no scale.
+fn scale_bar(map: &Map<'_>, w: u32, h: u32) -> Option<ScaleBar> {
     let px_per_nm = METRES_PER_NM as f32 / map.metres_per_px();
     if !(px_per_nm.is_finite() && px_per_nm > 0.0) {
-        return;
+        return None;
     }
-    let max_px = (pm.width() as f32 * 0.3).max(60.0);
+    let max_px = (w as f32 * 0.3).max(60.0);
     let nm = scale_length_nm(f64::from(max_px / px_per_nm));
     let len = nm as f32 * px_per_nm;
     let label = nm_label(nm);
     let th = (font::HEIGHT * TEXT) as f32;
-    let (x0, y0) = (12.0, pm.height() as f32 - 12.0 - 10.0);
+    let (x0, y0) = (12.0, h as f32 - 12.0 - 10.0);
     let box_w = len.max(font::text_width(&label, TEXT) as f32) + 16.0;
-    if let Some(r) = rect_path(x0 - 8.0, y0 - th - 14.0, box_w, th + 28.0) {
+    Some(ScaleBar {
+        x0,
+        y0,
+        len,
+        label,
+        bounds: PxRect {
+            x: x0 - 8.0,
+            y: y0 - th - 14.0,
+            w: box_w,
+            h: th + 28.0,
+        },
+    })
+}
+
+fn draw_scale_bar(pm: &mut Pixmap, bar: &ScaleBar) {
+    let th = (font::HEIGHT * TEXT) as f32;
+    let (x0, y0, len) = (bar.x0, bar.y0, bar.len);
+    let b = bar.bounds;
+    if let Some(r) = rect_path(b.x, b.y, b.w, b.h) {
         fill(pm, &r, [255, 255, 255], 215);
     }
     // Four alternating black and white parts with a black outline.
@@ -498,11 +825,12 @@ fn draw_scale_bar(pm: &mut Pixmap, map: &Map<'_>) {
     if let Some(r) = rect_path(x0, y0, len, 6.0) {
         stroke(pm, &r, [20, 20, 20], 1.0, None);
     }
-    text(pm, x0, y0 - th - 5.0, &label, TEXT, [20, 20, 20]);
+    text(pm, x0, y0 - th - 5.0, &bar.label, TEXT, [20, 20, 20]);
 }
 
-fn draw_north_arrow(pm: &mut Pixmap, map: &Map<'_>) {
-    // True north at the centre of the map, as a unit vector in pixels.
+/// The north arrow of a map `w` pixels wide: in its upper right corner, pointing to true north
+/// at the map's centre.
+fn north_arrow(map: &Map<'_>, w: u32) -> NorthArrow {
     let grid = map.grid;
     let (cw, chh) = (
         f64::from(grid.width()) / 2.0,
@@ -521,8 +849,39 @@ fn draw_north_arrow(pm: &mut Pixmap, map: &Map<'_>) {
         }
         _ => (0.0, -1.0),
     };
+    let (cx, cy) = (w as f32 - 34.0, 54.0);
+    let (tw, th) = (
+        font::text_width("N", TEXT) as f32,
+        (font::HEIGHT * TEXT) as f32,
+    );
+    // "N" beyond the tip, outside the circle's arrow.
+    let (nx, ny) = (cx + dx * 34.0 - tw / 2.0, cy + dy * 34.0 - th / 2.0);
+    let (nx, ny) = (nx.clamp(2.0, w as f32 - tw - 2.0), ny.max(2.0));
+    let disc = PxRect {
+        x: cx - 28.0,
+        y: cy - 28.0,
+        w: 56.0,
+        h: 56.0,
+    };
+    let n_box = PxRect {
+        x: nx - 3.0,
+        y: ny - 3.0,
+        w: tw + 6.0,
+        h: th + 6.0,
+    };
+    NorthArrow {
+        cx,
+        cy,
+        dx,
+        dy,
+        n_at: (nx, ny),
+        bounds: disc.union(&n_box),
+    }
+}
+
+fn draw_north_arrow(pm: &mut Pixmap, arrow: &NorthArrow) {
+    let (cx, cy, dx, dy) = (arrow.cx, arrow.cy, arrow.dx, arrow.dy);
     let (px, py) = (-dy, dx); // perpendicular
-    let (cx, cy) = (pm.width() as f32 - 34.0, 54.0);
     if let Some(bg) = circle(cx, cy, 27.0) {
         fill(pm, &bg, [255, 255, 255], 215);
         stroke(pm, &bg, [60, 60, 60], 1.0, None);
@@ -552,9 +911,7 @@ fn draw_north_arrow(pm: &mut Pixmap, map: &Map<'_>) {
         font::text_width("N", TEXT) as f32,
         (font::HEIGHT * TEXT) as f32,
     );
-    // "N" beyond the tip, outside the circle's arrow.
-    let (nx, ny) = (cx + dx * 34.0 - tw / 2.0, cy + dy * 34.0 - th / 2.0);
-    let (nx, ny) = (nx.clamp(2.0, pm.width() as f32 - tw - 2.0), ny.max(2.0));
+    let (nx, ny) = arrow.n_at;
     if let Some(r) = rect_path(nx - 3.0, ny - 3.0, tw + 6.0, th + 6.0) {
         fill(pm, &r, [255, 255, 255], 215);
     }
@@ -564,12 +921,15 @@ fn draw_north_arrow(pm: &mut Pixmap, map: &Map<'_>) {
 /// One legend entry: how its swatch is drawn, and its label.
 enum Swatch {
     Fill([u8; 3], u8),
+    Area(Style),
     Line([u8; 3], f32, bool),
     Dot,
     Danger,
 }
 
-fn legend_items() -> Vec<(Swatch, String)> {
+/// The legend: the chart's colours, the grid's, the dangers, the areas the rules act on that
+/// the picture holds ([`rule_areas::kinds`]), the route.
+fn legend_items(areas: &[RuleArea<'_>]) -> Vec<(Swatch, String)> {
     let mut v = vec![(Swatch::Fill(LAND, 255), "LAND".to_string())];
     let names = ["DRYING", "0-2 M", "2-5 M", "5-10 M", "10-20 M", "≥ 20 M"];
     for ((_, c), n) in DEPTH_BANDS.iter().zip(names) {
@@ -584,6 +944,12 @@ fn legend_items() -> Vec<(Swatch, String)> {
         "NEXT TO BLOCKED".into(),
     ));
     v.push((Swatch::Danger, "WRECK / ROCK / OBSTRUCTION".into()));
+    for (family, effect) in rule_areas::kinds(areas) {
+        v.push((
+            Swatch::Area(rule_areas::style(family, effect)),
+            rule_areas::label(family, effect),
+        ));
+    }
     v.push((Swatch::Line(GRID_PATH, 1.3, true), "GRID PATH".into()));
     v.push((Swatch::Line(ROUTE, 3.5, false), "ROUTE".into()));
     v.push((Swatch::Dot, "WAYPOINT".into()));
@@ -620,7 +986,7 @@ fn legend_layout(items: &[(Swatch, String)], width: f32) -> (Vec<(f32, u32)>, f3
     )
 }
 
-fn draw_legend(pm: &mut Pixmap, items: &[(Swatch, String)], at: &[(f32, u32)], _x: f32, top: f32) {
+fn draw_legend(pm: &mut Pixmap, items: &[(Swatch, String)], at: &[(f32, u32)], top: f32) {
     let th = (font::HEIGHT * TEXT) as f32;
     for ((swatch, label), &(x, row)) in items.iter().zip(at) {
         let y = top + row as f32 * (th + 10.0);
@@ -633,6 +999,21 @@ fn draw_legend(pm: &mut Pixmap, items: &[(Swatch, String)], at: &[(f32, u32)], _
                     }
                     fill(pm, &r, c, a);
                     stroke(pm, &r, [90, 90, 90], 1.0, None);
+                }
+            }
+            Swatch::Area(st) => {
+                if let Some(r) = rect_path(x + 1.0, y + 1.0, SWATCH_W - 2.0, th - 2.0) {
+                    fill(pm, &r, DEPTH_BANDS[4].1, 255);
+                    if st.fill_alpha > 0 {
+                        fill(pm, &r, st.colour, st.fill_alpha);
+                    }
+                    stroke(
+                        pm,
+                        &r,
+                        st.colour,
+                        st.width,
+                        st.dash.map(|(a, b)| (a / 2.0, b / 2.0)),
+                    );
                 }
             }
             Swatch::Line(c, w, dashed) => {
@@ -696,6 +1077,167 @@ mod tests {
         assert_eq!(nm_label(2.0), "2 NM");
     }
 
+    /// Asserts that no two of the label, scale bar, north arrow and legend boxes of `layout`
+    /// overlap, and that the labels lie inside the map.
+    fn assert_clear(layout: &Layout<'_>) {
+        let (w, h) = (layout.map_w as f32, layout.map_h as f32);
+        let mut others: Vec<(&str, PxRect)> = vec![("north arrow", layout.north.bounds)];
+        if let Some(bar) = &layout.scale_bar {
+            others.push(("scale bar", bar.bounds));
+        }
+        let (mx, my) = layout.map_at;
+        assert_eq!(layout.labels.len(), 2);
+        for (i, l) in layout.labels.iter().enumerate() {
+            let b = l.bounds;
+            assert!(
+                b.x >= 0.0 && b.y >= 0.0 && b.x + b.w <= w && b.y + b.h <= h,
+                "{} at {b:?} leaves the {w} × {h} map",
+                l.text
+            );
+            for (what, o) in &others {
+                assert_eq!(
+                    b.overlap(o),
+                    0.0,
+                    "{} {b:?} overlaps the {what} {o:?}",
+                    l.text
+                );
+            }
+            // On the canvas: clear of the legend below the map.
+            let on_canvas = b.offset(mx, my);
+            assert_eq!(
+                on_canvas.overlap(&layout.legend_box),
+                0.0,
+                "{} {on_canvas:?} overlaps the legend {:?}",
+                l.text,
+                layout.legend_box
+            );
+            for other in &layout.labels[i + 1..] {
+                assert_eq!(b.overlap(&other.bounds), 0.0, "the labels overlap");
+            }
+        }
+    }
+
+    #[test]
+    fn start_and_goal_labels_keep_clear_of_the_scale_bar_north_arrow_and_legend() {
+        // 100 × 100 cells of 0.001°: a map of 400 pixels a side at most.
+        let frame = Frame::Degrees {
+            west: -76.4,
+            north: 39.0,
+            dlon: 0.001,
+            dlat: 0.001,
+        };
+        let grid = NavGrid::from_mask(frame, 100, 100, &[false; 10_000]).unwrap();
+        let (chart, vessel, meta) = (
+            Chart::default(),
+            VesselProfile::new(2.0),
+            RouteMeta::new("t"),
+        );
+        let options = PngOptions { map_side: 400 };
+        fn laid_out<'a>(
+            (chart, grid, meta, vessel): (&'a Chart, &'a NavGrid, &'a RouteMeta, &'a VesselProfile),
+            route: &'a Route,
+            options: &PngOptions,
+        ) -> Layout<'a> {
+            let scene = PngScene {
+                chart,
+                grid,
+                route,
+                meta,
+                vessel,
+            };
+            layout(&scene, options).unwrap()
+        }
+        let parts = (&chart, &grid, &meta, &vessel);
+        let base = testing::route();
+        let empty = laid_out(parts, &base, &options);
+        let (bar, north) = (empty.scale_bar.as_ref().unwrap().bounds, empty.north.bounds);
+        let map = &empty.map;
+        let at = |x: f32, y: f32| {
+            grid.frame()
+                .to_lonlat(f64::from(x / map.sx), f64::from(y / map.sy))
+        };
+        // Endpoints on the scale bar, under the north arrow, in the corners and on the edges,
+        // and a goal right beside the start.
+        let (w, h) = (empty.map_w as f32, empty.map_h as f32);
+        let places = [
+            (bar.x + bar.w / 2.0, bar.y + bar.h / 2.0),
+            (north.x + north.w / 2.0, north.y + north.h / 2.0),
+            (bar.x + bar.w - 2.0, bar.y + 4.0),
+            (north.x - 4.0, north.y + north.h - 4.0),
+            (3.0, 3.0),
+            (w - 3.0, h - 3.0),
+            (w / 2.0, h - 2.0),
+            (w - 2.0, h / 2.0),
+            (w / 2.0, h / 2.0),
+            (w / 2.0 + 12.0, h / 2.0 + 4.0),
+        ];
+        for &a in &places {
+            for &b in &places {
+                if a == b {
+                    continue;
+                }
+                let mut route = testing::route();
+                route.waypoints = vec![at(a.0, a.1), at(b.0, b.1)];
+                assert_clear(&laid_out(parts, &route, &options));
+            }
+        }
+        // The first two places are in the scale bar's and the north arrow's boxes: the labels
+        // moved out of them, not the markers.
+        let mut route = testing::route();
+        route.waypoints = vec![at(places[0].0, places[0].1), at(places[1].0, places[1].1)];
+        let l = laid_out(parts, &route, &options);
+        let ends = endpoints(&l.map, &route);
+        let inside = |p: (f32, f32), r: &PxRect| {
+            p.0 > r.x && p.0 < r.x + r.w && p.1 > r.y && p.1 < r.y + r.h
+        };
+        assert!(inside(ends[0].0, &bar) && inside(ends[1].0, &north));
+    }
+
+    #[test]
+    fn the_demo_picture_keeps_its_labels_clear_and_states_the_true_clearance() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/noaa/US4MD81M/US4MD81M.000"
+        );
+        let chart = encroute_s57::open(path).unwrap();
+        let vessel = VesselProfile::new(2.5).with_ukc(0.5);
+        let grid =
+            encroute_grid::build(&chart, &vessel, &encroute_grid::GridSpec::metres(200.0)).unwrap();
+        let route = encroute_planner::plan(
+            &grid,
+            LonLat::new(-76.370, 38.990),
+            LonLat::new(-76.349, 38.410),
+            &encroute_planner::PlanOptions::default(),
+        )
+        .unwrap();
+        let report = crate::report::RouteReport::checked(&route, &[&chart], &vessel).unwrap();
+        let clearance = report.min_clearance_m.unwrap();
+        let meta = RouteMeta::new("demo").with_report(report);
+        let scene = PngScene {
+            chart: &chart,
+            grid: &grid,
+            route: &route,
+            meta: &meta,
+            vessel: &vessel,
+        };
+        let l = layout(&scene, &PngOptions::default()).unwrap();
+        assert_clear(&l);
+        assert!(
+            l.subtitle
+                .contains(&format!("· clearance {clearance:.1} m ·")),
+            "{}",
+            l.subtitle
+        );
+        // The caution and military areas that price the demo's route are drawn and named.
+        let legend: Vec<&str> = l.legend.iter().map(|(_, t)| t.as_str()).collect();
+        for want in [
+            "CAUTION AREA, COSTS MORE",
+            "RESTRICTED / MILITARY AREA, COSTS MORE",
+        ] {
+            assert!(legend.contains(&want), "{legend:?}");
+        }
+    }
+
     #[test]
     fn a_small_scene_draws_and_encodes() {
         let frame = Frame::Degrees {
@@ -710,11 +1252,13 @@ mod tests {
         let route = testing::route();
         let meta = RouteMeta::new("Test");
         let chart = Chart::default();
+        let vessel = VesselProfile::new(2.0);
         let scene = PngScene {
             chart: &chart,
             grid: &grid,
             route: &route,
             meta: &meta,
+            vessel: &vessel,
         };
         let pm = render(&scene, &PngOptions { map_side: 200 }).unwrap();
         assert!(pm.width() >= 760);

@@ -15,7 +15,29 @@ pub(crate) fn writer<W: Write>(
     color: png::ColorType,
     compression: Option<png::Compression>,
 ) -> io::Result<png::Writer<W>> {
+    writer_with_text(out, width, height, color, compression, &[])
+}
+
+/// [`writer`] with `text` as iTXt chunks (UTF-8) before the image: `(keyword, text)` pairs,
+/// keywords as PNG defines them (`Title`, `Description`, …), so image viewers and readers
+/// show what the picture says in words.
+///
+/// # Errors
+/// As [`writer`].
+pub(crate) fn writer_with_text<W: Write>(
+    out: W,
+    width: u32,
+    height: u32,
+    color: png::ColorType,
+    compression: Option<png::Compression>,
+    text: &[(&str, &str)],
+) -> io::Result<png::Writer<W>> {
     let mut encoder = png::Encoder::new(out, width, height);
+    for (keyword, t) in text {
+        encoder
+            .add_itxt_chunk((*keyword).to_string(), (*t).to_string())
+            .map_err(error)?;
+    }
     encoder.set_color(color);
     encoder.set_depth(png::BitDepth::Eight);
     if let Some(compression) = compression {

@@ -25,6 +25,11 @@
 //! radius are in nautical miles, rounded *down* to 10⁻⁵ NM (2 cm) so the file never promises
 //! more room than there is; the schema allows 0 ≤ value < 10 NM.
 //!
+//! The turn radius (`radius`) of a route planned with one ([`Route::turns`]) is each
+//! waypoint's own: the arc the planner kept in free water, 0 at the start and the goal;
+//! `defaultWaypoint` has the vessel's. A route planned without one has
+//! [`RtzOptions::turn_radius_m`] everywhere.
+//!
 //! IEC 61174 expects `routeName` to match the file name: [`write_rtz_file`] uses the file stem.
 
 use std::io::{self, Write};
@@ -36,6 +41,7 @@ use quick_xml::Writer;
 
 use super::{invalid, line_positions, waypoint_name};
 use crate::output::{write_atomic, OutputError};
+use crate::report::ClearanceFigure;
 
 /// The RTZ 1.0 namespace.
 pub const RTZ_NAMESPACE: &str = "http://www.cirm.org/RTZ/1/0";
@@ -50,10 +56,15 @@ pub struct RtzOptions {
     /// Cross-track distance allowed on each side of every leg, metres: the vessel's hazard
     /// clearance.
     pub xtd_m: f64,
-    /// Turn radius at every waypoint, metres.
+    /// Turn radius at every waypoint of a route planned without a turn radius, metres (a
+    /// route planned with one has its own at each waypoint: [`Route::turns`]).
     pub turn_radius_m: f64,
     /// The vessel's name (`routeInfo vesselName`), if known.
     pub vessel_name: Option<String>,
+    /// The route's clearance that `routeStatus` states, as every output states it
+    /// ([`RouteMeta::clearance`](super::RouteMeta::clearance)); `None`: the grid's figure of
+    /// the route alone ([`ClearanceFigure::of_grid`]).
+    pub route_clearance: Option<ClearanceFigure>,
 }
 
 impl RtzOptions {
@@ -64,7 +75,14 @@ impl RtzOptions {
             xtd_m: clearance_m,
             turn_radius_m: 0.05 * METRES_PER_NM,
             vessel_name: None,
+            route_clearance: None,
         }
+    }
+
+    /// The same stating `clearance` as the route's clearance in `routeStatus`.
+    pub fn with_route_clearance(mut self, clearance: ClearanceFigure) -> Self {
+        self.route_clearance = Some(clearance);
+        self
     }
 }
 
@@ -100,10 +118,24 @@ pub fn write_rtz<W: Write>(
 ) -> io::Result<()> {
     let points = line_positions(&route.waypoints)?;
     let xtd = nm_attribute(options.xtd_m, "cross-track distance")?;
-    let radius = nm_attribute(options.turn_radius_m, "turn radius")?;
+    let default_m = route
+        .turns
+        .as_ref()
+        .map_or(options.turn_radius_m, |t| t.radius_m);
+    let radius = nm_attribute(default_m, "turn radius")?;
+    // Each waypoint's own radius, as planned; a doubled single waypoint has the first's.
+    let radii = (0..points.len())
+        .map(|i| match &route.turns {
+            Some(t) => nm_attribute(t.radii_m.get(i).copied().unwrap_or(0.0), "turn radius"),
+            None => Ok(radius.clone()),
+        })
+        .collect::<io::Result<Vec<String>>>()?;
     let author = concat!("encroute ", env!("CARGO_PKG_VERSION"));
+    let clearance = options
+        .route_clearance
+        .unwrap_or_else(|| ClearanceFigure::of_grid(route));
     let status = format!(
-        "Planned by encroute ({}), {:.2} NM. Not for navigation: check against official charts.",
+        "Planned by encroute ({}), {:.2} NM, {clearance}. Not for navigation: check against official charts.",
         route.options.algorithm, route.metrics.distance_nm
     );
     let leg = |w: &mut Writer<W>| -> io::Result<()> {
@@ -135,7 +167,7 @@ pub fn write_rtz<W: Write>(
                 w.create_element("defaultWaypoint")
                     .with_attribute(("radius", radius.as_str()))
                     .write_inner_content(|w| leg(w))?;
-                for (i, p) in points.iter().enumerate() {
+                for (i, (p, radius)) in points.iter().zip(&radii).enumerate() {
                     let (id, name) = ((i + 1).to_string(), waypoint_name(i));
                     let (lat, lon) = (p.lat.to_string(), p.lon.to_string());
                     w.create_element("waypoint")
@@ -208,6 +240,24 @@ mod tests {
         assert!(!first.contains("<leg"));
         assert!(s.contains("portsideXTD=\"0.02699\" starboardXTD=\"0.02699\""));
         assert!(s.contains("<position lat=\"38.9\" lon=\"-76.36123456789012\"/>"));
+    }
+
+    #[test]
+    fn a_route_planned_with_a_turn_radius_gives_each_waypoint_its_own() {
+        let mut route = testing::route();
+        let before = rtz(&route, &RtzOptions::new(50.0)).unwrap();
+        assert_eq!(before.matches("radius=\"0.05000\"").count(), 4);
+        route.turns = Some(encroute_planner::Turns {
+            radius_m: 300.0,
+            radii_m: vec![0.0, 185.2, 0.0],
+            reduced: vec![],
+            mended: 0,
+        });
+        let s = rtz(&route, &RtzOptions::new(50.0)).unwrap();
+        assert!(s.contains("<defaultWaypoint radius=\"0.16198\">"));
+        assert!(s.contains("name=\"WP001\" radius=\"0.00000\""));
+        assert!(s.contains("name=\"WP002\" radius=\"0.10000\""));
+        assert!(s.contains("name=\"WP003\" radius=\"0.00000\""));
     }
 
     #[test]

@@ -11,14 +11,17 @@
 //!   [`ImportOptions::route_name`](super::ImportOptions::route_name) naming one by its `name`
 //!   property. A `Point` Feature with a string property `name` names the waypoint it stands
 //!   on: the one at its property `index` (0-based) if it has one and that waypoint is at the
-//!   Point's coordinates, else the first unnamed waypoint at exactly those coordinates.
+//!   Point's coordinates, else the first unnamed waypoint at exactly those coordinates. Its
+//!   property `turn_radius_m` (metres, as [`crate::export::geojson`] writes it for a route
+//!   planned with a turn radius) is that waypoint's turn radius: the check measures the arc of
+//!   that radius instead of the corner.
 //!
 //! Positions are `[longitude, latitude]` in decimal degrees (WGS-84); a third value
 //! (elevation) and any further ones are ignored. GeoJSON says nothing of leg geometry or
 //! cross-track distance: legs are loxodromes and the corridor is the check's default.
 //!
 //! What is ignored: every other property, `bbox`, `id`, foreign members, Features of other
-//! geometries, and Points without a `name`.
+//! geometries, and Points with neither a `name` nor a `turn_radius_m`.
 
 use encroute_check::{Route, Waypoint};
 use serde_json::{Map, Value};
@@ -173,8 +176,18 @@ fn collection(object: &Map<String, Value>, wanted: Option<&str>) -> Result<Route
     waypoints(name, line, &points)
 }
 
-/// A Point Feature with a name: (name, index, longitude, latitude).
-fn named_point(f: &Map<String, Value>) -> Option<(String, Option<u64>, f64, f64)> {
+/// A Point Feature that says something of the waypoint it stands on.
+struct WaypointPoint {
+    name: Option<String>,
+    /// Its `turn_radius_m`: `Some(Err(text))` when it is not a number.
+    radius: Option<Result<f64, String>>,
+    index: Option<u64>,
+    lon: f64,
+    lat: f64,
+}
+
+/// A Point Feature with a name or a turn radius.
+fn named_point(f: &Map<String, Value>) -> Option<WaypointPoint> {
     let geometry = f.get("geometry")?.as_object()?;
     if type_of(geometry) != Some("Point") {
         return None;
@@ -182,19 +195,24 @@ fn named_point(f: &Map<String, Value>) -> Option<(String, Option<u64>, f64, f64)
     let c = geometry.get("coordinates")?.as_array()?;
     let (lon, lat) = (c.first()?.as_f64()?, c.get(1)?.as_f64()?);
     let properties = f.get("properties")?;
-    let name = property_name(f)?;
-    Some((
+    let radius = properties.get("turn_radius_m").map(|v| {
+        v.as_f64()
+            .ok_or_else(|| v.as_str().map_or_else(|| v.to_string(), str::to_owned))
+    });
+    let name = property_name(f);
+    (name.is_some() || radius.is_some()).then(|| WaypointPoint {
         name,
-        properties.get("index").and_then(Value::as_u64),
+        radius,
+        index: properties.get("index").and_then(Value::as_u64),
         lon,
         lat,
-    ))
+    })
 }
 
 fn waypoints(
     name: Option<String>,
     line: &[Value],
-    points: &[(String, Option<u64>, f64, f64)],
+    points: &[WaypointPoint],
 ) -> Result<Route, ImportError> {
     let mut waypoints = Vec::with_capacity(line.len());
     for (i, c) in line.iter().enumerate() {
@@ -212,14 +230,34 @@ fn waypoints(
         };
         waypoints.push(Waypoint::at(check_position(lon, lat).map_err(at)?));
     }
-    for (name, index, lon, lat) in points {
-        let on = |w: &Waypoint| w.position.lon == *lon && w.position.lat == *lat;
-        let by_index = index
+    for p in points {
+        let on = |w: &Waypoint| w.position.lon == p.lon && w.position.lat == p.lat;
+        let by_index = p
+            .index
             .and_then(|i| usize::try_from(i).ok())
             .filter(|&i| waypoints.get(i).is_some_and(on));
-        let target = by_index.or_else(|| waypoints.iter().position(|w| w.name.is_none() && on(w)));
-        if let Some(w) = target.and_then(|i| waypoints.get_mut(i)) {
-            w.name = Some(name.clone());
+        let free = |w: &Waypoint| match p.name {
+            Some(_) => w.name.is_none(),
+            None => w.radius_m.is_none(),
+        };
+        let target = by_index.or_else(|| waypoints.iter().position(|w| free(w) && on(w)));
+        let Some(i) = target else {
+            continue;
+        };
+        let w = &mut waypoints[i];
+        if let Some(n) = &p.name {
+            w.name = Some(n.clone());
+        }
+        match &p.radius {
+            Some(Ok(r)) => w.radius_m = Some(*r),
+            Some(Err(text)) => {
+                let problem = WaypointProblem::NotANumber {
+                    what: "turn_radius_m",
+                    text: text.clone(),
+                };
+                return Err(ImportError::waypoint(FORMAT, i + 1, None, problem));
+            }
+            None => {}
         }
     }
     route(name, waypoints)
@@ -272,6 +310,26 @@ mod tests {
         let names: Vec<_> = r.waypoints().iter().map(|w| w.name.as_deref()).collect();
         assert_eq!(names, [Some("first"), Some("P"), Some("last")]);
         assert_eq!(r.name.as_deref(), Some("L"));
+    }
+
+    #[test]
+    fn points_give_the_turn_radius_of_their_waypoint() {
+        let doc = |radius: &str| {
+            format!(
+                r#"{{"type":"FeatureCollection","features":[
+            {{"type":"Feature","properties":{{"name":"L"}},"geometry":{{"type":"LineString","coordinates":[[1,2],[3,4],[5,6]]}}}},
+            {{"type":"Feature","properties":{{"index":1,"turn_radius_m":{radius}}},"geometry":{{"type":"Point","coordinates":[3,4]}}}},
+            {{"type":"Feature","properties":{{"name":"WP003","turn_radius_m":0}},"geometry":{{"type":"Point","coordinates":[5,6]}}}}]}}"#
+            )
+        };
+        let r = read_str(&doc("300.5")).unwrap();
+        let radii: Vec<_> = r.waypoints().iter().map(|w| w.radius_m).collect();
+        assert_eq!(radii, [None, Some(300.5), Some(0.0)]);
+        assert_eq!(r.waypoints()[2].name.as_deref(), Some("WP003"));
+        assert_eq!(
+            read_str(&doc("\"wide\"")).unwrap_err().to_string(),
+            "<bytes>: waypoint 2: its turn_radius_m \"wide\" is not a number"
+        );
     }
 
     #[test]

@@ -14,11 +14,17 @@
 //! GPX says nothing of leg geometry or cross-track distance: legs are loxodromes and the
 //! corridor is the check's default.
 //!
+//! - a point's turn radius in metres, `extensions/turn_radius_m` in the namespace
+//!   [`ENCROUTE_GPX_NAMESPACE`] (as [`crate::export::gpx`] writes it for a route planned with a
+//!   turn radius): the check measures the arc of that radius instead of the corner.
+//!
 //! What is ignored: `wpt` (waypoints that are not on a route), every other element of a
-//! point or a route (`ele`, `time`, `sym`, `desc`, `link`, …) and `extensions`, with any
+//! point or a route (`ele`, `time`, `sym`, `desc`, `link`, …) and of `extensions`, with any
 //! element in another namespace, whatever it holds.
 
 use encroute_check::{Route, Waypoint};
+
+use crate::export::gpx::ENCROUTE_GPX_NAMESPACE;
 
 use super::xml::{Doc, Element, Item};
 use super::{
@@ -42,6 +48,10 @@ enum Ctx {
     Trk,
     Trkseg,
     Point,
+    /// A point's `extensions`.
+    Extensions,
+    /// Its `turn_radius_m` in encroute's namespace.
+    Radius,
     /// A `name` whose text is the file's, the route's or the point's name.
     Name(Owner),
     /// Anything else, with all it holds.
@@ -68,6 +78,8 @@ struct RawPoint {
     lon: Option<String>,
     line: u64,
     name: String,
+    /// The text of its `turn_radius_m`, if it has one.
+    radius: Option<String>,
 }
 
 #[derive(Debug)]
@@ -102,6 +114,11 @@ pub(super) fn read(bytes: &[u8], wanted: Option<&str>) -> Result<Route, ImportEr
                 let parent = stack.last().copied().unwrap_or(Ctx::Other);
                 let ctx = if e.ns == ns {
                     child(parent, &e.local)
+                } else if parent == Ctx::Extensions
+                    && e.ns.as_deref() == Some(ENCROUTE_GPX_NAMESPACE)
+                    && e.local == "turn_radius_m"
+                {
+                    Ctx::Radius
                 } else {
                     Ctx::Other
                 };
@@ -132,6 +149,10 @@ pub(super) fn read(bytes: &[u8], wanted: Option<&str>) -> Result<Route, ImportEr
                         .last_mut()
                         .and_then(|r| r.points.last_mut())
                         .map(|p| &mut p.name),
+                    Some(Ctx::Radius) => routes
+                        .last_mut()
+                        .and_then(|r| r.points.last_mut())
+                        .map(|p| p.radius.get_or_insert_with(String::new)),
                     _ => None,
                 };
                 if let Some(target) = target {
@@ -179,6 +200,12 @@ pub(super) fn read(bytes: &[u8], wanted: Option<&str>) -> Result<Route, ImportEr
         let lon = lon.and_then(|t| number(t, "lon")).map_err(at)?;
         let mut w = Waypoint::at(check_position(lon, lat).map_err(at)?);
         w.name = non_empty(&p.name);
+        w.radius_m = p
+            .radius
+            .as_deref()
+            .map(|t| number(t, "turn_radius_m"))
+            .transpose()
+            .map_err(at)?;
         waypoints.push(w);
     }
     route(name.or_else(|| non_empty(&file_name)), waypoints)
@@ -196,6 +223,7 @@ fn child(parent: Ctx, local: &str) -> Ctx {
         (Ctx::Gpx | Ctx::Metadata, "name") => Ctx::Name(Owner::File),
         (Ctx::Rte | Ctx::Trk, "name") => Ctx::Name(Owner::Route),
         (Ctx::Point, "name") => Ctx::Name(Owner::Point),
+        (Ctx::Point, "extensions") => Ctx::Extensions,
         _ => Ctx::Other,
     }
 }
@@ -206,6 +234,7 @@ fn raw_point(e: &Element) -> RawPoint {
         lon: e.attr("lon").map(str::to_owned),
         line: e.line,
         name: String::new(),
+        radius: None,
     }
 }
 
@@ -244,6 +273,24 @@ mod tests {
         assert_eq!(w[0].name.as_deref(), Some("A"));
         assert_eq!(w[1].name, None);
         assert_eq!((w[1].position.lon, w[1].position.lat), (-76.3, 38.8));
+    }
+
+    #[test]
+    fn turn_radii_are_read_from_encroutes_extension_only() {
+        let r = read_str(
+            r#"<gpx xmlns="http://www.topografix.com/GPX/1/1" xmlns:e="urn:x-encroute:gpx:1" xmlns:o="other">
+<rte><rtept lat="1" lon="2"><extensions><e:turn_radius_m>0</e:turn_radius_m></extensions></rtept>
+<rtept lat="1.5" lon="2"><extensions><o:turn_radius_m>5</o:turn_radius_m><e:turn_radius_m> 250.5 </e:turn_radius_m></extensions></rtept>
+<rtept lat="2" lon="2"><e:turn_radius_m>9</e:turn_radius_m></rtept></rte></gpx>"#,
+        )
+        .unwrap();
+        let radii: Vec<Option<f64>> = r.waypoints().iter().map(|w| w.radius_m).collect();
+        assert_eq!(radii, [Some(0.0), Some(250.5), None]);
+        let bad = "<gpx xmlns:e=\"urn:x-encroute:gpx:1\"><rte><rtept lat=\"1\" lon=\"2\"/><rtept lat=\"2\" lon=\"2\"><extensions><e:turn_radius_m>-3</e:turn_radius_m></extensions></rtept></rte></gpx>";
+        assert_eq!(
+            err(bad),
+            "<bytes> is not a usable route: waypoint 2 has a turn radius of -3 m: it must be a finite number of 0 or more"
+        );
     }
 
     #[test]

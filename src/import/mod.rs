@@ -35,7 +35,6 @@
 //! ```
 
 use std::fmt;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use encroute_check::{Route, RouteError};
@@ -185,24 +184,20 @@ pub fn read_route_with(
         path: path.to_path_buf(),
         source,
     };
-    let file = std::fs::File::open(path).map_err(io)?;
-    let size = file.metadata().map_err(io)?.len();
-    let too_large = |size| ImportError::TooLarge {
-        path: path.to_path_buf(),
-        size,
-        limit: options.max_bytes,
-    };
-    if size > options.max_bytes {
-        return Err(too_large(size));
-    }
-    // A pipe or device has no size up front: read one byte past the limit to see.
-    let mut bytes = Vec::with_capacity(usize::try_from(size).unwrap_or(0));
-    file.take(options.max_bytes.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > options.max_bytes {
-        return Err(too_large(bytes.len() as u64));
-    }
+    // Only a regular file, at most the limit (a device or a pipe is refused unread).
+    let bytes = encroute_s57::files::read_regular(path, options.max_bytes).map_err(|e| {
+        if encroute_s57::files::too_large(&e) {
+            ImportError::TooLarge {
+                path: path.to_path_buf(),
+                size: std::fs::metadata(path)
+                    .map_or(0, |m| m.len())
+                    .max(options.max_bytes.saturating_add(1)),
+                limit: options.max_bytes,
+            }
+        } else {
+            io(e)
+        }
+    })?;
     let format = match RouteFormat::from_extension(path).or_else(|| RouteFormat::sniff(&bytes)) {
         Some(format) => format,
         None if is_blank(&bytes) => return Err(ImportError::Empty { path: path.into() }),
@@ -278,6 +273,12 @@ pub enum WaypointProblem {
     NegativeXtd {
         /// Which one (`portsideXTD`, `starboardXTD`).
         what: &'static str,
+        /// The value, nautical miles.
+        value: f64,
+    },
+    /// A turn radius is negative.
+    #[error("its radius is {value} NM: a turn radius is 0 or more")]
+    NegativeRadius {
         /// The value, nautical miles.
         value: f64,
     },

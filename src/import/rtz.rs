@@ -8,19 +8,24 @@
 //!   `position lat lon` (decimal degrees, WGS-84) and its `leg`, which describes the leg
 //!   *arriving* at the waypoint: `portsideXTD` and `starboardXTD` (nautical miles, converted to
 //!   metres at 1852 m/NM) and `geometryType` (`Loxodrome` or `Orthodrome`);
+//! - each `waypoint`'s `radius`, the turn radius there (nautical miles, as metres): the check
+//!   measures the arc of that radius instead of the corner ([`encroute_check::turns`]);
 //! - `defaultWaypoint`'s `leg`: each of its attributes stands for the same attribute of a
 //!   waypoint's leg that lacks it. Where neither gives an XTD, the check's default corridor
 //!   applies; where neither gives a geometry, the leg is a loxodrome (the schema's default).
+//!   Its `radius` likewise stands for a waypoint's that lacks one; where neither gives one,
+//!   the vessel's turn radius applies (0 by default: a corner).
 //!
-//! The first waypoint has no arriving leg: a `leg` on it (or the default) is not read.
+//! The first waypoint has no arriving leg: a `leg` on it (or the default) is not read; the
+//! first and last waypoints' radii are read but have no arc to turn.
 //!
 //! **Order.** RTZ lists waypoints in sailing order; `id` identifies a waypoint (schedules
 //! refer to it) but is no sequence number. Waypoints are therefore read in the order of the
 //! file, whatever their ids; two waypoints with the same `id` are refused, since a schedule
 //! could not tell them apart.
 //!
-//! What is ignored: `schedules`, `extensions` (anywhere), every other attribute (`radius`,
-//! `revision`, speeds, `legInfo`, …) and any element in another namespace.
+//! What is ignored: `schedules`, `extensions` (anywhere), every other attribute (`revision`,
+//! speeds, `legInfo`, …) and any element in another namespace.
 
 use encroute_check::{LegGeometry, Route, Waypoint};
 use encroute_planner::METRES_PER_NM;
@@ -73,6 +78,8 @@ struct RawWaypoint {
     /// `lat`, `lon` and the line of the `position`.
     position: Option<(Option<String>, Option<String>, u64)>,
     leg: Option<RawLeg>,
+    /// The `radius` attribute.
+    radius: Option<String>,
 }
 
 /// Reads the route of an RTZ document (see the [module docs](self)).
@@ -102,6 +109,7 @@ pub(super) fn read(bytes: &[u8]) -> Result<Route, ImportError> {
     let mut stack = vec![Ctx::Route];
     let mut name: Option<String> = None;
     let mut default = RawLeg::default();
+    let mut default_radius: Option<(String, u64)> = None;
     let mut seen_waypoints = false;
     let mut raw: Vec<RawWaypoint> = Vec::new();
     loop {
@@ -118,12 +126,16 @@ pub(super) fn read(bytes: &[u8]) -> Result<Route, ImportError> {
                             seen_waypoints = true;
                             ctx = Ctx::Waypoints;
                         }
-                        (Ctx::Waypoints, "defaultWaypoint") => ctx = Ctx::Default,
+                        (Ctx::Waypoints, "defaultWaypoint") => {
+                            default_radius = e.attr("radius").map(|r| (r.to_owned(), e.line));
+                            ctx = Ctx::Default;
+                        }
                         (Ctx::Waypoints, "waypoint") => {
                             raw.push(RawWaypoint {
                                 id: e.attr("id").map(|s| s.trim().to_owned()),
                                 name: e.attr("name").and_then(non_empty),
                                 line: e.line,
+                                radius: e.attr("radius").map(str::to_owned),
                                 ..RawWaypoint::default()
                             });
                             ctx = Ctx::Waypoint;
@@ -192,6 +204,16 @@ pub(super) fn read(bytes: &[u8]) -> Result<Route, ImportError> {
         let lon = lon.and_then(|t| number(t, "lon")).map_err(at)?;
         let mut waypoint = Waypoint::at(check_position(lon, lat).map_err(at)?);
         waypoint.name = w.name.clone();
+        let radius = attribute(
+            w.radius.as_ref(),
+            default_radius.as_ref().map(|(r, _)| r),
+            w.line,
+            default_radius.as_ref().map_or(0, |(_, l)| *l),
+        );
+        waypoint.radius_m = nautical_miles(radius, "radius", |value| {
+            WaypointProblem::NegativeRadius { value }
+        })
+        .map_err(|(l, p)| fail(l, p))?;
         if i > 0 {
             let leg = w.leg.as_ref();
             let own_line = leg.map_or(w.line, |l| l.line);
@@ -247,12 +269,24 @@ fn xtd(
     value: Option<(&str, u64)>,
     what: &'static str,
 ) -> Result<Option<f64>, (u64, WaypointProblem)> {
+    nautical_miles(value, what, |nm| WaypointProblem::NegativeXtd {
+        what,
+        value: nm,
+    })
+}
+
+/// A length of 0 or more in nautical miles as metres; `negative` says what a negative one is.
+fn nautical_miles(
+    value: Option<(&str, u64)>,
+    what: &'static str,
+    negative: impl Fn(f64) -> WaypointProblem,
+) -> Result<Option<f64>, (u64, WaypointProblem)> {
     let Some((text, line)) = value else {
         return Ok(None);
     };
     let nm = number(text, what).map_err(|p| (line, p))?;
     if nm < 0.0 {
-        return Err((line, WaypointProblem::NegativeXtd { what, value: nm }));
+        return Err((line, negative(nm)));
     }
     Ok(Some(nm * METRES_PER_NM))
 }
@@ -294,6 +328,32 @@ mod tests {
         assert_eq!(w[2].xtd_port_m, Some(0.0));
         assert_eq!(w[2].xtd_starboard_m, None);
         assert_eq!(w[2].leg, LegGeometry::Loxodrome);
+    }
+
+    #[test]
+    fn radii_are_read_in_nautical_miles_with_the_default_for_the_rest() {
+        let doc = |default: &str| {
+            format!(
+                "<route xmlns=\"http://www.cirm.org/RTZ/1/0\"><waypoints><defaultWaypoint{default}/>\n{A}\n<waypoint id=\"2\" radius=\"0.5\"><position lat=\"1.5\" lon=\"2\"/></waypoint>\n<waypoint id=\"3\"><position lat=\"2\" lon=\"2\"/></waypoint></waypoints></route>"
+            )
+        };
+        let r = read_str(&doc(" radius=\"0.1\"")).unwrap();
+        let radii: Vec<Option<f64>> = r.waypoints().iter().map(|w| w.radius_m).collect();
+        assert_eq!(
+            radii,
+            [Some(0.1 * 1852.0), Some(0.5 * 1852.0), Some(0.1 * 1852.0)]
+        );
+        let r = read_str(&doc("")).unwrap();
+        let radii: Vec<Option<f64>> = r.waypoints().iter().map(|w| w.radius_m).collect();
+        assert_eq!(radii, [None, Some(926.0), None]);
+        assert_eq!(
+            err(&doc(" radius=\"-1\"")),
+            "<bytes>: waypoint 1 (line 1): its radius is -1 NM: a turn radius is 0 or more"
+        );
+        assert_eq!(
+            err(&rtz(&format!("{A}\n<waypoint id=\"2\" radius=\"wide\"><position lat=\"2\" lon=\"2\"/></waypoint>"))),
+            "<bytes>: waypoint 2 (line 6): its radius \"wide\" is not a number"
+        );
     }
 
     #[test]

@@ -33,7 +33,6 @@
 //! assert_eq!(e.to_string(), "<bytes>: its geometry is a Point, not a Polygon or MultiPolygon");
 //! ```
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use encroute_grid::{Zone, ZoneProblem};
@@ -125,14 +124,13 @@ pub fn read_zones(path: impl AsRef<Path>) -> Result<Vec<Zone>, ZoneFileError> {
         path: path.to_path_buf(),
         source,
     };
-    let file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    file.take(MAX_ZONE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > MAX_ZONE_BYTES {
-        return Err(ZoneFileError::TooLarge { path: path.into() });
-    }
+    let bytes = encroute_s57::files::read_regular(path, MAX_ZONE_BYTES).map_err(|e| {
+        if encroute_s57::files::too_large(&e) {
+            ZoneFileError::TooLarge { path: path.into() }
+        } else {
+            io(e)
+        }
+    })?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     read_zones_bytes(&bytes, stem.as_deref()).map_err(|e| with_path(e, path))
 }

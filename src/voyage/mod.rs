@@ -226,8 +226,8 @@ impl PortfolioEnvironment {
     /// # Errors
     /// [`Error::OutsideCoverage`] for an endpoint outside every cell's coverage;
     /// [`Error::Plan`] with [`PlanError::Blocked`] for an endpoint on a danger (that
-    /// `options.snap` does not allow to move) and [`PlanError::NoPath`] when no route exists
-    /// in the whole portfolio; [`Error::Portfolio`] when a cell cannot be decoded;
+    /// `options.snap` does not allow to move) and [`PlanError::Explained`] when no route
+    /// exists in the whole portfolio (why, on one grid over the region last searched); [`Error::Portfolio`] when a cell cannot be decoded;
     /// [`Error::Grid`] when a grid cannot be built (bad vessel, memory).
     pub fn plan(
         &self,
@@ -250,9 +250,40 @@ impl PortfolioEnvironment {
         options: &PlanOptions,
         progress: &(dyn Fn(Progress) + Sync),
     ) -> Result<PortfolioRoute, Error> {
+        self.search(from, to, options, progress)
+            .map_err(|failed| self.explained(failed.0, &failed.1, (from, to), options))
+    }
+
+    /// As [`plan`](Self::plan), but endpoints in separate waters are
+    /// [`PlanError::NoPath`] as the search found them, without the explanation's grid and
+    /// checks (when only whether a route exists matters).
+    ///
+    /// # Errors
+    /// As [`plan`](Self::plan), with [`PlanError::NoPath`] for [`PlanError::Explained`].
+    pub fn plan_unexplained(
+        &self,
+        from: LonLat,
+        to: LonLat,
+        options: &PlanOptions,
+    ) -> Result<PortfolioRoute, Error> {
+        self.search(from, to, options, &|_| {})
+            .map_err(|failed| failed.0)
+    }
+
+    /// The search of [`plan_with`](Self::plan_with); a failure comes with the last region
+    /// searched (boxed: it is the rare way out).
+    fn search(
+        &self,
+        from: LonLat,
+        to: LonLat,
+        options: &PlanOptions,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> Result<PortfolioRoute, Box<(Error, BBox)>> {
         let start = Instant::now();
-        let extent = self.covered(Endpoint::Start, from)?;
-        self.covered(Endpoint::Goal, to)?;
+        let span = BBox::of_points([from, to]).unwrap_or(BBox::around(from));
+        let at = |e: Error| Box::new((e, span));
+        let extent = self.covered(Endpoint::Start, from).map_err(at)?;
+        self.covered(Endpoint::Goal, to).map_err(at)?;
         let req = Request {
             portfolio: &self.portfolio,
             vessel: &self.vessel,
@@ -264,14 +295,14 @@ impl PortfolioEnvironment {
             progress,
             dangers: &self.dangers,
         };
-        let span = BBox::of_points([from, to]).unwrap_or(BBox::around(from));
         let distance_m = encroute_planner::metrics::geodesic_length_m(&[from, to]);
         let mut pad = (distance_m / 3.0).max(3_000.0);
         let mut last_error = None;
+        let mut region = span;
         for _ in 0..MAX_GROWTH {
-            let region = clip(&span.grow_m(pad), &extent);
+            region = clip(&span.grow_m(pad), &extent);
             let whole = region.contains_box(&extent) || region == extent;
-            match route::plan_in(&req, &region, from, to)? {
+            match route::plan_in(&req, &region, from, to).map_err(|e| Box::new((e, region)))? {
                 route::Attempt::Done(mut r) if !r.at_edge || whole => {
                     r.elapsed = start.elapsed();
                     return Ok(*r);
@@ -279,7 +310,7 @@ impl PortfolioEnvironment {
                 route::Attempt::Done(_) => {}
                 route::Attempt::Failed(e) => {
                     if whole {
-                        return Err(e);
+                        return Err(Box::new((e, region)));
                     }
                     last_error = Some(e);
                 }
@@ -289,12 +320,69 @@ impl PortfolioEnvironment {
             }
             pad *= 2.0;
         }
-        Err(last_error.unwrap_or_else(|| {
+        let e = last_error.unwrap_or_else(|| {
             Error::from(PlanError::NoPath {
                 start: from,
                 goal: to,
             })
-        }))
+        });
+        Err(Box::new((e, region)))
+    }
+
+    /// `e`, the failure of [`plan`](Self::plan) with `options`, explained when it says the
+    /// endpoints are in separate waters: on one conservative grid over `region` (the last one
+    /// searched), at the finest cell size its charts call for that keeps the grid within a
+    /// window's cells, as [`Environment::explained`](crate::Environment::explained) explains
+    /// and checks a grid. Any other error, or one whose grid cannot be built, is returned as
+    /// it is.
+    fn explained(
+        &self,
+        e: Error,
+        region: &BBox,
+        (from, to): (LonLat, LonLat),
+        options: &PlanOptions,
+    ) -> Error {
+        let Error::Plan(p) = &e else {
+            return e;
+        };
+        if !matches!(
+            **p,
+            PlanError::NoPath { .. } | PlanError::NoPathInZones { .. }
+        ) {
+            return e;
+        }
+        let ids = self.portfolio.select(region);
+        let finest = self.cell_m.unwrap_or_else(|| {
+            ids.iter()
+                .map(|&i| {
+                    encroute_portfolio::cell_size_for_scale(self.portfolio.cells()[i].info.scale)
+                })
+                .fold(encroute_portfolio::MAX_CELL_M, f64::min)
+        });
+        let Ok(env) = self.region_environment(region, finest) else {
+            return e;
+        };
+        let separate = PlanError::NoPath {
+            start: from,
+            goal: to,
+        };
+        Error::from(env.explained(separate, options))
+    }
+
+    /// A conservative grid over `region` for this vessel, at `finest` metres or coarser so
+    /// that it holds at most a window's cells, on the portfolio's cells meeting it (merged).
+    fn region_environment(&self, region: &BBox, finest: f64) -> Result<crate::Environment, Error> {
+        let (cells_1m, _) = windows::extent_cells(region, 1.0);
+        let cell_m = finest.max((cells_1m as f64 / self.levels.1 as f64).sqrt());
+        let ids = self.portfolio.select(region);
+        let mut chart = encroute_s57::Chart::default();
+        for c in self.portfolio.charts(&ids)? {
+            chart.append(c.as_ref().clone());
+        }
+        let spec = encroute_grid::GridSpec::metres(cell_m)
+            .with_region(*region)
+            .with_memory_limit(self.memory_limit);
+        crate::Environment::new(chart, self.vessel.clone(), spec)
     }
 
     /// A grid and a chart for drawing `route` (PNG, MCAP): the cells its windows used, merged,
@@ -315,17 +403,7 @@ impl PortfolioEnvironment {
             .iter()
             .map(|l| l.cell_m)
             .fold(encroute_portfolio::MAX_CELL_M, f64::min);
-        let (cells_1m, _) = windows::extent_cells(&region, 1.0);
-        let cell_m = finest.max((cells_1m as f64 / self.levels.1 as f64).sqrt());
-        let ids = self.portfolio.select(&region);
-        let mut chart = encroute_s57::Chart::default();
-        for c in self.portfolio.charts(&ids)? {
-            chart.append(c.as_ref().clone());
-        }
-        let spec = encroute_grid::GridSpec::metres(cell_m)
-            .with_region(region)
-            .with_memory_limit(self.memory_limit);
-        let env = crate::Environment::new(chart, self.vessel.clone(), spec)?;
+        let env = self.region_environment(&region, finest)?;
         let on_grid = route.on_grid(env.grid());
         Ok((env, on_grid))
     }

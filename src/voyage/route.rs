@@ -5,7 +5,8 @@ use std::time::Duration;
 
 use encroute_grid::NavGrid;
 use encroute_planner::{
-    line_of_sight, metrics, nearest_free, Endpoint, Metrics, PlanError, PlanOptions, Route, Snap,
+    line_of_sight, metrics, nearest_free, Endpoint, Metrics, PlanError, PlanOptions, Reduced,
+    Route, Snap, Turns,
 };
 use encroute_s57::{BBox, LonLat};
 
@@ -61,6 +62,10 @@ pub struct PortfolioRoute {
     pub coarse: Option<CoarseLevel>,
     /// Endpoints moved because of [`PlanOptions::snap`].
     pub snaps: Vec<Snap>,
+    /// The wheel-over arcs of the waypoints, each window's fitted on its own grid, when the
+    /// vessel has a turn radius and the route was smoothed; the joints between windows are
+    /// corners (radius 0).
+    pub turns: Option<Turns>,
     /// Distinct chart cells decoded for the route's grids.
     pub cells_used: usize,
     /// Wall time of planning (decoding included).
@@ -109,6 +114,7 @@ impl PortfolioRoute {
             waypoints: self.waypoints.clone(),
             cost: self.metrics.path_cost,
             snaps: self.snaps.clone(),
+            turns: self.turns.clone(),
             metrics: self.metrics.clone(),
         }
     }
@@ -410,12 +416,39 @@ impl<'r, 'a> Chain<'r, 'a> {
     /// The route the windows make.
     fn finish(self) -> PortfolioRoute {
         let mut waypoints: Vec<LonLat> = Vec::new();
+        let mut turns = self.legs.iter().any(|l| l.turns.is_some()).then(|| Turns {
+            radius_m: self.req.vessel.turn_radius,
+            radii_m: Vec::new(),
+            reduced: Vec::new(),
+            mended: 0,
+        });
         for leg in &self.legs {
-            for &i in &leg.waypoints {
+            for (k, &i) in leg.waypoints.iter().enumerate() {
                 let p = leg.grid.center_of(leg.grid.cell(i as usize));
-                if waypoints.last() != Some(&p) {
-                    waypoints.push(p);
+                if waypoints.last() == Some(&p) {
+                    continue;
                 }
+                if let (Some(all), Some(own)) = (turns.as_mut(), leg.turns.as_ref()) {
+                    all.radii_m.push(own.radii_m.get(k).copied().unwrap_or(0.0));
+                    let reduced = own.reduced.iter().filter(|r| r.waypoint == k);
+                    all.reduced.extend(reduced.map(|r| Reduced {
+                        waypoint: waypoints.len(),
+                        ..*r
+                    }));
+                }
+                waypoints.push(p);
+            }
+        }
+        if let Some(all) = turns.as_mut() {
+            all.mended = self
+                .legs
+                .iter()
+                .filter_map(|l| l.turns.as_ref())
+                .map(|t| t.mended)
+                .sum();
+            all.radii_m.resize(waypoints.len(), 0.0);
+            if let Some(last) = all.radii_m.last_mut() {
+                *last = 0.0;
             }
         }
         let metrics = combine(&self.legs, &waypoints);
@@ -426,6 +459,7 @@ impl<'r, 'a> Chain<'r, 'a> {
             legs: self.legs,
             coarse: None,
             snaps: self.snaps,
+            turns,
             cells_used: self.charts.len(),
             elapsed: Duration::ZERO,
             at_edge: false,

@@ -23,7 +23,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 use encroute_grid::{DangerSet, GridSpec, NavGrid, VesselProfile};
-use encroute_planner::{measure, smooth, Metrics, PlanError, PlanOptions, Planner};
+use encroute_planner::{measure, smooth, turns, Metrics, PlanError, PlanOptions, Planner, Turns};
 use encroute_portfolio::{cell_size_for_scale, Portfolio};
 use encroute_s57::Chart;
 use encroute_s57::{BBox, LonLat};
@@ -51,6 +51,9 @@ pub struct Leg {
     pub path: Vec<u32>,
     /// The waypoints in `grid` after smoothing (flat indices).
     pub waypoints: Vec<u32>,
+    /// Their wheel-over arcs on `grid` when the vessel has a turn radius
+    /// ([`encroute_planner::turns`]; the window's ends are corners).
+    pub turns: Option<Turns>,
     /// Metrics of `waypoints` on `grid`.
     pub metrics: Metrics,
 }
@@ -280,6 +283,7 @@ pub fn plan_leg(
     } else {
         path.clone()
     };
+    let (waypoints, turns) = turns::after_smoothing(&grid, waypoints, options.smooth);
     let metrics = measure(
         &grid,
         &waypoints,
@@ -293,6 +297,7 @@ pub fn plan_leg(
         charts,
         path,
         waypoints,
+        turns,
         metrics,
     })
 }

@@ -71,6 +71,11 @@ def test_a_route_equals_plan_route(server):
         assert api[key] == cli[key], key
     grid = {k: v for k, v in api["grid"].items() if k not in ("cached", "build_ms", "wait_ms")}
     assert grid == cli["grid"]
+    # The page's route report: plan route's lines, the true clearance first, each area once.
+    lines = api["report_lines"]
+    assert lines[0].startswith(f"clearance {cli['min_clearance_m']:.1f} m (nearest danger "), lines
+    area_lines = [line for line in lines if line.startswith("  ")]
+    assert len(area_lines) == len({(a["class"], a["rcid"], a["cell"]) for a in cli["areas"]}), lines
     # Each leg's course and length: pyproj's geodesic on WGS-84.
     geod = Geod(ellps="WGS84")
     wp = api["waypoints"]
@@ -251,6 +256,27 @@ def test_endpoint_errors_are_the_command_lines_sentences(server, frm, to):
     assert doc["error"] == sentence
     if frm == "38.990,-76.500":
         assert doc["kind"] == "endpoint" and doc["nearest"]["distance_m"] > 0
+
+
+def test_no_route_is_explained_as_the_command_line_says_it(server):
+    # Up the Choptank to a creek behind a 1.8 m bar: too shallow for 1.5 m + 0.5 m.
+    vessel = {"draft": 1.5, "ukc": 0.5, "cell_m": 50}
+    to = "38.5348,-76.2305"
+    status, doc = server.json("POST", "/api/plan", {"from": FROM, "to": to, "vessel": vessel})
+    code, sentence = plan_route_error("--from", FROM, "--to", to, *vessel_args(vessel))
+    assert status == 422 and code == 5 and doc["exit"] == 5 and doc["kind"] == "no_route"
+    assert doc["error"] == sentence
+    why = doc["no_route"]
+    (bar,) = why["blocked"]
+    assert bar["feature"] == {"class": "DEPARE", "rcid": 3945, "cell": "US4MD81M"}
+    assert bar["cause"].startswith("depth area DRVAL1 1.8 m < safety depth 2 m")
+    assert bar["opens"] == "a draft of at most 1.3 m" and bar["cells"] >= 1
+    assert why["opening"]["draft"] == 1.3 and why["opening"]["allow"] == []
+    assert why["planned"] is True and why["distance_nm"] > 20
+    assert len(why["way"]) >= 2
+    # Given back, the draft plans.
+    status, route = server.json("POST", "/api/plan", {"from": FROM, "to": to, "vessel": {**vessel, "draft": 1.3}})
+    assert status == 200 and route["distance_nm"] == pytest.approx(why["distance_nm"])
 
 
 def test_a_client_that_goes_away_leaves_no_work_running(server):

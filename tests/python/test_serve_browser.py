@@ -157,3 +157,30 @@ def test_a_start_on_land_shows_the_command_lines_sentence(server, browser):
     # The nearest navigable water is marked on the map.
     assert "nearest navigable water" in browser.find_element(By.CSS_SELECTOR, ".leaflet-tooltip-pane").text
     browser.save_screenshot(str(OUT / "serve-error.png"))
+
+
+def test_separate_waters_draw_the_way_nearest_to_open(server, browser):
+    # Up the Choptank to a creek behind a 1.8 m bar, for 1.5 m + 0.5 m.
+    shallow = {**VESSEL, "draft": 1.5}
+    browser.find_element(By.ID, "clear").click()
+    set_vessel(browser, shallow)
+    browser.execute_script("encroute.map.setView([38.990, -76.370], 12, {animate: false});")
+    time.sleep(0.5)
+    click_at(browser, 38.990, -76.370)
+    browser.execute_script("encroute.map.setView([38.5348, -76.2305], 14, {animate: false});")
+    time.sleep(0.5)
+    click_at(browser, 38.5348, -76.2305)
+    wait_for(browser, lambda b: status(b) in ("route", "error"))
+    assert status(browser) == "error"
+    shown = browser.find_element(By.ID, "error").text
+    code, sentence = plan_route_error("--from", typed(browser, "from"), "--to", typed(browser, "to"),
+                                      *vessel_args(shallow))
+    assert code == 5 and shown == sentence
+    assert "A draft of at most 1.3 m" in shown
+    # The blocked stretch is marked with its cause and what opens it.
+    tips = browser.find_element(By.CSS_SELECTOR, ".leaflet-tooltip-pane").text
+    assert "depth area DRVAL1 1.8 m" in tips and "opens with a draft of at most 1.3 m" in tips
+    browser.execute_script("encroute.map.setView([38.60, -76.30], 11, {animate: false});")
+    time.sleep(0.5)
+    browser.save_screenshot(str(OUT / "serve-no-route.png"))
+    set_vessel(browser, VESSEL)

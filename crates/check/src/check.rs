@@ -13,6 +13,7 @@ use crate::overhead;
 use crate::report::{Clearance, LegCheck, RouteCheck};
 use crate::route::Route;
 use crate::unmatched::{self, validate_distance, DEFAULT_RECONCILE_M};
+use crate::zones;
 
 /// How dangers of overlapping chart cells count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -79,7 +80,8 @@ impl CheckOptions {
 
     fn validate(&self) -> Result<(), CheckError> {
         self.vessel.validate()?;
-        if !(self.corridor_m.is_finite() && self.corridor_m >= 0.0) {
+        let max = crate::error::MAX_CHECK_LENGTH_M;
+        if !(self.corridor_m.is_finite() && (0.0..=max).contains(&self.corridor_m)) {
             return Err(CheckError::InvalidLength {
                 option: CheckLength::Corridor,
                 value: self.corridor_m,
@@ -89,8 +91,10 @@ impl CheckOptions {
     }
 }
 
-/// Checks a route against the charts' vector geometry: every danger of the danger table for
-/// the vessel within each leg's corridor (the leg's own cross-track distances, or
+/// Checks a route against the charts' vector geometry, each leg as it is sailed between the
+/// arcs of its turns where its waypoints have a turn radius ([`crate::turns`]; the vessel's
+/// [`turn_radius`](encroute_grid::VesselProfile::turn_radius) where a waypoint gives none):
+/// every danger of the danger table for the vessel within each leg's corridor (the leg's own cross-track distances, or
 /// [`CheckOptions::corridor_m`]), every area with special conditions of the area table the leg
 /// crosses or passes within that corridor, the cells governing each part of each leg (parts
 /// outside every coverage are dangers of their own), and the route's true clearance. Charts are
@@ -109,7 +113,7 @@ pub fn check(
     options: &CheckOptions,
 ) -> Result<RouteCheck, CheckError> {
     options.validate()?;
-    let path = RoutePath::new(route)?;
+    let path = RoutePath::with_turn_radius(route, options.vessel.turn_radius)?;
     let governing = Governing::new(charts)?;
     let sets = classify(charts, &options.vessel);
     let (cands, refs) = candidates(charts, &sets, &governing, options.overlap);
@@ -136,6 +140,7 @@ pub fn check(
         Overlap::Union => vec![Vec::new(); path.legs.len()],
     };
     let coverage: Vec<_> = path.legs.par_iter().map(|l| governing.parts(l)).collect();
+    let mut zone_hits = zones::along(&path, route, &options.vessel.zones).into_iter();
     let legs = route
         .legs()
         .zip(&hits)
@@ -152,6 +157,7 @@ pub fn check(
                     from: leg.from.position,
                     to: leg.to.position,
                     length_m: lp.length_m,
+                    turns_m: lp.turns_m,
                     port_m,
                     starboard_m,
                     dangers: hits
@@ -163,6 +169,7 @@ pub fn check(
                     overhead: overhead::along(overhead_hits, &overhead_refs, air_draft),
                     review,
                     coverage,
+                    zones: zone_hits.next().unwrap_or_default(),
                 }
             },
         )
@@ -171,6 +178,7 @@ pub fn check(
     Ok(RouteCheck {
         overlap: options.overlap,
         legs,
+        turns: path.turns,
         clearance,
     })
 }

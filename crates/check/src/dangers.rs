@@ -2,6 +2,9 @@
 //!
 //! The danger table is the grid's ([`encroute_grid::dangers`]): each chart is classified once
 //! ([`DangerSet::of_chart`]), so the check and the grid agree on what is dangerous and why.
+//! A depth that is a danger only in poorer zones of confidence (the ZOC margin) is masked by
+//! the M_QUAL areas of its cell whose zone is better, as the grid applies it only in cells of
+//! a poorer zone ([`Governing::better_zones`]).
 
 use encroute_grid::{DangerSet, VesselProfile};
 use encroute_s57::{Chart, Feature};
@@ -61,12 +64,19 @@ pub(crate) fn candidates<'a>(
                         Some(p) => Shape::Point(p),
                         None => Shape::Geometry(&feature.geometry),
                     };
-                    let mask = match (overlap, d.bbox) {
+                    let mut mask = match (overlap, d.bbox) {
                         (Overlap::BestScale, Some(b)) => {
                             governing.finer_than(governing.group(k, feature.cell), &b.to_array())
                         }
                         _ => Vec::new(),
                     };
+                    if let (level @ 1.., Some(b)) = (d.why.zoc_level(), d.bbox) {
+                        mask.extend(governing.better_zones(
+                            (k, feature.cell),
+                            level,
+                            &b.to_array(),
+                        ));
+                    }
                     let cell = chart
                         .cells
                         .get(feature.cell)

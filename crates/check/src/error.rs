@@ -23,8 +23,8 @@ pub enum CheckError {
     /// The vessel is not usable (a negative or non-finite length).
     #[error("{0}")]
     Vessel(encroute_grid::InputKind),
-    /// An option of the check is a negative or non-finite length.
-    #[error("the {option} must be a finite number of metres ≥ 0, not {value}")]
+    /// An option of the check is a negative, non-finite or too long length.
+    #[error("the {option} must be a number of metres from 0 to {}, not {}", MAX_CHECK_LENGTH_M, compact(*.value))]
     InvalidLength {
         /// Which option, in words (`"corridor half-width"`).
         option: CheckLength,
@@ -38,6 +38,19 @@ pub enum CheckError {
         scales: usize,
     },
 }
+
+/// A number as a user reads it: `1e308`, not 309 digits.
+fn compact(v: f64) -> String {
+    if v.is_finite() && v.abs() >= 1e6 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// The longest corridor half-width or matching distance a check takes, metres (50 km, some
+/// 27 NM: wider than any harbour cell, far beyond any corridor an ECDIS uses).
+pub const MAX_CHECK_LENGTH_M: f64 = 50_000.0;
 
 /// The lengths a check takes besides the vessel's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -39,6 +39,7 @@ use geographiclib_rs::{DirectGeodesic, Geodesic, InverseGeodesic};
 
 use crate::error::CheckError;
 use crate::route::{Leg, LegGeometry};
+use crate::turns::Turn;
 
 /// A point of a projection's plane: metres east and north of its origin.
 pub(crate) type Xy = [f64; 2];
@@ -63,6 +64,9 @@ pub(crate) struct LegPath {
     pub length_m: f64,
     /// `[west, south, east, north]` of the leg's points.
     pub bbox: [f64; 4],
+    /// Length of the half arc of the turn the leg starts in and of the one it ends in,
+    /// metres (0 where it starts or ends at a corner).
+    pub turns_m: [f64; 2],
 }
 
 /// A run of consecutive pieces of a leg with the projection they are measured in.
@@ -226,6 +230,112 @@ fn refine(
     }
 }
 
+/// The curve of a leg and its geodesic length, metres; refused across the antimeridian and
+/// beyond [`MAX_LATITUDE`].
+fn curve_of(leg: &Leg<'_>) -> Result<(Curve, f64), CheckError> {
+    let (a, b) = (leg.from.position, leg.to.position);
+    let number = leg.index + 1;
+    if (b.lon - a.lon).abs() > 180.0 {
+        return Err(CheckError::AntimeridianLeg { leg: number });
+    }
+    let polar = |p: LonLat| p.lat.abs() > MAX_LATITUDE;
+    if polar(a) || polar(b) {
+        return Err(CheckError::PolarLeg { leg: number });
+    }
+    let g = Geodesic::wgs84();
+    let (s12, azi1, _azi2, _a12): (f64, f64, f64, f64) = g.inverse(a.lat, a.lon, b.lat, b.lon);
+    let curve = match leg.geometry() {
+        LegGeometry::Loxodrome => Curve::Rhumb {
+            from: a,
+            dlat: b.lat - a.lat,
+            dlon: b.lon - a.lon,
+            psi0: isometric(a.lat),
+            dpsi: isometric(b.lat) - isometric(a.lat),
+        },
+        LegGeometry::Orthodrome => Curve::Geodesic {
+            from: a,
+            azi: azi1,
+            s: s12,
+        },
+    };
+    Ok((curve, s12))
+}
+
+/// The point at fraction `f` (0 at its start, 1 at its end) of a leg's curve.
+///
+/// # Errors
+/// As [`LegPath::new`].
+pub(crate) fn leg_point(leg: &Leg<'_>, f: f64) -> Result<LonLat, CheckError> {
+    let (curve, _) = curve_of(leg)?;
+    Ok(if f >= 1.0 {
+        leg.to.position
+    } else if f <= 0.0 {
+        leg.from.position
+    } else {
+        curve.at(f)
+    })
+}
+
+/// A chunk of `pts` (plane points of `proj`, already within [`SAGITTA_M`] of their curve),
+/// its geodesic distances counted on from `along`.
+fn chunk_of(
+    proj: LocalProjection,
+    pts: Vec<(LonLat, Xy)>,
+    along: &mut f64,
+    number: usize,
+) -> Result<Chunk, CheckError> {
+    let ll: Vec<LonLat> = pts.iter().map(|p| p.0).collect();
+    if ll
+        .iter()
+        .any(|p| p.lat.abs() > MAX_LATITUDE || !p.lon.is_finite() || !p.lat.is_finite())
+    {
+        return Err(CheckError::PolarLeg { leg: number });
+    }
+    let mut along_m = Vec::with_capacity(ll.len());
+    along_m.push(*along);
+    for w in ll.windows(2) {
+        *along += geodesic_m(w[0], w[1]);
+        along_m.push(*along);
+    }
+    Ok(Chunk {
+        proj,
+        bbox: bbox_of(&ll),
+        xy: pts.iter().map(|p| p.1).collect(),
+        ll,
+        along_m,
+    })
+}
+
+/// Half of a turn's arc as a chunk in the turn's own projection: its second half (from its
+/// middle to where it joins the leaving leg) when `second`, else its first (from where it
+/// leaves the arriving leg to its middle). Its end on the leg is `pin`, the leg's own point
+/// there (a fraction of a millimetre from the arc's end), so the sailed leg has no gap.
+fn half_arc(
+    turn: &Turn,
+    second: bool,
+    pin: LonLat,
+    along: &mut f64,
+    number: usize,
+) -> Result<Chunk, CheckError> {
+    // A chord of length c is c²/(8R) from its arc: at most SAGITTA_M.
+    let step = (8.0 * turn.arc.radius * SAGITTA_M).sqrt().min(PIECE_M);
+    let proj = turn.proj;
+    let (f0, f1) = if second { (0.5, 1.0) } else { (0.0, 0.5) };
+    let mut pts: Vec<(LonLat, Xy)> = turn
+        .arc
+        .points(f0, f1, step)
+        .into_iter()
+        .map(|p| {
+            let (lon, lat) = proj.inverse(p[0], p[1]);
+            (LonLat::new(lon, lat), p)
+        })
+        .collect();
+    let (x, y) = proj.forward(pin.lon, pin.lat);
+    let end = if second { pts.len() - 1 } else { 0 };
+    pts[end] = (pin, [x, y]);
+    chunk_of(proj, pts, along, number)
+}
+
 impl LegPath {
     /// Cuts a leg into chunks of pieces.
     ///
@@ -233,35 +343,24 @@ impl LegPath {
     /// [`CheckError::AntimeridianLeg`] and [`CheckError::PolarLeg`], with the leg's 1-based
     /// number.
     pub fn new(leg: &Leg<'_>) -> Result<Self, CheckError> {
+        Self::sailed(leg, None, None)
+    }
+
+    /// The leg as it is sailed: from the middle of the arc of the turn at its first waypoint
+    /// (`start`) along that arc's second half to the leg, along the leg, and along the first
+    /// half of the arc of the turn at its last waypoint (`end`) to its middle. Each half arc is
+    /// one chunk in its turn's projection; without turns this is [`new`](Self::new).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub(crate) fn sailed(
+        leg: &Leg<'_>,
+        start: Option<&Turn>,
+        end: Option<&Turn>,
+    ) -> Result<Self, CheckError> {
         let (a, b) = (leg.from.position, leg.to.position);
         let number = leg.index + 1;
-        if (b.lon - a.lon).abs() > 180.0 {
-            return Err(CheckError::AntimeridianLeg { leg: number });
-        }
-        let polar = |p: LonLat| p.lat.abs() > MAX_LATITUDE;
-        if polar(a) || polar(b) {
-            return Err(CheckError::PolarLeg { leg: number });
-        }
-        let g = Geodesic::wgs84();
-        let (s12, azi1, _azi2, _a12): (f64, f64, f64, f64) = g.inverse(a.lat, a.lon, b.lat, b.lon);
-        let curve = match leg.geometry() {
-            LegGeometry::Loxodrome => Curve::Rhumb {
-                from: a,
-                dlat: b.lat - a.lat,
-                dlon: b.lon - a.lon,
-                psi0: isometric(a.lat),
-                dpsi: isometric(b.lat) - isometric(a.lat),
-            },
-            LegGeometry::Orthodrome => Curve::Geodesic {
-                from: a,
-                azi: azi1,
-                s: s12,
-            },
-        };
-        // A rhumb line is at most a few per cent longer than the geodesic below 85°; the
-        // bisection takes care of what the first cut leaves.
-        let pieces = ((s12 / PIECE_M).ceil() as usize).clamp(1, 1 << 22);
-        let fractions: Vec<f64> = (0..=pieces).map(|i| i as f64 / pieces as f64).collect();
+        let (curve, s12) = curve_of(leg)?;
         let at = |f: f64| {
             if f >= 1.0 {
                 b
@@ -271,43 +370,43 @@ impl LegPath {
                 curve.at(f)
             }
         };
-        let mut chunks = Vec::with_capacity(pieces.div_ceil(CHUNK_PIECES));
+        let f0 = start.map_or(0.0, |t| t.f_out).clamp(0.0, 1.0);
+        let f1 = end.map_or(1.0, |t| t.f_in).clamp(f0, 1.0);
+        let mut chunks = Vec::new();
         let mut along = 0.0;
-        for start in (0..pieces).step_by(CHUNK_PIECES) {
-            // Each chunk starts where the previous one ended.
-            let run = &fractions[start..=(start + CHUNK_PIECES).min(pieces)];
-            let centre = at(0.5 * (run[0] + run[run.len() - 1]));
-            let proj = LocalProjection::new(centre.lon, centre.lat);
-            let point = |f: f64| {
-                let p = at(f);
-                let (x, y) = proj.forward(p.lon, p.lat);
-                (f, p, [x, y])
-            };
-            let mut pts = vec![point(run[0])];
-            for w in run.windows(2) {
-                let start = pts.last().copied().unwrap_or_else(|| point(w[0]));
-                refine(&proj, &at, start, point(w[1]), 0, &mut pts);
+        if let Some(t) = start {
+            chunks.push(half_arc(t, true, at(f0), &mut along, number)?);
+        }
+        let first_turn_m = along;
+        if f1 > f0 || chunks.is_empty() {
+            // A rhumb line is at most a few per cent longer than the geodesic below 85°; the
+            // bisection takes care of what the first cut leaves.
+            let pieces = (((f1 - f0) * s12 / PIECE_M).ceil() as usize).clamp(1, 1 << 22);
+            let fractions: Vec<f64> = (0..=pieces)
+                .map(|i| f0 + (f1 - f0) * i as f64 / pieces as f64)
+                .collect();
+            for first in (0..pieces).step_by(CHUNK_PIECES) {
+                // Each chunk starts where the previous one ended.
+                let run = &fractions[first..=(first + CHUNK_PIECES).min(pieces)];
+                let centre = at(0.5 * (run[0] + run[run.len() - 1]));
+                let proj = LocalProjection::new(centre.lon, centre.lat);
+                let point = |f: f64| {
+                    let p = at(f);
+                    let (x, y) = proj.forward(p.lon, p.lat);
+                    (f, p, [x, y])
+                };
+                let mut pts = vec![point(run[0])];
+                for w in run.windows(2) {
+                    let start = pts.last().copied().unwrap_or_else(|| point(w[0]));
+                    refine(&proj, &at, start, point(w[1]), 0, &mut pts);
+                }
+                let pts = pts.into_iter().map(|p| (p.1, p.2)).collect();
+                chunks.push(chunk_of(proj, pts, &mut along, number)?);
             }
-            let ll: Vec<LonLat> = pts.iter().map(|p| p.1).collect();
-            if ll
-                .iter()
-                .any(|p| polar(*p) || !p.lon.is_finite() || !p.lat.is_finite())
-            {
-                return Err(CheckError::PolarLeg { leg: number });
-            }
-            let mut along_m = Vec::with_capacity(ll.len());
-            along_m.push(along);
-            for w in ll.windows(2) {
-                along += geodesic_m(w[0], w[1]);
-                along_m.push(along);
-            }
-            chunks.push(Chunk {
-                proj,
-                bbox: bbox_of(&ll),
-                xy: pts.iter().map(|p| p.2).collect(),
-                ll,
-                along_m,
-            });
+        }
+        let before_last_turn = along;
+        if let Some(t) = end {
+            chunks.push(half_arc(t, false, at(f1), &mut along, number)?);
         }
         let empty = [
             f64::INFINITY,
@@ -320,6 +419,7 @@ impl LegPath {
             chunks,
             length_m: along,
             bbox,
+            turns_m: [first_turn_m, along - before_last_turn],
         })
     }
 
@@ -484,6 +584,49 @@ fn ring_holds(ring: &[LonLat], p: LonLat) -> bool {
 /// Whether the polygon (its exterior less its holes) holds `p`.
 pub(crate) fn polygon_holds(poly: &Polygon, p: LonLat) -> bool {
     ring_holds(&poly.exterior, p) && !poly.holes.iter().any(|h| ring_holds(h, p))
+}
+
+/// How near to a ring's edge, degrees, a position counts as on it (about 0.1 mm): the edges
+/// two features share are the same coordinates, and a point cut from one lies on the other
+/// to rounding.
+pub(crate) const ON_EDGE_DEG: f64 = 1e-9;
+
+/// Whether `p` lies on an edge of one of the polygon's rings (within [`ON_EDGE_DEG`],
+/// straight in longitude/latitude).
+pub(crate) fn on_boundary(poly: &Polygon, p: LonLat) -> bool {
+    std::iter::once(&poly.exterior)
+        .chain(&poly.holes)
+        .any(|ring| on_ring(ring, p))
+}
+
+fn on_ring(ring: &[LonLat], p: LonLat) -> bool {
+    let n = ring.len();
+    (0..n).any(|i| {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let lo = |u: f64, v: f64| u.min(v) - ON_EDGE_DEG;
+        let hi = |u: f64, v: f64| u.max(v) + ON_EDGE_DEG;
+        if p.lon < lo(a.lon, b.lon)
+            || p.lon > hi(a.lon, b.lon)
+            || p.lat < lo(a.lat, b.lat)
+            || p.lat > hi(a.lat, b.lat)
+        {
+            return false;
+        }
+        let (dx, dy) = (b.lon - a.lon, b.lat - a.lat);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            (((p.lon - a.lon) * dx + (p.lat - a.lat) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (ex, ey) = (a.lon + t * dx - p.lon, a.lat + t * dy - p.lat);
+        ex * ex + ey * ey <= ON_EDGE_DEG * ON_EDGE_DEG
+    })
+}
+
+/// Whether the closed polygon holds `p`: inside, or on the edge of one of its rings.
+pub(crate) fn polygon_holds_closed(poly: &Polygon, p: LonLat) -> bool {
+    polygon_holds(poly, p) || on_boundary(poly, p)
 }
 
 /// The fractions along `a → b` (straight in longitude/latitude) where it crosses an edge of

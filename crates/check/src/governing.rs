@@ -121,6 +121,30 @@ impl<'a> Governing<'a> {
             .collect()
     }
 
+    /// The data quality polygons (M_QUAL) of one chart cell whose zone of confidence is better
+    /// than `level` (1–4, [`encroute_grid::zoc::ZocLevel`]) and whose box meets `bbox`: where
+    /// a danger of that cell that applies only from `level` on (a depth too shallow once the
+    /// uncertainty of such a zone is taken off) does not count. The grid blocks such a danger
+    /// in the cells whose worst zone is at `level` or worse, D/U where no M_QUAL is charted,
+    /// so a route in free cells lies in these polygons wherever it meets the danger.
+    pub fn better_zones(
+        &self,
+        (chart, cell): (usize, usize),
+        level: u8,
+        bbox: &[f64; 4],
+    ) -> Vec<&'a Polygon> {
+        self.qualities
+            .iter()
+            .filter(|q| q.chart == chart && q.cell == cell && meets(&q.bbox, bbox))
+            .filter(|q| {
+                q.catzoc
+                    .and_then(encroute_grid::zoc::ZocLevel::of_catzoc)
+                    .is_some_and(|z| (z as u8) < level)
+            })
+            .map(|q| q.polygon)
+            .collect()
+    }
+
     /// The governing cell at `p`: (chart, cell), or `None` outside every coverage.
     pub fn at(&self, p: LonLat) -> Option<(usize, usize)> {
         self.covers

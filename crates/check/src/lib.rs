@@ -8,7 +8,10 @@
 //!
 //! A [`Route`] is a list of [`Waypoint`]s; each waypoint after the first says how the leg
 //! arriving at it is sailed ([`LegGeometry`]) and how far the vessel may leave it on either
-//! side (its cross-track distances), as RTZ does.
+//! side (its cross-track distances), and each may give the radius the vessel turns on there,
+//! as RTZ does. Where a waypoint has a turn radius (its own, or the vessel's
+//! [`turn_radius`](encroute_grid::VesselProfile::turn_radius)), the legs are checked as they
+//! are sailed: along the wheel-over arc, not round the corner ([`turns`]).
 //!
 //! # What is checked
 //!
@@ -30,10 +33,13 @@
 //! - the **governing cell** of each part of the leg (name, usage band, compilation scale,
 //!   edition, update, and the CATZOC of the M_QUAL polygons the part crosses in that cell), and
 //!   the parts **outside every chart's coverage** ([`CoveragePart`]);
+//! - the vessel's **keep-out zones** the leg enters or passes within their clearance, and the
+//!   **keep-in zones** it leaves or comes within a clearance of leaving ([`ZoneFinding`],
+//!   [`zones`]): the operator's zones the grid blocks, measured on their polygons;
 //!
 //! and for the route its **true clearance** ([`Clearance`]): the distance to the nearest danger
 //! wherever it is, searched outwards up to [`CLEARANCE_SEARCH_M`]. Dangers and parts outside
-//! the coverage are [`Severity::Danger`]; [`RouteCheck::is_clean`] says whether there are none.
+//! the coverage and broken zones are [`Severity::Danger`]; [`RouteCheck::is_clean`] says whether there are none.
 //! Areas are [`Severity::Warning`] and never make a route unclean, a leg against a lane's
 //! direction included; [`RouteCheck::against_lanes`] lists those.
 //!
@@ -86,7 +92,9 @@ mod near;
 mod overhead;
 mod report;
 mod route;
+pub mod turns;
 mod unmatched;
+pub mod zones;
 
 pub use areas::{traffic_flow, AreaFinding};
 pub use check::{check, CheckOptions, Overlap, CLEARANCE_SEARCH_M};
@@ -98,4 +106,6 @@ pub use report::{
     Severity,
 };
 pub use route::{Leg, LegGeometry, Route, RouteError, Waypoint};
+pub use turns::TurnFinding;
 pub use unmatched::{unmatched_dangers, UnmatchedDanger, DEFAULT_RECONCILE_M};
+pub use zones::ZoneFinding;

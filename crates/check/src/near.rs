@@ -19,10 +19,11 @@ use rayon::prelude::*;
 
 use crate::error::CheckError;
 use crate::geometry::{
-    closest_on_segment, closest_segments, cross, cuts, geodesic_m, grow, lerp, meets,
-    polygon_holds, Chunk, LegPath, Xy, MAX_DEPTH, SAGITTA_M,
+    closest_on_segment, closest_segments, cross, cuts, geodesic_m, grow, lerp, meets, on_boundary,
+    polygon_holds, polygon_holds_closed, Chunk, LegPath, Xy, MAX_DEPTH, SAGITTA_M,
 };
 use crate::route::Route;
+use crate::turns::TurnFinding;
 
 /// Where a feature lies.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,24 +123,47 @@ impl Hit {
     }
 }
 
-/// A route cut into the pieces a check measures on (see [`geometry`](crate::geometry)).
+/// A route cut into the pieces a check measures on (see [`geometry`](crate::geometry)), each
+/// leg as it is sailed between the arcs of its turns ([`crate::turns`]).
 #[derive(Debug, Clone)]
 pub struct RoutePath {
     pub(crate) legs: Vec<LegPath>,
+    pub(crate) turns: Vec<TurnFinding>,
 }
 
 impl RoutePath {
-    /// Cuts every leg of the route.
+    /// Cuts every leg of the route, turning on the arcs of the radii its waypoints give
+    /// ([`Waypoint::radius_m`](crate::Waypoint::radius_m); a waypoint without one is a
+    /// corner).
     ///
     /// # Errors
     /// [`CheckError::AntimeridianLeg`] for a leg across the antimeridian and
     /// [`CheckError::PolarLeg`] for one beyond ±85° of latitude.
     pub fn new(route: &Route) -> Result<Self, CheckError> {
+        Self::with_turn_radius(route, 0.0)
+    }
+
+    /// As [`new`](Self::new), with `radius_m` metres for every waypoint that gives no radius
+    /// of its own (the vessel's turn radius).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn with_turn_radius(route: &Route, radius_m: f64) -> Result<Self, CheckError> {
+        let (turns, findings) = crate::turns::turns(route, radius_m)?;
         let legs = route
             .legs()
-            .map(|l| LegPath::new(&l))
+            .map(|l| LegPath::sailed(&l, turns[l.index].as_ref(), turns[l.index + 1].as_ref()))
             .collect::<Result<_, _>>()?;
-        Ok(Self { legs })
+        Ok(Self {
+            legs,
+            turns: findings,
+        })
+    }
+
+    /// The turns measured, in order: the waypoints with a turn radius where the course
+    /// changes.
+    pub fn turns(&self) -> &[TurnFinding] {
+        &self.turns
     }
 
     /// Number of legs.
@@ -334,8 +358,11 @@ fn box_gap2(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     dx * dx + dy * dy
 }
 
+/// Whether a mask polygon holds `p`, its boundary included (a masked area's edge that runs
+/// along a mask's edge, as a depth area's and a zone of confidence's along the cell's edge,
+/// is masked).
 fn masked(mask: &[&Polygon], p: LonLat) -> bool {
-    mask.iter().any(|m| polygon_holds(m, p))
+    mask.iter().any(|m| polygon_holds_closed(m, p))
 }
 
 /// The parts of `a → b` outside every mask polygon, as fraction intervals.
@@ -480,11 +507,15 @@ fn measure(leg: &LegPath, c: &Candidate<'_>, reach_m: f64) -> Option<Hit> {
 
 /// The edges of the mask inside the area (and outside the other mask polygons): where the
 /// mask cuts the area, they are the boundary of what is left of it.
+///
+/// An edge two mask polygons share (two zones of confidence of one cell, drawn on one edge of
+/// its topology) lies inside the mask on both sides: it bounds nothing and is left out.
 fn area_mask_edges(polys: &[Polygon], mask: &[&Polygon], near: &[f64; 4], probe: &mut Probe<'_>) {
+    let shared = shared_edges(mask, near);
     for (mi, m) in mask.iter().enumerate() {
         for ring in rings(m) {
             for e in ring.windows(2) {
-                if !meets(&edge_box(e[0], e[1]), near) {
+                if !meets(&edge_box(e[0], e[1]), near) || shared.contains(&edge_key(e[0], e[1])) {
                     continue;
                 }
                 let others = mask
@@ -493,12 +524,16 @@ fn area_mask_edges(polys: &[Polygon], mask: &[&Polygon], near: &[f64; 4], probe:
                     .filter(|(j, _)| *j != mi)
                     .map(|(_, p)| *p);
                 let ts = cuts(e[0], e[1], polys.iter().chain(others));
+                // Inside the area, not on its edge (a mask edge along the area's own edge
+                // bounds nothing), and outside the other mask polygons, their edges included.
                 let inside = |p: LonLat| {
-                    polys.iter().any(|a| polygon_holds(a, p))
+                    polys
+                        .iter()
+                        .any(|a| polygon_holds(a, p) && !on_boundary(a, p))
                         && !mask
                             .iter()
                             .enumerate()
-                            .any(|(j, o)| j != mi && polygon_holds(o, p))
+                            .any(|(j, o)| j != mi && polygon_holds_closed(o, p))
                 };
                 for (t0, t1) in keep(e[0], e[1], ts, inside) {
                     probe.edge(e[0], e[1], t0, t1);
@@ -506,6 +541,44 @@ fn area_mask_edges(polys: &[Polygon], mask: &[&Polygon], near: &[f64; 4], probe:
             }
         }
     }
+}
+
+/// An edge's endpoints as exact bits, in a fixed order (the same for both directions).
+type EdgeKey = [u64; 4];
+
+fn edge_key(a: LonLat, b: LonLat) -> EdgeKey {
+    let (a, b) = (
+        (a.lon.to_bits(), a.lat.to_bits()),
+        (b.lon.to_bits(), b.lat.to_bits()),
+    );
+    let (p, q) = if a <= b { (a, b) } else { (b, a) };
+    [p.0, p.1, q.0, q.1]
+}
+
+/// The edges (near `near`) that more than one of the mask polygons has.
+fn shared_edges(mask: &[&Polygon], near: &[f64; 4]) -> std::collections::HashSet<EdgeKey> {
+    let mut seen = std::collections::HashMap::<EdgeKey, usize>::new();
+    let mut shared = std::collections::HashSet::new();
+    if mask.len() < 2 {
+        return shared;
+    }
+    for (mi, m) in mask.iter().enumerate() {
+        for ring in rings(m) {
+            for e in ring
+                .windows(2)
+                .filter(|e| meets(&edge_box(e[0], e[1]), near))
+            {
+                let key = edge_key(e[0], e[1]);
+                match seen.insert(key, mi) {
+                    Some(other) if other != mi => {
+                        shared.insert(key);
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    shared
 }
 
 #[cfg(test)]
@@ -572,6 +645,43 @@ mod tests {
         assert!(by(1).within(0.0, 40.0) && !by(1).within(100.0, 30.0));
         // Out of reach: nothing.
         assert!(p.near(&cands[..2], 20.0)[0].is_empty());
+    }
+
+    #[test]
+    fn an_edge_two_mask_polygons_share_bounds_nothing() {
+        // Two zones of confidence of one cell share the edge at 50.005° N; together they cover
+        // the area where the leg crosses it, so the leg is 0.005° of longitude (358 m) from
+        // what is left, not on the shared edge.
+        let p = path(&[(10.0, 50.0), (10.0, 50.01)]);
+        let area = Geometry::Area(vec![square(9.99, 50.004, 10.01, 50.006)]);
+        let (south, north) = (
+            square(9.995, 50.0, 10.005, 50.005),
+            square(9.995, 50.005, 10.005, 50.01),
+        );
+        let hits = &p.near(&[candidate(&area, vec![&south, &north])], 1000.0)[0];
+        assert_eq!(hits.len(), 1);
+        assert!(!hits[0].crossed, "{:?}", hits[0]);
+        assert!((hits[0].distance_m - 358.4).abs() < 0.5, "{:?}", hits[0]);
+    }
+
+    #[test]
+    fn an_edge_along_the_mask_edge_is_masked() {
+        // A depth area and the zone of confidence over its western part both end on the
+        // cell's northern edge at 50.01° N (the same coordinates). Near that edge in the
+        // western part nothing of the area is left: the nearest of it is the mask's eastern
+        // edge at 10.005° E, not the area's northern edge 0.001° north of the leg.
+        let p = path(&[(9.992, 50.009), (9.998, 50.009)]);
+        let area = Geometry::Area(vec![square(9.99, 50.0, 10.01, 50.01)]);
+        let west = square(9.99, 50.0, 10.005, 50.01);
+        let hits = &p.near(&[candidate(&area, vec![&west])], 1000.0)[0];
+        assert_eq!(hits.len(), 1, "{hits:?}");
+        assert!(
+            (hits[0].on_feature.lon - 10.005).abs() < 1e-9,
+            "{:?}",
+            hits[0]
+        );
+        let want = geodesic_m(LonLat::new(9.998, 50.009), LonLat::new(10.005, 50.009));
+        assert!((hits[0].distance_m - want).abs() < 0.01, "{:?}", hits[0]);
     }
 
     #[test]

@@ -6,6 +6,8 @@ use encroute_s57::{LonLat, ObjectClass};
 use crate::areas::AreaFinding;
 use crate::near::Side;
 use crate::overhead::OverheadFinding;
+use crate::turns::TurnFinding;
+use crate::zones::ZoneFinding;
 use crate::Overlap;
 
 /// How serious a finding is (IEC 61174 speaks of alarms, warnings and indications).
@@ -132,8 +134,14 @@ pub struct LegCheck {
     pub from: LonLat,
     /// Its end.
     pub to: LonLat,
-    /// Its geodesic length along its geometry, metres.
+    /// Its geodesic length as it is sailed, metres: along its geometry between the tangent
+    /// points of its turns, and half of each turn's arc ([`crate::turns`]).
     pub length_m: f64,
+    /// How far the leg runs on the arc of the turn at its first waypoint and on the one at its
+    /// last, metres (0 at a corner): a finding with [`DangerFinding::along_m`] below the first
+    /// or above `length_m` less the second lies on a turn's arc. Distances along the leg
+    /// are counted from the middle of the first turn's arc.
+    pub turns_m: [f64; 2],
     /// The corridor to port, metres.
     pub port_m: f64,
     /// The corridor to starboard, metres.
@@ -151,6 +159,10 @@ pub struct LegCheck {
     pub review: Vec<ReviewFinding>,
     /// The leg in parts by governing cell, in order along it.
     pub coverage: Vec<CoveragePart>,
+    /// The vessel's keep-out zones the leg enters or passes within their clearance, then the
+    /// keep-in zones it leaves or comes within a clearance of leaving ([`crate::zones`]):
+    /// dangers of the leg.
+    pub zones: Vec<ZoneFinding>,
 }
 
 impl LegCheck {
@@ -159,10 +171,11 @@ impl LegCheck {
         self.coverage.iter().filter(|p| p.governing.is_none())
     }
 
-    /// Whether the leg has no danger in its corridor and no part outside the coverage (its
-    /// areas with special conditions are warnings and do not count).
+    /// Whether the leg has no danger in its corridor, no part outside the coverage and breaks
+    /// no keep-out or keep-in zone (its areas with special conditions are warnings and do not
+    /// count).
     pub fn is_clean(&self) -> bool {
-        self.dangers.is_empty() && self.uncovered().next().is_none()
+        self.dangers.is_empty() && self.uncovered().next().is_none() && self.zones.is_empty()
     }
 }
 
@@ -189,21 +202,34 @@ pub struct RouteCheck {
     pub overlap: Overlap,
     /// Each leg's check, in order.
     pub legs: Vec<LegCheck>,
+    /// Every turn measured, in order: the waypoints with a turn radius where the course
+    /// changes, with the radius checked.
+    pub turns: Vec<TurnFinding>,
     /// The nearest danger to the route, `None` when there is none within
     /// [`CLEARANCE_SEARCH_M`](crate::CLEARANCE_SEARCH_M).
     pub clearance: Option<Clearance>,
 }
 
 impl RouteCheck {
-    /// Whether no leg has a danger in its corridor or a part outside the coverage (areas with
-    /// special conditions are warnings and do not count).
+    /// Whether no leg has a danger in its corridor, a part outside the coverage or a broken
+    /// keep-out or keep-in zone (areas with special conditions are warnings and do not count).
     pub fn is_clean(&self) -> bool {
         self.legs.iter().all(LegCheck::is_clean)
     }
 
+    /// Whether the route is clean and keeps the rules the grid plans by: no leg runs against
+    /// a traffic lane ([`against_lanes`](Self::against_lanes)). Separation zones and lines,
+    /// avoided areas and areas of RESTRN 7 or 14 are dangers of the vessel's area policy
+    /// already (the grid blocks them); areas the policy only prices stay information. A route
+    /// the planner made with the same vessel always obeys them.
+    pub fn obeys_rules(&self) -> bool {
+        self.is_clean() && self.against_lanes().next().is_none()
+    }
+
     /// The most serious finding: [`Severity::Danger`] unless the route is clean, else
     /// [`Severity::Warning`] when a leg meets an area with special conditions or passes under
-    /// an overhead structure with no air draft to compare or has a danger to review, else
+    /// an overhead structure with no air draft to compare or has a danger to review, or a
+    /// turn's arc does not fit its legs ([`TurnFinding::is_reduced`]), else
     /// [`Severity::Information`].
     pub fn severity(&self) -> Severity {
         if !self.is_clean() {
@@ -212,9 +238,11 @@ impl RouteCheck {
         let overhead = self.overhead().map(|(_, o)| o.severity());
         let areas = self.areas().map(|(_, a)| a.severity());
         let review = self.review().map(|(_, r)| r.severity());
+        let turns = self.turns.iter().map(TurnFinding::severity);
         overhead
             .chain(areas)
             .chain(review)
+            .chain(turns)
             .max()
             .unwrap_or(Severity::Information)
     }
@@ -238,6 +266,14 @@ impl RouteCheck {
         self.legs
             .iter()
             .flat_map(|l| l.overhead.iter().map(move |o| (l.index, o)))
+    }
+
+    /// Every keep-out zone entered (or passed within its clearance) and every departure from
+    /// the keep-in zones, leg by leg.
+    pub fn zones(&self) -> impl Iterator<Item = (usize, &ZoneFinding)> + '_ {
+        self.legs
+            .iter()
+            .flat_map(|l| l.zones.iter().map(move |z| (l.index, z)))
     }
 
     /// Every danger in a corridor, leg by leg.

@@ -27,6 +27,12 @@ pub struct Waypoint {
     /// Cross-track distance allowed to starboard on the arriving leg, metres (`None`: the
     /// check's default corridor).
     pub xtd_starboard_m: Option<f64>,
+    /// Turn radius at this waypoint, metres (RTZ `radius`): the vessel leaves the corner to
+    /// sail the arc of this radius tangent to both its legs, and the check measures that arc
+    /// instead of the corner ([`crate::turns`]). `None`: the vessel's
+    /// [`turn_radius`](encroute_grid::VesselProfile::turn_radius) (0 by default: a corner).
+    /// Not read on the first and last waypoints.
+    pub radius_m: Option<f64>,
 }
 
 impl Waypoint {
@@ -39,6 +45,7 @@ impl Waypoint {
             leg: LegGeometry::Loxodrome,
             xtd_port_m: None,
             xtd_starboard_m: None,
+            radius_m: None,
         }
     }
 }
@@ -81,11 +88,21 @@ pub enum RouteError {
         /// The value given, metres.
         value: f64,
     },
+    /// A turn radius is negative or not a finite number.
+    #[error(
+        "waypoint {number} has a turn radius of {value} m: it must be a finite number of 0 or more"
+    )]
+    BadRadius {
+        /// 1-based number of the waypoint.
+        number: usize,
+        /// The value given, metres.
+        value: f64,
+    },
 }
 
 impl Route {
     /// A route of these waypoints, refused when there are fewer than two, a position is not on
-    /// the earth or a cross-track distance is negative.
+    /// the earth, a cross-track distance is negative or a turn radius negative or not finite.
     pub fn new(name: Option<String>, waypoints: Vec<Waypoint>) -> Result<Self, RouteError> {
         if waypoints.len() < 2 {
             return Err(RouteError::TooFewWaypoints {
@@ -108,6 +125,12 @@ impl Route {
                         value,
                     });
                 }
+            }
+            if let Some(value) = w.radius_m.filter(|r| !(r.is_finite() && *r >= 0.0)) {
+                return Err(RouteError::BadRadius {
+                    number: i + 1,
+                    value,
+                });
             }
         }
         Ok(Self { name, waypoints })
@@ -179,8 +202,14 @@ mod tests {
         let mut w = Waypoint::at(LonLat::new(-76.3, 38.8));
         w.xtd_port_m = Some(-1.0);
         assert!(matches!(
-            Route::new(None, vec![Waypoint::at(p), w]),
+            Route::new(None, vec![Waypoint::at(p), w.clone()]),
             Err(RouteError::BadCrossTrack { number: 2, .. })
+        ));
+        w.xtd_port_m = None;
+        w.radius_m = Some(f64::INFINITY);
+        assert!(matches!(
+            Route::new(None, vec![Waypoint::at(p), w]),
+            Err(RouteError::BadRadius { number: 2, .. })
         ));
     }
 

@@ -88,7 +88,7 @@ pub fn unmatched_dangers(
 
 /// Refuses a negative or non-finite matching distance.
 pub(crate) fn validate_distance(distance_m: f64) -> Result<(), CheckError> {
-    if distance_m.is_finite() && distance_m >= 0.0 {
+    if distance_m.is_finite() && (0.0..=crate::error::MAX_CHECK_LENGTH_M).contains(&distance_m) {
         Ok(())
     } else {
         Err(CheckError::InvalidLength {

@@ -13,6 +13,7 @@ use encroute::import::{read_route_with, ImportOptions};
 
 use crate::common::{metres, ChartArgs, Context, VesselArgs};
 use crate::failure::{Exit, Failure, OrExit};
+use crate::zone_args::ZoneArgs;
 
 /// Options of `plan check`.
 #[derive(Debug, Args)]
@@ -20,9 +21,11 @@ use crate::failure::{Exit, Failure, OrExit};
 The corridor of a leg is its own cross-track distances where the route file gives them (RTZ
 portsideXTD/starboardXTD), else --corridor, else the hazard clearance. Exit code 0 when no
 danger lies in any leg's corridor and every leg is on the charts, 7 when the check found a
-danger or a leg outside coverage. Warnings (areas with special conditions, a leg against a
-traffic lane, overhead structures with no --air-draft to compare, dangers of smaller-scale
-charts to review) are printed and do not change the exit code, unless --strict.
+danger, a leg outside coverage, a keep-out zone entered (--avoid-area) or the keep-in zones
+left (--within), each within the zone's clearance. Warnings (areas with special conditions,
+a leg against a traffic lane, overhead structures with no --air-draft to compare, dangers of
+smaller-scale charts to review) are printed and do not change the exit code, unless --strict
+(every warning) or --rules (a leg against a traffic lane: what the planner never does).
 
 Where charts overlap, the larger-scale cell governs (--overlap best-scale); a danger of a
 smaller-scale cell under it, within a leg's corridor, with no danger of its class in the
@@ -44,6 +47,8 @@ pub struct CheckArgs {
     charts: ChartArgs,
     #[command(flatten)]
     vessel: VesselArgs,
+    #[command(flatten)]
+    zones: ZoneArgs,
     /// Half-width of the corridor on either side of a leg without cross-track distances of
     /// its own, metres (default: the hazard clearance).
     #[arg(long, value_name = "M", value_parser = metres)]
@@ -64,6 +69,11 @@ pub struct CheckArgs {
     /// compared with an air draft, dangers to review), not only on dangers.
     #[arg(long)]
     strict: bool,
+    /// Exit with 7 when the route breaks a rule the planner keeps (a leg against a traffic
+    /// lane's direction of flow), not only on dangers: the check a planned route must pass
+    /// with the same vessel and rule options.
+    #[arg(long)]
+    rules: bool,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
@@ -90,7 +100,7 @@ pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
     let route =
         read_route_with(&args.route, &import).map_err(|e| Failure::msg(e.fault().into(), e))?;
     let opened = args.charts.open(ctx)?;
-    let vessel = args.vessel.profile();
+    let vessel = args.zones.apply(args.vessel.profile())?;
     let overlap = match args.overlap {
         OverlapArg::BestScale => Overlap::BestScale,
         OverlapArg::Union => Overlap::Union,
@@ -116,6 +126,8 @@ pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
     out.flush().or_exit(Exit::Output)?;
     let passes = if args.strict {
         report.severity() < Severity::Warning
+    } else if args.rules {
+        report.obeys_rules()
     } else {
         report.is_clean()
     };

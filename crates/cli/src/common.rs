@@ -105,7 +105,12 @@ impl ChartArgs {
         };
         let _spinner = ctx.spinner(format!("decoding {what}"));
         let start = Instant::now();
-        let chart = s57::open_any(&self.charts, &OpenOptions::new()).map_err(chart_failure)?;
+        let in_force = encroute::portfolio::open_in_force(&self.charts, &OpenOptions::new())
+            .map_err(chart_failure)?;
+        for p in &in_force.left_out {
+            ctx.note(format!("warning: {p}"));
+        }
+        let chart = in_force.chart;
         Ok(Opened {
             chart,
             elapsed: start.elapsed(),
@@ -145,7 +150,7 @@ pub fn positive(s: &str) -> Result<f64, String> {
     }
 }
 
-/// The vessel: draft, clearances, air draft.
+/// The vessel: draft, clearances, air draft, turn radius.
 #[derive(Debug, Clone, Args)]
 pub struct VesselArgs {
     /// Vessel draft in metres.
@@ -162,6 +167,13 @@ pub struct VesselArgs {
     /// clearance block. Without it, overhead obstructions are ignored.
     #[arg(long, value_name = "M", value_parser = metres)]
     pub air_draft: Option<f64>,
+    /// Turn radius in metres: each waypoint of a smoothed route gets the wheel-over arc of this
+    /// radius tangent to both its legs, kept in free water (waypoints are moved, merged or
+    /// dropped for it, and an arc that cannot be fitted is made smaller and said so); `plan
+    /// check` checks the arcs of a route file's waypoints that give no radius of their own.
+    /// 0, the default: waypoints are corners.
+    #[arg(long, value_name = "M", value_parser = metres, default_value_t = 0.0)]
+    pub turn_radius: f64,
     /// The area policy, the zone-of-confidence margin and the comfort distance.
     #[command(flatten)]
     pub rules: RulesArgs,
@@ -172,7 +184,8 @@ impl VesselArgs {
     pub fn profile(&self) -> VesselProfile {
         let v = VesselProfile::new(self.draft)
             .with_ukc(self.ukc)
-            .with_clearance(self.clearance);
+            .with_clearance(self.clearance)
+            .with_turn_radius(self.turn_radius);
         let v = match self.air_draft {
             Some(a) => v.with_air_draft(a),
             None => v,

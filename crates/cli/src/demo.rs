@@ -156,6 +156,7 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
     let report = env
         .report(route)
         .map_err(|e| Failure::msg(e.fault().into(), e))?;
+    let clearance = report.clearance();
     let meta = RouteMeta::new("Chesapeake Bay: Bay Bridge to the southern edge of US4MD81M")
         .with_report(report);
     let tables = json!({
@@ -201,7 +202,7 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
              Table 1 at the paper's resolution: {title_deg}\n\n{table_deg}\n\
              Table 1 at 50 m: {title_m}\n\n{table_m}\n\
              The improved A* route (50 m, smoothed): {:.2} NM, {} waypoints, {} turns, {} \
-             potential hazards.\nWrote {} files to {}: {}\n",
+             potential hazards, {clearance}.\nWrote {} files to {}: {}\n",
             Position(FROM),
             Position(TO),
             route.metrics.distance_nm,

@@ -1,5 +1,6 @@
 //! `plan info DIR`: a portfolio at a glance, from its index alone (no feature is decoded):
-//! cells by usage band, editions and updates, coverage, and the problems of the exchange sets.
+//! cells by usage band, editions and updates, coverage, the cells left out (cancelled, and
+//! older copies of a cell superseded by a newer one), and the problems of the exchange sets.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -83,8 +84,18 @@ fn document(p: &Portfolio) -> Value {
             "update": c.cancellation.update,
             "issue_date": c.cancellation.issue_date,
         })).collect::<Vec<_>>(),
+        "superseded": p.superseded().iter().map(|c| json!({
+            "name": c.cell.info.name,
+            "path": c.cell.info.path.display().to_string(),
+            "edition": c.version.edition,
+            "update": c.version.update,
+            "by": c.by.display().to_string(),
+            "by_edition": c.by_version.edition,
+            "by_update": c.by_version.update,
+            "by_cancelled": c.by_version.cancelled,
+        })).collect::<Vec<_>>(),
         "extent": p.extent().map(|b| b.to_array()),
-        "index": { "cached": stats.cached, "summarised": stats.summarised, "cancelled": stats.cancelled, "time_ms": stats.elapsed.as_secs_f64() * 1000.0 },
+        "index": { "cached": stats.cached, "summarised": stats.summarised, "cancelled": stats.cancelled, "superseded": stats.superseded, "time_ms": stats.elapsed.as_secs_f64() * 1000.0 },
         "problems": p.problems().iter().map(|q| json!({
             "severity": severity(q),
             "file": q.file.display().to_string(),
@@ -95,11 +106,16 @@ fn document(p: &Portfolio) -> Value {
     })
 }
 
-/// The text: a head line, the bands, one line per cell, the problems.
+/// The text: a head line, the bands, one line per cell (those left out too, each under its
+/// name), the problems.
 fn text(p: &Portfolio, max_problems: usize) -> String {
     let stats = p.stats();
+    let superseded = match p.superseded().len() {
+        0 => String::new(),
+        n => format!(", {} superseded", thousands(n)),
+    };
     let mut s = format!(
-        "portfolio of {} cells in force ({} cancelled), indexed in {} ({} from the cache)\n",
+        "portfolio of {} cells in force ({} cancelled{superseded}), indexed in {} ({} from the cache)\n",
         thousands(p.cells().len()),
         p.cancelled().len(),
         millis(stats.elapsed),
@@ -112,23 +128,8 @@ fn text(p: &Portfolio, max_problems: usize) -> String {
     s.push_str(
         "\ncell        band  scale        edition  update  issued      updated     coverage\n",
     );
-    for c in p.cells() {
-        let i = &c.info;
-        s.push_str(&format!(
-            "{:<10}  {:>4}  1:{:<10}  {:>7}  {:>6}  {:<10}  {:<10}  {} polygon(s)\n",
-            i.name,
-            i.intended_usage,
-            thousands(i.scale as usize),
-            i.edition,
-            i.update,
-            date(&i.issue_date),
-            if i.update_date.is_empty() {
-                "-".to_string()
-            } else {
-                date(&i.update_date)
-            },
-            i.coverage.len()
-        ));
+    for (_, row) in rows(p) {
+        s.push_str(&row);
     }
     let errors = p
         .problems()
@@ -149,6 +150,57 @@ fn text(p: &Portfolio, max_problems: usize) -> String {
         ));
     }
     s
+}
+
+/// The table's lines, by cell name: each cell in force, and under it the copies of it that
+/// are left out (stable, so cells of one name stay in discovery order).
+fn rows(p: &Portfolio) -> Vec<(String, String)> {
+    let mut rows: Vec<(String, String)> = p
+        .cells()
+        .iter()
+        .map(|c| {
+            let i = &c.info;
+            let line = format!(
+                "{:<10}  {:>4}  1:{:<10}  {:>7}  {:>6}  {:<10}  {:<10}  {} polygon(s)\n",
+                i.name,
+                i.intended_usage,
+                thousands(i.scale as usize),
+                i.edition,
+                i.update,
+                date(&i.issue_date),
+                if i.update_date.is_empty() {
+                    "-".to_string()
+                } else {
+                    date(&i.update_date)
+                },
+                i.coverage.len()
+            );
+            (i.name.clone(), line)
+        })
+        .collect();
+    rows.extend(p.cancelled().iter().map(|c| {
+        let line = format!(
+            "{:<10}  cancelled by update {} ({}, issued {}): left out\n",
+            c.cell.info.name,
+            c.cancellation.update,
+            c.cancellation.file.display(),
+            date(&c.cancellation.issue_date)
+        );
+        (c.cell.info.name.clone(), line)
+    }));
+    rows.extend(p.superseded().iter().map(|c| {
+        let line = format!(
+            "{:<10}  superseded by {} ({}): {} ({}) left out\n",
+            c.cell.info.name,
+            c.by.display(),
+            c.by_version,
+            c.cell.info.path.display(),
+            c.version
+        );
+        (c.cell.info.name.clone(), line)
+    }));
+    rows.sort_by(|a, b| a.0.cmp(&b.0));
+    rows
 }
 
 /// One line per usage band: cells and the range of scales.

@@ -10,7 +10,7 @@ use std::time::Instant;
 use clap::Args;
 use encroute::advice::plan_error_sentence;
 use encroute::check::RouteCheck;
-use encroute::check_report::{check_json, check_text};
+use encroute::check_report::{check_json, check_text, check_text_after_report};
 use encroute::coords::{format_dm, position_arg};
 use encroute::export::{waypoint_name, RouteMeta};
 use encroute::facade::Environment;
@@ -98,7 +98,8 @@ pub struct RouteArgs {
     pub json: bool,
     /// Print the route's vector check after it, leg by leg, as `plan check` does (in --json
     /// under "check"), and refuse the route, with exit code 7 and no file written, when the
-    /// check finds a danger in a leg's corridor or a leg outside every chart's coverage.
+    /// check finds a danger in a leg's corridor, a leg outside every chart's coverage or a
+    /// leg against a traffic lane (`plan check --rules`).
     #[arg(long)]
     pub check: bool,
 }
@@ -219,27 +220,19 @@ pub fn route_json(env: &Environment, report: &RouteReport, files: &[PathBuf]) ->
     Value::Object(doc)
 }
 
-/// The route as text: a summary line, the waypoints and the areas with special conditions on
-/// the way (when `report` was checked against the charts).
+/// The route as text: a summary line with the route's clearance, the waypoints, then what the
+/// check found on the way, each chart, zone of confidence and area once with the legs it
+/// touches ([`RouteReport::findings_lines`], when `report` was checked against the charts).
 pub fn route_text(route: &Route, report: &RouteReport) -> String {
     let m = &route.metrics;
-    let clearance = match (&report.nearest_danger, report.min_clearance_m) {
-        (Some(d), Some(metres)) => format!(
-            ", clearance {metres:.0} m (nearest danger {} RCID {} in {})",
-            d.class, d.rcid, d.cell
-        ),
-        _ => report
-            .grid_clearance_m
-            .map(|g| format!(", {g:.0} m from the nearest blocked cell"))
-            .unwrap_or_default(),
-    };
     let mut s = format!(
-        "route {:.2} NM, {} waypoints, {} turns, {} potential hazards{clearance}\n\
+        "route {:.2} NM, {} waypoints, {} turns, {} potential hazards, {}\n\
          {}, weights {}, {}; {} cells traversed in {}\n",
         m.distance_nm,
         m.route_nodes,
         m.turns,
         m.potential_hazards,
+        report.clearance_line(),
         route.options.algorithm,
         if route.options.weights { "on" } else { "off" },
         if route.options.smooth {
@@ -259,30 +252,43 @@ pub fn route_text(route: &Route, report: &RouteReport) -> String {
             format_dm(snap.to)
         ));
     }
+    s.push_str(&turns_text(route));
     for (i, p) in route.waypoints.iter().enumerate() {
-        s.push_str(&format!("{:<7} {}\n", waypoint_name(i), format_dm(*p)));
-    }
-    for q in &report.legs {
-        let zoc = match q.zoc.as_slice() {
-            [] => "no zone of confidence given".to_string(),
-            z => format!("ZOC {}", z.join(", ")),
+        let arc = match encroute::report::turn_radius_at(route, i) {
+            Some(r) if i > 0 && i + 1 < route.waypoints.len() => format!("  turn radius {r:.0} m"),
+            _ => String::new(),
         };
-        s.push_str(&format!(
-            "leg {} over {}: {zoc}\n",
-            q.leg,
-            q.cells.join(", ")
-        ));
+        s.push_str(&format!("{:<7} {}{arc}\n", waypoint_name(i), format_dm(*p)));
     }
-    for a in &report.areas {
-        let place = if a.crossed { "crosses" } else { "passes" };
-        let lane = if a.against_lane {
-            " AGAINST the lane's direction of traffic flow"
-        } else {
-            ""
-        };
+    for line in report.findings_lines() {
+        s.push_str(&line);
+        s.push('\n');
+    }
+    s
+}
+
+/// What the text says of a route planned with a turn radius: the radius, the waypoints mended
+/// for the arcs and each arc made smaller, with why; empty for a route planned without one.
+pub fn turns_text(route: &Route) -> String {
+    let Some(t) = &route.turns else {
+        return String::new();
+    };
+    let mended = match t.mended {
+        0 => String::new(),
+        1 => "; 1 waypoint moved, merged or dropped to make room for the arcs".to_string(),
+        n => format!("; {n} waypoints moved, merged or dropped to make room for the arcs"),
+    };
+    let mut s = format!(
+        "turn radius {} m: a wheel-over arc at every waypoint, kept in free water{mended}\n",
+        t.radius_m
+    );
+    for r in &t.reduced {
         s.push_str(&format!(
-            "leg {} {place} {} RCID {} in {}{lane}: {}\n",
-            a.leg, a.class, a.rcid, a.cell, a.meaning
+            "{} turns on {:.0} m, not {} m: {}\n",
+            waypoint_name(r.waypoint),
+            r.radius_m,
+            t.radius_m,
+            r.why
         ));
     }
     s
@@ -295,7 +301,7 @@ pub fn refuse_unclean(
     check: Option<&RouteCheck>,
     ctx: &Context,
 ) -> Result<(), Failure> {
-    let Some(c) = check.filter(|c| args.check && !c.is_clean()) else {
+    let Some(c) = check.filter(|c| args.check && !c.obeys_rules()) else {
         return Ok(());
     };
     let stdout = std::io::stdout();
@@ -309,10 +315,16 @@ pub fn refuse_unclean(
     out.flush().or_exit(Exit::Output)?;
     let dangers = c.dangers().count();
     let uncovered = c.uncovered().count();
+    let against = c.against_lanes().count();
+    let lanes = if against > 0 {
+        format!(", {against} leg(s) against a traffic lane")
+    } else {
+        String::new()
+    };
     Err(Failure::msg(
         Exit::NotClean,
         format!(
-            "the route's check against the charts found {dangers} danger(s) in the legs' corridors and {uncovered} part(s) outside coverage; no file was written"
+            "the route's check against the charts found {dangers} danger(s) in the legs' corridors and {uncovered} part(s) outside coverage{lanes}; no file was written"
         ),
     ))
 }
@@ -326,10 +338,11 @@ pub fn with_check_json(args: &RouteArgs, mut doc: Value, check: Option<&RouteChe
 }
 
 /// `--check`: the route's check as printed after the route (a blank line, then as `plan
-/// check` prints it); empty without `--check`.
+/// check` prints it, but for the zones and areas that the route's report gave); empty
+/// without `--check`.
 pub fn check_text_of(args: &RouteArgs, check: Option<&RouteCheck>) -> String {
     match (args.check, check) {
-        (true, Some(c)) => format!("\n{}", check_text(c)),
+        (true, Some(c)) => format!("\n{}", check_text_after_report(c)),
         _ => String::new(),
     }
 }

@@ -13,7 +13,8 @@ use crate::failure::{Exit, Failure};
 /// Options of `plan serve`.
 #[derive(Debug, Args)]
 #[command(after_help = "\
-Decodes the charts once, then serves a page on which to plan: the chart as a zoomable map
+Decodes the charts once (the cells in force, as plan info lists them: no cancelled cell, one
+copy of each cell), then serves a page on which to plan: the chart as a zoomable map
 (depth shaded by the vessel's safety depth, dangers, coverage), a vessel form, click or type
 the start and goal (drag them to move), the route with its waypoints and legs, the route's
 report, Table 1 on request, and downloads in every format. The API under the page is in the
@@ -62,7 +63,11 @@ pub fn run(args: &ServeArgs, ctx: &Context) -> Result<(), Failure> {
         println!("{url}");
         let _ = std::io::stdout().flush();
         if !quiet {
-            eprintln!("serving {cells} chart cell(s) on {url} (Ctrl-C stops)");
+            let left_out = match state.left_out.len() {
+                0 => String::new(),
+                n => format!("{n} cancelled or superseded left out, as /api/info lists; "),
+            };
+            eprintln!("serving {cells} chart cell(s) on {url} ({left_out}Ctrl-C stops)");
         }
         if open {
             open_browser(&url);

@@ -92,6 +92,20 @@ fn avoiding_cable_areas_blocks_them_and_the_zoc_margin_never_shortens_a_route() 
 }
 
 #[test]
+fn the_zoc_margin_route_passes_its_own_check_with_the_margin() {
+    // The check applies a depth too shallow only in a poorer zone where the chart's M_QUAL
+    // says the zone is that poor, as the grid does (it said 17 dangers before, on edges that
+    // two zones of confidence share and in the better zones).
+    let margin = route(&["--zoc-margin", "--check"]);
+    assert_eq!(margin["check"]["clean"], true, "{:#}", margin["check"]);
+    let findings = margin["check"]["findings"].as_array().unwrap();
+    assert!(
+        findings.iter().all(|f| f["severity"] != "danger"),
+        "{findings:#?}"
+    );
+}
+
+#[test]
 fn bad_overrides_are_usage_errors_in_one_sentence() {
     let base = [
         "route",

@@ -191,7 +191,8 @@ fn text_output_lists_the_waypoints() {
         "{text}"
     );
     assert!(
-        text.contains("crosses MIPARE RCID 5037 in US4MD81M") && text.contains("entry restricted"),
+        text.contains("  MIPARE RCID 5037 in US4MD81M, crossed by leg")
+            && text.contains("entry restricted"),
         "{text}"
     );
     assert!(
@@ -216,6 +217,195 @@ fn text_output_lists_the_waypoints() {
         quiet.stdout.is_empty() && quiet.stderr.is_empty(),
         "{quiet:?}"
     );
+}
+
+/// The clearance a text states, as written: the number after `"clearance "`.
+fn stated_clearance(text: &str) -> &str {
+    let i = text
+        .find("clearance ")
+        .unwrap_or_else(|| panic!("{text:?}"))
+        + "clearance ".len();
+    let n = text[i..]
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(text.len() - i);
+    assert!(text[i + n..].starts_with(" m"), "{text:?}");
+    &text[i..i + n]
+}
+
+#[test]
+fn the_route_report_gives_each_area_once_on_a_route_of_hundreds_of_legs() {
+    // Unsmoothed, the demo pair at 100 m has some 650 waypoints (smoothing would leave a few
+    // dozen): a route of hundreds of legs, each passing or crossing the same few areas.
+    let args = [
+        "route",
+        MD,
+        "--from",
+        FROM,
+        "--to",
+        TO,
+        "--draft",
+        "2.5",
+        "--ukc",
+        "0.5",
+        "--clearance",
+        "100",
+        "--cell",
+        "100",
+        "--no-smooth",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("long.geojson");
+    let doc = json(&ok(&[&args[..], &["--json", "--out", s(&file)]].concat()));
+    let text = String::from_utf8(ok(&args).stdout).unwrap();
+    let legs = doc["legs"].as_array().unwrap().len();
+    assert!(legs >= 100, "{legs} legs");
+    let mut areas: Vec<String> = doc["areas"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| {
+            format!(
+                "{} RCID {} in {},",
+                a["class"].as_str().unwrap(),
+                a["rcid"],
+                a["cell"].as_str().unwrap()
+            )
+        })
+        .collect();
+    let per_leg = areas.len();
+    areas.sort();
+    areas.dedup();
+    assert!(
+        areas.len() >= 3 && per_leg > 5 * areas.len(),
+        "{per_leg} {areas:?}"
+    );
+    // Two summary lines, the waypoints, the charts, the zones of confidence, a count of the
+    // areas and one line per area: nothing per leg.
+    let lines: Vec<&str> = text.lines().collect();
+    let waypoints = doc["waypoints"].as_array().unwrap().len();
+    assert_eq!(lines.len(), 2 + waypoints + 2 + 1 + areas.len(), "{text}");
+    assert!(
+        lines[2 + waypoints].starts_with("charts: US4MD81M on legs 1-"),
+        "{text}"
+    );
+    assert!(
+        lines[3 + waypoints].starts_with("zones of confidence: "),
+        "{text}"
+    );
+    assert_eq!(
+        lines[4 + waypoints],
+        format!(
+            "{} area(s) with special conditions on the way:",
+            areas.len()
+        )
+    );
+    for a in &areas {
+        let with = lines.iter().filter(|l| l.contains(a.as_str())).count();
+        assert_eq!(with, 1, "{a} on {with} lines: {text}");
+    }
+    // Each zone of confidence once too.
+    let zones = lines[3 + waypoints];
+    for z in ["A1 on ", "A2 on ", "B on ", "C on "] {
+        assert!(zones.matches(z).count() <= 1, "{zones}");
+    }
+
+    // plan check of the same route: a line per leg (none has a danger), then the chart, the
+    // zones and each area once, the clearance and the verdict.
+    let check = String::from_utf8(
+        ok(&[
+            "check",
+            s(&file),
+            MD,
+            "--draft",
+            "2.5",
+            "--ukc",
+            "0.5",
+            "--clearance",
+            "100",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    let lines: Vec<&str> = check.lines().collect();
+    assert_eq!(lines.iter().filter(|l| l.starts_with("leg ")).count(), legs);
+    assert_eq!(lines.len(), legs + 2 + 1 + 1 + areas.len() + 2, "{check}");
+    assert_eq!(
+        lines
+            .iter()
+            .filter(|l| l.starts_with("  chart   US4MD81M "))
+            .count(),
+        1,
+        "{check}"
+    );
+    assert!(lines.contains(&zones), "{check}");
+    for a in &areas {
+        let with = lines.iter().filter(|l| l.contains(a.as_str())).count();
+        assert_eq!(with, 1, "{a} on {with} lines: {check}");
+    }
+}
+
+#[test]
+fn every_output_of_a_route_states_the_same_clearance() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n);
+    let (geo, gpx, rtz, png) = (p("bay.geojson"), p("bay.gpx"), p("bay.rtz"), p("bay.png"));
+    let vessel = ["--draft", "2.5", "--ukc", "0.5"];
+    let route = [
+        &["route", MD, "--from", FROM, "--to", TO, "--cell", "100"][..],
+        &vessel[..],
+    ]
+    .concat();
+    let files = [
+        "--out",
+        s(&geo),
+        "--gpx",
+        s(&gpx),
+        "--rtz",
+        s(&rtz),
+        "--png",
+        s(&png),
+    ];
+    let text = String::from_utf8(ok(&[&route[..], &files[..]].concat()).stdout).unwrap();
+    let doc = json(&ok(&[&route[..], &["--json"]].concat()));
+    let true_m = doc["min_clearance_m"].as_f64().unwrap();
+    let want = format!("{true_m:.1}");
+    assert_ne!(
+        want,
+        format!("{:.1}", doc["grid_clearance_m"].as_f64().unwrap())
+    );
+    // The text's summary line.
+    let head = text.lines().next().unwrap();
+    assert_eq!(stated_clearance(head), want, "{head}");
+    // GeoJSON: the same number as --json.
+    let g: Value = serde_json::from_slice(&std::fs::read(&geo).unwrap()).unwrap();
+    assert_eq!(
+        g["features"][0]["properties"]["min_clearance_m"].as_f64(),
+        Some(true_m)
+    );
+    // GPX desc and RTZ routeStatus, as written.
+    let gpx_text = std::fs::read_to_string(&gpx).unwrap();
+    let desc = &gpx_text[gpx_text.find("<desc>").unwrap()..];
+    assert_eq!(stated_clearance(desc), want, "{desc}");
+    let rtz_text = std::fs::read_to_string(&rtz).unwrap();
+    let status = &rtz_text[rtz_text.find("routeStatus=").unwrap()..];
+    assert_eq!(stated_clearance(status), want, "{status}");
+    // PNG: its Description holds the figures drawn under the title.
+    let reader = ::png::Decoder::new(std::io::Cursor::new(std::fs::read(&png).unwrap()))
+        .read_info()
+        .unwrap();
+    let description = reader
+        .info()
+        .utf8_text
+        .iter()
+        .find(|t| t.keyword == "Description")
+        .map(|t| t.get_text().unwrap())
+        .unwrap();
+    assert_eq!(stated_clearance(&description), want, "{description}");
+    // plan check of the route file says the same.
+    let check =
+        String::from_utf8(ok(&[&["check", s(&geo), MD][..], &vessel[..]].concat()).stdout).unwrap();
+    let line = check.lines().find(|l| l.starts_with("clearance ")).unwrap();
+    assert_eq!(stated_clearance(line), want, "{check}");
 }
 
 #[test]
@@ -425,6 +615,14 @@ fn plan_alone_runs_the_demo_and_writes_every_file() {
         route["features"][0]["properties"]["distance_nm"],
         tables[1]["rows"][5]["distance_nm"]
     );
+    // The text says the route file's true clearance.
+    let clearance = route["features"][0]["properties"]["min_clearance_m"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        text.contains(&format!("potential hazards, clearance {clearance:.1} m.\n")),
+        "{text}"
+    );
 }
 
 #[test]
@@ -622,4 +820,45 @@ fn bad_input_gives_one_sentence_its_exit_code_and_no_file() {
         5,
     );
     assert!(line.contains("lies on land"), "{line}");
+}
+
+#[test]
+fn no_route_says_where_by_what_and_the_draft_that_plans() {
+    // Up the Choptank to a creek behind a bar 1.8 m deep, too shallow for 1.5 m + 0.5 m.
+    let route = |draft: &'static str, cell: bool| {
+        // On the 50 m grid, a creek behind a bar; through the portfolio (40 m cells, where
+        // that bar leaves a deeper passage), one of the Tred Avon behind another.
+        let to = if cell {
+            "38.5348,-76.2305"
+        } else {
+            "38.7744,-76.1514"
+        };
+        let mut v = vec![
+            "route", MD, "--from", FROM, "--to", to, "--draft", draft, "--ukc", "0.5", "-q",
+        ];
+        if cell {
+            v.extend(["--cell", "50"]);
+        }
+        v
+    };
+    let line = fails(&route("1.5", true), 5);
+    assert!(
+        line.contains(": the endpoints are in separate waters. The way nearest to open is blocked at 38.5321 N 76.2414 W"),
+        "{line}"
+    );
+    assert!(
+        line.contains("which lies on depth area DRVAL1 1.8 m < safety depth 2 m (DEPARE, RCID 3945 in US4MD81M)"),
+        "{line}"
+    );
+    assert!(
+        line.contains(". A draft of at most 1.3 m (the least depth on that way, 1.8 m, less the under-keel clearance of 0.5 m) opens it: with it, a route of "),
+        "{line}"
+    );
+    ok(&route("1.3", true));
+    // Through the portfolio (no --cell): explained on one grid over the region searched.
+    let line = fails(&route("1.5", false), 5);
+    assert!(line.contains("(DEPARE, RCID 4022 in US4MD81M)"), "{line}");
+    assert!(line.contains("A draft of at most 1.3 m"), "{line}");
+    ok(&route("1.3", false));
+    fails(&route("1.31", false), 5);
 }

@@ -155,3 +155,116 @@ fn plan_info_says_whether_a_zone_lies_on_the_charts() {
         "{text}"
     );
 }
+
+/// The route planned with the keep-out zone passes `plan check` given the same zone; the
+/// route planned without it, checked with it, enters it and fails naming it; a keep-in zone
+/// that holds only the start of the route fails where the route leaves it.
+#[test]
+fn plan_check_finds_the_zones_a_route_breaks() {
+    let dir = tempfile::tempdir().unwrap();
+    let zone = zone_file(dir.path(), "exercise area", 200.0);
+    let route = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name).display().to_string();
+        let mut args = vec![
+            "route", MD, "--from", FROM, "--to", TO, "--draft", "2.5", "--ukc", "0.5", "--cell",
+            "50", "--gpx", &out, "-q",
+        ];
+        args.extend_from_slice(extra);
+        ok(&args);
+        out
+    };
+    let around = route("around.gpx", &["--avoid-area", &zone]);
+    let through = route("through.gpx", &[]);
+    let check = |gpx: &str, zone_args: &[&str]| {
+        let mut args = vec![
+            "check", gpx, MD, "--draft", "2.5", "--ukc", "0.5", "--rules", "--json",
+        ];
+        args.extend_from_slice(zone_args);
+        let out = common::plan(&args);
+        (out.status.code(), json(&out))
+    };
+
+    let (code, doc) = check(&around, &["--avoid-area", &zone]);
+    assert_eq!(code, Some(0), "{doc}");
+    assert!(doc["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|f| f["kind"] != "zone"));
+
+    let (code, doc) = check(&through, &["--avoid-area", &zone]);
+    assert_eq!(code, Some(7));
+    let zones: Vec<&serde_json::Value> = doc["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|l| l["zones"].as_array().unwrap())
+        .collect();
+    assert!(!zones.is_empty(), "{doc}");
+    assert!(zones.iter().any(|z| z["crossed"] == true
+        && z["what"] == "enters keep-out zone 'exercise area'"
+        && z["kind"] == "keep-out"));
+    // Where it enters lies on the zone's edge (or within it).
+    let [w, s, e, n] = BOX;
+    for z in &zones {
+        let (lat, lon) = (
+            z["on_leg"]["lat"].as_f64().unwrap(),
+            z["on_leg"]["lon"].as_f64().unwrap(),
+        );
+        let grow = 0.003; // the 200 m clearance, in degrees
+        assert!(
+            (w - grow..=e + grow).contains(&lon) && (s - grow..=n + grow).contains(&lat),
+            "{z}"
+        );
+    }
+    let text = String::from_utf8(
+        common::plan(&[
+            "check",
+            &through,
+            MD,
+            "--draft",
+            "2.5",
+            "--ukc",
+            "0.5",
+            "--avoid-area",
+            &zone,
+        ])
+        .stdout,
+    )
+    .unwrap();
+    assert!(
+        text.contains("DANGER  enters keep-out zone 'exercise area' at "),
+        "{text}"
+    );
+    assert!(text.contains("zone(s) broken"), "{text}");
+
+    // A keep-in zone north of 38.70 N holds the start only: the route leaves it.
+    let north = dir.path().join("north.geojson");
+    std::fs::write(
+        &north,
+        r#"{"type": "Feature", "properties": {"name": "upper bay"}, "geometry": {"type": "Polygon",
+            "coordinates": [[[-76.6, 38.70], [-76.1, 38.70], [-76.1, 39.1], [-76.6, 39.1], [-76.6, 38.70]]]}}"#,
+    )
+    .unwrap();
+    let (code, doc) = check(&through, &["--within", north.to_str().unwrap()]);
+    assert_eq!(code, Some(7));
+    let left: Vec<&serde_json::Value> = doc["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["kind"] == "zone")
+        .collect();
+    assert!(
+        left.iter().any(
+            |f| f["what"] == "leaves the keep-in zones across the edge of 'upper bay'"
+                && (f["lat"].as_f64().unwrap() - 38.70).abs() < 1e-6
+        ),
+        "{left:?}"
+    );
+    // Every leg after the one that leaves starts outside.
+    assert!(
+        left.iter()
+            .any(|f| f["what"] == "starts outside every keep-in zone"),
+        "{left:?}"
+    );
+}

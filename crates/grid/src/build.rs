@@ -30,6 +30,8 @@
 //! 9. The rules' costs ([`RuleCosts`]): the area policy's factors (`factors.rs`), the comfort
 //!    distance (`comfort.rs`), and the traffic direction of each cell of a traffic separation
 //!    scheme's lane or roundabout (`lanes.rs`), all by the governing rule of the dangers.
+//! 10. The vessel's turn radius goes with the grid ([`NavGrid::turn_radius`]) for the planner's
+//!     wheel-over arcs; it changes no cell.
 //!
 //! [`build_optimistic`] runs the same steps for a coarse search level, with steps 3 and 4
 //! turned round (a cell is blocked only when none of its closed square can be navigable), zones
@@ -193,7 +195,8 @@ pub(crate) fn conservative(
         None => RuleCosts::none(),
     };
     NavGrid::from_reason_cells(*job.frame(), w, h, cells, reasons)?
-        .with_rule_costs(costs.with_lanes(&lanes, w, h)?)
+        .with_rule_costs(costs.with_lanes(&lanes, w, h)?)?
+        .with_turn_radius(vessel.turn_radius)
 }
 
 /// The traffic direction of every cell of a conservative grid (`lanes.rs`), NaN outside the

@@ -245,6 +245,32 @@ pub enum VesselLength {
     AirDraft,
     /// The comfort distance.
     Comfort,
+    /// The turn radius.
+    TurnRadius,
+}
+
+/// A number as a user reads it: `1e308`, not 309 digits.
+fn compact(v: f64) -> String {
+    if v.is_finite() && v.abs() >= 1e6 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+impl VesselLength {
+    /// The largest value a vessel may give, metres: beyond any ship afloat or any distance a
+    /// grid of a chart could use (a draft of 30 m, an under-keel clearance of 30 m, an air
+    /// draft of 200 m, a hazard clearance, comfort distance or turn radius of 10 km).
+    pub fn max(self) -> f64 {
+        match self {
+            VesselLength::Draft | VesselLength::UnderKeelClearance => 30.0,
+            VesselLength::AirDraft => 200.0,
+            VesselLength::HazardClearance | VesselLength::Comfort | VesselLength::TurnRadius => {
+                10_000.0
+            }
+        }
+    }
 }
 
 impl fmt::Display for VesselLength {
@@ -255,6 +281,7 @@ impl fmt::Display for VesselLength {
             VesselLength::HazardClearance => "hazard clearance",
             VesselLength::AirDraft => "air draft",
             VesselLength::Comfort => "comfort distance",
+            VesselLength::TurnRadius => "turn radius",
         })
     }
 }
@@ -368,7 +395,9 @@ impl fmt::Display for InputKind {
         match self {
             InputKind::VesselLength { length, value } => write!(
                 f,
-                "the {length} must be a finite number of metres ≥ 0, not {value}"
+                "the {length} must be a number of metres from 0 to {}, not {}",
+                length.max(),
+                compact(*value)
             ),
             InputKind::Region {
                 south,
@@ -525,7 +554,7 @@ mod tests {
                 length: VesselLength::UnderKeelClearance,
                 value: -1.0
             }),
-            "the under-keel clearance must be a finite number of metres ≥ 0, not -1"
+            "the under-keel clearance must be a number of metres from 0 to 30, not -1"
         );
         assert_eq!(
             input(InputKind::Region {

@@ -1,16 +1,20 @@
 //! The direction of traffic in each grid cell of a traffic separation scheme: what the
 //! planners' directional move costs ([`crate::costs`]) are made from.
 //!
-//! - **Lane parts (TSSLPT)**: a cell whose centre lies inside a TSSLPT area with an ORIENT
+//! - **Lane parts (TSSLPT)**: a cell whose closed square touches a TSSLPT area with an ORIENT
 //!   takes that ORIENT, the direction of traffic flow (S-57 Appendix A: "ORIENT: the
 //!   direction of traffic flow"). A lane part without ORIENT gives no direction: nothing can
-//!   be said about which way it runs.
+//!   be said about which way it runs. Touching, not the centre, decides, as for dangers: a
+//!   route that keeps to the lane rule in every cell it crosses then never runs inside the
+//!   lane's polygon against its flow, which is what the vector check measures (with centres
+//!   only, a leg along a lane's edge ran up to half a cell inside it the wrong way, for as
+//!   long as the edge went on).
 //! - **Roundabouts (TSSRON)**: traffic goes round the roundabout's centre anticlockwise (IMO
 //!   Ships' Routeing, "roundabout": a separation point or circular zone and a circular lane
 //!   within which traffic moves counter-clockwise). The centre is the area centroid of the
 //!   polygon's exterior ring (the middle of the ring's circle, whatever the central
-//!   separation zone is drawn like), and a cell's direction is the tangent anticlockwise
-//!   round it. Where a chart gives the roundabout's own lane parts (TSSLPT inside the
+//!   separation zone is drawn like), and a cell's direction (in every cell its square
+//!   touches) is the tangent anticlockwise round it. Where a chart gives the roundabout's own lane parts (TSSLPT inside the
 //!   TSSRON), those are "as charted" and take precedence. An ORIENT on a TSSRON is not read:
 //!   one bearing cannot describe a flow round a ring (sailing it literally would send a
 //!   vessel against the circulation on the far side).
@@ -124,22 +128,24 @@ impl Source {
         matches!(self, Source::Roundabout)
     }
 
-    /// Calls `set(index, direction)` for every cell whose centre lies inside `rings`.
+    /// Calls `set(index, direction)` for every cell whose closed square touches `rings`.
     fn paint(self, rings: &[Vec<Pt>], grid: LaneGrid<'_>, set: &mut impl FnMut(usize, f64)) {
         let wu = grid.width as usize;
         match self {
-            Source::Lane(orient) => raster::fill(rings, grid.width, grid.height, &mut |r, a, b| {
-                let mid = (f64::from(a) + f64::from(b) + 1.0) / 2.0;
-                let d = grid_bearing(grid, (mid, f64::from(r) + 0.5), orient);
-                for c in a..=b {
-                    set(r as usize * wu + c as usize, d);
-                }
-            }),
+            Source::Lane(orient) => {
+                raster::polygon(rings, grid.width, grid.height, &mut |r, a, b| {
+                    let mid = (f64::from(a) + f64::from(b) + 1.0) / 2.0;
+                    let d = grid_bearing(grid, (mid, f64::from(r) + 0.5), orient);
+                    for c in a..=b {
+                        set(r as usize * wu + c as usize, d);
+                    }
+                })
+            }
             Source::Roundabout => {
                 let Some(centre) = rings.first().and_then(|e| centroid(e)) else {
                     return;
                 };
-                raster::fill(rings, grid.width, grid.height, &mut |r, a, b| {
+                raster::polygon(rings, grid.width, grid.height, &mut |r, a, b| {
                     for c in a..=b {
                         let at = (f64::from(c) + 0.5, f64::from(r) + 0.5);
                         if let Some(d) = anticlockwise(grid.cell_m, centre, at) {

@@ -74,6 +74,10 @@
 //! [`VesselProfile::with_keep_in`]), which block cells with their own reasons
 //! ([`BlockCause::KeepOut`], [`BlockCause::OutsideKeepIn`]) in every build.
 //!
+//! [`wheel_over`]: the arc of a turn at a waypoint for a vessel's
+//! [`turn_radius`](VesselProfile::turn_radius), the one geometry the planner and the route
+//! check both keep in free water.
+//!
 //! Exports: [`NavGrid::blocked_mask`], [`NavGrid::weights`], [`NavGrid::neighbour_counts`] and
 //! [`NavGrid::geo_transform`] give what a PNG or NumPy writer needs.
 #![deny(missing_docs)]
@@ -95,6 +99,7 @@ pub mod projection;
 mod raster;
 pub mod region;
 pub mod vessel;
+pub mod wheel_over;
 pub mod zoc;
 pub mod zones;
 

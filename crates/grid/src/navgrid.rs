@@ -139,6 +139,8 @@ pub struct NavGrid {
     custom_weights: Option<Vec<f32>>,
     /// What the rules (area policy, comfort distance, traffic lanes) add to move costs.
     costs: RuleCosts,
+    /// The vessel's turn radius, metres (0: none).
+    turn_radius: f64,
 }
 
 impl NavGrid {
@@ -222,6 +224,7 @@ impl NavGrid {
             cell_h_m,
             custom_weights: None,
             costs: RuleCosts::none(),
+            turn_radius: 0.0,
         })
     }
 
@@ -264,6 +267,7 @@ impl NavGrid {
             cell_h_m,
             custom_weights: None,
             costs: RuleCosts::none(),
+            turn_radius: 0.0,
         })
     }
 
@@ -449,6 +453,32 @@ impl NavGrid {
             });
         }
         self.costs = costs;
+        Ok(self)
+    }
+
+    /// The turn radius of the vessel the grid was built for, metres (0, the default: none):
+    /// the planner fits a wheel-over arc of this radius at every waypoint of a smoothed route
+    /// and keeps it in free cells (`encroute_planner::turns`). It changes no cell.
+    #[inline]
+    pub fn turn_radius(&self) -> f64 {
+        self.turn_radius
+    }
+
+    /// The same grid with a turn radius, metres ([`VesselProfile::turn_radius`]
+    /// (crate::VesselProfile::turn_radius); a grid built for a vessel has the vessel's).
+    ///
+    /// # Errors
+    /// [`GridError::InvalidInput`] for a radius that is negative or not finite.
+    pub fn with_turn_radius(mut self, metres: f64) -> Result<Self, GridError> {
+        if !(metres.is_finite() && metres >= 0.0) {
+            return Err(GridError::InvalidInput {
+                kind: InputKind::VesselLength {
+                    length: crate::error::VesselLength::TurnRadius,
+                    value: metres,
+                },
+            });
+        }
+        self.turn_radius = metres;
         Ok(self)
     }
 

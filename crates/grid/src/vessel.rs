@@ -36,6 +36,12 @@ pub struct VesselProfile {
     pub comfort: f64,
     /// The operator's keep-out and keep-in zones ([`crate::zones`]); none by default.
     pub zones: Zones,
+    /// Turn radius, metres (≥ 0; 0 = none, the default): the radius of the wheel-over arc the
+    /// vessel sails at each waypoint instead of the corner. The grid it builds carries it
+    /// ([`NavGrid::turn_radius`](crate::NavGrid::turn_radius)) and the planner keeps every
+    /// arc of a smoothed route in free water (`encroute_planner::turns`); it does not change
+    /// which cells are free.
+    pub turn_radius: f64,
 }
 
 impl Default for VesselProfile {
@@ -59,6 +65,7 @@ impl VesselProfile {
             zoc_margin: false,
             comfort: 0.0,
             zones: Zones::default(),
+            turn_radius: 0.0,
         }
     }
 
@@ -110,17 +117,24 @@ impl VesselProfile {
         self
     }
 
+    /// The same vessel with a turn radius (metres; see [`turn_radius`](Self::turn_radius)).
+    pub fn with_turn_radius(mut self, turn_radius: f64) -> Self {
+        self.turn_radius = turn_radius;
+        self
+    }
+
     /// The safety depth: draft + under-keel clearance, metres. Water shallower than this is
     /// dangerous.
     pub fn safety_depth(&self) -> f64 {
         self.draft + self.ukc
     }
 
-    /// Checks that every length is finite and not negative, and every zone usable
+    /// Checks that every length is finite, not negative and at most its bound
+    /// ([`VesselLength::max`](crate::VesselLength::max)), and every zone usable
     /// ([`Zone::check`]).
     ///
     /// # Errors
-    /// The first length that is negative or not finite, or the first zone with a problem
+    /// The first length out of its range, or the first zone with a problem
     /// ([`InputKind::Zone`], naming it); its `Display` is one sentence.
     pub fn validate(&self) -> Result<(), InputKind> {
         let lengths = [
@@ -129,10 +143,11 @@ impl VesselProfile {
             (VesselLength::HazardClearance, Some(self.clearance)),
             (VesselLength::AirDraft, self.air_draft),
             (VesselLength::Comfort, Some(self.comfort)),
+            (VesselLength::TurnRadius, Some(self.turn_radius)),
         ];
         for (length, v) in lengths {
             if let Some(value) = v {
-                if !(value.is_finite() && value >= 0.0) {
+                if !(value.is_finite() && (0.0..=length.max()).contains(&value)) {
                     return Err(InputKind::VesselLength { length, value });
                 }
             }
@@ -169,5 +184,31 @@ mod tests {
             .validate()
             .is_err());
         assert!(VesselProfile::default().unknown_depth_dangerous);
+        assert_eq!(VesselProfile::default().turn_radius, 0.0);
+        assert!(VesselProfile::new(1.0)
+            .with_turn_radius(-5.0)
+            .validate()
+            .is_err());
+        // Each length has its bound: at it passes, beyond it the sentence gives the range.
+        assert!(VesselProfile::new(30.0)
+            .with_comfort(10_000.0)
+            .validate()
+            .is_ok());
+        assert_eq!(
+            VesselProfile::new(2.0)
+                .with_comfort(1e308)
+                .validate()
+                .unwrap_err()
+                .to_string(),
+            "the comfort distance must be a number of metres from 0 to 10000, not 1e308"
+        );
+        assert_eq!(
+            VesselProfile::new(2.0)
+                .with_air_draft(250.0)
+                .validate()
+                .unwrap_err()
+                .to_string(),
+            "the air draft must be a number of metres from 0 to 200, not 250"
+        );
     }
 }

@@ -5,6 +5,8 @@ use std::fmt;
 use encroute_grid::BlockCause;
 use encroute_s57::LonLat;
 
+use crate::explain::Explanation;
+
 /// Which end of a route.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Endpoint {
@@ -162,6 +164,10 @@ pub enum PlanError {
         /// (`"keep-out zone 'closure'"`, `"outside the keep-in zone 'survey box'"`).
         zones: Vec<String>,
     },
+    /// No navigable connection joins the endpoints, and why: the way nearest to open, where
+    /// and by what it is blocked, and what would open it ([`explain`](crate::explain())).
+    #[error("{0}")]
+    Explained(Box<Explanation>),
     /// An option has a value that cannot be used.
     #[error("invalid option: {kind}")]
     InvalidOption {

@@ -26,7 +26,7 @@ use crate::error::{Endpoint, PlanError};
 use crate::metrics;
 use crate::plan::{check, no_path, resolve, PlanOptions, Route, Snap};
 use crate::search::{grid_path_cost, Entry, GridPath, Moves, SearchSpace, NO_PARENT, STEPS};
-use crate::smooth;
+use crate::{smooth, turns};
 
 /// The move index (in the order of the search's moves: N, S, W, E, NW, NE, SW, SE) of the
 /// reverse of each move.
@@ -242,6 +242,7 @@ impl<G: Borrow<NavGrid>> Field<G> {
         } else {
             found.cells.clone()
         };
+        let (waypoints, turns) = turns::after_smoothing(grid, waypoints, self.options.smooth);
         let metrics = metrics::measure(grid, &waypoints, found.expanded, search_time, found.cost);
         Ok(Route {
             options: self.options,
@@ -250,6 +251,7 @@ impl<G: Borrow<NavGrid>> Field<G> {
             waypoints: metrics::centres(grid, &waypoints),
             cost: found.cost,
             snaps,
+            turns,
             metrics,
         })
     }

@@ -5,6 +5,9 @@
 //! integrated segment costs) on an 8-connected [`NavGrid`](encroute_grid::NavGrid) whose
 //! diagonal moves never cut the corner of a blocked cell; the paper's line-of-sight smoothing
 //! made safe (it never adds a potential hazard); and the metrics of the paper's Table 1.
+//! With a vessel's turn radius on the grid ([`NavGrid::turn_radius`](encroute_grid::NavGrid::turn_radius)),
+//! every waypoint of a smoothed route gets a wheel-over arc kept in free water
+//! ([`turns`]; [`Route::turns`]).
 //!
 //! An endpoint on a blocked cell is refused with [`PlanError::Blocked`], which carries the
 //! cell's typed [`BlockCause`](encroute_grid::BlockCause) (the danger feature and the rule it
@@ -45,6 +48,7 @@
 pub mod astar;
 pub mod dijkstra;
 pub mod error;
+pub mod explain;
 pub mod fast;
 pub mod field;
 pub mod improved_astar;
@@ -56,11 +60,13 @@ pub mod search;
 pub mod smooth;
 mod supercover;
 pub mod theta_star;
+pub mod turns;
 
 pub use astar::astar;
 pub use dijkstra::dijkstra;
 pub use encroute_s57::LonLat;
 pub use error::{Compass, Endpoint, NearestFree, OptionKind, PlanError, Position};
+pub use explain::{explain, explain_without, Checked, Explanation, Fix, Opening, Stretch};
 pub use fast::{fast, fast_with_landmarks};
 pub use field::Field;
 pub use improved_astar::{improved_astar, improved_heuristic, pilot_quantity};
@@ -69,5 +75,6 @@ pub use metrics::{measure, Metrics, METRES_PER_NM};
 pub use plan::{nearest_free, plan, Algorithm, PlanOptions, Planner, Route, Snap};
 pub use pool::SpacePool;
 pub use search::{grid_path_cost, GridPath, SearchSpace, MAX_CELLS};
-pub use smooth::{smooth, RULES_SLACK};
+pub use smooth::{smooth, COST_TOLERANCE, SHORTCUT_SLACK};
 pub use theta_star::{line_of_sight, segment_cost, theta_star};
+pub use turns::{Reduced, ReducedWhy, Turns};

@@ -13,6 +13,7 @@ use crate::field::Field;
 use crate::landmarks::Landmarks;
 use crate::metrics::{self, Metrics};
 use crate::search::{GridPath, SearchSpace, MAX_CELLS};
+use crate::turns::{self, Turns};
 use crate::{astar, dijkstra, fast, improved_astar, smooth, theta_star};
 
 /// A search algorithm.
@@ -150,6 +151,10 @@ pub struct Route {
     pub cost: f64,
     /// Endpoints moved because of [`PlanOptions::snap`].
     pub snaps: Vec<Snap>,
+    /// The wheel-over arc at each waypoint ([`turns`](crate::turns)), when the grid has a
+    /// turn radius ([`NavGrid::turn_radius`]) and the route was smoothed; `None` otherwise:
+    /// the waypoints are corners.
+    pub turns: Option<Turns>,
     /// Metrics of the final waypoints.
     pub metrics: Metrics,
 }
@@ -299,6 +304,7 @@ impl<'g> Planner<'g> {
         } else {
             found.cells.clone()
         };
+        let (waypoints, turns) = turns::after_smoothing(grid, waypoints, options.smooth);
         let metrics = metrics::measure(grid, &waypoints, found.expanded, search_time, found.cost);
         Ok(Route {
             options: *options,
@@ -307,6 +313,7 @@ impl<'g> Planner<'g> {
             waypoints: metrics::centres(grid, &waypoints),
             cost: found.cost,
             snaps,
+            turns,
             metrics,
         })
     }

@@ -652,7 +652,7 @@ proptest! {
                 prop_assert!(!against_a_lane(&grid, pair[0] as usize, pair[1] as usize), "smoothed leg {pair:?} against a lane\n{pic}");
             }
             let (before, after) = (rules_cost(&p.cells), rules_cost(&sm));
-            let allowed = before * (1.0 + encroute_planner::RULES_SLACK) * (1.0 + 1e-9);
+            let allowed = before * (1.0 + encroute_planner::COST_TOLERANCE) * (1.0 + 1e-9);
             prop_assert!(after <= allowed, "smoothing raised the rules' cost from {before} to {after}\n{pic}");
         }
     }

@@ -2,8 +2,12 @@
 //! the size and modification time of every file it was read from.
 //!
 //! A cell is taken from the cache only when every one of its files (base and updates, as the
-//! discovery lists them now) has the size and modification time stamped then; a new, removed or
-//! changed file makes its cell be summarised again. The file is written whole (a temporary
+//! discovery lists them now) has the size and modification time stamped then, and the same
+//! catalogue lists it with the same CRCs (or none does, as then); a new, removed or changed
+//! file, or a cell newly listed or no longer listed, makes its cell be summarised again. The
+//! cache holds each cell's own summary only: which copy of a cell is in force, which is
+//! cancelled or superseded, is decided afresh at every opening (`in_force`), so it cannot
+//! go stale. The file is written whole (a temporary
 //! file renamed over the old one), so a run that stops half-way never leaves a torn cache, and
 //! a cache that cannot be read or written only costs time: the index is then built from the
 //! charts and a warning says why.
@@ -12,14 +16,20 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::UNIX_EPOCH;
 
-use encroute_s57::CellSummary;
+use encroute_s57::{CellSource, CellSummary};
 use serde::{Deserialize, Serialize};
 
 /// Bumped whenever the layout of the cache or of a summary changes: older files are ignored.
 /// 2: summaries say whether an update cancelled the cell.
 /// 3: problems name their record and field as typed values, not text.
 /// 4: bounding boxes are `BBox` records (west, south, east, north by name), not arrays.
-const FORMAT: u32 = 4;
+/// 5: entries are keyed by the catalogue and CRCs that list the cell too, and a catalogue
+///    whose paths do not resolve finds the cell files beside it.
+const FORMAT: u32 = 5;
+
+/// The largest index cache read, bytes (a cache of 10,000 cells is some 50 MB): a file past
+/// it is no cache of ours and is rebuilt.
+const MAX_CACHE_BYTES: u64 = 1 << 30;
 
 /// Where the index cache lives.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
@@ -80,10 +90,44 @@ impl Stamp {
     }
 }
 
-/// One cached cell: the stamps of its files and its summary.
+/// What a cell's summary was made from: the stamps of its files and, for a cell that a
+/// catalogue lists, the catalogue and the CRC it gives each file (the summary's CRC problems
+/// depend on both).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub(crate) struct Key {
+    stamps: Vec<Stamp>,
+    listed: Option<Listed>,
+}
+
+/// How a catalogue lists a cell, as far as its summary depends on it.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+struct Listed {
+    catalog: PathBuf,
+    /// The CRC of the base, then of each update, `None` where the catalogue gives none.
+    crcs: Vec<Option<u32>>,
+}
+
+impl Key {
+    /// The key of `source` as its files are now.
+    pub fn of(source: &CellSource) -> Key {
+        let listed = source.listing.as_ref().map(|l| Listed {
+            catalog: l.catalog.clone(),
+            crcs: std::iter::once(&l.base)
+                .chain(&l.updates)
+                .map(|e| e.crc)
+                .collect(),
+        });
+        Key {
+            stamps: source.files().filter_map(Stamp::of).collect(),
+            listed,
+        }
+    }
+}
+
+/// One cached cell: what its summary was made from, and the summary.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct Entry {
-    pub stamps: Vec<Stamp>,
+    pub key: Key,
     pub summary: CellSummary,
 }
 
@@ -97,7 +141,7 @@ struct File {
 #[derive(Debug, Default)]
 pub(crate) struct Cache {
     path: Option<PathBuf>,
-    entries: HashMap<Vec<Stamp>, CellSummary>,
+    entries: HashMap<Key, CellSummary>,
 }
 
 impl Cache {
@@ -112,35 +156,34 @@ impl Cache {
             path: Some(path.clone()),
             entries: HashMap::new(),
         };
-        let bytes = match std::fs::read(&path) {
+        let bytes = match encroute_s57::files::read_regular(&path, MAX_CACHE_BYTES) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return (cache, None),
-            Err(e) => return (cache, Some(format!("{}: {e}", path.display()))),
+            // The warning is on the cache's path: the message says only what is wrong.
+            Err(e) => {
+                return (
+                    cache,
+                    Some(format!("cannot read the index cache ({e}); it is rebuilt")),
+                )
+            }
         };
         match serde_json::from_slice::<File>(&bytes) {
             Ok(file) if file.format == FORMAT => {
-                cache.entries = file
-                    .cells
-                    .into_iter()
-                    .map(|e| (e.stamps, e.summary))
-                    .collect();
+                cache.entries = file.cells.into_iter().map(|e| (e.key, e.summary)).collect();
                 (cache, None)
             }
             // An older layout: rebuilt without a word.
             Ok(_) => (cache, None),
             Err(e) => (
                 cache,
-                Some(format!(
-                    "{}: not an index cache ({e}); it is rebuilt",
-                    path.display()
-                )),
+                Some(format!("not an index cache ({e}); it is rebuilt")),
             ),
         }
     }
 
-    /// The summary cached for a cell whose files have exactly these stamps.
-    pub fn get(&self, stamps: &[Stamp]) -> Option<&CellSummary> {
-        self.entries.get(stamps)
+    /// The summary cached for a cell of exactly this key.
+    pub fn get(&self, key: &Key) -> Option<&CellSummary> {
+        self.entries.get(key)
     }
 
     /// Writes `entries` as the new cache, whole or not at all; the error says why not.

@@ -17,6 +17,13 @@
 //! [`Portfolio::cancelled`] with the update that cancelled it, counted in
 //! [`IndexStats::cancelled`], and warned of in [`Portfolio::problems`].
 //!
+//! One cell per name: a portfolio holding the same cell twice (two folders, an old download
+//! beside a new one) keeps only the newest copy in force — the higher edition, then update,
+//! then issue date; of identical copies the first found. The others are listed in
+//! [`Portfolio::superseded`], each with a warning naming both copies. [`Portfolio::cells`] is
+//! the one list of cells in force that every front end uses: routes, `plan info`, and
+//! [`Portfolio::chart`] for those that draw or grid the whole portfolio at once (`plan serve`).
+//!
 //! ```
 //! use encroute_portfolio::{CacheLocation, Portfolio, PortfolioOptions};
 //!
@@ -31,12 +38,16 @@
 mod cache;
 mod coverage;
 mod error;
+mod in_force;
 mod index;
+mod open;
 mod portfolio;
 mod resolution;
 
 pub use cache::{CacheLocation, Stamp};
 pub use coverage::polygon_contains;
 pub use error::Error;
+pub use in_force::{SupersededCell, Version};
+pub use open::{open_in_force, InForce};
 pub use portfolio::{CancelledCell, IndexStats, IndexedCell, Portfolio, PortfolioOptions};
 pub use resolution::{cell_size_for_scale, DETAIL_M_PER_SCALE, MAX_CELL_M, MIN_CELL_M};

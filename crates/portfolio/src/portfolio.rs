@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use crate::cache::CacheLocation;
 use crate::coverage::polygon_contains;
 use crate::error::Error;
+use crate::in_force::SupersededCell;
 use crate::index;
 
 /// How a portfolio is opened.
@@ -94,13 +95,18 @@ pub struct IndexStats {
     /// Cells found cancelled (counted in `cached` or `summarised` too), left out of
     /// [`Portfolio::cells`]: see [`Portfolio::cancelled`].
     pub cancelled: usize,
+    /// Copies of a cell superseded by a newer copy of the same name (counted in `cached` or
+    /// `summarised` too), left out of [`Portfolio::cells`]: see [`Portfolio::superseded`].
+    pub superseded: usize,
     /// Wall time of discovery and indexing.
     pub elapsed: Duration,
 }
 
 /// Every cell under a set of paths, indexed; decoded cells are loaded on demand and kept.
 /// Cells cancelled by their producer are left out of [`cells`](Self::cells) and listed in
-/// [`cancelled`](Self::cancelled).
+/// [`cancelled`](Self::cancelled); of several copies of one cell (the same name in two
+/// folders) only the newest is in force, the others are listed in
+/// [`superseded`](Self::superseded).
 ///
 /// ```
 /// use encroute_portfolio::{CacheLocation, Portfolio, PortfolioOptions};
@@ -127,7 +133,11 @@ pub struct Portfolio {
     roots: Vec<PathBuf>,
     cells: Vec<IndexedCell>,
     cancelled: Vec<CancelledCell>,
+    superseded: Vec<SupersededCell>,
     problems: Vec<Problem>,
+    /// The problems that are not a cell in force's own (discovery, cancelled and superseded
+    /// cells): what [`chart`](Self::chart) reports beside the problems of decoding.
+    own_problems: Vec<Problem>,
     options: OpenOptions,
     stats: IndexStats,
     decoded: Mutex<Vec<Option<Arc<Chart>>>>,
@@ -160,10 +170,13 @@ impl Portfolio {
                 cached: built.cached,
                 summarised: built.summarised,
                 cancelled: built.cancelled.len(),
+                superseded: built.superseded.len(),
                 elapsed: start.elapsed(),
             },
             cancelled: built.cancelled,
+            superseded: built.superseded,
             problems: built.problems,
+            own_problems: built.own_problems,
             options: options.open.clone(),
             decoded: Mutex::new(vec![None; n]),
         })
@@ -176,7 +189,9 @@ impl Portfolio {
 
     /// Every cell indexed and in force, in discovery order: the ids that
     /// [`select`](Self::select), [`governing`](Self::governing) and [`charts`](Self::charts)
-    /// use. Cancelled cells are not here.
+    /// use. One copy per cell name, the newest; cancelled cells and superseded copies are not
+    /// here. Every front end (routes, `plan info`, `plan serve`'s features and tiles) takes
+    /// the cells in force from this list.
     pub fn cells(&self) -> &[IndexedCell] {
         &self.cells
     }
@@ -188,13 +203,22 @@ impl Portfolio {
         &self.cancelled
     }
 
+    /// The copies of a cell that a newer copy of the same name supersedes (higher edition,
+    /// then update, then issue date; of identical copies, every one but the first found), in
+    /// discovery order: indexed, each with a warning among the [`problems`](Self::problems)
+    /// naming both copies, but never selected, governing or decoded.
+    pub fn superseded(&self) -> &[SupersededCell] {
+        &self.superseded
+    }
+
     /// Problems of discovery and indexing (missing files, CRC mismatches, unreadable cells,
-    /// gaps in update chains, cancelled cells, an unusable cache).
+    /// gaps in update chains, cancelled cells, superseded copies, an unusable cache).
     pub fn problems(&self) -> &[Problem] {
         &self.problems
     }
 
-    /// How the index was made (cells from the cache, cells summarised, cells cancelled, time).
+    /// How the index was made (cells from the cache, cells summarised, cells cancelled and
+    /// superseded, time).
     pub fn stats(&self) -> IndexStats {
         self.stats
     }
@@ -274,6 +298,42 @@ impl Portfolio {
             decoded[i] = Some(Arc::new(chart?));
         }
         Ok(ids.iter().filter_map(|&i| decoded[i].clone()).collect())
+    }
+
+    /// Every cell in force decoded (in parallel) and merged into one [`Chart`], in the order
+    /// of [`cells`](Self::cells): the charts a front end draws or grids whole (`plan serve`'s
+    /// features and tiles), so that it shows what routes are planned on and no cancelled
+    /// cell or superseded copy. Nothing is kept: call it once. The chart's problems are the
+    /// portfolio's own (discovery, cancelled cells, superseded copies) and then each cell's,
+    /// as decoding met them; a cell that cannot be decoded is one more problem.
+    ///
+    /// # Errors
+    /// [`Error::Chart`] when no cell in force can be decoded (the first cell's error).
+    pub fn chart(&self) -> Result<Chart, Error> {
+        let sources: Vec<_> = self.cells.iter().map(|c| c.source.clone()).collect();
+        let loaded = encroute_s57::par_load(&sources, &self.options);
+        let mut chart = Chart {
+            problems: self.own_problems.clone(),
+            ..Chart::default()
+        };
+        let mut first_error = None;
+        for (source, result) in sources.iter().zip(loaded) {
+            match result {
+                Ok(one) => chart.append(one),
+                Err(e) => {
+                    chart.problems.push(Problem::of_error(
+                        &source.base,
+                        &e,
+                        "the cell cannot be loaded",
+                    ));
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+        match first_error {
+            Some(e) if chart.cells.is_empty() => Err(Error::Chart(e)),
+            _ => Ok(chart),
+        }
     }
 
     /// How many cells are decoded and kept.

@@ -692,3 +692,18 @@ impl Walk {
         self.dir(path, depth);
     }
 }
+
+/// Whether one of the source's update files cancels the cell (its DSID EDTN is 0, S-57
+/// Appendix B.1), read from the update files alone: the base is not read, so a front end
+/// can tell whether a cell is withdrawn before it decodes it. An update file that cannot be
+/// read or decoded cancels nothing here (decoding the cell reports it).
+pub fn is_cancelled(source: &CellSource, options: &OpenOptions) -> bool {
+    source.updates.iter().any(|path| {
+        let Ok(bytes) = crate::open::read_limited(path, options) else {
+            return false;
+        };
+        let mut problems = Vec::new();
+        crate::decode::decode_file(path, &bytes, &mut problems)
+            .is_ok_and(|f| f.dsid.edtn.trim() == "0")
+    })
+}

@@ -205,14 +205,33 @@ impl ExchangeSet {
             path: root.clone(),
             source,
         })?;
+        // Where each entry's file is: found (or the catalogue itself), missing, or rejected.
+        let mut outcomes: Vec<std::result::Result<bool, &'static str>> =
+            Vec::with_capacity(entries.len());
         for entry in &mut entries {
             if entry.file.eq_ignore_ascii_case(CATALOG_FILE_NAME) {
                 entry.path = Some(catalog.clone());
+                outcomes.push(Ok(true));
                 continue;
             }
-            match resolve(&root, &canon_root, &entry.file) {
-                Ok(Some(p)) => entry.path = Some(p),
-                Ok(None) => {
+            outcomes.push(match resolve(&root, &canon_root, &entry.file) {
+                Ok(Some(p)) => {
+                    entry.path = Some(p);
+                    Ok(true)
+                }
+                Ok(None) => Ok(false),
+                Err(reason) => Err(reason),
+            });
+        }
+        let cells = group_cells(&entries);
+        let beside = find_beside(&root, &canon_root, &cells, &mut entries, &mut outcomes);
+        for (i, (entry, outcome)) in entries.iter().zip(&outcomes).enumerate() {
+            if let Some(message) = beside.iter().find_map(|(b, m)| (*b == i).then_some(m)) {
+                set_problem(Severity::Warning, entry, b"FILE", message.clone());
+            }
+            match outcome {
+                Ok(true) => {}
+                Ok(false) => {
                     let (severity, what) = match entry.cell_file() {
                         Some((_, 0)) => (Severity::Error, "base cell"),
                         Some(_) => (Severity::Error, "update file"),
@@ -236,7 +255,6 @@ impl ExchangeSet {
                 ),
             }
         }
-        let cells = group_cells(&entries);
         for cell in &cells {
             let Some(base) = cell.base.and_then(|b| entries.get(b)) else {
                 if let Some(first) = cell.updates.first().and_then(|&u| entries.get(u)) {
@@ -569,6 +587,57 @@ fn resolve(
     Ok(canon.is_file().then_some(path))
 }
 
+/// The cells whose base cell the catalogue's path does not find but that lies beside the
+/// catalogue (a catalogue moved into the cell's own folder, its paths still naming that
+/// folder): their base, and the listed updates that lie beside it too, are taken from there
+/// (`entries` and `outcomes` updated). Returns the base entry of each such cell with the
+/// warning that says so.
+fn find_beside(
+    root: &Path,
+    canon_root: &Path,
+    cells: &[CellFiles],
+    entries: &mut [CatalogEntry],
+    outcomes: &mut [std::result::Result<bool, &'static str>],
+) -> Vec<(usize, String)> {
+    let mut found = Vec::new();
+    for cell in cells {
+        let Some(b) = cell.base else { continue };
+        if outcomes[b] != Ok(false) {
+            continue;
+        }
+        let Ok(Some(base)) = resolve(root, canon_root, entries[b].file_name()) else {
+            continue;
+        };
+        entries[b].path = Some(base.clone());
+        outcomes[b] = Ok(true);
+        let mut updates = 0;
+        for &u in &cell.updates {
+            if outcomes[u] != Ok(false) {
+                continue;
+            }
+            if let Ok(Some(p)) = resolve(root, canon_root, entries[u].file_name()) {
+                entries[u].path = Some(p);
+                outcomes[u] = Ok(true);
+                updates += 1;
+            }
+        }
+        let with = match updates {
+            0 => String::new(),
+            1 => ", with the 1 listed update file beside it".to_owned(),
+            n => format!(", with the {n} listed update files beside it"),
+        };
+        found.push((
+            b,
+            format!(
+                "the base cell {:?} is not where the catalogue's path puts it but beside the catalogue: {} is loaded{with}",
+                entries[b].file,
+                base.display()
+            ),
+        ));
+    }
+    found
+}
+
 /// The entry of `dir` named `name`, the exact name first, then matched case-insensitively
 /// (catalogues are written on systems that ignore case); the first match in sorted order.
 fn find_child(dir: &Path, name: &str) -> Option<PathBuf> {
@@ -873,6 +942,66 @@ mod tests {
         let err = set.open(&OpenOptions::default()).unwrap_err();
         assert!(matches!(err, Error::InvalidInput { .. }), "{err}");
         assert!(err.to_string().contains("no cell could be loaded"), "{err}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn cell_files_beside_a_catalogue_whose_paths_do_not_resolve_are_used() {
+        // The catalogue names AA000001\AA000001.000 and its updates, but sits in AA000001/ itself.
+        let dir = scratch("beside");
+        let root = dir.join("AA000001");
+        std::fs::create_dir_all(&root).unwrap();
+        for f in ["AA000001.000", "AA000001.001"] {
+            std::fs::write(root.join(f), b"cell").unwrap();
+        }
+        let bytes = catalogue(&[
+            ("CATALOG.031", "ASC", ""),
+            ("AA000001\\AA000001.000", "BIN", ""),
+            ("AA000001\\AA000001.001", "BIN", ""),
+            ("AA000001\\AA000001.002", "BIN", ""),
+            ("AA000001\\AA000002.000", "BIN", ""),
+        ]);
+        std::fs::write(root.join("CATALOG.031"), bytes).unwrap();
+        let set = ExchangeSet::read(&root).unwrap();
+        let paths: Vec<Option<PathBuf>> = set.entries.iter().map(|e| e.path.clone()).collect();
+        assert_eq!(
+            paths[1..],
+            [
+                Some(root.join("AA000001.000")),
+                Some(root.join("AA000001.001")),
+                None,
+                None
+            ]
+        );
+        let said: Vec<(Severity, String, String)> = set
+            .problems
+            .iter()
+            .filter(|p| !p.message.contains("root directory is named"))
+            .map(|p| (p.severity, p.record_name(), p.message.clone()))
+            .collect();
+        assert_eq!(
+            said,
+            [
+                (
+                    Severity::Warning,
+                    "CATD RCID 2".to_owned(),
+                    format!(
+                        "the base cell \"AA000001\\\\AA000001.000\" is not where the catalogue's path puts it but beside the catalogue: {} is loaded, with the 1 listed update file beside it",
+                        root.join("AA000001.000").display()
+                    )
+                ),
+                (
+                    Severity::Error,
+                    "CATD RCID 4".to_owned(),
+                    "the update file \"AA000001\\\\AA000001.002\" listed in the catalogue is missing from the exchange set".to_owned()
+                ),
+                (
+                    Severity::Error,
+                    "CATD RCID 5".to_owned(),
+                    "the base cell \"AA000001\\\\AA000002.000\" listed in the catalogue is missing from the exchange set".to_owned()
+                ),
+            ]
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 

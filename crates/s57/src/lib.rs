@@ -91,6 +91,7 @@ mod decode;
 pub mod discover;
 pub mod error;
 pub mod exchange;
+pub mod files;
 pub mod geometry;
 pub mod iso8211;
 pub mod model;
@@ -104,7 +105,7 @@ mod update;
 pub use bbox::BBox;
 pub use codes::{AttributeCode, ObjectClass};
 pub use discover::{
-    discover, load, par_load, summarise, CellSource, CellSummary, Discovery, Listing,
+    discover, is_cancelled, load, par_load, summarise, CellSource, CellSummary, Discovery, Listing,
 };
 pub use error::{Error, FieldTag, FormatErrorKind, RecordRef};
 pub use exchange::{open_any, CatalogEntry, CellFiles, ExchangeSet, Implementation};

@@ -125,23 +125,27 @@ pub fn find_updates(base: &Path) -> Result<Vec<PathBuf>> {
     Ok(found.into_iter().map(|(_, p)| p).collect())
 }
 
-/// Reads a file, refusing one over [`OpenOptions::max_file_size`] before reading it: the one
-/// reader of cell, update, catalogue and text files.
+/// Reads a file, refusing one over [`OpenOptions::max_file_size`] and anything that is not a
+/// regular file ([`crate::files::read_regular`]): the one reader of cell, update, catalogue
+/// and text files.
 pub(crate) fn read_limited(path: &Path, options: &OpenOptions) -> Result<Vec<u8>> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > options.max_file_size {
-        return Err(Error::LimitExceeded {
-            file: path.to_path_buf(),
-            what: "file size in bytes",
-            limit: options.max_file_size,
-            actual: len,
-        });
-    }
-    std::fs::read(path).map_err(io)
+    crate::files::read_regular(path, options.max_file_size).map_err(|source| {
+        if crate::files::too_large(&source) {
+            Error::LimitExceeded {
+                file: path.to_path_buf(),
+                what: "file size in bytes",
+                limit: options.max_file_size,
+                actual: std::fs::metadata(path)
+                    .map_or(0, |m| m.len())
+                    .max(options.max_file_size.saturating_add(1)),
+            }
+        } else {
+            Error::Io {
+                path: path.to_path_buf(),
+                source,
+            }
+        }
+    })
 }
 
 /// Opens a base cell and exactly the update files given, applied in the order given.

@@ -87,7 +87,7 @@ function readForm() {
   const num = (k) => { const v = f.get(k); return v === null || v === "" ? null : Number(v); };
   return {
     draft: num("draft"), ukc: num("ukc") || 0, clearance: num("clearance") || 0,
-    air_draft: num("air_draft"), cell_m: num("cell_m"),
+    air_draft: num("air_draft"), turn_radius: num("turn_radius"), cell_m: num("cell_m"),
     algorithm: f.get("algorithm") || null, weights: f.get("weights") || "",
     smooth: form.elements.smooth.checked, overlay: form.elements.overlay.checked,
   };
@@ -106,6 +106,7 @@ function loadForm() {
 function vessel(v) {
   const out = { draft: v.draft, ukc: v.ukc, clearance: v.clearance };
   if (v.air_draft !== null) out.air_draft = v.air_draft;
+  if (v.turn_radius) out.turn_radius = v.turn_radius;
   if (v.cell_m !== null) out.cell_m = v.cell_m;
   return out;
 }
@@ -148,6 +149,22 @@ function showError(body) {
       .bindTooltip("nearest navigable water (" + Math.round(n.distance_m) + " m)", { permanent: true })
       .addTo(noteLayer);
   }
+  if (body.no_route) drawNoRoute(body.no_route);
+}
+// Why no route exists: the way nearest to open (dashed), each blocked stretch (from its first
+// to its last cell) and its deciding cell, with the cause and what opens it.
+function drawNoRoute(why) {
+  if (why.way.length > 1) {
+    L.polyline(why.way.map((p) => [p.lat, p.lon]), { color: "#b35c00", weight: 3, dashArray: "6 6" }).addTo(noteLayer);
+  }
+  why.blocked.forEach((b) => {
+    if (b.cells > 1) {
+      L.polyline([[b.from.lat, b.from.lon], [b.to.lat, b.to.lon]], { color: "#d00", weight: 6, opacity: 0.7 }).addTo(noteLayer);
+    }
+    L.circleMarker([b.lat, b.lon], { radius: 8, color: "#d00", weight: 3, fillColor: "#fff", fillOpacity: 0.8 })
+      .bindTooltip(b.cause + (b.opens ? " — opens with " + b.opens : ""), { permanent: true, className: "no-route" })
+      .addTo(noteLayer);
+  });
 }
 async function post(path, body) {
   const r = await fetch(path, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
@@ -227,7 +244,7 @@ function row(cells, tag) {
 const METRICS = [
   ["distance_nm", "distance (NM)", 2], ["route_nodes", "waypoints", 0], ["turns", "turns", 0],
   ["total_turn_deg", "total turn (°)", 1], ["potential_hazards", "potential hazards", 0],
-  ["min_clearance_m", "clearance (m)", 0], ["grid_clearance_m", "grid clearance (m)", 0],
+  ["min_clearance_m", "clearance (m)", 1], ["grid_clearance_m", "grid clearance (m)", 1],
   ["cost", "cost", 1], ["nodes_traversed", "cells traversed", 0], ["time_ms", "search (ms)", 1],
   ["algorithm", "algorithm"], ["weights", "weights"], ["smoothed", "smoothed"],
 ];
@@ -249,15 +266,11 @@ function drawRoute(route) {
     return row([w.name, formatDM(w.lat, w.lon),
       leg ? leg.course_deg.toFixed(1).padStart(5, "0") + "°" : "", leg ? leg.distance_nm.toFixed(2) + " NM" : ""]);
   }));
+  // The route report in plan route's words (the server's report_lines): the clearance, the
+  // charts and zones of confidence, each area once with the legs it touches.
   const items = [];
-  if (route.nearest_danger) {
-    const d = route.nearest_danger;
-    items.push("nearest danger " + d.class + " RCID " + d.rcid + " in " + d.cell + " at " + fmt(route.min_clearance_m, 0) + " m");
-  }
   for (const s of route.snaps || []) items.push(s.which + " moved " + Math.round(s.distance_m) + " m to navigable water");
-  for (const l of route.legs || []) items.push("leg " + l.leg + " over " + l.cells.join(", ") + ": " + (l.zoc.length ? "ZOC " + l.zoc.join(", ") : "no zone of confidence given"));
-  for (const a of route.areas || []) items.push("leg " + a.leg + (a.crossed ? " crosses " : " passes ") + a.class + " RCID " + a.rcid + " in " + a.cell + (a.against_lane ? " AGAINST the lane" : "") + ": " + a.meaning);
-  if (!items.length) items.push("no dangers or areas with special conditions near the route");
+  for (const line of route.report_lines || []) items.push(line.trim());
   $("report").replaceChildren(...items.map((t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
   $("result").hidden = false;
   $("compare").disabled = false;

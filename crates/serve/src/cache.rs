@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use encroute::facade::Environment;
 use encroute::planner::SpacePool;
+use encroute::portfolio::PortfolioOptions;
 use encroute::s57::Chart;
 use encroute::voyage::PortfolioEnvironment;
 use encroute::Encroute;
@@ -101,9 +102,12 @@ impl<V> Cache<V> {
             .iter()
             .map(|e| {
                 let r = &e.request;
-                let vessel = json!({ "draft": r.draft, "ukc": r.ukc, "clearance": r.clearance,
+                let mut vessel = json!({ "draft": r.draft, "ukc": r.ukc, "clearance": r.clearance,
                                      "air_draft": r.air_draft, "cell_m": r.cell_m,
                                      "cell_deg": r.cell_deg });
+                if r.turn_radius > 0.0 {
+                    vessel["turn_radius"] = json!(r.turn_radius);
+                }
                 match e.built.get() {
                     None => json!({ "vessel": vessel, "state": "building" }),
                     Some(Err(err)) => {
@@ -143,17 +147,19 @@ pub fn build_grid(
     })
 }
 
-/// Indexes the portfolio of `paths` for the vessel of `request` (its cell size is not
+/// Indexes the portfolio of `paths` (opened with `options`) for the vessel of `request` (its cell size is not
 /// used: the route follows the charts), each window within `memory_limit` bytes.
 ///
 /// # Errors
 /// Why the charts cannot be indexed, in the CLI's words.
 pub fn build_portfolio(
     paths: &[std::path::PathBuf],
+    options: &PortfolioOptions,
     request: &GridRequest,
     memory_limit: u64,
 ) -> Result<PortfolioEnvironment, ApiError> {
     Encroute::portfolio(paths.iter().cloned())
+        .options(options.clone())
         .vessel(request.vessel())
         .memory_limit(memory_limit)
         .build()

@@ -64,20 +64,28 @@ impl ApiError {
     }
 
     /// A planning failure in the CLI's words (`sentence`), with the nearest navigable water
-    /// when an endpoint lies on a danger.
+    /// when an endpoint lies on a danger, and why no route exists when the planner explained
+    /// it (`"no_route"`: the way nearest to open, its blocked stretches and what opens them,
+    /// [`encroute::no_route::explanation_json`]).
     pub fn plan(p: &PlanError, sentence: String) -> Self {
         let mut e = Self::classified(p.fault(), sentence);
-        if let PlanError::Blocked {
-            which,
-            nearest: Some(n),
-            ..
-        } = p
-        {
-            e.extra.insert(
-                "nearest".into(),
-                json!({ "which": which.to_string(), "lat": n.at.lat, "lon": n.at.lon,
-                        "distance_m": n.distance_m }),
-            );
+        match p {
+            PlanError::Blocked {
+                which,
+                nearest: Some(n),
+                ..
+            } => {
+                e.extra.insert(
+                    "nearest".into(),
+                    json!({ "which": which.to_string(), "lat": n.at.lat, "lon": n.at.lon,
+                            "distance_m": n.distance_m }),
+                );
+            }
+            PlanError::Explained(why) => {
+                e.extra
+                    .insert("no_route".into(), encroute::no_route::explanation_json(why));
+            }
+            _ => {}
         }
         e
     }

@@ -2,7 +2,8 @@
 //! offline.
 //!
 //! A local HTTP server (axum on tokio; loopback unless told otherwise) serves a page (built
-//! into the binary, with a vendored Leaflet) showing the charts as map tiles drawn by
+//! into the binary, with a vendored Leaflet) showing the charts (the portfolio's cells in
+//! force: no cancelled cell, one copy per cell name; [`state`]) as map tiles drawn by
 //! encroute's own renderer, and an API under it ([`api`]) that plans on grids cached per
 //! vessel profile and cell size ([`cache`]). Every answer is what the command line would
 //! say: routes as `plan route --json` prints them, downloads byte for byte the files `plan
@@ -35,4 +36,4 @@ pub mod tile_cache;
 
 pub use api::router;
 pub use server::{serve, ServeError};
-pub use state::{ServeConfig, Served};
+pub use state::{LeftOut, ServeConfig, Served};

@@ -1,7 +1,7 @@
 //! What a request asks for, read and checked before any work: the vessel and its grid, the
 //! endpoints and the planner's options. Field names are `plan route --json`'s and the
-//! options' (`draft`, `ukc`, `clearance`, `air_draft`, `cell_m`, `cell_deg`, `algorithm`,
-//! `weights`, `smooth`, `snap`); every refusal is one sentence naming the field.
+//! options' (`draft`, `ukc`, `clearance`, `air_draft`, `turn_radius`, `cell_m`, `cell_deg`,
+//! `algorithm`, `weights`, `smooth`, `snap`); every refusal is one sentence naming the field.
 
 use encroute::coords::position_arg;
 use encroute::grid::{GridSpec, VesselProfile};
@@ -27,6 +27,9 @@ pub struct GridRequest {
     /// Air draft, metres (none: overhead obstructions are ignored).
     #[serde(default)]
     pub air_draft: Option<f64>,
+    /// Turn radius, metres (0: waypoints are corners).
+    #[serde(default)]
+    pub turn_radius: f64,
     /// Cell size in metres (none: a route follows the charts' scales, a grid has 50 m).
     #[serde(default)]
     pub cell_m: Option<f64>,
@@ -36,7 +39,7 @@ pub struct GridRequest {
 }
 
 /// The key of a cached grid: the bits of every value of a [`GridRequest`].
-pub type GridKey = [u64; 6];
+pub type GridKey = [u64; 7];
 
 impl GridRequest {
     /// The request checked: lengths finite and not negative, one cell size, positive.
@@ -47,6 +50,7 @@ impl GridRequest {
         metres("draft", self.draft)?;
         metres("ukc", self.ukc)?;
         metres("clearance", self.clearance)?;
+        metres("turn_radius", self.turn_radius)?;
         if let Some(a) = self.air_draft {
             metres("air_draft", a)?;
         }
@@ -74,7 +78,8 @@ impl GridRequest {
     pub fn vessel(&self) -> VesselProfile {
         let v = VesselProfile::new(self.draft)
             .with_ukc(self.ukc)
-            .with_clearance(self.clearance);
+            .with_clearance(self.clearance)
+            .with_turn_radius(self.turn_radius);
         match self.air_draft {
             Some(a) => v.with_air_draft(a),
             None => v,
@@ -101,6 +106,7 @@ impl GridRequest {
             opt(self.air_draft),
             opt(self.cell_m),
             opt(self.cell_deg),
+            self.turn_radius.to_bits(),
         ]
     }
 }

@@ -1,9 +1,8 @@
-//! Starting and stopping: decode the charts, bind, say where, serve until Ctrl-C (or
-//! SIGTERM), then finish the requests in flight and stop.
+//! Starting and stopping: index the charts and decode the cells in force, bind, say where,
+//! serve until Ctrl-C (or SIGTERM), then finish the requests in flight and stop.
 
 use std::net::SocketAddr;
 
-use encroute::s57::{self, OpenOptions};
 use thiserror::Error;
 
 use crate::state::{ServeConfig, Served};
@@ -37,9 +36,7 @@ pub fn serve(
     addr: SocketAddr,
     ready: impl FnOnce(SocketAddr, &Served),
 ) -> Result<(), ServeError> {
-    let chart = s57::open_any(&config.charts, &OpenOptions::new())
-        .map_err(|e| ServeError::Chart(encroute::describe_chart_error(&e)))?;
-    let state = Served::new(chart, config);
+    let state = Served::open(config)?;
     // The work runs on `workers` blocking threads, never more: the same threads (and their
     // allocator arenas) serve every request, so memory stays flat under load.
     let runtime = tokio::runtime::Builder::new_multi_thread()

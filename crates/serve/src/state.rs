@@ -1,9 +1,15 @@
 //! What the server holds: the charts, decoded once; the grids and tiles made from them; the
 //! pool of work.
+//!
+//! The charts are the portfolio's cells in force ([`encroute::portfolio::Portfolio::chart`]):
+//! the same cells `plan info` lists and `plan route` plans on, so a cell that its producer
+//! cancelled, or an older copy of a cell that is also present in a newer one, is in none of
+//! the features, tiles and grids served; they are listed in [`Served::left_out`].
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use encroute::portfolio::{CacheLocation, Portfolio, PortfolioOptions};
 use encroute::s57::Chart;
 use encroute::voyage::PortfolioEnvironment;
 
@@ -11,6 +17,7 @@ use crate::cache::{build_grid, build_portfolio, Cache, Grid};
 use crate::error::ApiError;
 use crate::jobs::Jobs;
 use crate::request::GridRequest;
+use crate::server::ServeError;
 use crate::tile_cache::TileCache;
 
 /// How the server is set up (`plan serve`'s options).
@@ -26,6 +33,8 @@ pub struct ServeConfig {
     pub tiles_cached: usize,
     /// Pieces of work at once (grid builds, searches, tiles).
     pub workers: usize,
+    /// Where the portfolio's index cache lives (the default: as `plan info` keeps it).
+    pub index_cache: CacheLocation,
 }
 
 impl ServeConfig {
@@ -38,21 +47,39 @@ impl ServeConfig {
             grids_cached: 4,
             tiles_cached: 4096,
             workers: std::thread::available_parallelism().map_or(2, |n| n.get()),
+            index_cache: CacheLocation::Default,
         }
     }
+}
+
+/// A cell found under the charts given but not served.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LeftOut {
+    /// The cell name.
+    pub name: String,
+    /// Its base file.
+    pub path: PathBuf,
+    /// Why, as a phrase: `cancelled by update 1 (…/US4NY24M.001)`, or `edition 4, update 0,
+    /// superseded by …/US5MD1MC.000 (edition 4, update 2)`.
+    pub why: String,
 }
 
 /// The server's state, shared by every request.
 #[derive(Debug)]
 pub struct Served {
-    /// The charts.
+    /// The charts: every cell in force, decoded.
     pub chart: Arc<Chart>,
+    /// The cells found but not served: the cancelled ones, then the superseded copies, each in
+    /// discovery order.
+    pub left_out: Vec<LeftOut>,
     /// The paths they were read from, as given.
     pub paths: Vec<PathBuf>,
     /// Grids by vessel profile and cell size.
     pub grids: Cache<Grid>,
     /// Portfolios by vessel, for routes that follow the charts' own scales.
     pub portfolios: Cache<PortfolioEnvironment>,
+    /// How the portfolios are opened (where their index cache lives).
+    pub portfolio_options: PortfolioOptions,
     /// The most memory one grid may need while it is built, bytes.
     pub memory_limit: u64,
     /// Pieces of work at once.
@@ -64,18 +91,71 @@ pub struct Served {
 }
 
 impl Served {
-    /// The state for `chart` (read from `config.charts`).
+    /// Indexes `config.charts` as a portfolio and decodes its cells in force: the state
+    /// `plan serve` serves.
+    ///
+    /// # Errors
+    /// [`ServeError::Chart`] when the charts cannot be read, in `plan`'s sentence.
+    pub fn open(config: &ServeConfig) -> Result<Arc<Self>, ServeError> {
+        let failed = |e: encroute::portfolio::Error| {
+            ServeError::Chart(match e {
+                encroute::portfolio::Error::Chart(c) => encroute::describe_chart_error(&c),
+                other => other.to_string(),
+            })
+        };
+        let options = PortfolioOptions {
+            cache: config.index_cache.clone(),
+            ..PortfolioOptions::default()
+        };
+        let portfolio = Portfolio::open(&config.charts, &options).map_err(failed)?;
+        let chart = portfolio.chart().map_err(failed)?;
+        let cancelled = portfolio.cancelled().iter().map(|c| LeftOut {
+            name: c.cell.info.name.clone(),
+            path: c.cell.info.path.clone(),
+            why: format!(
+                "cancelled by update {} ({})",
+                c.cancellation.update,
+                c.cancellation.file.display()
+            ),
+        });
+        let superseded = portfolio.superseded().iter().map(|c| LeftOut {
+            name: c.cell.info.name.clone(),
+            path: c.cell.info.path.clone(),
+            why: format!(
+                "{}, superseded by {} ({})",
+                c.version,
+                c.by.display(),
+                c.by_version
+            ),
+        });
+        let left_out = cancelled.chain(superseded).collect();
+        let mut served = Self::build(chart, config);
+        served.left_out = left_out;
+        Ok(Arc::new(served))
+    }
+
+    /// The state for `chart`, decoded already (from `config.charts`): nothing is left out of
+    /// it.
     pub fn new(chart: Chart, config: &ServeConfig) -> Arc<Self> {
-        Arc::new(Self {
+        Arc::new(Self::build(chart, config))
+    }
+
+    fn build(chart: Chart, config: &ServeConfig) -> Self {
+        Self {
             chart: Arc::new(chart),
+            left_out: Vec::new(),
             paths: config.charts.clone(),
             grids: Cache::new(config.grids_cached),
             portfolios: Cache::new(config.grids_cached),
+            portfolio_options: PortfolioOptions {
+                cache: config.index_cache.clone(),
+                ..PortfolioOptions::default()
+            },
             memory_limit: config.grid_memory_limit,
             workers: config.workers,
             tiles: TileCache::new(config.tiles_cached),
             jobs: Jobs::new(config.workers),
-        })
+        }
     }
 }
 
@@ -104,7 +184,12 @@ impl Served {
         };
         self.portfolios
             .get(&vessel_only, || {
-                build_portfolio(&self.paths, &vessel_only, self.memory_limit)
+                build_portfolio(
+                    &self.paths,
+                    &self.portfolio_options,
+                    &vessel_only,
+                    self.memory_limit,
+                )
             })
             .map(|(p, _)| p)
     }

@@ -53,7 +53,37 @@ class GridError(EncrouteError):
     """A grid could not be built or made from arrays."""
 
 class NoRouteError(EncrouteError):
-    """No route joins the endpoints."""
+    """No route joins the endpoints.
+
+    When the grid knows its vessel (``Chart.grid``, a pickled grid), the message and these
+    attributes say why: the way nearest to open, where and by what it is blocked, and the
+    vessel values that open it, checked by planning on a grid built for them (``Chart.grid``
+    only). Otherwise (a grid from arrays, an endpoint error) they are None.
+    """
+
+    blocked: Optional[list[dict[str, Any]]]
+    """One dict per blocked stretch of the way: ``at`` (the deciding cell), ``from``, ``to``
+    as ``(lat, lon)``, ``cells``, ``cause`` (in words), ``feature`` (``{"class", "rcid",
+    "cell"}`` or None) and ``opens`` (what opens it, in words)."""
+    way: Optional[list[_LatLon]]
+    """The way nearest to open, where it turns, from start to goal."""
+    draft: Optional[float]
+    """The largest draft that passes, metres (None: the draft is not what blocks)."""
+    clearance: Optional[float]
+    """The largest hazard clearance that passes, metres."""
+    air_draft: Optional[float]
+    """The largest air draft that passes, metres."""
+    allow_areas: Optional[list[str]]
+    """The areas to allow (``Vessel(allow_areas=...)``): class acronyms or ``RESTRN=N``."""
+    leave_out: Optional[list[str]]
+    """The keep-out zones to leave out, by name."""
+    opening: Optional[dict[str, Any]]
+    """Every change at once: ``draft``, ``clearance``, ``air_draft``, ``no_air_draft``,
+    ``allow``, ``leave_out``, ``leave_keep_in``, ``unknown_depths``, ``changes`` (in words)."""
+    planned: Optional[bool]
+    """Whether a route planned on a grid built with the opening (None: not checked)."""
+    distance_nm: Optional[float]
+    """That route's length, nautical miles."""
 
 class EndpointError(NoRouteError):
     """An endpoint lies outside the grid or the charts' coverage, or on a non-navigable cell."""
@@ -101,6 +131,8 @@ class Chart:
         overlap: str = "best-scale",
         route_name: Optional[str] = None,
         reconcile: float = 100.0,
+        avoid: Optional[Sequence[_Zone]] = None,
+        within: Optional[Sequence[_Zone]] = None,
     ) -> dict[str, Any]: ...
     def __len__(self) -> int: ...
     def __iter__(self) -> FeatureIter: ...
@@ -188,6 +220,7 @@ class Vessel:
         prefer_areas: Optional[Sequence[str]] = None,
         zoc_margin: bool = False,
         comfort: float = 0.0,
+        turn_radius: float = 0.0,
     ) -> Vessel: ...
     @property
     def draft(self) -> float: ...
@@ -209,6 +242,8 @@ class Vessel:
     def zoc_margin(self) -> bool: ...
     @property
     def comfort(self) -> float: ...
+    @property
+    def turn_radius(self) -> float: ...
     @property
     def safety_depth(self) -> float: ...
     def __getnewargs_ex__(
@@ -362,6 +397,8 @@ class Route:
     @property
     def snaps(self) -> list[dict[str, Any]]: ...
     @property
+    def turn_radii(self) -> Optional[list[float]]: ...
+    @property
     def __geo_interface__(self) -> dict[str, Any]: ...
     def to_geojson(self, name: str = "encroute route") -> str: ...
     def to_gpx(self, name: str = "encroute route") -> str: ...
@@ -451,6 +488,8 @@ class PortfolioRoute:
     def time_ms(self) -> float: ...
     @property
     def snaps(self) -> list[dict[str, Any]]: ...
+    @property
+    def turn_radii(self) -> Optional[list[float]]: ...
     @property
     def blocked_window(self) -> Optional[int]: ...
     @property

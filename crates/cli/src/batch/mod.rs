@@ -170,10 +170,16 @@ impl Run<'_> {
     }
 }
 
-/// The vessel in words: `draft 2.5 m, UKC 0.5 m, clearance 0 m`.
+/// The vessel in words: `draft 2.5 m, UKC 0.5 m, clearance 0 m` (and `, turn radius 300 m`
+/// when it has one).
 fn vessel_text(v: &VesselProfile) -> String {
+    let turn = if v.turn_radius > 0.0 {
+        format!(", turn radius {} m", v.turn_radius)
+    } else {
+        String::new()
+    };
     format!(
-        "draft {} m, UKC {} m, clearance {} m",
+        "draft {} m, UKC {} m, clearance {} m{turn}",
         v.draft, v.ukc, v.clearance
     )
 }

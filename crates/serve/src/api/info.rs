@@ -10,8 +10,9 @@ use serde_json::{json, Value};
 
 use crate::state::Served;
 
-/// The charts served (each cell's name, scale and extent), their extent, the algorithms and
-/// formats, and the defaults of the vessel form.
+/// The charts served (each cell's name, scale and extent), the cells found but left out
+/// (cancelled, superseded: name, path and why), their extent, the algorithms and formats, and
+/// the defaults of the vessel form.
 pub async fn info(State(s): State<Arc<Served>>) -> Json<Value> {
     let cells: Vec<Value> = s
         .chart
@@ -23,6 +24,8 @@ pub async fn info(State(s): State<Arc<Served>>) -> Json<Value> {
         "version": env!("CARGO_PKG_VERSION"),
         "charts": s.paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         "cells": cells,
+        "left_out": s.left_out.iter().map(|c| json!({
+            "name": c.name, "path": c.path.display().to_string(), "why": c.why })).collect::<Vec<_>>(),
         "bbox": s.chart.bbox().map(|b| b.to_array()),
         "algorithms": Algorithm::ALL.iter().map(|a| json!({
             "name": a.name(), "default_weights": a.default_weights() })).collect::<Vec<_>>(),

@@ -2,10 +2,10 @@
 //!
 //! | method and path | what |
 //! |---|---|
-//! | `GET /api/info` | the charts served, their extent, the algorithms and formats |
+//! | `GET /api/info` | the charts served (cells in force), the cells left out, their extent, the algorithms and formats |
 //! | `GET /api/status` | the work queued and running, the grids cached |
 //! | `POST /api/grid` | a vessel's grid (built once, then cached): its shape and blocked cells |
-//! | `POST /api/plan` | a route, as `plan route --json` prints it, with the legs' courses |
+//! | `POST /api/plan` | a route, as `plan route --json` prints it, with the legs' courses and the route report in `plan route`'s words |
 //! | `POST /api/compare` | the paper's Table 1 for the pair, as `plan compare --json` |
 //! | `POST /api/export/{format}` | the route as `geojson`, `gpx`, `rtz`, `mcap` or `png`, the bytes `plan route` writes |
 //! | `GET /api/features?bbox=W,S,E,N` | the chart's features in a box, as GeoJSON |

@@ -11,7 +11,7 @@ use encroute::advice::plan_error_sentence;
 use encroute::export::RouteMeta;
 use encroute::facade::Environment;
 use encroute::fault::Classify;
-use encroute::planner::{Route, METRES_PER_NM};
+use encroute::planner::{PlanOptions, Route, METRES_PER_NM};
 use encroute::report::RouteReport;
 use encroute::s57::LonLat;
 use encroute::voyage::{PortfolioEnvironment, PortfolioRoute};
@@ -67,7 +67,9 @@ impl Planned {
         RouteMeta::new(name).with_report(self.report().clone())
     }
 
-    /// The route as `plan route --json` prints it (no files), with `"legs_table"`.
+    /// The route as `plan route --json` prints it (no files), with `"legs_table"` and
+    /// `"report_lines"`: the route report in `plan route`'s words, its clearance first
+    /// ([`RouteReport::clearance_line`], [`RouteReport::findings_lines`]).
     pub fn doc(&self) -> Value {
         let (mut doc, waypoints) = match self {
             Planned::Grid {
@@ -86,6 +88,10 @@ impl Planned {
         };
         doc.insert("files".into(), json!([]));
         doc.insert("legs_table".into(), legs_table(waypoints));
+        let report = self.report();
+        let mut lines = vec![report.clearance_line()];
+        lines.extend(report.findings_lines());
+        doc.insert("report_lines".into(), json!(lines));
         Value::Object(doc)
     }
 }
@@ -104,7 +110,10 @@ pub fn planned(s: &Served, plan: &Plan) -> Result<Planned, ApiError> {
     let mut planner = grid.spaces.planner(env.grid());
     let route = planner.plan(plan.from, plan.to, &plan.options);
     grid.spaces.give_back(planner);
-    let route = route.map_err(|p| ApiError::plan(&p, env.plan_error_sentence(&p)))?;
+    let route = route.map_err(|p| {
+        let p = env.explained(p, &plan.options);
+        ApiError::plan(&p, env.plan_error_sentence(&p))
+    })?;
     let check = env.check_planned(&route).map_err(|e| ApiError::of(&e))?;
     let report = RouteReport::of(&route).with_check_if(check.as_ref());
     Ok(Planned::Grid {
@@ -127,11 +136,15 @@ fn planned_on_portfolio(s: &Served, plan: &Plan) -> Result<Planned, ApiError> {
     Ok(Planned::Portfolio { env, route, report })
 }
 
-/// A planning failure on one grid in the words of `plan route`.
-fn plan_error(env: &Environment, e: Error) -> ApiError {
-    match &e {
-        Error::Plan(p) => ApiError::plan(p, env.plan_error_sentence(p)),
-        other => ApiError::classified(other.fault(), encroute::fault::one_line(other)),
+/// A planning failure on one grid in the words of `plan route` (explained, with `options`,
+/// when the endpoints are in separate waters).
+fn plan_error(env: &Environment, e: Error, options: &PlanOptions) -> ApiError {
+    match e {
+        Error::Plan(p) => {
+            let p = env.explained(*p, options);
+            ApiError::plan(&p, env.plan_error_sentence(&p))
+        }
+        other => ApiError::classified(other.fault(), encroute::fault::one_line(&other)),
     }
 }
 
@@ -176,7 +189,7 @@ pub async fn compare(State(s): State<Arc<Served>>, body: Bytes) -> Result<Json<V
             let env = &grid.env;
             let table = env
                 .compare_with(plan.from, plan.to, plan.options.snap)
-                .map_err(|e| plan_error(env, e))?;
+                .map_err(|e| plan_error(env, e, &plan.options))?;
             let rows = table.rows_json(env).map_err(|e| ApiError::of(&e))?;
             Ok(json!({
                 "from": { "lat": plan.from.lat, "lon": plan.from.lon },
