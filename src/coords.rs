@@ -196,6 +196,12 @@ fn split_halves(text: &str) -> Result<(&str, &str), String> {
 /// minutes, or degrees, minutes and seconds.
 fn parse_half(text: &str) -> Result<Half, String> {
     let mut s = text.trim();
+    // "NaN" begins and ends with a hemisphere letter; it is not a number, say so.
+    if s.trim_start_matches(['-', '−', '+'])
+        .eq_ignore_ascii_case("nan")
+    {
+        return Err(format!("\"{text}\" is not a number"));
+    }
     let mut hemisphere = None;
     if let Some(c) = s.chars().next().filter(|&c| is_hemisphere(c)) {
         hemisphere = Some(c.to_ascii_uppercase());
@@ -435,6 +441,8 @@ mod tests {
         assert!(reason("inf,1").contains("not a number"));
         assert!(reason("38d59m,76").contains("not a number"));
         assert!(reason("38.41s").contains("two parts"));
+        assert_eq!(reason("NaN,10"), "\"NaN\" is not a number");
+        assert_eq!(reason("10,-nan"), "\"-nan\" is not a number");
         let full = parse_position("95,10").unwrap_err().to_string();
         assert!(full.starts_with("cannot read \"95,10\" as a position: latitude 95"));
         assert!(full.contains("38°59.4'N 76°22.2'W"));

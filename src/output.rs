@@ -23,6 +23,9 @@ use std::path::{Path, PathBuf};
 
 use tempfile::{NamedTempFile, TempDir};
 
+use crate::inputs::{FileId, Inputs};
+use crate::temporaries;
+
 /// An output file that could not be written: which, and why.
 #[derive(Debug, thiserror::Error)]
 #[error("cannot write {}: {source}", path.display())]
@@ -45,9 +48,13 @@ impl OutputError {
 
 /// Files written to temporary names, renamed to their final names together by
 /// [`commit`](Self::commit). Dropping the group without committing deletes the temporary files.
+///
+/// A group made [`protecting`](Self::protecting) the inputs of a command refuses an output
+/// that would replace one of them, and any group refuses two outputs of one name.
 #[derive(Debug, Default)]
 pub struct AtomicFiles {
-    pending: Vec<(Pending, PathBuf)>,
+    pending: Vec<(Pending, PathBuf, Tracked)>,
+    inputs: Inputs,
 }
 
 /// A member of a group waiting to be renamed: a file or a whole directory.
@@ -55,6 +62,23 @@ pub struct AtomicFiles {
 enum Pending {
     File(NamedTempFile),
     Dir(TempDir),
+}
+
+/// A temporary known to [`temporaries`] (removed on a signal) for as long as this lives.
+#[derive(Debug)]
+struct Tracked(PathBuf);
+
+impl Tracked {
+    fn new(path: &Path) -> Self {
+        temporaries::track(path);
+        Self(path.to_path_buf())
+    }
+}
+
+impl Drop for Tracked {
+    fn drop(&mut self) {
+        temporaries::untrack(&self.0);
+    }
 }
 
 /// The directory `path` will live in (`.` for a bare name).
@@ -102,6 +126,54 @@ impl AtomicFiles {
         Self::default()
     }
 
+    /// An empty group whose outputs may not replace any of `inputs` (the files the command
+    /// reads: a chart, a route, a table of pairs).
+    pub fn protecting(inputs: &Inputs) -> Self {
+        Self {
+            pending: Vec::new(),
+            inputs: inputs.clone(),
+        }
+    }
+
+    /// Whether `path` may be written by this group: it is not one of its inputs, nor the name
+    /// of another of its outputs (by identity: `a` and `./a` are one name).
+    fn claim(&self, path: &Path) -> Result<(), OutputError> {
+        let refuse = |why: String| {
+            Err(OutputError::new(
+                path,
+                io::Error::new(io::ErrorKind::AlreadyExists, why),
+            ))
+        };
+        if let Some(input) = self.inputs.find(path) {
+            return refuse(if input == path {
+                "this command reads it; give the output another name".into()
+            } else {
+                format!(
+                    "it is {}, which this command reads; give the output another name",
+                    input.display()
+                )
+            });
+        }
+        let key = OutputName::of(path);
+        if key.is_none() {
+            return Ok(());
+        }
+        match self
+            .pending
+            .iter()
+            .find(|(_, p, _)| OutputName::of(p) == key)
+        {
+            Some((_, other, _)) if other == path => {
+                refuse("another output of this command has that name".into())
+            }
+            Some((_, other, _)) => refuse(format!(
+                "it is {}, another output of this command",
+                other.display()
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// How many files wait in the group to be renamed into place (a device or pipe written to
     /// straight away is not one of them).
     pub fn len(&self) -> usize {
@@ -134,8 +206,11 @@ impl AtomicFiles {
             write(&mut w).map_err(|e| OutputError::new(path, e))?;
             return w.flush().map_err(|e| OutputError::new(path, e));
         }
+        self.claim(path)?;
         let dir = parent_of(path);
         let prefix = temp_prefix(path)?;
+        temporaries::remove_leftovers(dir, &prefix);
+        let prefix = temporaries::with_pid(&prefix);
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
         // Temporary files are private (0600) by default; the finished file gets the mode any
@@ -148,6 +223,7 @@ impl AtomicFiles {
         let tmp = builder
             .tempfile_in(dir)
             .map_err(|e| OutputError::new(path, e))?;
+        let tracked = Tracked::new(tmp.path());
         {
             let mut w = BufWriter::with_capacity(1 << 16, tmp.as_file());
             write(&mut w).map_err(|e| OutputError::new(path, e))?;
@@ -156,7 +232,8 @@ impl AtomicFiles {
         tmp.as_file()
             .sync_all()
             .map_err(|e| OutputError::new(path, e))?;
-        self.pending.push((Pending::File(tmp), path.to_path_buf()));
+        self.pending
+            .push((Pending::File(tmp), path.to_path_buf(), tracked));
         Ok(())
     }
 
@@ -188,7 +265,10 @@ impl AtomicFiles {
     /// or the temporary directory cannot be created (the parent is missing or not writable).
     pub fn stage_dir(&mut self, path: &Path) -> Result<PathBuf, OutputError> {
         free_for_dir(path).map_err(|e| OutputError::new(path, e))?;
+        self.claim(path)?;
         let prefix = temp_prefix(path)?;
+        temporaries::remove_leftovers(parent_of(path), &prefix);
+        let prefix = temporaries::with_pid(&prefix);
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
         // As for files: the finished directory gets the mode any new directory gets.
@@ -201,7 +281,9 @@ impl AtomicFiles {
             .tempdir_in(parent_of(path))
             .map_err(|e| OutputError::new(path, e))?;
         let staged = tmp.path().to_path_buf();
-        self.pending.push((Pending::Dir(tmp), path.to_path_buf()));
+        let tracked = Tracked::new(tmp.path());
+        self.pending
+            .push((Pending::Dir(tmp), path.to_path_buf(), tracked));
         Ok(staged)
     }
 
@@ -213,7 +295,7 @@ impl AtomicFiles {
     /// fails: then the files of the group already renamed are removed (a file they replaced
     /// is gone with them) and the temporary files not yet renamed are deleted.
     pub fn commit(self) -> Result<Vec<PathBuf>, OutputError> {
-        for (pending, path) in &self.pending {
+        for (pending, path, _) in &self.pending {
             let in_the_way = match pending {
                 Pending::File(_) => path.is_dir().then(|| {
                     io::Error::new(io::ErrorKind::IsADirectory, "a directory has that name")
@@ -225,7 +307,7 @@ impl AtomicFiles {
             }
         }
         let mut done: Vec<(PathBuf, bool)> = Vec::with_capacity(self.pending.len());
-        for (pending, path) in self.pending {
+        for (pending, path, _tracked) in self.pending {
             let is_dir = matches!(pending, Pending::Dir(_));
             if let Err(e) = persist(pending, &path) {
                 for (renamed, was_dir) in &done {
@@ -241,6 +323,26 @@ impl AtomicFiles {
             done.push((path, is_dir));
         }
         Ok(done.into_iter().map(|(p, _)| p).collect())
+    }
+}
+
+/// The name an output will have, by identity: the file's own when it exists, else its
+/// directory's and its file name (`None` when neither can be known).
+#[derive(Debug, PartialEq, Eq)]
+enum OutputName {
+    File(FileId),
+    InDir(FileId, std::ffi::OsString),
+}
+
+impl OutputName {
+    fn of(path: &Path) -> Option<Self> {
+        if let Some(id) = FileId::of(path) {
+            return Some(Self::File(id));
+        }
+        Some(Self::InDir(
+            FileId::of(parent_of(path))?,
+            path.file_name()?.to_os_string(),
+        ))
     }
 }
 
@@ -274,6 +376,58 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_output_may_not_replace_an_input_or_another_output() {
+        let dir = tempfile::tempdir().unwrap();
+        let chart = dir.path().join("US5XX01M.000");
+        std::fs::write(&chart, b"chart").unwrap();
+        let link = dir.path().join("link.000");
+        #[cfg(unix)]
+        std::os::unix::fs::symlink(&chart, &link).unwrap();
+        let mut files = AtomicFiles::protecting(&Inputs::of([dir.path()]));
+        for name in [&chart, &link, &dir.path().join(".").join("US5XX01M.000")] {
+            let e = files.write(name, |w| w.write_all(b"{}")).unwrap_err();
+            let e = e.to_string();
+            assert!(
+                e.starts_with(&format!("cannot write {}: ", name.display()))
+                    && e.ends_with("reads; give the output another name")
+                    || e.ends_with("reads it; give the output another name"),
+                "{e}"
+            );
+        }
+        let out = dir.path().join("route.geojson");
+        files.write(&out, |w| w.write_all(b"{}")).unwrap();
+        let again = dir.path().join(".").join("route.geojson");
+        let e = files.write(&again, |w| w.write_all(b"<gpx/>")).unwrap_err();
+        assert!(e
+            .to_string()
+            .ends_with(": another output of this command has that name"));
+        #[cfg(unix)]
+        {
+            let alias = tempfile::tempdir().unwrap();
+            let alias = alias.path().join("alias");
+            std::os::unix::fs::symlink(dir.path(), &alias).unwrap();
+            let other = alias.join("route.geojson");
+            let e = files.write(&other, |w| w.write_all(b"<gpx/>")).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!(
+                    "cannot write {}: it is {}, another output of this command",
+                    other.display(),
+                    out.display()
+                )
+            );
+        }
+        // Devices are streams, not names: two outputs may both go to /dev/null.
+        if Path::new("/dev/null").exists() {
+            files.write(Path::new("/dev/null"), |_| Ok(())).unwrap();
+            files.write(Path::new("/dev/null"), |_| Ok(())).unwrap();
+        }
+        assert_eq!(files.commit().unwrap(), vec![out.clone()]);
+        assert_eq!(std::fs::read(&chart).unwrap(), b"chart");
+        assert_eq!(std::fs::read(&out).unwrap(), b"{}");
+    }
 
     fn names(dir: &Path) -> Vec<String> {
         let mut v: Vec<String> = std::fs::read_dir(dir)

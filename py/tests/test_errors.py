@@ -140,6 +140,10 @@ def test_option_errors(chart: encroute.Chart, grid: encroute.Grid, vessel: encro
         grid.plan(START, START, algorithm="bfs")
     with pytest.raises(encroute.OptionError, match="snap"):
         grid.plan(START, START, snap=-1.0)
+    with pytest.raises(encroute.OptionError) as same:
+        grid.plan(START, START)
+    assert str(same.value) == cli_error("route", MD, "--from", f"{START[0]},{START[1]}", "--to",
+                                        f"{START[0]},{START[1]}", "--draft", "2", "--cell", "200", "-q")
     with pytest.raises(encroute.OptionError, match="unknown object class"):
         chart.features(class_="NOTACLASS")
     with pytest.raises(encroute.OptionError, match="draft"):
@@ -155,7 +159,7 @@ def test_option_errors(chart: encroute.Chart, grid: encroute.Grid, vessel: encro
 
 
 def test_export_errors(grid: encroute.Grid, tmp_path: Path) -> None:
-    route = grid.plan(START, START)
+    route = grid.plan(START, GOAL)
     with pytest.raises(encroute.ExportError, match="cannot write"):
         route.to_png(tmp_path / "no" / "such" / "dir.png")
     with pytest.raises(OSError):

@@ -192,18 +192,26 @@ fn json_row(line: u64, number: u64, map: &Map<String, Value>) -> PairRow {
 }
 
 /// The rows of a CSV table with a header.
+///
+/// Each line is one record: a quoted field may hold commas and doubled quotes but never a line
+/// break, so an unclosed quote spoils its own line only (a general CSV reader reads on to the
+/// next closing quote and merges the rows between into one). A row whose number of fields
+/// differs from the header's is refused with both counts, never planned with its fields
+/// shifted.
 fn csv_table(bytes: &[u8], source: &str) -> Result<Pairs, PairsError> {
-    let mut reader = csv::ReaderBuilder::new()
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(bytes);
     let header_problem = |problem: String| PairsError::Header {
         source: source.to_string(),
         problem,
     };
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| header_problem(format!("the header cannot be read ({e})")))?
+    let mut lines = csv_lines(bytes);
+    let Some((header_line, header)) = lines.next() else {
+        return Err(header_problem(format!(
+            "the file is empty ({COLUMNS_HINT})"
+        )));
+    };
+    let header: Vec<String> = header
+        .and_then(csv_fields)
+        .map_err(|e| header_problem(format!("line {header_line}, the header: {e}")))?
         .iter()
         .map(|h| h.to_ascii_lowercase())
         .collect();
@@ -214,63 +222,117 @@ fn csv_table(bytes: &[u8], source: &str) -> Result<Pairs, PairsError> {
         .collect();
     if !missing.is_empty() {
         return Err(header_problem(format!(
-            "the table has no column {} (its first line must name the columns: id,from_lat,from_lon,to_lat,to_lon and optionally draft,ukc,clearance)",
+            "the table has no column {} ({COLUMNS_HINT})",
             missing.join(", ")
         )));
     }
     let mut pairs = Pairs::default();
     note_unused(header.iter().map(String::as_str), &mut pairs.unused);
     let id_col = column("id");
-    for (i, record) in reader.records().enumerate() {
+    for (i, (line, text)) in lines.enumerate() {
         let number = i as u64 + 1;
-        let row = match record {
-            Ok(r) => {
-                let line = r
-                    .position()
-                    .map_or(number + 1, |p| line_at(bytes, p.byte()));
-                let cell = |name: &str| column(name).and_then(|c| r.get(c)).unwrap_or("");
-                let id = match id_col {
-                    Some(c) => Value::from(r.get(c).unwrap_or("")),
-                    None => Value::from(number),
-                };
-                let field = |name: &str| -> Result<Option<f64>, String> {
-                    match cell(name) {
-                        "" => Ok(None),
-                        text => text
-                            .parse::<f64>()
-                            .map(Some)
-                            .map_err(|_| format!("{name} \"{text}\" is not a number")),
-                    }
-                };
-                PairRow {
-                    line,
-                    id,
-                    pair: pair_from(field),
-                }
-            }
-            Err(e) => {
-                let line = e
-                    .position()
-                    .map_or(number + 1, |p| line_at(bytes, p.byte()));
-                bad_row(line, number, format!("the row cannot be read ({e})"))
+        let fields = match text.and_then(csv_fields) {
+            Ok(fields) => fields,
+            Err(why) => {
+                pairs.rows.push(bad_row(line, number, why));
+                continue;
             }
         };
-        pairs.rows.push(row);
+        let id = match id_col {
+            Some(c) => Value::from(fields.get(c).map_or("", String::as_str)),
+            None => Value::from(number),
+        };
+        let pair = if fields.len() == header.len() {
+            let cell = |name: &str| column(name).map_or("", |c| fields[c].as_str());
+            pair_from(|name: &str| match cell(name) {
+                "" => Ok(None),
+                text => text
+                    .parse::<f64>()
+                    .map(Some)
+                    .map_err(|_| format!("{name} \"{text}\" is not a number")),
+            })
+        } else {
+            Err(format!(
+                "the row has {} fields but the header names {} columns",
+                fields.len(),
+                header.len()
+            ))
+        };
+        pairs.rows.push(PairRow { line, id, pair });
     }
     Ok(pairs)
 }
 
-/// The line (1 = the first) of the first character at or after byte `offset` of `bytes` that
-/// is not blank: the csv reader starts a record where the last one ended, before any blank
-/// lines it skips, and its own line count does not count them.
-fn line_at(bytes: &[u8], offset: u64) -> u64 {
-    let start = usize::try_from(offset).map_or(bytes.len(), |o| o.min(bytes.len()));
-    let blank = bytes[start..]
-        .iter()
-        .take_while(|b| b.is_ascii_whitespace())
-        .count();
-    let end = (start + blank).min(bytes.len());
-    bytes[..end].iter().filter(|&&b| b == b'\n').count() as u64 + 1
+/// What the first line of a CSV table must say.
+const COLUMNS_HINT: &str = "its first line must name the columns: id,from_lat,from_lon,to_lat,to_lon and optionally draft,ukc,clearance";
+
+/// The lines of a CSV table that are not blank, with their line numbers (1 = the first) and
+/// their text without the line ending, or why a line is not text.
+fn csv_lines(bytes: &[u8]) -> impl Iterator<Item = (u64, Result<&str, String>)> {
+    bytes
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .filter(|(_, line)| !line.iter().all(u8::is_ascii_whitespace))
+        .map(|(i, line)| {
+            let line = line.strip_suffix(b"\r").unwrap_or(line);
+            let text = std::str::from_utf8(line)
+                .map_err(|e| format!("the line is not UTF-8 text (byte {})", e.valid_up_to() + 1));
+            (i as u64 + 1, text)
+        })
+}
+
+/// The fields of one CSV line, trimmed of blanks: separated by commas, a field in double
+/// quotes may hold commas and doubled quotes (`""` for one).
+///
+/// # Errors
+/// A quote not closed on the line, or text after a closing quote, naming the field (1 = the
+/// first).
+fn csv_fields(line: &str) -> Result<Vec<String>, String> {
+    let mut fields = Vec::new();
+    let mut rest = line;
+    loop {
+        let field = rest.trim_start();
+        let (text, after) = match field.strip_prefix('"') {
+            Some(quoted) => quoted_field(quoted, fields.len() + 1)?,
+            None => match field.split_once(',') {
+                Some((text, after)) => (text.trim_end().to_string(), Some(after)),
+                None => (field.trim_end().to_string(), None),
+            },
+        };
+        fields.push(text);
+        match after {
+            Some(after) => rest = after,
+            None => return Ok(fields),
+        }
+    }
+}
+
+/// A quoted field whose opening quote is already read (`s` starts after it): its text and the
+/// rest of the line after its separating comma (`None` at the end of the line).
+fn quoted_field(s: &str, number: usize) -> Result<(String, Option<&str>), String> {
+    let mut text = String::new();
+    let mut chars = s.char_indices();
+    while let Some((i, c)) = chars.next() {
+        if c != '"' {
+            text.push(c);
+            continue;
+        }
+        let after = &s[i + 1..];
+        if after.starts_with('"') {
+            text.push('"');
+            chars.next();
+            continue;
+        }
+        let after = after.trim_start();
+        return match after.strip_prefix(',') {
+            Some(rest) => Ok((text, Some(rest))),
+            None if after.is_empty() => Ok((text, None)),
+            None => Err(format!("field {number} has text after its closing quote")),
+        };
+    }
+    Err(format!(
+        "the quote that opens field {number} is not closed on its line"
+    ))
 }
 
 /// A row that cannot be used, with its number as its id.
@@ -360,10 +422,10 @@ mod tests {
             "id,from_lat,from_lon,to_lat,to_lon,draft,port\n\
              a,38.99,-76.37,38.41,-76.349,,Annapolis\n\
              \n\
-             b, 38.9 ,-76.4,95,-76.3,2\n\
-             c,38.9,-76.4,38.5,-76.3,-1\n\
-             d,38.9,x,38.5,-76.3\n\
-             e,38.9,-76.4\n",
+             b, 38.9 ,-76.4,95,-76.3,2,\n\
+             c,38.9,-76.4,38.5,-76.3,-1,\n\
+             d,38.9,x,38.5,-76.3,,\n\
+             e,38.9,-76.4,,,,\n",
         );
         assert_eq!(p.unused, vec!["port".to_string()]);
         assert_eq!(p.rows.len(), 5);
@@ -385,6 +447,57 @@ mod tests {
         assert_eq!(p.rows[3].pair, Err("from_lon \"x\" is not a number".into()));
         assert_eq!(p.rows[4].pair, Err("to_lat is missing".into()));
         assert_eq!(p.rows[4].id, Value::from("e"));
+    }
+
+    #[test]
+    fn a_malformed_csv_row_spoils_its_own_line_only() {
+        let p = parse(
+            "id,from_lat,from_lon,to_lat,to_lon\r\n\
+             a,38.99,-76.37,38.41,-76.349\r\n\
+             \"b,38.99,-76.37,38.41,-76.349\n\
+             c,38.99,-76.37,38.41,-76.349\n\
+             d,38.99,-76.37,38.41,-76.349,extra\n\
+             e,38.99,-76.37\n\
+             \"f, \"\"the\"\" pier\" , 38.99,-76.37,38.41,-76.349\n\
+             \"g\"x,38.99,-76.37,38.41,-76.349\n\
+             h,38.99,-76.37,38.41,-76.349\n",
+        );
+        let ids: Vec<&str> = p.rows.iter().filter_map(|r| r.id.as_str()).collect();
+        assert_eq!(p.rows.len(), 8, "{ids:?}");
+        let lines: Vec<u64> = p.rows.iter().map(|r| r.line).collect();
+        assert_eq!(lines, [2, 3, 4, 5, 6, 7, 8, 9]);
+        assert!(p.rows[0].pair.is_ok());
+        assert_eq!(
+            p.rows[1].pair,
+            Err("the quote that opens field 1 is not closed on its line".into())
+        );
+        assert_eq!(p.rows[2].id, Value::from("c"));
+        assert!(p.rows[2].pair.is_ok());
+        assert_eq!(p.rows[3].id, Value::from("d"));
+        assert_eq!(
+            p.rows[3].pair,
+            Err("the row has 6 fields but the header names 5 columns".into())
+        );
+        assert_eq!(
+            p.rows[4].pair,
+            Err("the row has 3 fields but the header names 5 columns".into())
+        );
+        assert_eq!(p.rows[5].id, Value::from("f, \"the\" pier"));
+        assert!(p.rows[5].pair.is_ok());
+        assert_eq!(
+            p.rows[6].pair,
+            Err("field 1 has text after its closing quote".into())
+        );
+        assert!(p.rows[7].pair.is_ok());
+        let e = parse_pairs(b"\n\n", "p.csv").unwrap_err().to_string();
+        assert!(e.starts_with("p.csv: the file is empty"), "{e}");
+        let e = parse_pairs(b"\"id,from_lat\n", "p.csv")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "p.csv: line 1, the header: the quote that opens field 1 is not closed on its line"
+        );
     }
 
     #[test]

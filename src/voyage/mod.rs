@@ -282,6 +282,7 @@ impl PortfolioEnvironment {
         let start = Instant::now();
         let span = BBox::of_points([from, to]).unwrap_or(BBox::around(from));
         let at = |e: Error| Box::new((e, span));
+        encroute_planner::check_ends(from, to).map_err(|e| at(Error::from(e)))?;
         let extent = self.covered(Endpoint::Start, from).map_err(at)?;
         self.covered(Endpoint::Goal, to).map_err(at)?;
         let req = Request {

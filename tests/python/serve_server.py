@@ -28,7 +28,13 @@ def plan_binary() -> str:
 class Server:
     """A running `plan serve CHART --port 0`; `url` is the address it printed."""
 
-    def __init__(self, *charts: Path, extra: tuple[str, ...] = (), env: dict | None = None):
+    def __init__(self, *charts: Path, extra: tuple[str, ...] = (), env: dict | None = None,
+                 max_files: int | None = None):
+        """`max_files` limits the server's file descriptors (`ulimit -n`)."""
+        def limit():
+            if max_files is not None:
+                import resource
+                resource.setrlimit(resource.RLIMIT_NOFILE, (max_files, max_files))
         self.proc = subprocess.Popen(
             [plan_binary(), "serve", *map(str, charts or (CELL,)), "--port", "0", *extra],
             cwd=ROOT,
@@ -36,6 +42,7 @@ class Server:
             stderr=subprocess.PIPE,
             text=True,
             env={**os.environ, **(env or {})},
+            preexec_fn=limit if max_files is not None else None,
         )
         line = self.proc.stdout.readline().strip()
         if not line.startswith("http://"):
@@ -43,10 +50,12 @@ class Server:
             raise RuntimeError(f"plan serve did not start: {line!r} {self.proc.stderr.read()}")
         self.url = line
 
-    def request(self, method: str, path: str, body=None, raw: bytes | None = None):
-        """(status, headers, body bytes)."""
+    def request(self, method: str, path: str, body=None, raw: bytes | None = None,
+                headers: dict | None = None):
+        """(status, headers, body bytes); `headers` are sent besides (or instead of) urllib's."""
         data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
-        req = urllib.request.Request(self.url.rstrip("/") + path, data=data, method=method)
+        req = urllib.request.Request(self.url.rstrip("/") + path, data=data, method=method,
+                                     headers=headers or {})
         if data is not None:
             req.add_header("Content-Type", "application/json")
         try:

@@ -17,6 +17,7 @@ import socket
 import struct
 import subprocess
 import time
+import urllib.parse
 
 import gpxpy
 from mcap.reader import make_reader
@@ -130,7 +131,7 @@ def test_downloads_are_the_bytes_plan_route_writes(server, tmp_path):
     for fmt in files:
         status, headers, data = server.request("POST", f"/api/export/{fmt}", body())
         assert status == 200, data[:300]
-        assert headers["content-disposition"] == f'attachment; filename="route.{fmt}"'
+        assert headers["content-disposition"] == f'attachment; filename="route.{fmt}"; filename*=UTF-8\'\'route.{fmt}'
         written = (tmp_path / f"route.{fmt}").read_bytes()
         if fmt == "geojson":
             assert without_timing(json.loads(data)) == without_timing(json.loads(written))
@@ -225,6 +226,7 @@ BAD = [
     ("POST", "/api/plan", json.dumps({**body(), "algorithm": "bfs"}).encode(), 400, "give one of dijkstra, astar"),
     ("POST", "/api/plan", json.dumps(body(frm="north")).encode(), 400, "from:"),
     ("POST", "/api/plan", json.dumps(body(frm=[95, 0])).encode(), 400, "latitude 95 is not between"),
+    ("POST", "/api/plan", json.dumps(body(to=FROM)).encode(), 400, "the goal is the start itself"),
     ("POST", "/api/grid", json.dumps({"draft": 2, "cell_m": 1}).encode(), 422, "would need about"),
     ("POST", "/api/grid", json.dumps({"draft": 2, "cell_m": 50, "cell_deg": 0.01}).encode(), 400, "not both"),
     ("POST", "/api/export/kml", json.dumps(body()).encode(), 400, "'kml' is not a route format"),
@@ -285,7 +287,7 @@ def test_a_client_that_goes_away_leaves_no_work_running(server):
     for _ in range(6):
         s = socket.create_connection((host, int(port)))
         s.sendall(
-            b"POST /api/plan HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            f"POST /api/plan HTTP/1.1\r\nHost: {host}:{port}\r\nContent-Type: application/json\r\n".encode()
             + f"Content-Length: {len(request)}\r\n\r\n".encode() + request
         )
         s.close()
@@ -350,3 +352,41 @@ def test_a_portfolio_route_follows_the_charts_as_plan_route_does(tmp_path):
     assert api["portfolio"]["cells_used"] == cli["portfolio"]["cells_used"] <= 3
     assert [w["cell_m"] for w in api["portfolio"]["windows"]] == [w["cell_m"] for w in cli["portfolio"]["windows"]]
     assert gpx_status == 200 and gpx == (tmp_path / "route.gpx").read_bytes()
+
+
+def test_a_download_of_any_name_is_served_under_that_name(server):
+    """Names with non-ASCII letters, U+2028 or a dash once made the header invalid (500)."""
+    name = "Hafen Kiel–Ærø\u2028Süd"
+    status, headers, data = server.request("POST", "/api/export/gpx", {**body(), "file": name})
+    assert status == 200, data[:300]
+    disposition = headers["content-disposition"]
+    assert disposition.startswith('attachment; filename="Hafen Kiel__r__S_d.gpx"; ')
+    encoded = disposition.split("filename*=UTF-8''", 1)[1]
+    assert urllib.parse.unquote(encoded, encoding="utf-8") == name + ".gpx"
+    status, _, data = server.request("POST", "/api/export/gpx", {**body(), "file": "a\r\nSet-Cookie: x"})
+    assert status == 400 and "control characters" in json.loads(data)["error"]
+
+
+def test_requests_for_another_host_name_are_refused(server):
+    """DNS rebinding: a page whose name points at 127.0.0.1 sends its own name as Host."""
+    port = server.url.rstrip("/").rsplit(":", 1)[1]
+    status, _, data = server.request("GET", "/api/info", headers={"Host": f"evil.example:{port}"})
+    assert status == 403
+    assert json.loads(data)["error"] == (
+        "this server answers requests for localhost or its IP address, not for 'evil.example' "
+        "(start it with --allow-host evil.example to answer those)")
+    for host in (f"localhost:{port}", f"127.0.0.1:{port}"):
+        status, _, _ = server.request("GET", "/api/info", headers={"Host": host})
+        assert status == 200, host
+
+
+def test_a_page_of_another_origin_may_not_plan(server):
+    own = server.url.rstrip("/")
+    status, _, data = server.request("POST", "/api/plan", body(), headers={"Origin": "http://evil.example"})
+    assert status == 403
+    assert "a page of another origin (http://evil.example) may not ask this server to POST" in json.loads(data)["error"]
+    status, _, _ = server.request("POST", "/api/plan", body(), headers={"Origin": own})
+    assert status == 200
+    # Reading is not refused: a foreign page cannot read the answer without CORS headers.
+    status, _, _ = server.request("GET", "/api/info", headers={"Origin": "http://evil.example"})
+    assert status == 200

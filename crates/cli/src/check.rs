@@ -115,8 +115,7 @@ pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
         let _spinner = ctx.spinner("checking the route against the charts");
         check(&[&opened.chart], &route, &options).map_err(|e| Failure::msg(e.fault().into(), e))?
     };
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         writeln!(out, "{}", check_json(&report)).or_exit(Exit::Output)?;
     } else {

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 use clap::Args;
 use encroute::facade::DEFAULT_CELL_M;
 use encroute::grid::{GridSpec, VesselProfile};
+use encroute::inputs::Inputs;
 use encroute::s57::{self, Chart, OpenOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -94,6 +95,12 @@ pub struct Opened {
 }
 
 impl ChartArgs {
+    /// The files these charts are read from (cells with their updates, catalogues, the
+    /// directories holding them), which no output of the command may replace.
+    pub fn inputs(&self) -> Inputs {
+        Inputs::of(&self.charts)
+    }
+
     /// Opens every chart given, as one [`Chart`], with a spinner while decoding.
     ///
     /// # Errors

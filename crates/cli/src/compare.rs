@@ -87,8 +87,7 @@ pub fn run(args: &CompareArgs, ctx: &Context) -> Result<(), Failure> {
         env.compare_with(from, to, args.snap)
             .map_err(|e| plan_failure(&env, e))?
     };
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         let doc = json!({
             "from": { "lat": from.lat, "lon": from.lon },

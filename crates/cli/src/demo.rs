@@ -10,6 +10,7 @@ use clap::Args;
 use encroute::export::RouteMeta;
 use encroute::facade::{find_demo_chart, DEMO_CHART};
 use encroute::grid::{CellSize, GridSpec, VesselProfile};
+use encroute::inputs::Inputs;
 use encroute::output::AtomicFiles;
 use encroute::planner::{Algorithm, Position};
 use encroute::s57::LonLat;
@@ -168,7 +169,7 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
             { "grid": grid_json(&env), "rows": rows_json(&env, &table_m)? },
         ],
     });
-    let mut files = AtomicFiles::new();
+    let mut files = AtomicFiles::protecting(&Inputs::of([&path]));
     Outputs {
         geojson: Some(geojson),
         gpx: Some(gpx),
@@ -186,8 +187,7 @@ pub fn run(args: &DemoArgs, ctx: &Context) -> Result<(), Failure> {
         .or_exit(Exit::Output)?;
     let written = files.commit().or_exit(Exit::Output)?;
 
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         let mut doc = tables;
         doc["files"] = written.iter().map(|p| p.display().to_string()).collect();

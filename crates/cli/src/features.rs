@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use encroute::export::features_geojson::write_feature_collection;
-use encroute::output::write_atomic;
+use encroute::output::AtomicFiles;
 use encroute::s57::{Chart, Feature, ObjectClass};
 
 use crate::common::{millis, ChartArgs, Context};
@@ -91,19 +91,20 @@ pub fn run(args: &FeaturesArgs, ctx: &Context) -> Result<(), Failure> {
     let written = match &args.output {
         Some(path) => {
             let mut n = 0;
-            write_atomic(path, |w| {
-                n = write(w, chart, only.as_ref())?;
-                Ok(())
-            })
-            .or_exit(Exit::Output)?;
+            let mut files = AtomicFiles::protecting(&args.charts.inputs());
+            files
+                .write(path, |w| {
+                    n = write(w, chart, only.as_ref())?;
+                    Ok(())
+                })
+                .and_then(|()| files.commit())
+                .or_exit(Exit::Output)?;
             n
         }
         None => {
-            let stdout = std::io::stdout();
-            let mut out = std::io::BufWriter::with_capacity(1 << 18, stdout.lock());
+            let mut out = std::io::BufWriter::with_capacity(1 << 18, crate::stdout::stdout());
             let n = write(&mut out, chart, only.as_ref())
                 .and_then(|n| out.flush().map(|()| n))
-                .map_err(|e| anyhow::Error::new(e).context("cannot write to standard output"))
                 .or_exit(Exit::Output)?;
             n
         }

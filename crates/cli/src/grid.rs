@@ -108,7 +108,9 @@ pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
     let risky = risky_count(&grid);
     let cells = grid.len().max(1) as f64;
 
-    let mut files = AtomicFiles::new();
+    let mut inputs = args.charts.inputs();
+    args.zones.add_inputs(&mut inputs);
+    let mut files = AtomicFiles::protecting(&inputs);
     if let Some(path) = &args.png {
         let scale = args.png_scale.unwrap_or_else(|| auto_scale(&grid, 1000));
         files
@@ -128,8 +130,7 @@ pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
     }
     let written = files.commit().or_exit(Exit::Output)?;
 
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         let mut doc = json!({
             "width": grid.width(),

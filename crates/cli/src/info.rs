@@ -152,8 +152,7 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<(), Failure> {
         Some(draft) => Some(unmatched(args, draft, chart, ctx)?),
         None => None,
     };
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut out = std::io::BufWriter::new(crate::stdout::stdout());
     if args.json {
         let mut doc = json!({
             "cells": chart.cells.iter().zip(&per_cell).map(|(c, k)| cell_json(c, k)).collect::<Vec<_>>(),

@@ -39,6 +39,7 @@ mod route;
 mod rules;
 mod search_args;
 mod serve;
+mod stdout;
 mod voyage;
 mod zone_args;
 
@@ -103,6 +104,9 @@ enum Command {
 /// [`check::EXIT_NOT_CLEAN`] for a route check that found a danger).
 fn run(cli: &Cli) -> Result<u8, Failure> {
     let ctx = Context::new(cli.quiet);
+    if !matches!(cli.command, Some(Command::Serve(_))) {
+        remove_temporaries_on_signals();
+    }
     match &cli.command {
         None => demo::run(&demo::DemoArgs::defaults(), &ctx),
         Some(Command::Info(args)) => info::run(args, &ctx),
@@ -142,6 +146,18 @@ fn main() -> ExitCode {
             ExitCode::from(f.exit as u8)
         }
     }
+}
+
+/// On SIGINT, SIGTERM or SIGHUP, removes the temporary files and directories of the outputs
+/// being written ([`encroute::temporaries`]) and ends with exit code 130, as an interrupted
+/// command does; without it an interrupted run left them beside its outputs (up to the size of
+/// a whole chart's GeoJSON). `plan serve` ends on its own signals.
+fn remove_temporaries_on_signals() {
+    // Only fails when a handler is set already; then that one governs.
+    let _ = ctrlc::set_handler(|| {
+        encroute::temporaries::remove_all();
+        std::process::exit(130);
+    });
 }
 
 #[cfg(test)]

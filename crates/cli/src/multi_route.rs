@@ -247,7 +247,7 @@ fn write_all(
     ctx: &Context,
 ) -> Result<Vec<Vec<PathBuf>>, Failure> {
     let outputs = Outputs::of(args);
-    let mut files = AtomicFiles::new();
+    let mut files = AtomicFiles::protecting(&args.inputs());
     let mut ends = Vec::with_capacity(planned.len());
     for (i, p) in planned.iter().enumerate() {
         outputs
@@ -289,8 +289,7 @@ pub fn print(
     zones: &str,
     field: Option<&FieldStats>,
 ) -> Result<(), Failure> {
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         let routes: Vec<&Value> = routes.iter().map(|r| &r.json).collect();
         let doc = json!({ "field": field.map(FieldStats::json), "routes": routes });

@@ -8,6 +8,7 @@ use encroute::export::formats::{self, RouteFormat};
 use encroute::export::ros2::{add_bag, Ros2Bag, Ros2Options};
 use encroute::export::RouteMeta;
 use encroute::facade::Environment;
+use encroute::inputs::Inputs;
 use encroute::output::AtomicFiles;
 use encroute::planner::Route;
 
@@ -62,15 +63,17 @@ impl Outputs {
         }
     }
 
-    /// Writes every file asked for, then renames them into place together.
+    /// Writes every file asked for, none onto one of `inputs`, then renames them into place
+    /// together.
     pub fn write(
         &self,
+        inputs: &Inputs,
         env: &Environment,
         route: &Route,
         meta: &RouteMeta,
         ctx: &Context,
     ) -> Result<Vec<PathBuf>, Failure> {
-        let mut files = AtomicFiles::new();
+        let mut files = AtomicFiles::protecting(inputs);
         self.add_to(&mut files, env, route, meta, ctx)?;
         files.commit().or_exit(Exit::Output)
     }

@@ -31,8 +31,7 @@ pub fn run(
             other => Failure::msg(Exit::Chart, other),
         })?
     };
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut out = std::io::BufWriter::new(crate::stdout::stdout());
     if json_out {
         writeln!(out, "{}", document(&portfolio)).or_exit(Exit::Output)?;
     } else {

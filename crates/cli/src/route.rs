@@ -104,6 +104,15 @@ pub struct RouteArgs {
     pub check: bool,
 }
 
+impl RouteArgs {
+    /// The files the command reads (charts and zones), which no output may replace.
+    pub fn inputs(&self) -> encroute::inputs::Inputs {
+        let mut inputs = self.charts.inputs();
+        self.zones.add_inputs(&mut inputs);
+        inputs
+    }
+}
+
 /// Where the route of `plan compare` begins and ends.
 #[derive(Debug, Clone, Args)]
 pub struct EndpointArgs {
@@ -304,8 +313,7 @@ pub fn refuse_unclean(
     let Some(c) = check.filter(|c| args.check && !c.obeys_rules()) else {
         return Ok(());
     };
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         writeln!(out, "{}", json!({ "check": check_json(c) })).or_exit(Exit::Output)?;
     } else if !ctx.quiet {
@@ -386,10 +394,9 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
             .unwrap_or_else(|| encroute::export::route_name(from, to)),
     )
     .with_report(report.clone());
-    let written = Outputs::of(args).write(&env, &route, &meta, ctx)?;
+    let written = Outputs::of(args).write(&args.inputs(), &env, &route, &meta, ctx)?;
 
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         let doc = route_doc(args, &env, &report, check.as_ref(), &written);
         writeln!(out, "{doc}").or_exit(Exit::Output)?;

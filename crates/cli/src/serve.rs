@@ -39,20 +39,46 @@ pub struct ServeArgs {
     /// Open the page in the default web browser once the server is up.
     #[arg(long)]
     pub open: bool,
-    /// The most memory one grid may need while it is built, MiB; a larger grid is refused
-    /// with its estimate.
-    #[arg(long, value_name = "MIB", default_value_t = 1024)]
+    /// The most memory one grid may need while it is built, MiB (16 to 1048576); a larger
+    /// grid is refused with its estimate.
+    #[arg(long, value_name = "MIB", default_value_t = 1024,
+          value_parser = clap::value_parser!(u64).range(16..=1 << 20))]
     pub grid_memory: u64,
-    /// Grids kept in memory (one per vessel and cell size).
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    pub grids: usize,
+    /// Also answer requests for this host name (repeatable): by default only requests for
+    /// localhost or an IP address are, so that a page of another site cannot reach the server
+    /// by pointing its own name at this machine (DNS rebinding).
+    #[arg(long, value_name = "NAME")]
+    pub allow_host: Vec<String>,
+    /// Also let pages of this origin (`https://ops.example:8443`, repeatable) plan and export:
+    /// by default a request that changes anything from a page of another origin is refused.
+    #[arg(long, value_name = "ORIGIN")]
+    pub allow_origin: Vec<String>,
+    /// Close a connection that takes longer than this to send a request's head, or waits
+    /// longer than this between requests, seconds (1 to 3600).
+    #[arg(long, value_name = "SECS", default_value_t = 10,
+          value_parser = clap::value_parser!(u64).range(1..=3600))]
+    pub idle_timeout: u64,
+    /// Connections open at once (1 to 65535); one more is closed as soon as it is taken.
+    #[arg(long, value_name = "N", default_value_t = 512,
+          value_parser = clap::value_parser!(u16).range(1..))]
+    pub connections: u16,
+    /// Grids kept in memory (one per vessel and cell size), 1 to 256.
+    #[arg(long, value_name = "N", default_value_t = 4,
+          value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub grids: u16,
 }
 
 /// Runs `plan serve` until Ctrl-C.
 pub fn run(args: &ServeArgs, ctx: &Context) -> Result<(), Failure> {
     let mut config = ServeConfig::new(args.charts.charts.clone());
     config.grid_memory_limit = args.grid_memory.saturating_mul(1 << 20);
-    config.grids_cached = args.grids;
+    config.grids_cached = usize::from(args.grids);
+    config.idle_timeout = std::time::Duration::from_secs(args.idle_timeout);
+    config.max_connections = usize::from(args.connections);
+    config.allowed = encroute_serve::Allowed {
+        hosts: args.allow_host.clone(),
+        origins: args.allow_origin.clone(),
+    };
     let addr = SocketAddr::new(args.host, args.port);
     let open = args.open;
     let quiet = ctx.quiet;

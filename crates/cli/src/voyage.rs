@@ -93,11 +93,10 @@ pub fn run(args: &RouteArgs, ctx: &Context) -> Result<(), Failure> {
             .unwrap_or_else(|| encroute::export::route_name(from, to)),
     )
     .with_report(report.clone());
-    let mut files = AtomicFiles::new();
+    let mut files = AtomicFiles::protecting(&args.inputs());
     add_to(&mut files, &Outputs::of(args), &env, &route, &meta, ctx)?;
     let written = files.commit().or_exit(Exit::Output)?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = crate::stdout::stdout();
     if args.json {
         let doc = route_doc(args, &env, &route, &report, check.as_ref(), &written);
         writeln!(out, "{doc}").or_exit(Exit::Output)?;
@@ -156,7 +155,7 @@ fn write_several(
     ctx: &Context,
 ) -> Result<Vec<Vec<PathBuf>>, Failure> {
     let outputs = Outputs::of(args);
-    let mut files = AtomicFiles::new();
+    let mut files = AtomicFiles::protecting(&args.inputs());
     let mut ends = Vec::with_capacity(planned.len());
     for (i, (route, p)) in planned.iter().enumerate() {
         let numbered = outputs.numbered(i + 1);

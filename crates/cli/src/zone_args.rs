@@ -26,6 +26,13 @@ pub struct ZoneArgs {
 }
 
 impl ZoneArgs {
+    /// Adds the zone files to `inputs` (no output may replace them).
+    pub fn add_inputs(&self, inputs: &mut encroute::inputs::Inputs) {
+        for path in self.avoid_area.iter().chain(&self.within) {
+            inputs.add(path);
+        }
+    }
+
     /// `vessel` with the zones of every file added.
     ///
     /// # Errors

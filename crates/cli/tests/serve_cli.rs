@@ -52,13 +52,21 @@ fn the_server_prints_its_address_and_answers() {
         s.read_to_string(&mut answer).unwrap();
         answer
     };
-    let info = ask("GET /api/info HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    let get = |path: &str, host: &str| {
+        ask(&format!(
+            "GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n"
+        ))
+    };
+    let info = get("/api/info", &addr);
     assert!(info.starts_with("HTTP/1.1 200"), "{info}");
     assert!(info.contains("\"name\":\"US4MD81M\""), "{info}");
-    let page = ask("GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    let page = get("/", "localhost");
     assert!(page.contains("/assets/leaflet/leaflet.js"), "{page}");
-    let missing = ask("GET /assets/none.js HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    let missing = get("/assets/none.js", &addr);
     assert!(missing.starts_with("HTTP/1.1 404"), "{missing}");
+    // A name other than localhost or an address: a page rebinding its name to this machine.
+    let foreign = get("/api/info", "x");
+    assert!(foreign.starts_with("HTTP/1.1 403"), "{foreign}");
     child.kill().unwrap();
     child.wait().unwrap();
 }

@@ -199,6 +199,11 @@ pub enum OptionKind {
         /// The distance given.
         metres: f64,
     },
+    /// A goal at the start position itself: a route of no length is not a route.
+    SameEnds {
+        /// The position given for both.
+        at: LonLat,
+    },
 }
 
 impl fmt::Display for OptionKind {
@@ -212,6 +217,11 @@ impl fmt::Display for OptionKind {
             OptionKind::Snap { metres } => write!(
                 f,
                 "the snap distance must be a non-negative number of metres, not {metres}"
+            ),
+            OptionKind::SameEnds { at } => write!(
+                f,
+                "the goal is the start itself ({:.6}, {:.6}); a route needs two different positions",
+                at.lat, at.lon
             ),
         }
     }

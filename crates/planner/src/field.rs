@@ -24,7 +24,7 @@ use encroute_s57::LonLat;
 
 use crate::error::{Endpoint, PlanError};
 use crate::metrics;
-use crate::plan::{check, no_path, resolve, PlanOptions, Route, Snap};
+use crate::plan::{check, check_ends, no_path, resolve, PlanOptions, Route, Snap};
 use crate::search::{grid_path_cost, Entry, GridPath, Moves, SearchSpace, NO_PARENT, STEPS};
 use crate::{smooth, turns};
 
@@ -87,6 +87,8 @@ pub(crate) fn sweep(
 pub struct Field<G: Borrow<NavGrid>> {
     grid: G,
     goal: usize,
+    /// The goal position given (before any snap).
+    goal_at: LonLat,
     options: PlanOptions,
     goal_snap: Option<Snap>,
     /// Per cell: the index of the move towards the goal, [`NONE`] when none.
@@ -110,15 +112,21 @@ impl<G: Borrow<NavGrid>> Field<G> {
         let mut snaps = Vec::new();
         let at = resolve(g, Endpoint::Goal, goal, options.snap, &mut snaps)?;
         let mut space = SearchSpace::new();
-        Ok(Self::compute(grid, &mut space, at, options, snaps.pop()))
+        Ok(Self::compute(
+            grid,
+            &mut space,
+            (at, goal),
+            options,
+            snaps.pop(),
+        ))
     }
 
-    /// Sweeps `grid` backwards from the goal cell `goal` (flat index, free) with the search
-    /// buffers `space`.
+    /// Sweeps `grid` backwards from the goal cell `goal` (flat index, free; with the position
+    /// given for it) with the search buffers `space`.
     pub(crate) fn compute(
         grid: G,
         space: &mut SearchSpace,
-        goal: usize,
+        (goal, goal_at): (usize, LonLat),
         options: &PlanOptions,
         goal_snap: Option<Snap>,
     ) -> Self {
@@ -148,6 +156,7 @@ impl<G: Borrow<NavGrid>> Field<G> {
         Self {
             grid,
             goal,
+            goal_at,
             options: *options,
             goal_snap,
             next,
@@ -226,8 +235,10 @@ impl<G: Borrow<NavGrid>> Field<G> {
     /// # Errors
     /// [`PlanError::OutsideGrid`] or [`PlanError::Blocked`] for the start as
     /// [`Planner::plan`](crate::Planner::plan) (snapped if the options allow);
-    /// [`PlanError::NoPath`] when the goal cannot be reached from it.
+    /// [`PlanError::NoPath`] when the goal cannot be reached from it;
+    /// [`PlanError::InvalidOption`] for a start at the goal position itself.
     pub fn route_from(&self, start: LonLat) -> Result<Route, PlanError> {
+        check_ends(start, self.goal_at)?;
         let grid = self.grid.borrow();
         let mut snaps = Vec::new();
         let s = resolve(grid, Endpoint::Start, start, self.options.snap, &mut snaps)?;

@@ -72,7 +72,7 @@ pub use field::Field;
 pub use improved_astar::{improved_astar, improved_heuristic, pilot_quantity};
 pub use landmarks::Landmarks;
 pub use metrics::{measure, Metrics, METRES_PER_NM};
-pub use plan::{nearest_free, plan, Algorithm, PlanOptions, Planner, Route, Snap};
+pub use plan::{check_ends, nearest_free, plan, Algorithm, PlanOptions, Planner, Route, Snap};
 pub use pool::SpacePool;
 pub use search::{grid_path_cost, GridPath, SearchSpace, MAX_CELLS};
 pub use smooth::{smooth, COST_TOLERANCE, SHORTCUT_SLACK};

@@ -224,7 +224,7 @@ impl<'g> Planner<'g> {
         Ok(Field::compute(
             grid,
             &mut self.space,
-            g,
+            (g, goal),
             options,
             snaps.pop(),
         ))
@@ -282,8 +282,8 @@ impl<'g> Planner<'g> {
     /// [`PlanError::Blocked`] when an endpoint lies in a non-navigable cell (saying why and
     /// where the nearest navigable water is) and `options.snap` does not allow moving it that
     /// far; [`PlanError::NoPath`] when the endpoints are in separate waters;
-    /// [`PlanError::InvalidOption`] for a negative or non-finite snap distance;
-    /// [`PlanError::TooLarge`] for grids of more than 2³¹ − 1 cells.
+    /// [`PlanError::InvalidOption`] for a negative or non-finite snap distance or a goal at
+    /// the start position; [`PlanError::TooLarge`] for grids of more than 2³¹ − 1 cells.
     pub fn plan(
         &mut self,
         start: LonLat,
@@ -292,6 +292,7 @@ impl<'g> Planner<'g> {
     ) -> Result<Route, PlanError> {
         let grid = self.grid;
         check(grid, options)?;
+        check_ends(start, goal)?;
         let mut snaps = Vec::new();
         let s = resolve(grid, Endpoint::Start, start, options.snap, &mut snaps)?;
         let g = resolve(grid, Endpoint::Goal, goal, options.snap, &mut snaps)?;
@@ -347,6 +348,19 @@ pub(crate) fn check(grid: &NavGrid, options: &PlanOptions) -> Result<(), PlanErr
         }),
         _ => Ok(()),
     }
+}
+
+/// A start and goal that make a route: two different positions.
+///
+/// # Errors
+/// [`PlanError::InvalidOption`] with [`OptionKind::SameEnds`] when `goal` is `start`.
+pub fn check_ends(start: LonLat, goal: LonLat) -> Result<(), PlanError> {
+    if start == goal {
+        return Err(PlanError::InvalidOption {
+            kind: OptionKind::SameEnds { at: start },
+        });
+    }
+    Ok(())
 }
 
 /// The error for cells `s` and `g` in separate waters, naming the user's zones if any.
@@ -578,7 +592,17 @@ mod tests {
                 ..
             })
         ));
-        let r = plan(&g, at(&g, 1, 1), at(&g, 1, 1), &PlanOptions::default()).unwrap();
+        let c = at(&g, 1, 1);
+        let err = plan(&g, c, c, &PlanOptions::default());
+        assert!(matches!(
+            err,
+            Err(PlanError::InvalidOption {
+                kind: OptionKind::SameEnds { at }
+            }) if at == c
+        ));
+        // Two positions in one cell: a route of one waypoint and no cost.
+        let near = LonLat::new(c.lon + 1e-9, c.lat);
+        let r = plan(&g, c, near, &PlanOptions::default()).unwrap();
         assert_eq!(r.waypoints.len(), 1);
         assert_eq!(r.cost, 0.0);
         assert_eq!(r.metrics.distance_nm, 0.0);

@@ -200,7 +200,11 @@ impl Cache {
         };
         let bytes = serde_json::to_vec(&file).map_err(|e| fail(&e))?;
         let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-        std::fs::write(&tmp, bytes).map_err(|e| fail(&e))?;
+        // A file half written (a full disk) goes at once, not left for the next run.
+        if let Err(e) = std::fs::write(&tmp, bytes) {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(fail(&e));
+        }
         std::fs::rename(&tmp, path).map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
             fail(&e)

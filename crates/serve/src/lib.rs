@@ -28,6 +28,7 @@ pub mod api;
 mod assets;
 pub mod cache;
 pub mod error;
+pub mod guard;
 pub mod jobs;
 pub mod request;
 mod server;
@@ -35,5 +36,6 @@ pub mod state;
 pub mod tile_cache;
 
 pub use api::router;
+pub use guard::Allowed;
 pub use server::{serve, ServeError};
 pub use state::{LeftOut, ServeConfig, Served};

@@ -222,9 +222,13 @@ impl PlanRequest {
             metres("snap", s)?;
         }
         let file = self.file.unwrap_or_else(|| "route".into());
-        if file.is_empty() || file.len() > 100 || file.contains(['/', '\\', '"', '\0']) {
+        if file.is_empty()
+            || file.chars().count() > 100
+            || file.contains(['/', '\\', '"'])
+            || file.chars().any(char::is_control)
+        {
             return Err(ApiError::bad(
-                "file: give a file name of 1 to 100 characters without '/', '\\' or '\"'",
+                "file: give a file name of 1 to 100 characters without '/', '\\', '\"' or control characters (line breaks, tabs)",
             ));
         }
         Ok(Plan {

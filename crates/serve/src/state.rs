@@ -15,6 +15,7 @@ use encroute::voyage::PortfolioEnvironment;
 
 use crate::cache::{build_grid, build_portfolio, Cache, Grid};
 use crate::error::ApiError;
+use crate::guard::Allowed;
 use crate::jobs::Jobs;
 use crate::request::GridRequest;
 use crate::server::ServeError;
@@ -35,11 +36,18 @@ pub struct ServeConfig {
     pub workers: usize,
     /// Where the portfolio's index cache lives (the default: as `plan info` keeps it).
     pub index_cache: CacheLocation,
+    /// Host names and origins answered besides the server's own ([`crate::guard`]).
+    pub allowed: Allowed,
+    /// How long a connection may take to send the head of its next request (idle keep-alive
+    /// connections and slow clients are closed after it).
+    pub idle_timeout: std::time::Duration,
+    /// Connections open at once; one more is closed as soon as it is taken.
+    pub max_connections: usize,
 }
 
 impl ServeConfig {
     /// The defaults for `charts`: grids of at most 1 GiB, 4 grids and 4096 tiles kept, as
-    /// many workers as cores.
+    /// many workers as cores, connections idle for 10 s closed, 512 at most.
     pub fn new(charts: Vec<PathBuf>) -> Self {
         Self {
             charts,
@@ -48,6 +56,9 @@ impl ServeConfig {
             tiles_cached: 4096,
             workers: std::thread::available_parallelism().map_or(2, |n| n.get()),
             index_cache: CacheLocation::Default,
+            allowed: Allowed::default(),
+            idle_timeout: std::time::Duration::from_secs(10),
+            max_connections: 512,
         }
     }
 }
@@ -84,6 +95,8 @@ pub struct Served {
     pub memory_limit: u64,
     /// Pieces of work at once.
     pub workers: usize,
+    /// Host names and origins answered besides the server's own.
+    pub allowed: Allowed,
     /// Tiles drawn.
     pub tiles: TileCache,
     /// The pool of work.
@@ -153,6 +166,7 @@ impl Served {
             },
             memory_limit: config.grid_memory_limit,
             workers: config.workers,
+            allowed: config.allowed.clone(),
             tiles: TileCache::new(config.tiles_cached),
             jobs: Jobs::new(config.workers),
         }

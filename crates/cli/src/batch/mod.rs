@@ -155,6 +155,14 @@ impl Run<'_> {
         }
     }
 
+    /// The files the run reads (the pairs, charts and zones), which no output may replace.
+    fn inputs(&self) -> encroute::inputs::Inputs {
+        let mut inputs = self.args.charts.inputs();
+        self.args.zones.add_inputs(&mut inputs);
+        inputs.add(&self.args.pairs);
+        inputs
+    }
+
     /// The rows that can be planned, grouped by vessel ([`profiles`]).
     fn profiles(&self) -> Vec<(VesselProfile, Vec<usize>)> {
         profiles(&self.base, self.rows)

@@ -4,7 +4,7 @@
 //! [`Outcome`] per row.
 
 use std::fs::File;
-use std::io::{BufWriter, StdoutLock};
+use std::io::BufWriter;
 use std::path::PathBuf;
 
 use encroute::export::{geojson, route_name, RouteMeta};
@@ -41,7 +41,7 @@ struct Files {
 /// The outputs of one run.
 pub struct Output<'r> {
     run: &'r Run<'r>,
-    lines: Lines<StdoutLock<'static>>,
+    lines: Lines<crate::stdout::Stdout>,
     files: Option<Files>,
     pub progress: Progress,
 }
@@ -54,7 +54,7 @@ impl<'r> Output<'r> {
     pub fn new(run: &'r Run<'r>) -> Result<Self, Failure> {
         let files = match &run.args.geojson_dir {
             Some(dir) => {
-                let mut group = AtomicFiles::new();
+                let mut group = AtomicFiles::protecting(&run.inputs());
                 let staged = group
                     .stage_dir(dir)
                     .map_err(|e| Failure::new(Exit::Output, e))?;
@@ -68,7 +68,7 @@ impl<'r> Output<'r> {
         };
         let mut out = Self {
             run,
-            lines: Lines::new(std::io::stdout().lock(), run.rows.len()),
+            lines: Lines::new(crate::stdout::stdout(), run.rows.len()),
             files,
             progress: Progress::new(run.ctx, run.rows.len()),
         };

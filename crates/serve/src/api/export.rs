@@ -33,7 +33,7 @@ pub async fn export(
             Ok((bytes, plan.file))
         })
         .await?;
-    let disposition = format!("attachment; filename=\"{file}.{}\"", format.extension());
+    let disposition = attachment(&format!("{file}.{}", format.extension()));
     Ok((
         [
             (header::CONTENT_TYPE, format.media_type().to_string()),
@@ -77,4 +77,49 @@ fn written(
         )
     })?;
     Ok(bytes)
+}
+
+/// A `Content-Disposition` naming the download `name`: `filename` with the name in ASCII (each
+/// other character `_`) for old clients, and `filename*` with the name itself in UTF-8,
+/// percent-encoded (RFC 6266, RFC 8187), so that any name is a valid header.
+fn attachment(name: &str) -> String {
+    let ascii: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_graphic() || c == ' ' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let mut encoded = String::with_capacity(name.len());
+    for b in name.bytes() {
+        // RFC 8187 attr-char: letters, digits and !#$&+-.^_`|~ stand for themselves.
+        if b.is_ascii_alphanumeric() || b"!#$&+-.^_`|~".contains(&b) {
+            encoded.push(char::from(b));
+        } else {
+            encoded.push_str(&format!("%{b:02X}"));
+        }
+    }
+    format!("attachment; filename=\"{ascii}\"; filename*=UTF-8''{encoded}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::attachment;
+
+    #[test]
+    fn any_name_is_a_valid_header_and_survives_in_utf_8() {
+        assert_eq!(
+            attachment("route.gpx"),
+            "attachment; filename=\"route.gpx\"; filename*=UTF-8''route.gpx"
+        );
+        let d = attachment("Hafen Kiel–Ærø\u{2028}.rtz");
+        assert_eq!(
+            d,
+            "attachment; filename=\"Hafen Kiel__r__.rtz\"; filename*=UTF-8''Hafen%20Kiel%E2%80%93%C3%86r%C3%B8%E2%80%A8.rtz"
+        );
+        assert!(axum::http::HeaderValue::from_str(&d).is_ok());
+    }
 }

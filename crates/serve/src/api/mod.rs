@@ -46,6 +46,10 @@ pub fn router(state: Arc<Served>) -> Router {
         .route("/tiles/grid/{z}/{x}/{y}", get(tiles::grid))
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            crate::guard::check,
+        ))
         .with_state(state)
 }
 
