@@ -100,6 +100,7 @@ pub fn run(args: &CheckArgs, ctx: &Context) -> Result<bool, Failure> {
     let route =
         read_route_with(&args.route, &import).map_err(|e| Failure::msg(e.fault().into(), e))?;
     let opened = args.charts.open(ctx)?;
+    args.charts.refuse_stale(&opened.chart.problems, ctx)?;
     let vessel = args.zones.apply(args.vessel.profile())?;
     let overlap = match args.overlap {
         OverlapArg::BestScale => Overlap::BestScale,

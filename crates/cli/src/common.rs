@@ -84,6 +84,11 @@ pub struct ChartArgs {
     /// directories holding cells, or exchange-set catalogues (CATALOG.031).
     #[arg(value_name = "CHART", required = true)]
     pub charts: Vec<PathBuf>,
+    /// Plan and check on charts even when an update beside a cell cannot be applied (a
+    /// truncated or damaged file, a gap in the chain): a warning names each. Without it such
+    /// a chart is refused, since a route on it would not be on the chart as issued.
+    #[arg(long)]
+    pub allow_stale_updates: bool,
 }
 
 /// A decoded chart and how long decoding took.
@@ -122,6 +127,47 @@ impl ChartArgs {
             chart,
             elapsed: start.elapsed(),
         })
+    }
+}
+
+impl ChartArgs {
+    /// Refuses charts among whose `problems` an update could not be applied
+    /// ([`s57::Problem::is_in_an_update`]), unless `--allow-stale-updates`: then each is a
+    /// warning.
+    ///
+    /// # Errors
+    /// A [`Exit::Chart`] failure naming the first such update, what went wrong, how many more
+    /// there are, and the two ways on.
+    pub fn refuse_stale<'a>(
+        &self,
+        problems: impl IntoIterator<Item = &'a s57::Problem>,
+        ctx: &Context,
+    ) -> Result<(), Failure> {
+        let stale: Vec<&s57::Problem> = problems
+            .into_iter()
+            .filter(|p| p.is_in_an_update())
+            .collect();
+        let Some(first) = stale.first() else {
+            return Ok(());
+        };
+        if self.allow_stale_updates {
+            for p in &stale {
+                ctx.note(format!(
+                    "warning: {p}; planning on the cell without it (--allow-stale-updates)"
+                ));
+            }
+            return Ok(());
+        }
+        let more = match stale.len() - 1 {
+            0 => String::new(),
+            n => format!(" ({n} more update problem(s) too)"),
+        };
+        Err(Failure::msg(
+            Exit::Chart,
+            format!(
+                "{first}{more}; the chart would be used without it: restore the update files, or give --allow-stale-updates to use the chart as it is"
+            ),
+        ))
     }
 }
 

@@ -94,6 +94,7 @@ fn frame_text(grid: &NavGrid) -> String {
 pub fn run(args: &GridCmdArgs, ctx: &Context) -> Result<(), Failure> {
     let vessel = args.zones.apply(args.vessel.profile())?;
     let opened = args.charts.open(ctx)?;
+    args.charts.refuse_stale(&opened.chart.problems, ctx)?;
     let spec = args.grid.spec();
     let start = Instant::now();
     let grid = {

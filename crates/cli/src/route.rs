@@ -153,6 +153,7 @@ pub fn environment(
 ) -> Result<Environment, Failure> {
     let profile = zones.apply(vessel.profile())?;
     let opened = charts.open(ctx)?;
+    charts.refuse_stale(&opened.chart.problems, ctx)?;
     let start = Instant::now();
     let env = {
         let _spinner = ctx.spinner("building the grid");

@@ -53,6 +53,10 @@ pub fn open_portfolio(
             .build()
             .map_err(failure)?
     };
+    charts.refuse_stale(
+        env.portfolio().cells().iter().flat_map(|c| &c.problems),
+        ctx,
+    )?;
     let stats = env.portfolio().stats();
     ctx.note(format!(
         "indexed {} in {} ({} from the cache)",

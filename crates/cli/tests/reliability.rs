@@ -608,3 +608,74 @@ fn a_killed_runs_leftovers_go_at_the_next_run_in_the_same_place() {
     want.sort();
     assert_eq!(entries(tmp.path()), want);
 }
+
+/// Before, a truncated update made `plan route` plan on update 0 without a word (only `plan
+/// info` said so).
+#[test]
+fn a_truncated_update_stops_a_route_unless_stale_updates_are_allowed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let md = repo(MD);
+    for ext in ["000", "001", "002", "003"] {
+        std::fs::copy(
+            md.with_extension(ext),
+            tmp.path().join(format!("US4MD81M.{ext}")),
+        )
+        .unwrap();
+    }
+    let update = tmp.path().join("US4MD81M.001");
+    let bytes = std::fs::read(&update).unwrap();
+    std::fs::write(&update, &bytes[..5000]).unwrap();
+    let cache = tempfile::tempdir().unwrap();
+    let env = [("ENCROUTE_CACHE_DIR", cache.path())];
+    let cell = tmp.path().join("US4MD81M.000");
+    let route = |chart: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "route",
+            chart.to_str().unwrap(),
+            "--from",
+            "38.99,-76.37",
+            "--to",
+            "38.93,-76.40",
+            "--draft",
+            "2",
+        ];
+        args.extend_from_slice(extra);
+        bounded(&args, &env).0
+    };
+    let update_s = update.display().to_string();
+    for (chart, extra) in [
+        (cell.as_path(), &["--cell", "200"][..]),
+        (tmp.path(), &[][..]),
+    ] {
+        let out = route(chart, extra);
+        assert_eq!(out.status.code(), Some(3), "{out:?}");
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        let err = stderr.lines().last().unwrap_or_default();
+        assert!(
+            err.starts_with(&format!(
+                "plan: error: {update_s}: the update file cannot be decoded, so it and later ones are not applied: malformed data"
+            )) && err.ends_with(
+                "the chart would be used without it: restore the update files, or give --allow-stale-updates to use the chart as it is"
+            ),
+            "{err}"
+        );
+        let out = route(
+            chart,
+            &[extra, &["--allow-stale-updates", "--json"]].concat(),
+        );
+        assert_eq!(out.status.code(), Some(0), "{out:?}");
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        let warning = stderr
+            .lines()
+            .find(|l| l.starts_with("warning: "))
+            .unwrap_or_else(|| panic!("a warning: {stderr}"));
+        assert!(
+            warning.starts_with(&format!(
+                "warning: {update_s}: the update file cannot be decoded"
+            )) && warning.ends_with("planning on the cell without it (--allow-stale-updates)"),
+            "{warning}"
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert!(doc["distance_nm"].as_f64().unwrap() > 0.0);
+    }
+}

@@ -1,8 +1,11 @@
 //! The index cache on disk: one JSON file per set of roots, each cell's summary stamped with
-//! the size and modification time of every file it was read from.
+//! the size, modification time and content digest of every file it was read from.
 //!
 //! A cell is taken from the cache only when every one of its files (base and updates, as the
-//! discovery lists them now) has the size and modification time stamped then, and the same
+//! discovery lists them now) has the size, modification time and digest stamped then (the
+//! digest, FNV-1a of the whole file up to 256 KiB and of its first and last 64 KiB beyond,
+//! catches a new edition copied over the old with the same size and time: the DSID with the
+//! edition and update number is in the first bytes), and the same
 //! catalogue lists it with the same CRCs (or none does, as then); a new, removed or changed
 //! file, or a cell newly listed or no longer listed, makes its cell be summarised again. The
 //! cache holds each cell's own summary only: which copy of a cell is in force, which is
@@ -10,7 +13,8 @@
 //! go stale. The file is written whole (a temporary
 //! file renamed over the old one), so a run that stops half-way never leaves a torn cache, and
 //! a cache that cannot be read or written only costs time: the index is then built from the
-//! charts and a warning says why.
+//! charts and a warning says why. The file carries a checksum of its cells, so a cache changed
+//! by anything but encroute (a hand edit, a disk error) is rebuilt with a warning, never used.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -25,7 +29,43 @@ use serde::{Deserialize, Serialize};
 /// 4: bounding boxes are `BBox` records (west, south, east, north by name), not arrays.
 /// 5: entries are keyed by the catalogue and CRCs that list the cell too, and a catalogue
 ///    whose paths do not resolve finds the cell files beside it.
-const FORMAT: u32 = 5;
+/// 6: stamps carry a content digest, and the file a checksum of its cells.
+const FORMAT: u32 = 6;
+
+/// Files up to this size are digested whole.
+const WHOLE_BYTES: u64 = 256 << 10;
+/// Of a larger file, the first and the last this many bytes are digested.
+const SAMPLE_BYTES: usize = 64 << 10;
+
+/// FNV-1a (64 bits) of `bytes`, continuing from `h`.
+fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// FNV-1a's starting value.
+const FNV_START: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// The content digest of the regular file `path` of `len` bytes: the whole file up to
+/// [`WHOLE_BYTES`], else its first and last [`SAMPLE_BYTES`] and its length.
+fn digest(path: &Path, len: u64) -> Option<u64> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = std::fs::File::open(path).ok()?;
+    if len <= WHOLE_BYTES {
+        let mut all = Vec::with_capacity(len as usize);
+        f.take(WHOLE_BYTES).read_to_end(&mut all).ok()?;
+        return Some(fnv(FNV_START, &all));
+    }
+    let mut sample = vec![0; SAMPLE_BYTES];
+    f.read_exact(&mut sample).ok()?;
+    let h = fnv(FNV_START, &sample);
+    f.seek(SeekFrom::End(-(SAMPLE_BYTES as i64))).ok()?;
+    f.read_exact(&mut sample).ok()?;
+    Some(fnv(fnv(h, &sample), &len.to_le_bytes()))
+}
 
 /// The largest index cache read, bytes (a cache of 10,000 cells is some 50 MB): a file past
 /// it is no cache of ours and is rebuilt.
@@ -62,7 +102,7 @@ impl CacheLocation {
     }
 }
 
-/// Size and modification time of one file, as the cache compares them.
+/// Size, modification time and content digest of one file, as the cache compares them.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Stamp {
     /// The file.
@@ -71,12 +111,16 @@ pub struct Stamp {
     pub len: u64,
     /// Its modification time, nanoseconds since 1970 (0 when the system does not say).
     pub mtime_ns: u128,
+    /// FNV-1a of its content (whole up to 256 KiB, else its first and last 64 KiB).
+    pub digest: u64,
 }
 
 impl Stamp {
-    /// The stamp of `path` now, `None` when it cannot be read.
+    /// The stamp of `path` now, `None` when it cannot be read or is not a regular file.
     pub fn of(path: &Path) -> Option<Stamp> {
-        let meta = std::fs::metadata(path).ok()?;
+        let meta = std::fs::metadata(path)
+            .ok()
+            .filter(std::fs::Metadata::is_file)?;
         let mtime_ns = meta
             .modified()
             .ok()
@@ -86,6 +130,7 @@ impl Stamp {
             path: path.to_path_buf(),
             len: meta.len(),
             mtime_ns,
+            digest: digest(path, meta.len())?,
         })
     }
 }
@@ -131,10 +176,14 @@ pub(crate) struct Entry {
     pub summary: CellSummary,
 }
 
-#[derive(Serialize, Deserialize)]
-struct File {
+/// The cache file as read: its layout, the checksum of its cells (FNV-1a of their JSON, as
+/// written) and the cells, kept as written until the checksum is known to match.
+#[derive(Deserialize)]
+struct File<'a> {
     format: u32,
-    cells: Vec<Entry>,
+    checksum: Option<String>,
+    #[serde(borrow)]
+    cells: &'a serde_json::value::RawValue,
 }
 
 /// The cached cells of one set of roots, by their stamps.
@@ -167,17 +216,26 @@ impl Cache {
                 )
             }
         };
-        match serde_json::from_slice::<File>(&bytes) {
-            Ok(file) if file.format == FORMAT => {
-                cache.entries = file.cells.into_iter().map(|e| (e.key, e.summary)).collect();
+        let not_ours =
+            |e: &dyn std::fmt::Display| Some(format!("not an index cache ({e}); it is rebuilt"));
+        let file = match serde_json::from_slice::<File<'_>>(&bytes) {
+            Ok(file) => file,
+            Err(e) => return (cache, not_ours(&e)),
+        };
+        if file.format != FORMAT {
+            return (cache, None); // an older layout: rebuilt without a word
+        }
+        let sum = format!("{:016x}", fnv(FNV_START, file.cells.get().as_bytes()));
+        if file.checksum.as_deref() != Some(sum.as_str()) {
+            let why = "the index cache was changed since encroute wrote it (its checksum does not match); it is rebuilt";
+            return (cache, Some(why.into()));
+        }
+        match serde_json::from_str::<Vec<Entry>>(file.cells.get()) {
+            Ok(cells) => {
+                cache.entries = cells.into_iter().map(|e| (e.key, e.summary)).collect();
                 (cache, None)
             }
-            // An older layout: rebuilt without a word.
-            Ok(_) => (cache, None),
-            Err(e) => (
-                cache,
-                Some(format!("not an index cache ({e}); it is rebuilt")),
-            ),
+            Err(e) => (cache, not_ours(&e)),
         }
     }
 
@@ -194,11 +252,12 @@ impl Cache {
         let fail = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
         let dir = path.parent().unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir).map_err(|e| fail(&e))?;
-        let file = File {
-            format: FORMAT,
-            cells: entries.to_vec(),
-        };
-        let bytes = serde_json::to_vec(&file).map_err(|e| fail(&e))?;
+        let cells = serde_json::to_vec(entries).map_err(|e| fail(&e))?;
+        let head = format!(
+            "{{\"format\":{FORMAT},\"checksum\":\"{:016x}\",\"cells\":",
+            fnv(FNV_START, &cells)
+        );
+        let bytes = [head.as_bytes(), &cells, b"}"].concat();
         let tmp = path.with_extension(format!("tmp{}", std::process::id()));
         // A file half written (a full disk) goes at once, not left for the next run.
         if let Err(e) = std::fs::write(&tmp, bytes) {
@@ -219,13 +278,11 @@ impl Cache {
 
 /// `index-<hash>.json`, the hash (FNV-1a, 64 bits) of the canonical roots in order.
 fn file_name(roots: &[PathBuf]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = FNV_START;
     for root in roots {
         let canonical = root.canonicalize().unwrap_or_else(|_| root.clone());
-        for b in canonical.to_string_lossy().bytes().chain([0]) {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
+        h = fnv(h, canonical.to_string_lossy().as_bytes());
+        h = fnv(h, &[0]);
     }
     format!("index-{h:016x}.json")
 }
@@ -270,5 +327,46 @@ mod tests {
         cache.write(&[]).unwrap();
         let (_, warn) = Cache::read(&loc, &roots);
         assert!(warn.is_none());
+    }
+
+    #[test]
+    fn a_changed_cache_file_is_rebuilt_not_used() {
+        let dir = tempfile::tempdir().unwrap();
+        let loc = CacheLocation::Dir(dir.path().to_path_buf());
+        let roots = [PathBuf::from("/nowhere")];
+        let (cache, _) = Cache::read(&loc, &roots);
+        cache.write(&[]).unwrap();
+        let path = cache.path().unwrap().to_path_buf();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.starts_with("{\"format\":6,\"checksum\":\""), "{text}");
+        std::fs::write(&path, text.replace("\"cells\":[]", "\"cells\":[ ]")).unwrap();
+        let (cache, warn) = Cache::read(&loc, &roots);
+        assert!(cache.entries.is_empty());
+        assert_eq!(
+            warn.as_deref(),
+            Some("the index cache was changed since encroute wrote it (its checksum does not match); it is rebuilt")
+        );
+    }
+
+    #[test]
+    fn a_new_edition_of_the_same_size_and_time_has_another_stamp() {
+        let dir = tempfile::tempdir().unwrap();
+        for size in [1000usize, 300_000] {
+            let p = dir.path().join(format!("a{size}.000"));
+            let mut bytes = vec![b'x'; size];
+            bytes[20] = b'1'; // the edition, in the first record
+            std::fs::write(&p, &bytes).unwrap();
+            let when = std::fs::metadata(&p).unwrap().modified().unwrap();
+            let one = Stamp::of(&p).unwrap();
+            bytes[20] = b'7';
+            std::fs::write(&p, &bytes).unwrap();
+            let f = std::fs::File::options().write(true).open(&p).unwrap();
+            f.set_modified(when).unwrap();
+            let seven = Stamp::of(&p).unwrap();
+            assert_eq!((one.len, one.mtime_ns), (seven.len, seven.mtime_ns));
+            assert_ne!(one, seven, "{size} bytes");
+        }
+        // Not a regular file: no stamp (and no read that waits or never ends).
+        assert_eq!(Stamp::of(dir.path()), None);
     }
 }

@@ -476,3 +476,47 @@ fn crc32(bytes: &[u8]) -> u32 {
     }
     !crc
 }
+
+/// A new edition copied over the old one with the same size and modification time (a copy
+/// that keeps times, a clock reset) was once taken from the cache as the old edition.
+#[test]
+fn a_new_edition_with_the_same_size_and_time_is_read_again_not_taken_from_the_cache() {
+    let root = tempfile::tempdir().unwrap();
+    let cache = tempfile::tempdir().unwrap();
+    let base = copy_cell("noaa/US5AK5SJ", root.path(), false);
+    let opened = |expect: u32| {
+        let p = Portfolio::open(&[root.path()], &cached_in(cache.path())).unwrap();
+        let cell = in_force(&p, "US5AK5SJ").unwrap();
+        assert_eq!(cell.info.edition, expect);
+    };
+    let before = std::fs::read(&base).unwrap();
+    let edition = in_force(
+        &Portfolio::open(&[root.path()], &no_cache()).unwrap(),
+        "US5AK5SJ",
+    )
+    .unwrap()
+    .info
+    .edition;
+    opened(edition);
+    let (len, when) = {
+        let m = std::fs::metadata(&base).unwrap();
+        (m.len(), m.modified().unwrap())
+    };
+    let new = if edition == 7 { "8" } else { "7" };
+    assert_eq!(
+        edition.to_string().len(),
+        1,
+        "a one-digit edition to rewrite in place"
+    );
+    rewrite_dsid(&base, Some(new), None);
+    std::fs::File::options()
+        .write(true)
+        .open(&base)
+        .unwrap()
+        .set_modified(when)
+        .unwrap();
+    let m = std::fs::metadata(&base).unwrap();
+    assert_eq!((m.len(), m.modified().unwrap()), (len, when));
+    assert_ne!(std::fs::read(&base).unwrap(), before);
+    opened(new.parse().unwrap());
+}

@@ -336,6 +336,25 @@ impl Problem {
         }
     }
 
+    /// Whether this is an error met in an update file (`.001` to `.999`): an update, or some
+    /// of its records, that could not be applied, so the cell decoded is not the cell as its
+    /// producer issued it.
+    ///
+    /// ```
+    /// use encroute_s57::Problem;
+    /// assert!(Problem::error("US4MD81M.002", "update 1 is missing").is_in_an_update());
+    /// assert!(!Problem::warning("US4MD81M.002", "a record repeats").is_in_an_update());
+    /// assert!(!Problem::error("US4MD81M.000", "the ring does not close").is_in_an_update());
+    /// ```
+    pub fn is_in_an_update(&self) -> bool {
+        let update = self
+            .file
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.len() == 3 && e != "000" && e.bytes().all(|b| b.is_ascii_digit()));
+        self.severity == Severity::Error && update
+    }
+
     /// A [`Severity::Error`] problem; see [`Problem::new`].
     pub fn error(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         Self::new(Severity::Error, file, message)

@@ -149,6 +149,9 @@ impl Run<'_> {
             out.finish()
         } else {
             let opened = self.args.charts.open(self.ctx)?;
+            self.args
+                .charts
+                .refuse_stale(&opened.chart.problems, self.ctx)?;
             let mut out = Output::new(self)?;
             grid::plan_all(self, opened.chart, &mut out)?;
             out.finish()
