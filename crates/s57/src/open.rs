@@ -400,8 +400,12 @@ fn base_records(file: &Path, decoded: DecodedFile, problems: &mut Vec<Problem>) 
             );
         }
     }
-    let said_features = dsid.nomr + dsid.nocr + dsid.nogr + dsid.nolr;
-    if said_features as usize != features.len() {
+    // Summed wide: four counts from the file may add up past u32 (found by fuzzing).
+    let said_features: u64 = [dsid.nomr, dsid.nocr, dsid.nogr, dsid.nolr]
+        .into_iter()
+        .map(u64::from)
+        .sum();
+    if said_features != features.len() as u64 {
         warn(
             Severity::Warning,
             RecordRef::Dssi,
@@ -721,4 +725,29 @@ fn bbox(cell: &CellRecords) -> Option<BBox> {
             f64::from(n) / f,
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::CellBuilder;
+
+    /// DSSI record counts of u32::MAX each once overflowed their sum (a panic in builds with
+    /// overflow checks); now they are a warning like any other wrong count.
+    #[test]
+    fn record_counts_near_u32_max_are_a_warning_not_an_overflow() {
+        let mut cell = CellBuilder::new("ZZ5TEST1");
+        cell.point("BOYLAT", (-76.4, 38.9), &[]);
+        let mut bytes = cell.build();
+        // DSSI's data: DSTR 2, AALL 1, NALL 2, then NOMR, NOCR, NOGR, NOLR (4 bytes each).
+        let at = bytes
+            .windows(4)
+            .position(|w| w == [2, 1, 2, 0])
+            .expect("the DSSI field");
+        bytes[at + 3..at + 19].fill(0xFF);
+        let chart = decode_cell(Path::new("ZZ5TEST1.000"), &bytes, &[]).unwrap();
+        assert_eq!(chart.features.len(), 1);
+        assert!(chart.problems.iter().any(|p| p.message
+            == "NOMR+NOCR+NOGR+NOLR say 17179869180 feature records, the file holds 1"));
+    }
 }
