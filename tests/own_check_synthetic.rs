@@ -289,11 +289,22 @@ fn config() -> ProptestConfig {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(600);
+    // CI draws the same cases every run (a fixed seed), so that a run fails for a change and
+    // not by the draw; PROPTEST_RNG_SEED=N draws others, as the long runs before a release
+    // do.
+    let rng_seed = match std::env::var("PROPTEST_RNG_SEED") {
+        Ok(_) => ProptestConfig::default().rng_seed,
+        Err(_) => proptest::test_runner::RngSeed::Fixed(CI_SEED),
+    };
     ProptestConfig {
         cases,
+        rng_seed,
         ..ProptestConfig::default()
     }
 }
+
+/// The seed of CI's draw.
+const CI_SEED: u64 = 20_261_225;
 
 proptest! {
     #![proptest_config(config())]
